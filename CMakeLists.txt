@@ -18,6 +18,25 @@ endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Fuzzing build (clang): only the forward library and the libFuzzer targets of
+# tests/fuzz, everything instrumented. tools/fuzz.sh configures and runs it.
+option(BRVEAN_FUZZ "Build the libFuzzer targets only (needs clang)" OFF)
+if(BRVEAN_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  find_package(CHOLMOD REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+  find_package(yaml-cpp REQUIRED)
+  find_package(spectra REQUIRED)
+  add_subdirectory(forward)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CHOLMOD REQUIRED)
 find_package(PkgConfig REQUIRED)

@@ -1,7 +1,6 @@
 // The brvean executable as a user runs it: output files and their columns,
-// --set, determinism, and the bad-input catalogue of the config layer (each
-// case: exit status 2, exactly one line on stderr naming file/line/key, and
-// no output directory left behind).
+// --set, determinism, warnings. The bad-input catalogue is in
+// bad_input_catalogue_test.cpp.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -10,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "small_deck.h"
 
 namespace fs = std::filesystem;
 
@@ -56,39 +57,7 @@ class CliTest : public ::testing::Test {
   fs::path dir_;
 };
 
-const std::string kConfig = R"(title: small deck
-bridge:
-  type: slab_on_girder
-  span: 12.0
-  width: 6.0
-  deck: {thickness: 0.2, youngs_modulus: 3.0e10, poisson_ratio: 0.2, density: 2400}
-  girders:
-    y: [1.0, 3.0, 5.0]
-    eccentricity: 0.6
-    area: 0.3
-    inertia: 0.03
-    inertia_lateral: 0.005
-    torsion_ratio: 0.1
-    youngs_modulus: 3.0e10
-    density: 2500
-    bottom_fibre: 0.5
-  mesh: {longitudinal: 12, transverse: 6}
-vehicles:
-  - model: two_axle_3d
-    speed: 10.0
-    centreline_y: 3.0
-    axle_spacing: 4.0
-    track_width: 2.0
-    axle_mass: [5000, 8000]
-    unsprung_mass: [400, 600]
-    tire_stiffness: 2.0e6
-    suspension_stiffness: [4.0e5, 6.0e5]
-    interleaf_friction: 0.1
-outputs:
-  sections: [{name: mid, x: 6.0}]
-  deflections: [{name: mid, x: 6.0, y: 3.0}]
-  gauges: [{name: g1, x: 5.0, girders: all}]
-)";
+const std::string kConfig = brvean_test::kSmallDeck;
 
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
   const size_t pos = s.find(from);
@@ -135,75 +104,12 @@ TEST_F(CliTest, InfluenceIsDeterministicAndHonoursSet) {
   EXPECT_NEAR(peak, 3.0, 3e-6);
 }
 
-struct BadCase {
-  std::string name;
-  std::string config;  // full text
-  std::string extra;   // extra CLI arguments
-  std::string expect;  // substring of the one error line
-};
-
-std::vector<BadCase> Catalogue() {
-  const std::string c = kConfig;
-  return {
-      {"yaml_syntax", Replace(c, "y: [1.0, 3.0, 5.0]", "y: [1.0, 3.0, 5.0"), "", "YAML syntax error"},
-      {"unknown_key_hint", Replace(c, "span: 12.0", "spna: 12.0"), "", "did you mean 'span'"},
-      {"missing_key", Replace(c, "  span: 12.0\n", ""), "", "bridge.span: required key is missing"},
-      {"wrong_type", Replace(c, "span: 12.0", "span: twelve"), "", "bridge.span: expected a number"},
-      {"negative_thickness", Replace(c, "thickness: 0.2", "thickness: -0.2"), "", "bridge.deck.thickness"},
-      {"poisson_out_of_range", Replace(c, "poisson_ratio: 0.2", "poisson_ratio: 0.5"), "", "poisson_ratio"},
-      {"girder_off_deck", Replace(c, "y: [1.0, 3.0, 5.0]", "y: [1.0, 3.0, 7.0]"), "", "bridge.girders.y[2]"},
-      {"mesh_zero", Replace(c, "longitudinal: 12", "longitudinal: 0"), "", "bridge.mesh.longitudinal"},
-      {"mesh_fraction", Replace(c, "longitudinal: 12", "longitudinal: 12.5"), "", "whole number"},
-      {"mesh_too_large", Replace(Replace(c, "longitudinal: 12", "longitudinal: 90000"), "transverse: 6", "transverse: 9000"), "",
-       "GB for its factorization"},
-      {"nan_value", Replace(c, "youngs_modulus: 3.0e10, poisson", "youngs_modulus: .nan, poisson"), "", "finite"},
-      {"inf_value", Replace(c, "span: 12.0", "span: .inf"), "", "finite"},
-      {"wrong_unit_gpa", Replace(c, "youngs_modulus: 3.0e10, poisson", "youngs_modulus: 30, poisson"), "", "SI units expected"},
-      {"duplicate_key", Replace(c, "  span: 12.0\n", "  span: 12.0\n  span: 13.0\n"), "", "duplicate key"},
-      {"vehicle_off_deck", Replace(c, "centreline_y: 3.0", "centreline_y: 0.5"), "", "off the deck"},
-      {"unknown_vehicle_model", Replace(c, "model: two_axle_3d", "model: three_axle"), "", "is not one of"},
-      {"list_wrong_length", Replace(c, "area: 0.3", "area: [0.3, 0.3]"), "", "expected 3 values (one per girder)"},
-      {"unsprung_too_heavy", Replace(c, "unsprung_mass: [400, 600]", "unsprung_mass: [6000, 600]"), "", "unsprung_mass"},
-      {"torsion_both", Replace(c, "torsion_ratio: 0.1", "torsion_ratio: 0.1\n    torsion_constant: 0.01"), "", "not both"},
-      {"output_beyond_span", Replace(c, "sections: [{name: mid, x: 6.0}]", "sections: [{name: mid, x: 16.0}]"), "", "outputs.sections[0].x"},
-      {"gauge_bad_girder", Replace(c, "girders: all}", "girders: [4]}"), "", "outputs.gauges[0].girders[0]"},
-      {"duplicate_output_name", Replace(c, "sections: [{name: mid, x: 6.0}]", "sections: [{name: mid, x: 6.0}, {name: mid, x: 3.0}]"), "", "used twice"},
-      {"beam_with_slab_key", "bridge: {type: beam, span: 10, flexural_rigidity: 1e9, mass_per_length: 1000, width: 3}\n", "", "not used by bridge type beam"},
-      {"not_a_mapping", "- just\n- a list\n", "", "YAML mapping"},
-      {"empty_file", "", "", "empty"},
-      {"set_unknown_path", c, "--set bridge.deck.thicknes.x=3", "does not exist"},
-      {"set_malformed", c, "--set bridge.span", "expected PATH=VALUE"},
-      {"set_bad_value", c, "--set bridge.span=abc", "(--set): bridge.span: expected a number"},
-      {"unknown_cli_option", c, "--frobnicate", "frobnicate"},
-  };
-}
-
-TEST_F(CliTest, BadInputCatalogueExitsTwoWithOneLine) {
-  const auto cases = Catalogue();
-  EXPECT_GE(cases.size(), 15u);
-  for (const BadCase& bad : cases) {
-    const std::string cfg = Write(bad.name + ".yaml", bad.config);
-    const fs::path out = dir_ / ("out_" + bad.name);
-    const Result r = Run("influence " + cfg + " -o " + out.string() + " " + bad.extra);
-    EXPECT_EQ(r.status, 2) << bad.name << ": " << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << bad.name << ": " << r.err;
-    EXPECT_NE(r.err.find(bad.expect), std::string::npos) << bad.name << ": " << r.err;
-    EXPECT_FALSE(fs::exists(out)) << bad.name << ": output directory left behind";
-  }
-}
-
 // Config errors name the file and the line of the offending key.
 TEST_F(CliTest, ErrorsNameFileAndLine) {
   const std::string cfg = Write("c.yaml", Replace(kConfig, "thickness: 0.2", "thickness: -0.2"));
   const Result r = Run("modes " + cfg);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find(cfg + ":6: bridge.deck.thickness: must be in"), std::string::npos) << r.err;
-}
-
-TEST_F(CliTest, MissingConfigFileIsBadInput) {
-  const Result r = Run("modes " + (dir_ / "nope.yaml").string());
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("cannot open config file"), std::string::npos) << r.err;
 }
 
 // simulate writes the four SPEC.md files with their columns; the same seed
@@ -241,33 +147,6 @@ analysis: {time_step: 0.002, free_vibration: 0.2}
   EXPECT_NE(Slurp(dir_ / "s" / "spectrum.yaml").find("frequency_hz:"), std::string::npos);
 }
 
-// Bad time-history files for `spectrum`: one line, exit 2, nothing written.
-TEST_F(CliTest, SpectrumBadCsvCatalogue) {
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {"", "empty"},
-      {"time,a\n", "no data rows"},
-      {"time,a\n0,1\n0.1,2,3\n", "row has 3 values"},
-      {"time,a\n0,1\n0.1,nan\n", "not finite"},
-      {"time,a\n0,1\n0.1,abc\n", "not a number"},
-      {"time,a\n0,1\n0.2,2\n0.1,3\n0.3,1\n0.4,1\n0.5,1\n0.6,1\n0.7,1\n", "must increase strictly"},
-      {"t,a\n0,1\n0.1,2\n", "no column 'time'"},
-      {"time,a\n0,1\n0.1,2\n0.2,1\n0.3,1\n0.45,1\n0.5,1\n0.6,1\n0.7,1\n", "not uniform"},
-  };
-  for (size_t k = 0; k < cases.size(); ++k) {
-    const std::string f = Write("bad" + std::to_string(k) + ".csv", cases[k].first);
-    const fs::path out = dir_ / ("o" + std::to_string(k));
-    const Result r = Run("spectrum " + f + " -o " + out.string());
-    EXPECT_EQ(r.status, 2) << k << ": " << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_NE(r.err.find(cases[k].second), std::string::npos) << k << ": " << r.err;
-    EXPECT_FALSE(fs::exists(out));
-  }
-  const std::string good = Write("g.csv", "time,a\n0,1\n0.1,2\n0.2,1\n0.3,1\n0.4,1\n0.5,1\n0.6,1\n0.7,1\n");
-  const Result r = Run("spectrum " + good + " --column b -o " + (dir_ / "x").string());
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("no column 'b'"), std::string::npos) << r.err;
-}
-
 // A coupling loop that cannot converge in the allowed iterations stops the
 // run with exit 1, naming the step; a measured profile CSV drives the road.
 TEST_F(CliTest, CouplingNonConvergenceAndProfileRoad) {
@@ -298,12 +177,6 @@ analysis: {time_step: 0.002, free_vibration: 0.2, coupling: {max_iterations: 1}}
     hi = std::max(hi, f);
   }
   EXPECT_GT(hi - lo, 0.01 * hi);
-  // A profile file with a defect is bad input.
-  Write("profile.csv", "x,elevation\n0,0\n-1,0\n");
-  const Result defect = Run("simulate " + cfg + " -o " + (dir_ / "d").string());
-  EXPECT_EQ(defect.status, 2);
-  EXPECT_NE(defect.err.find("profile.csv:3: column 'x' must increase strictly"), std::string::npos)
-      << defect.err;
 }
 
 // calibrate end to end through the CLI: a record from a finer mesh, one
@@ -341,51 +214,8 @@ TEST_F(CliTest, CalibrateWritesRunnableConfig) {
   EXPECT_NE(Slurp(out / "calibrated.yaml").find("tire_stiffness"), std::string::npos);
 }
 
-// Bad calibration inputs: exit 2 with one line, nothing written.
-TEST_F(CliTest, CalibrationBadInputCatalogue) {
-  std::string record = "time,g1\n";
-  for (int k = 0; k < 50; ++k) record += std::to_string(0.01 * k) + "," + std::to_string(1.0 + 0.1 * k) + "\n";
-  Write("rec.csv", record);
-  Write("ragged.csv", "time,g1\n0,1\n0.01,2,3\n");
-  Write("nochan.csv", "time,g2\n0,1\n0.01,2\n");
-  const std::string cal = R"(calibration:
-  measured: {file: rec.csv, units: microstrain, channels: [g1]}
-  parameters:
-    - {path: "vehicles[0].tire_stiffness", initial: 2.0e6, bounds: [1.0e6, 4.0e6]}
-)";
-  const std::string base = kConfig + cal;
-  struct Case {
-    std::string name, config, expect;
-  };
-  const std::vector<Case> cases = {
-      {"missing_csv", Replace(base, "file: rec.csv", "file: nope.csv"), "not found"},
-      {"ragged_csv", Replace(base, "file: rec.csv", "file: ragged.csv"), "row has 3 values"},
-      {"channel_not_in_csv", Replace(base, "file: rec.csv", "file: nochan.csv"), "no column 'g1'"},
-      {"unknown_channel", Replace(base, "channels: [g1]", "channels: [g9]"), "'g9' is not an output"},
-      {"path_no_value", Replace(base, "vehicles[0].tire_stiffness", "vehicles[0].tyre_stiffness"),
-       "names no numeric value"},
-      {"path_not_numeric", Replace(base, "vehicles[0].tire_stiffness", "vehicles[0].model"), "names no numeric value"},
-      {"bounds_inverted", Replace(base, "bounds: [1.0e6, 4.0e6]", "bounds: [4.0e6, 1.0e6]"), "lower < upper"},
-      {"initial_outside", Replace(base, "initial: 2.0e6", "initial: 5.0e6"), "must lie within bounds"},
-      {"bound_invalid_value", Replace(base, "bounds: [1.0e6, 4.0e6]", "bounds: [1.0, 4.0e6]"), "at a calibration bound"},
-      {"unknown_key", Replace(base, "  parameters:", "  paramters: []\n  parameters:"), "did you mean 'parameters'"},
-      {"loss_without_scale", base + "  loss: {type: huber}\n", "needs a scale"},
-      {"no_calibration_section", kConfig, "calibration: required key is missing"},
-  };
-  for (const Case& c : cases) {
-    const std::string cfg = Write(c.name + ".yaml", c.config);
-    const fs::path out = dir_ / ("out_" + c.name);
-    const Result r = Run("calibrate " + cfg + " -o " + out.string());
-    EXPECT_EQ(r.status, 2) << c.name << ": " << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.name << ": " << r.err;
-    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.name << ": " << r.err;
-    EXPECT_FALSE(fs::exists(out)) << c.name;
-  }
-}
-
-// identify through the CLI: files, one-line errors for bad inputs, the
-// ill-posedness warning.
-TEST_F(CliTest, IdentifyFilesAndBadInputs) {
+// identify through the CLI: files and the ill-posedness warning.
+TEST_F(CliTest, IdentifyFilesAndIllPosednessWarning) {
   const std::string analysis = "road:\n  approach: 5.0\n  roughness: {model: psd, seed: 2}\n"
                                "analysis: {time_step: 0.002, free_vibration: 0.2, method: modal}\n";
   const std::string truth_cfg = Write("truth.yaml", kConfig + analysis);
@@ -415,24 +245,11 @@ TEST_F(CliTest, IdentifyFilesAndBadInputs) {
   const Result w = Run("identify " + one + " -o " + (dir_ / "w").string());
   EXPECT_EQ(w.status, 0) << w.err;
   EXPECT_NE(w.err.find("warning: fewer channels (1) than axles (2)"), std::string::npos) << w.err;
-  // Axles that never enter the span during the record.
-  const Result late = Run("identify " + cfg + " -o " + (dir_ / "late").string() + " --set vehicles[0].entry_time=100");
-  EXPECT_EQ(late.status, 2);
-  EXPECT_NE(late.err.find("is never on the span"), std::string::npos) << late.err;
-  EXPECT_FALSE(fs::exists(dir_ / "late"));
-  // Time vectors that do not agree with a uniform sampling.
-  std::string bad = rec;
-  const size_t third = bad.find('\n', bad.find('\n', bad.find('\n') + 1) + 1);
-  bad.insert(third + 1, "0.00301,0,0,0,0\n");
-  std::ofstream(dir_ / "rec.csv") << bad;
-  const Result nonuni = Run("identify " + cfg + " -o " + (dir_ / "nu").string());
-  EXPECT_EQ(nonuni.status, 2);
-  EXPECT_NE(nonuni.err.find("not uniform"), std::string::npos) << nonuni.err;
 }
 
 // sweep: the cartesian rows in order, identical for -j 1 and -j 2, seed
-// statistics in sweep.yaml, and bad --vary specifications as bad input.
-TEST_F(CliTest, SweepRowsStatisticsAndBadInput) {
+// statistics in sweep.yaml.
+TEST_F(CliTest, SweepRowsAndStatistics) {
   const std::string cfg = Write("c.yaml", kConfig + "road:\n  approach: 5.0\n  roughness: {model: psd, seed: 1}\n"
                                                     "analysis: {time_step: 0.002, free_vibration: 0.2, method: modal}\n");
   const std::string vary = " --vary vehicles[0].speed=8:12:2 --vary road.roughness.seed=1:3:3";
@@ -447,13 +264,6 @@ TEST_F(CliTest, SweepRowsStatisticsAndBadInput) {
   const std::string y = Slurp(dir_ / "a" / "sweep.yaml");
   EXPECT_NE(y.find("statistics_over: road.roughness.seed"), std::string::npos);
   EXPECT_NE(y.find("p95:"), std::string::npos);
-  for (const std::string bad : {"--vary vehicles[0].speed=8:12", "--vary vehicles[0].sped=8:12:2",
-                                "--vary bridge.mesh.longitudinal=10.5:11.5:2", "--vary vehicles[0].speed=-1:12:2"}) {
-    const Result r = Run("sweep " + cfg + " " + bad + " -o " + (dir_ / "bad").string());
-    EXPECT_EQ(r.status, 2) << bad << ": " << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_FALSE(fs::exists(dir_ / "bad"));
-  }
 }
 
 }  // namespace

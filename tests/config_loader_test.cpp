@@ -1,6 +1,9 @@
 // The config layer: parsing, defaults, broadcasting, overrides and paths.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "brvean/errors.h"
 #include "config/config_loader.h"
 
@@ -68,6 +71,32 @@ TEST(ConfigLoader, PathGrammar) {
 TEST(ConfigLoader, ClosestMatchSuggestsOnlyNearWords) {
   EXPECT_EQ(ClosestMatch("youngs_modulous", {"youngs_modulus", "density"}), "youngs_modulus");
   EXPECT_EQ(ClosestMatch("colour", {"youngs_modulus", "density"}), "");
+}
+
+// Regression, found by the config fuzzer (tests/fuzz): a YAML parser message
+// that quotes a control byte of the input (here a newline) made the error two
+// lines. Messages now show such bytes escaped.
+TEST(ConfigLoader, ErrorMessagesStayOneLineWhateverTheInputHolds) {
+  std::ifstream in(std::string(BRVEAN_SOURCE_DIR) + "/tests/fuzz/corpus/config/regress_yaml_escape_newline",
+                   std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  ASSERT_FALSE(text.str().empty());
+  try {
+    ConfigDocumentFromString(text.str(), "f.yaml");
+    ADD_FAILURE() << "expected a YAML syntax error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    EXPECT_NE(m.find("f.yaml:"), std::string::npos) << m;
+  }
+  EXPECT_EQ(OneLineMessage(std::string("a\nb\x01" "c\td")), "a\\nb\\x01c d");
+}
+
+// An index too large for an int in a --set path is bad input, not a crash.
+TEST(ConfigLoader, HugeIndexInPathIsBadInput) {
+  ConfigDocument doc = ConfigDocumentFromString(kBeam, "b.yaml");
+  EXPECT_THROW(ApplyOverride(&doc, "vehicles[99999999999].speed=5"), InputError);
 }
 
 }  // namespace

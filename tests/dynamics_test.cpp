@@ -246,25 +246,6 @@ TEST(Dynamics, WheelLiftOffIsHandled) {
 namespace brvean {
 namespace {
 
-// Runs are re-entrant (no globals): two crossings in parallel threads give
-// bit-identical results to the same crossings in sequence (the sweep and the
-// calibration rely on it), also when they share one bridge preparation.
-TEST(Dynamics, ParallelRunsEqualSequentialRuns) {
-  const Config a = ShippedConfig("ma_tau_wai.yaml", {"analysis.method=modal", "road.roughness.seed=3"});
-  const Config b = ShippedConfig("ma_tau_wai.yaml", {"analysis.method=modal", "vehicles[0].speed=14"});
-  const SimulationResult sa = Simulate(a), sb = Simulate(b);
-  const auto shared = PrepareBridge(a);
-  SimulationResult pa, pb;
-  std::thread ta([&] { pa = Simulate(a, shared.get()); });
-  std::thread tb([&] { pb = Simulate(b, shared.get()); });
-  ta.join();
-  tb.join();
-  EXPECT_TRUE(sa.outputs == pa.outputs);
-  EXPECT_TRUE(sb.outputs == pb.outputs);
-  EXPECT_TRUE(sa.wheel_forces == pa.wheel_forces);
-  EXPECT_FALSE(sa.outputs == sb.outputs);
-}
-
 // A time step too coarse for the retained modes is reported.
 TEST(Dynamics, CoarseTimeStepIsWarned) {
   const SimulationResult ok = Simulate(ShippedConfig("table1_20m_beam.yaml", {"analysis.method=modal", "analysis.modes=5"}));

@@ -6,10 +6,13 @@ target_link_libraries(brvean_io PUBLIC brvean_forward)
 
 add_library(brvean_config config/config_loader.cpp)
 target_include_directories(brvean_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(brvean_config PUBLIC brvean_forward brvean_inverse brvean_io yaml-cpp)
+# The config layer knows the inverse layer's spec types (headers only); code
+# that runs calibration or identification links brvean_inverse itself.
+target_include_directories(brvean_config PUBLIC ${PROJECT_SOURCE_DIR}/inverse/include)
+target_link_libraries(brvean_config PUBLIC brvean_forward brvean_io yaml-cpp)
 
 add_executable(brvean main.cpp commands.cpp simulate_command.cpp spectrum_command.cpp calibrate_command.cpp identify_command.cpp sweep_command.cpp)
-target_link_libraries(brvean PRIVATE brvean_config brvean_io CLI11::CLI11)
+target_link_libraries(brvean PRIVATE brvean_config brvean_inverse brvean_io CLI11::CLI11)
 set_target_properties(brvean PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 add_executable(bench_bridge bench_bridge.cpp)
@@ -23,7 +26,7 @@ target_compile_definitions(bench_simulate PRIVATE BRVEAN_SOURCE_DIR="${PROJECT_S
 set_target_properties(bench_simulate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 add_executable(make_record make_record.cpp)
-target_link_libraries(make_record PRIVATE brvean_config brvean_io CLI11::CLI11)
+target_link_libraries(make_record PRIVATE brvean_config brvean_inverse brvean_io CLI11::CLI11)
 set_target_properties(make_record PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 add_executable(bench_identify bench_identify.cpp)

@@ -3,6 +3,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -25,6 +26,11 @@ std::vector<std::string> Split(const std::string& line) {
   if (!line.empty() && line.back() == ',') out.push_back("");
   return out;
 }
+std::string Short(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
 }  // namespace
 
 int CsvTable::column(const std::string& name) const {
@@ -44,6 +50,10 @@ int CsvTable::require_column(const std::string& name) const {
 CsvTable ReadCsv(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw InputError(file + ": cannot open CSV file");
+  return ParseCsv(in, file);
+}
+
+CsvTable ParseCsv(std::istream& in, const std::string& file) {
   CsvTable t;
   t.file = file;
   std::string line;
@@ -79,6 +89,7 @@ CsvTable ReadCsv(const std::string& file) {
                          "': value is not finite");
       data.push_back(v);
     }
+    t.lines.push_back(line_no);
     ++rows;
   }
   if (rows == 0) throw InputError(file + ": CSV file has a header but no data rows");
@@ -91,9 +102,9 @@ CsvTable ReadCsv(const std::string& file) {
 void RequireIncreasing(const CsvTable& t, int c) {
   for (Eigen::Index r = 1; r < t.values.rows(); ++r)
     if (!(t.values(r, c) > t.values(r - 1, c)))
-      throw InputError(t.file + ":" + std::to_string(r + 2) + ": column '" + t.header[c] +
-                       "' must increase strictly (got " + std::to_string(t.values(r, c)) + " after " +
-                       std::to_string(t.values(r - 1, c)) + ")");
+      throw InputError(t.file + ":" + std::to_string(t.lines[r]) + ": column '" + t.header[c] +
+                       "' must increase strictly (got " + Short(t.values(r, c)) + " after " +
+                       Short(t.values(r - 1, c)) + ")");
 }
 
 }  // namespace brvean

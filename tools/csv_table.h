@@ -3,6 +3,7 @@
 // the header. Any defect is an InputError naming the file and line.
 #pragma once
 
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -14,12 +15,15 @@ struct CsvTable {
   std::string file;
   std::vector<std::string> header;
   Matrix values;  // rows x columns
+  std::vector<int> lines;  // file line number of each row (blank lines are skipped)
   int column(const std::string& name) const;  // -1 if absent
   // Column by name or InputError listing what there is.
   int require_column(const std::string& name) const;
 };
 
 CsvTable ReadCsv(const std::string& file);
+// The same from a stream; `file` names it in messages.
+CsvTable ParseCsv(std::istream& in, const std::string& file);
 
 // Checks that column `c` increases strictly (time, x); InputError otherwise.
 void RequireIncreasing(const CsvTable& t, int c);

@@ -21,7 +21,7 @@ int RunSpectrum(const CommonOptions& common, const SpectrumCommandOptions& o) {
   const double dt = (t.values(n - 1, ct) - t.values(0, ct)) / (n - 1);
   for (Eigen::Index r = 1; r < n; ++r)
     if (std::abs(t.values(r, ct) - t.values(r - 1, ct) - dt) > 1e-3 * dt)
-      throw InputError(t.file + ":" + std::to_string(r + 2) +
+      throw InputError(t.file + ":" + std::to_string(t.lines[r]) +
                        ": time step is not uniform (the FFT needs uniform sampling)");
   std::vector<int> cols;
   if (o.columns.empty()) {

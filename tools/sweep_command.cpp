@@ -81,7 +81,7 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
       v[i] = axes[i].values[rest % axes[i].values.size()];
       rest /= axes[i].values.size();
     }
-    for (size_t i = 0; i < axes.size(); ++i) ApplyOverride(&d, axes[i].path + "=" + Number17(v[i]));
+    for (size_t i = 0; i < axes.size(); ++i) ApplyOverride(&d, axes[i].path + "=" + Number17(v[i]), "--vary");
     configs.push_back(ParseConfig(d));
     values.push_back(v);
   }

@@ -116,7 +116,6 @@ class FullDynamics : public BridgeDynamics {
 class ModalDynamics : public BridgeDynamics {
  public:
   explicit ModalDynamics(const DynamicsSetup& s) : c_(s.newmark) {
-    const BridgeModel& model = *s.model;
     const int m = s.mode_count;
     BRVEAN_CHECK(s.modes && s.modes->omega.size() >= m, "not enough modes");
     const int nw = static_cast<int>(s.w_dofs.size());

@@ -64,7 +64,9 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   const double dt_rec = (record.time.back() - record.time.front()) / (nr - 1);
   for (int k = 1; k < nr; ++k)
     if (std::abs(record.time[k] - record.time[k - 1] - dt_rec) > 1e-3 * dt_rec)
-      throw InputError(record.file + ":" + std::to_string(k + 2) + ": time step is not uniform");
+      throw InputError(record.file + ":" +
+                       std::to_string(static_cast<size_t>(k) < record.lines.size() ? record.lines[k] : k + 2) +
+                       ": time step is not uniform");
   const int block = std::max(1, static_cast<int>(std::lround(1.0 / (spec.rate_hz * dt_rec))));
   const int nt = nr / block;
   const double dt = block * dt_rec;

@@ -29,6 +29,11 @@ CalibrationSetup LoadCalibration(const ConfigDocument& doc);
 MeasuredRecord ReadMeasuredRecord(const std::string& file, const std::vector<std::string>& channels,
                                   const std::string& units);
 
+// The same from a table already read (the CSV fuzz harness uses this).
+struct CsvTable;
+MeasuredRecord MeasuredRecordFromTable(const CsvTable& t, const std::vector<std::string>& channels,
+                                       const std::string& units);
+
 // Current numeric value at a config path (the first item of a list), or
 // InputError if the path names no numeric value.
 double NumericValueAt(const ConfigDocument& doc, const std::string& path);

@@ -39,7 +39,7 @@ int EditDistance(const std::string& a, const std::string& b) {
 // Everything a reader needs to say where a problem is.
 struct Context {
   const std::string* file;
-  const std::vector<std::string>* overridden;
+  const std::map<std::string, std::string>* overridden;
 };
 
 [[noreturn]] void Fail(const Context& ctx, const YAML::Node& node, const std::string& path,
@@ -47,12 +47,11 @@ struct Context {
   std::ostringstream s;
   s << *ctx.file;
   const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
-  const bool from_set = std::find(ctx.overridden->begin(), ctx.overridden->end(), path) !=
-                        ctx.overridden->end();
-  if (mark.line >= 0 && !from_set)
+  const auto set_by = ctx.overridden->find(path);
+  if (set_by == ctx.overridden->end() && mark.line >= 0)
     s << ":" << mark.line + 1;
-  else
-    s << " (--set)";
+  else if (set_by != ctx.overridden->end())
+    s << " (" << set_by->second << ")";
   s << ": " << path << ": " << what;
   throw InputError(s.str());
 }
@@ -413,7 +412,7 @@ void ParseVehicle(const Context& ctx, const YAML::Node& node, const std::string&
   }
 }
 
-void ParseRoad(const MapReader& top, const std::string& config_dir, RoadConfig* road) {
+void ParseRoad(const MapReader& top, const std::string& config_dir, bool read_files, RoadConfig* road) {
   if (!top.has("road")) return;
   const MapReader r = top.map("road", {"approach", "roughness"});
   road->approach = r.number("approach", Between(0, 1e4, "m"), road->approach);
@@ -474,6 +473,7 @@ void ParseRoad(const MapReader& top, const std::string& config_dir, RoadConfig* 
     const std::string file = q.text("file");
     std::filesystem::path p(file);
     if (p.is_relative()) p = std::filesystem::path(config_dir) / p;
+    if (!read_files) q.fail("file", "reading files is disabled for this document");
     if (!std::filesystem::is_regular_file(p)) q.fail("file", "profile file '" + p.string() + "' not found");
     c.profile_file = p.string();
     const CsvTable t = ReadCsv(c.profile_file);
@@ -639,8 +639,8 @@ std::vector<PathSegment> ParseConfigPath(const std::string& path) {
       const size_t close = path.find(']', pos);
       if (close == std::string::npos) throw InputError("path '" + path + "': missing ']'");
       const std::string idx = path.substr(pos + 1, close - pos - 1);
-      if (idx.empty() || idx.find_first_not_of("0123456789") != std::string::npos)
-        throw InputError("path '" + path + "': index must be a whole number");
+      if (idx.empty() || idx.find_first_not_of("0123456789") != std::string::npos || idx.size() > 6)
+        throw InputError("path '" + path + "': index must be a whole number below 1000000");
       s.index = std::stoi(idx);
       pos = close + 1;
     }
@@ -654,21 +654,21 @@ std::vector<PathSegment> ParseConfigPath(const std::string& path) {
   return segments;
 }
 
-void ApplyOverride(ConfigDocument* doc, const std::string& assignment) {
+void ApplyOverride(ConfigDocument* doc, const std::string& assignment, const std::string& source) {
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == assignment.size())
-    throw InputError("--set '" + assignment + "': expected PATH=VALUE, e.g. vehicles[0].speed=20");
+    throw InputError(source + " '" + assignment + "': expected PATH=VALUE, e.g. vehicles[0].speed=20");
   const std::string path = assignment.substr(0, eq);
   const std::string value = assignment.substr(eq + 1);
-  doc->overridden.push_back(path);
+  doc->overridden[path] = source;
   std::vector<PathSegment> segments;
   try {
     segments = ParseConfigPath(path);
   } catch (const InputError& e) {
-    throw InputError("--set " + assignment + ": " + e.what());
+    throw InputError(source + " " + assignment + ": " + e.what());
   }
   auto missing = [&](const std::string& where) {
-    return InputError("--set " + path + ": '" + where + "' does not exist in " + doc->file);
+    return InputError(source + " " + path + ": '" + where + "' does not exist in " + doc->file);
   };
   YAML::Node node = doc->root;
   std::string walked;
@@ -691,7 +691,7 @@ void ApplyOverride(ConfigDocument* doc, const std::string& assignment) {
     node.reset(child);
   }
   if (node.IsMap())
-    throw InputError("--set " + path + ": names a section, not a value; give a key inside it");
+    throw InputError(source + " " + path + ": names a section, not a value; give a key inside it");
   node = value;  // a list becomes one value for all items
 }
 
@@ -714,7 +714,7 @@ Config ParseConfig(const ConfigDocument& doc) {
       c.vehicles.push_back(v);
     }
   }
-  ParseRoad(top, doc.directory, &c.road);
+  ParseRoad(top, doc.directory, doc.read_files, &c.road);
   ParseAnalysis(top, &c.analysis);
   ParseOutputs(top, c.bridge, &c.outputs);
   CheckKeysOnly(top);
@@ -781,12 +781,18 @@ double NumericValueAt(const ConfigDocument& doc, const std::string& path) {
 
 MeasuredRecord ReadMeasuredRecord(const std::string& file, const std::vector<std::string>& channels,
                                   const std::string& units) {
-  const CsvTable t = ReadCsv(file);
+  return MeasuredRecordFromTable(ReadCsv(file), channels, units);
+}
+
+MeasuredRecord MeasuredRecordFromTable(const CsvTable& t, const std::vector<std::string>& channels,
+                                       const std::string& units) {
+  const std::string& file = t.file;
   const int ct = t.require_column("time");
   RequireIncreasing(t, ct);
   MeasuredRecord r;
   r.file = file;
   r.channels = channels;
+  r.lines = t.lines;
   r.time.resize(t.values.rows());
   for (Eigen::Index k = 0; k < t.values.rows(); ++k) r.time[k] = t.values(k, ct);
   const double factor = units == "microstrain" ? 1e-6 : 1.0;
@@ -820,6 +826,7 @@ MeasuredRecord ParseMeasured(const Context& ctx, const MapReader& meas, const Co
     }
     channels.push_back(ch);
   }
+  if (!doc.read_files) meas.fail("file", "reading files is disabled for this document");
   if (!std::filesystem::is_regular_file(file)) meas.fail("file", "measured record '" + file.string() + "' not found");
   MeasuredRecord record = ReadMeasuredRecord(file.string(), channels, units);
   if (meas.has("noise")) {
@@ -957,7 +964,8 @@ CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
   auto substituted = [work, paths](const std::vector<double>& values) {
     ConfigDocument d = work;
     d.root = YAML::Clone(work.root);
-    for (size_t j = 0; j < paths.size(); ++j) ApplyOverride(&d, paths[j] + "=" + Number17(values[j]));
+    for (size_t j = 0; j < paths.size(); ++j)
+      ApplyOverride(&d, paths[j] + "=" + Number17(values[j]), "calibration.parameters");
     return d;
   };
   setup.factory = [substituted](const std::vector<double>& values) { return ParseConfig(substituted(values)); };

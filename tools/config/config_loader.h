@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -19,7 +20,12 @@ struct ConfigDocument {
   std::string file;
   std::string directory;  // for resolving relative paths inside the config
   YAML::Node root;
-  std::vector<std::string> overridden;  // paths set by --set, for messages
+  // Paths whose value was set on top of the file, and by what ("--set",
+  // "--vary", "calibration bound"): messages name that instead of a line.
+  std::map<std::string, std::string> overridden;
+  // false: keys naming files (road profile, measured record) are refused
+  // instead of read; the fuzz harness uses this to stay off the filesystem.
+  bool read_files = true;
 };
 
 ConfigDocument LoadConfigDocument(const std::string& file);
@@ -28,7 +34,7 @@ ConfigDocument ConfigDocumentFromString(const std::string& text, const std::stri
 // Applies one "PATH=VALUE" override, e.g. "vehicles[0].speed=20" or
 // "bridge.girders.y[2]=4.5". A list target is replaced by the single value
 // (which then applies to every axle/girder). Throws InputError.
-void ApplyOverride(ConfigDocument* doc, const std::string& assignment);
+void ApplyOverride(ConfigDocument* doc, const std::string& assignment, const std::string& source = "--set");
 
 // Validates and converts. Throws InputError.
 Config ParseConfig(const ConfigDocument& doc);

@@ -11,17 +11,45 @@
 
 namespace brvean {
 
+// Messages quote user input (a YAML scalar, a CSV cell, a parser's view of
+// the text), which may hold newlines or other control bytes; they are shown
+// escaped (\n, \xNN) so that every message stays one printable line. (Found
+// by the config fuzzer: yaml-cpp's "unknown escape character" quotes the
+// offending byte, a newline among them.)
+inline std::string OneLineMessage(const std::string& message) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  out.reserve(message.size());
+  for (const char ch : message) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += ' ';
+    } else if (c < 0x20 || c == 0x7f) {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
 // The user gave something we cannot use. The message is one line that names
 // the file, the key or line, and what is wrong.
 class InputError : public std::runtime_error {
  public:
-  explicit InputError(const std::string& message) : std::runtime_error(message) {}
+  explicit InputError(const std::string& message) : std::runtime_error(OneLineMessage(message)) {}
 };
 
 // A run that started on valid input but failed (no convergence, NaN, ...).
 class RunError : public std::runtime_error {
  public:
-  explicit RunError(const std::string& message) : std::runtime_error(message) {}
+  explicit RunError(const std::string& message) : std::runtime_error(OneLineMessage(message)) {}
 };
 
 // Internal invariant violated: a bug in brvean, not in the input.

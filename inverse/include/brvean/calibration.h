@@ -44,6 +44,7 @@ struct MeasuredRecord {
   std::vector<std::string> channels;  // output names (gauges, sections, deflections)
   Matrix values;                      // samples x channels, SI
   std::vector<double> noise;          // per channel std dev (SI); empty: 1% of channel RMS
+  std::vector<int> lines;             // file line of each sample, for messages (may be empty)
 };
 
 enum class LossType { kNone, kHuber, kCauchy, kSoftL1 };

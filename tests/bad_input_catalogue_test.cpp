@@ -1,0 +1,312 @@
+// The bad-input catalogue (issue 7), run through the real `brvean`
+// executable as a user runs it. Every case must:
+//   - exit with status 2 (bad input), not crash, hang or exit 0/1;
+//   - print exactly one line on stderr, containing the expected phrase and
+//     naming where the problem is (the file - config, record or profile - with
+//     its line or key, or the command-line option);
+//   - leave the output directory as it was: the directory exists beforehand
+//     with one file in it, and afterwards holds exactly that file, unchanged.
+// The cases cover YAML syntax, types, unknown/duplicate/missing keys, wrong
+// units, huge/negative/NaN/inf values, mesh too large for memory, vehicles off
+// or wider than the deck, --set paths, measured records (missing, empty,
+// ragged, NaN, non-monotonic or duplicated times, absent channels, unknown
+// units), road profile files, calibration parameters and bounds,
+// identification timing, spectrum inputs and sweep specifications.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "small_deck.h"
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  const size_t pos = s.find(from);
+  if (pos == std::string::npos) {
+    ADD_FAILURE() << "mutation target not found: " << from;
+    return s;
+  }
+  s.replace(pos, from.size(), to);
+  return s;
+}
+
+// The small deck of the CLI tests, with an analysis section.
+const std::string kConfig =
+    brvean_test::kSmallDeck + "analysis: {time_step: 0.002, free_vibration: 0.2, method: modal}\n";
+
+const std::string kCalibration = R"(calibration:
+  measured: {file: rec.csv, units: microstrain, channels: [g1]}
+  parameters:
+    - {path: "vehicles[0].tire_stiffness", initial: 2.0e6, bounds: [1.0e6, 4.0e6]}
+)";
+
+const std::string kIdentification = R"(identification:
+  measured: {file: rec.csv, units: si, channels: [mid, g1]}
+  regularization: {order: 1, weight: gcv}
+  rate_hz: 100
+)";
+
+// A record of 2 s at 100 Hz with the channels the configs above name.
+std::string Record(const std::string& header = "time,mid,g1") {
+  std::string r = header + "\n";
+  for (int k = 0; k <= 200; ++k)
+    r += std::to_string(0.01 * k) + "," + std::to_string(1.0 + 0.01 * k) + "," + std::to_string(2.0 - 0.005 * k) + "\n";
+  return r;
+}
+
+std::string Profile() {
+  std::string p = "x,elevation\n";
+  for (int i = -10; i <= 30; ++i) p += std::to_string(1.0 * i) + ",0.001\n";
+  return p;
+}
+
+struct Case {
+  std::string name;
+  std::string command;                        // brvean subcommand
+  std::map<std::string, std::string> files;   // written into the case directory
+  std::string args;                           // after "<command> <input>"
+  std::string expect;                         // phrase of the error line
+  std::string where;                          // what the line must name
+  std::string input = "c.yaml";               // the command's input file
+};
+
+Case Config(const std::string& name, const std::string& config, const std::string& expect,
+            const std::string& where = "c.yaml:", const std::string& args = "") {
+  return {name, "influence", {{"c.yaml", config}}, args, expect, where};
+}
+
+std::vector<Case> Catalogue() {
+  const std::string c = kConfig;
+  std::vector<Case> k = {
+      // ---- config: YAML, keys, types, values, units
+      Config("yaml_syntax", Replace(c, "y: [1.0, 3.0, 5.0]", "y: [1.0, 3.0, 5.0"), "YAML syntax error"),
+      Config("yaml_tab_indent", Replace(c, "  span: 12.0", "\tspan: 12.0"), "YAML syntax error"),
+      Config("yaml_bad_escape", Replace(c, "title: small deck", "title: \"small\\q deck\""), "YAML syntax error"),
+      Config("binary_garbage", std::string("\x01\x02\xff\xfe\x00garbage", 12), "c.yaml"),
+      Config("unknown_key_hint", Replace(c, "span: 12.0", "spna: 12.0"), "did you mean 'span'", "c.yaml:4: bridge.spna"),
+      Config("unknown_top_key", "colour: red\n" + c, "colour", "c.yaml:1"),
+      Config("missing_key", Replace(c, "  span: 12.0\n", ""), "bridge.span: required key is missing"),
+      Config("wrong_type", Replace(c, "span: 12.0", "span: twelve"), "bridge.span: expected a number", "c.yaml:4:"),
+      Config("list_for_scalar", Replace(c, "span: 12.0", "span: [12.0]"), "bridge.span"),
+      Config("negative_thickness", Replace(c, "thickness: 0.2", "thickness: -0.2"), "bridge.deck.thickness", "c.yaml:6:"),
+      Config("huge_span", Replace(c, "span: 12.0", "span: 1.0e9"), "bridge.span"),
+      Config("negative_speed", Replace(c, "speed: 10.0", "speed: -10.0"), "vehicles[0].speed"),
+      Config("poisson_out_of_range", Replace(c, "poisson_ratio: 0.2", "poisson_ratio: 0.5"), "poisson_ratio"),
+      Config("nan_value", Replace(c, "youngs_modulus: 3.0e10, poisson", "youngs_modulus: .nan, poisson"), "finite"),
+      Config("inf_value", Replace(c, "span: 12.0", "span: .inf"), "finite"),
+      Config("wrong_unit_gpa", Replace(c, "youngs_modulus: 3.0e10, poisson", "youngs_modulus: 30, poisson"),
+             "SI units expected"),
+      Config("wrong_unit_tonnes_per_m3", Replace(c, "density: 2400}", "density: 2.4}"), "SI units expected (kg/m^3)",
+             "bridge.deck.density"),
+      Config("duplicate_key", Replace(c, "  span: 12.0\n", "  span: 12.0\n  span: 13.0\n"), "duplicate key"),
+      Config("girder_off_deck", Replace(c, "y: [1.0, 3.0, 5.0]", "y: [1.0, 3.0, 7.0]"), "bridge.girders.y[2]"),
+      Config("list_wrong_length", Replace(c, "area: 0.3", "area: [0.3, 0.3]"), "expected 3 values (one per girder)"),
+      Config("torsion_both", Replace(c, "torsion_ratio: 0.1", "torsion_ratio: 0.1\n    torsion_constant: 0.01"),
+             "not both"),
+      Config("mesh_zero", Replace(c, "longitudinal: 12", "longitudinal: 0"), "bridge.mesh.longitudinal"),
+      Config("mesh_fraction", Replace(c, "longitudinal: 12", "longitudinal: 12.5"), "whole number"),
+      Config("mesh_too_large",
+             Replace(Replace(c, "longitudinal: 12", "longitudinal: 90000"), "transverse: 6", "transverse: 9000"),
+             "GB for its factorization", "bridge.mesh"),
+      Config("vehicle_off_deck", Replace(c, "centreline_y: 3.0", "centreline_y: 0.5"), "off the deck"),
+      Config("vehicle_wider_than_deck", Replace(c, "track_width: 2.0", "track_width: 6.5"), "vehicles[0]"),
+      Config("unknown_vehicle_model", Replace(c, "model: two_axle_3d", "model: three_axle"), "is not one of"),
+      Config("unsprung_too_heavy", Replace(c, "unsprung_mass: [400, 600]", "unsprung_mass: [6000, 600]"),
+             "unsprung_mass"),
+      Config("output_beyond_span", Replace(c, "sections: [{name: mid, x: 6.0}]", "sections: [{name: mid, x: 16.0}]"),
+             "outputs.sections[0].x"),
+      Config("gauge_bad_girder", Replace(c, "girders: all}", "girders: [4]}"), "outputs.gauges[0].girders[0]"),
+      Config("duplicate_output_name",
+             Replace(c, "sections: [{name: mid, x: 6.0}]", "sections: [{name: mid, x: 6.0}, {name: mid, x: 3.0}]"),
+             "used twice"),
+      Config("negative_time_step", Replace(c, "time_step: 0.002", "time_step: -0.002"), "analysis.time_step"),
+      Config("unknown_method", Replace(c, "method: modal", "method: exact"), "analysis.method"),
+      Config("beam_with_slab_key",
+             "bridge: {type: beam, span: 10, flexural_rigidity: 1e9, mass_per_length: 1000, width: 3}\n",
+             "not used by bridge type beam"),
+      Config("not_a_mapping", "- just\n- a list\n", "YAML mapping"),
+      Config("empty_file", "", "empty"),
+      Config("whitespace_file", "  \n\n", "empty"),
+      // ---- command line
+      Config("set_unknown_path", c, "does not exist", "bridge.deck.thicknes", "--set bridge.deck.thicknes.x=3"),
+      Config("set_malformed", c, "expected PATH=VALUE", "bridge.span", "--set bridge.span"),
+      Config("set_bad_value", c, "(--set): bridge.span: expected a number", "c.yaml", "--set bridge.span=abc"),
+      Config("set_bad_index", c, "vehicles[3]", "vehicles[3]", "--set vehicles[3].speed=5"),
+      Config("set_huge_index", c, "index must be a whole number", "--set", "--set vehicles[99999999999].speed=5"),
+      Config("unknown_cli_option", c, "frobnicate", "--frobnicate", "--frobnicate"),
+      {"missing_config_file", "influence", {}, "", "cannot open config file", "nope.yaml", "nope.yaml"},
+      {"config_is_directory", "influence", {{"d/x", ""}}, "", "is a directory", "d", "d"},
+      // ---- road profile files (simulate)
+      {"profile_missing", "simulate", {{"c.yaml", c + "road: {roughness: {model: profile, file: p.csv}}\n"}}, "",
+       "not found", "c.yaml"},
+      {"profile_empty", "simulate", {{"c.yaml", c + "road: {roughness: {model: profile, file: p.csv}}\n"}, {"p.csv", ""}},
+       "", "empty", "p.csv"},
+      {"profile_nan", "simulate",
+       {{"c.yaml", c + "road: {roughness: {model: profile, file: p.csv}}\n"}, {"p.csv", "x,elevation\n0,0\n1,nan\n"}},
+       "", "not finite", "p.csv:3"},
+      {"profile_no_elevation", "simulate",
+       {{"c.yaml", c + "road: {roughness: {model: profile, file: p.csv}}\n"}, {"p.csv", "x,z\n0,0\n1,0\n"}}, "",
+       "no column 'elevation'", "p.csv"},
+      {"profile_not_increasing", "simulate",
+       {{"c.yaml", c + "road: {roughness: {model: profile, file: p.csv}}\n"}, {"p.csv", "x,elevation\n0,0\n-1,0\n"}},
+       "", "must increase strictly", "p.csv:3"},
+      {"profile_ragged", "simulate",
+       {{"c.yaml", c + "road: {roughness: {model: profile, file: p.csv}}\n"}, {"p.csv", "x,elevation\n0,0\n1\n"}}, "",
+       "row has 1 values", "p.csv:3"},
+      // ---- measured records and calibration parameters (calibrate)
+  };
+  const std::string cal = c + kCalibration;
+  auto Cal = [&](const std::string& name, const std::string& config, const std::string& record,
+                 const std::string& expect, const std::string& where) {
+    Case x{name, "calibrate", {{"c.yaml", config}}, "", expect, where};
+    if (!record.empty()) x.files["rec.csv"] = record;
+    return x;
+  };
+  const std::string rec = Record();
+  const std::vector<Case> calibration = {
+      Cal("record_missing", cal, "", "not found", "c.yaml"),
+      Cal("record_empty", cal, "\n", "empty", "rec.csv"),
+      Cal("record_header_only", cal, "time,g1\n", "no data rows", "rec.csv"),
+      Cal("record_ragged", cal, "time,g1\n0,1\n0.01,2,3\n", "row has 3 values", "rec.csv:3"),
+      Cal("record_nan", cal, "time,g1\n0,1\n0.01,nan\n", "not finite", "rec.csv:3"),
+      Cal("record_inf", cal, "time,g1\n0,1\n0.01,-inf\n", "not finite", "rec.csv:3"),
+      Cal("record_text_cell", cal, "time,g1\n0,1\n0.01,1.2.3\n", "not a number", "rec.csv:3"),
+      Cal("record_time_backwards", cal, "time,g1\n0,1\n0.02,2\n0.01,3\n", "must increase strictly", "rec.csv:4"),
+      Cal("record_time_duplicated", cal, "time,g1\n0,1\n0.01,2\n0.01,3\n", "must increase strictly", "rec.csv:4"),
+      Cal("record_no_time", cal, "t,g1\n0,1\n0.01,2\n", "no column 'time'", "rec.csv"),
+      Cal("channel_absent_in_record", cal, "time,g2\n0,1\n0.01,2\n", "no column 'g1'", "rec.csv"),
+      Cal("channel_not_an_output", Replace(cal, "channels: [g1]", "channels: [g9]"), rec, "'g9' is not an output",
+          "c.yaml"),
+      Cal("units_unknown", Replace(cal, "units: microstrain", "units: kN"), rec, "is not one of", "units"),
+      Cal("path_no_value", Replace(cal, "vehicles[0].tire_stiffness", "vehicles[0].tyre_stiffness"), rec,
+          "names no numeric value", "c.yaml"),
+      Cal("path_not_numeric", Replace(cal, "vehicles[0].tire_stiffness", "vehicles[0].model"), rec,
+          "names no numeric value", "c.yaml"),
+      Cal("bounds_inverted", Replace(cal, "bounds: [1.0e6, 4.0e6]", "bounds: [4.0e6, 1.0e6]"), rec, "lower < upper",
+          "c.yaml"),
+      Cal("initial_outside_bounds", Replace(cal, "initial: 2.0e6", "initial: 5.0e6"), rec, "must lie within bounds",
+          "c.yaml"),
+      Cal("bound_invalid_value", Replace(cal, "bounds: [1.0e6, 4.0e6]", "bounds: [1.0, 4.0e6]"), rec,
+          "at a calibration bound", "c.yaml (calibration.parameters): vehicles[0].tire_stiffness"),
+      Cal("calibration_unknown_key", Replace(cal, "  parameters:", "  paramters: []\n  parameters:"), rec,
+          "did you mean 'parameters'", "c.yaml"),
+      Cal("loss_without_scale", cal + "  loss: {type: huber}\n", rec, "needs a scale", "c.yaml"),
+      Cal("no_calibration_section", c, rec, "calibration: required key is missing", "c.yaml"),
+  };
+  k.insert(k.end(), calibration.begin(), calibration.end());
+  // ---- identification (identify)
+  const std::string id = c + kIdentification;
+  k.push_back({"identify_never_on_span", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
+               "--set vehicles[0].entry_time=100", "is never on the span", "c.yaml"});
+  std::string nonuniform = rec;
+  nonuniform.insert(nonuniform.find('\n', nonuniform.find('\n', nonuniform.find('\n') + 1) + 1) + 1,
+                    "0.0150,1,1\n");
+  k.push_back({"identify_time_not_uniform", "identify", {{"c.yaml", id}, {"rec.csv", nonuniform}}, "", "not uniform",
+               "rec.csv"});
+  k.push_back({"identify_unknown_method", "identify", {{"c.yaml", id + "  method: kalman\n"}, {"rec.csv", rec}}, "",
+               "is not one of", "identification.method"});
+  // ---- spectrum of a time history
+  auto Spec = [](const std::string& name, const std::string& csv, const std::string& expect,
+                 const std::string& where, const std::string& args = "") {
+    return Case{name, "spectrum", {{"h.csv", csv}}, args, expect, where, "h.csv"};
+  };
+  const std::string h = "time,a\n0,1\n0.1,2\n0.2,1\n0.3,1\n0.4,1\n0.5,1\n0.6,1\n0.7,1\n";
+  const std::vector<Case> spectrum = {
+      Spec("history_empty", "", "empty", "h.csv"),
+      Spec("history_no_rows", "time,a\n", "no data rows", "h.csv"),
+      Spec("history_ragged", "time,a\n0,1\n0.1,2,3\n", "row has 3 values", "h.csv:3"),
+      Spec("history_nan", "time,a\n0,1\n0.1,nan\n", "not finite", "h.csv:3"),
+      Spec("history_not_increasing", Replace(h, "0.1,2\n0.2,1", "0.2,2\n0.1,1"), "must increase strictly", "h.csv:4"),
+      Spec("history_no_time", Replace(h, "time,a", "t,a"), "no column 'time'", "h.csv"),
+      Spec("history_not_uniform", Replace(h, "0.4,1", "0.45,1"), "not uniform", "h.csv"),
+      Spec("history_column_absent", h, "no column 'b'", "h.csv", "--column b"),
+      Spec("history_empty_header_cell", "time,,a\n0,1,2\n", "empty column name", "h.csv:1"),
+  };
+  k.insert(k.end(), spectrum.begin(), spectrum.end());
+  // ---- sweep specifications
+  for (const auto& [name, vary, expect] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"vary_two_fields", "vehicles[0].speed=8:12", "vehicles[0].speed"},
+           {"vary_unknown_path", "vehicles[0].sped=8:12:2", "c.yaml (--vary): vehicles[0].sped"},
+           {"vary_fractional_mesh", "bridge.mesh.longitudinal=10.5:11.5:2", "bridge.mesh.longitudinal"},
+           {"vary_negative_speed", "vehicles[0].speed=-1:12:2", "vehicles[0].speed"},
+       })
+    k.push_back({name, "sweep", {{"c.yaml", c}}, "--vary " + vary, expect, expect});
+  return k;
+}
+
+class BadInputCatalogue : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("brvean_catalogue_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(BadInputCatalogue, EveryCaseExitsTwoWithOneLineAndLeavesOutputAlone) {
+  const std::vector<Case> cases = Catalogue();
+  EXPECT_GE(cases.size(), 40u);
+  std::set<std::string> names;
+  for (const Case& bad : cases) {
+    SCOPED_TRACE(bad.name);
+    EXPECT_TRUE(names.insert(bad.name).second) << "case name used twice";
+    const fs::path here = dir_ / bad.name;
+    fs::create_directories(here);
+    for (const auto& [name, text] : bad.files) {
+      fs::create_directories((here / name).parent_path());
+      if (fs::path(name).filename() != "x") std::ofstream(here / name, std::ios::binary) << text;
+    }
+    const fs::path out = here / "out";
+    fs::create_directories(out);
+    std::ofstream(out / "keep.txt") << "an earlier result\n";
+    const std::string cmd = "cd " + here.string() + " && " + BRVEAN_EXE + " " + bad.command + " " + bad.input +
+                            " -o out " + bad.args + " >stdout 2>stderr </dev/null";
+    const int raw = std::system(cmd.c_str());
+    const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    const std::string err = Slurp(here / "stderr");
+    if (std::getenv("BRVEAN_SHOW_CATALOGUE")) std::printf("%-28s %s", bad.name.c_str(), err.c_str());
+    EXPECT_EQ(status, 2) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_NE(err.find(bad.expect), std::string::npos) << err;
+    EXPECT_NE(err.find(bad.where), std::string::npos) << "does not name '" << bad.where << "': " << err;
+    std::vector<std::string> left;
+    for (const auto& e : fs::directory_iterator(out)) left.push_back(e.path().filename().string());
+    EXPECT_EQ(left, std::vector<std::string>{"keep.txt"}) << "output directory changed";
+    EXPECT_EQ(Slurp(out / "keep.txt"), "an earlier result\n");
+  }
+  std::printf("bad-input catalogue: %zu cases\n", cases.size());
+}
+
+// A time step too coarse for the retained modes is not an error but a warning
+// on stderr and in summary.yaml; the run completes.
+TEST_F(BadInputCatalogue, CoarseTimeStepIsWarnedNotRefused) {
+  std::ofstream(dir_ / "c.yaml") << Replace(Replace(kConfig, "time_step: 0.002", "time_step: 0.02"),
+                                            "method: modal", "method: modal, modes: 20");
+  const std::string cmd = "cd " + dir_.string() + " && " + BRVEAN_EXE +
+                          " simulate c.yaml -o out >stdout 2>stderr </dev/null";
+  const int raw = std::system(cmd.c_str());
+  EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 0) << Slurp(dir_ / "stderr");
+  EXPECT_NE(Slurp(dir_ / "stderr").find("warning"), std::string::npos);
+  EXPECT_NE(Slurp(dir_ / "out" / "summary.yaml").find("steps per period"), std::string::npos);
+}
+
+}  // namespace

@@ -1,0 +1,16 @@
+# libFuzzer targets for the config loader and the CSV reader (clang only:
+# configure with CXX=clang++ -DBRVEAN_FUZZ=ON; see tools/fuzz.sh). Everything
+# is built with -fsanitize=fuzzer-no-link,address,undefined from the top level;
+# only these executables get the libFuzzer main.
+add_library(brvean_fuzz_config STATIC
+  ${PROJECT_SOURCE_DIR}/tools/config/config_loader.cpp
+  ${PROJECT_SOURCE_DIR}/tools/csv_table.cpp)
+target_include_directories(brvean_fuzz_config PUBLIC ${PROJECT_SOURCE_DIR}/tools ${PROJECT_SOURCE_DIR}/inverse/include)
+target_link_libraries(brvean_fuzz_config PUBLIC brvean_forward yaml-cpp)
+
+foreach(target fuzz_config fuzz_csv)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE brvean_fuzz_config)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endforeach()
