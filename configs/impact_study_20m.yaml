@@ -28,7 +28,7 @@ vehicles:
   # Table 1's vehicle as the BRVEAN two-axle model. From Table 1: total mass,
   # axle distance, tire stiffness (read as per axle). ASSUMPTIONS (not in the
   # paper): equal axle masses, unsprung mass 10% of each axle, suspension
-  # stiffness equal to the tire stiffness, no interleaf friction, 1.8 m track.
+  # stiffness equal to the tire stiffness, 1.8 m track.
   - model: two_axle_3d
     speed: 15.0               # varied by the sweep
     centreline_y: 5.625       # on the central girder
