@@ -71,12 +71,6 @@ std::string Record(const std::string& header = "time,mid,g1") {
   return r;
 }
 
-std::string Profile() {
-  std::string p = "x,elevation\n";
-  for (int i = -10; i <= 30; ++i) p += std::to_string(1.0 * i) + ",0.001\n";
-  return p;
-}
-
 struct Case {
   std::string name;
   std::string command;                        // brvean subcommand
@@ -222,6 +216,11 @@ std::vector<Case> Catalogue() {
                "rec.csv"});
   k.push_back({"identify_unknown_method", "identify", {{"c.yaml", id + "  method: kalman\n"}, {"rec.csv", rec}}, "",
                "is not one of", "identification.method"});
+  k.push_back({"identify_estimate_unknown", "identify",
+               {{"c.yaml", id + "  estimate: [speed, weight]\n"}, {"rec.csv", rec}}, "",
+               "'weight' is not one of speed, spacing, entry_time", "identification.estimate[1]"});
+  k.push_back({"identify_estimate_not_list", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
+               "--set identification.estimate=speed", "expected a list", "(--set): identification.estimate"});
   // ---- spectrum of a time history
   auto Spec = [](const std::string& name, const std::string& csv, const std::string& expect,
                  const std::string& where, const std::string& args = "") {

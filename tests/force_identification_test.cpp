@@ -242,6 +242,45 @@ TEST(ForceIdentification, MaTauWaiTest3AxleWeightsAndDynamicForces) {
 namespace brvean {
 namespace {
 
+// Speed and spacing from the record (identification.estimate) on the Test 3
+// record (finer mesh, full method, 0.5 ms step, 2% noise; truth 8.0 m/s and
+// 4.6 m): the config starts 15% fast and 13% short. With the time the front
+// axle reaches the span known (an axle detector at the joint: here implied by
+// entry_time 0.3261 s at the wrong speed 9.2 m/s, i.e. 2.5 s as in the
+// record), speed and spacing are well determined: measured 7.996 m/s and
+// 4.66 m; we require 0.5% and 3%, and Moses' weights within 3% then. With the
+// arrival time free too, the seven gauges of one cross-section confound speed,
+// spacing and timing: measured 8.10 m/s and 5.0 m; we require only 3% on the
+// speed, and that the fit improved.
+TEST(ForceIdentification, EstimatesSpeedAndSpacingFromTheRecord) {
+  ConfigDocument doc = LoadConfigDocument(std::string(BRVEAN_SOURCE_DIR) + "/configs/ma_tau_wai_identify.yaml");
+  for (const char* set : {"vehicles[0].speed=9.2", "vehicles[0].axle_spacing=4.0", "vehicles[0].entry_time=0.3261"})
+    ApplyOverride(&doc, set);
+  const IdentificationSetup s = LoadIdentification(doc);
+  Config updated;
+  KinematicsEstimate what;
+  what.speed = what.spacing = true;
+  const KinematicsResult k = EstimateAxleKinematics(s.config, s.record, what, &updated);
+  EXPECT_NEAR(k.speed / 8.0, 1.0, 0.005);
+  ASSERT_EQ(k.axle_offsets.size(), 2u);
+  EXPECT_NEAR(k.axle_offsets[1] / 4.6, 1.0, 0.03);
+  EXPECT_LT(k.residual_final, 0.6 * k.residual_initial);
+  EXPECT_DOUBLE_EQ(updated.vehicles[0].speed, k.speed);
+  EXPECT_DOUBLE_EQ(updated.vehicles[0].axle_spacing, k.axle_offsets[1]);
+  const IdentificationResult w = IdentifyStaticWeights(updated, s.record);
+  EXPECT_NEAR(w.static_weights[0] / (6520 * kGravity), 1.0, 0.03);
+  EXPECT_NEAR(w.static_weights[1] / (8860 * kGravity), 1.0, 0.03);
+  std::printf("estimate (arrival known): speed %.4f m/s, spacing %.3f m, weights %.1f / %.1f kg\n", k.speed,
+              k.axle_offsets[1], w.static_weights[0] / kGravity, w.static_weights[1] / kGravity);
+
+  what.entry_time = true;
+  const KinematicsResult all = EstimateAxleKinematics(s.config, s.record, what);
+  EXPECT_NEAR(all.speed / 8.0, 1.0, 0.03);
+  EXPECT_LT(all.residual_final, 0.6 * all.residual_initial);
+  std::printf("estimate (all free): speed %.4f m/s, spacing %.3f m, entry %.4f s\n", all.speed, all.axle_offsets[1],
+              all.entry_time);
+}
+
 // Bridge weigh-in-motion (Moses 1979) on Ma Tau Wai: records of 2-, 3- and
 // 5-axle trucks (constant axle loads at 15 m/s, smooth deck) made by the
 // coupled full-FE model on a 42 x 15 mesh at 1 ms; weights from static

@@ -15,9 +15,23 @@ namespace brvean {
 int RunIdentify(const CommonOptions& common) {
   ConfigDocument doc = LoadConfigDocument(common.config);
   for (const auto& o : common.overrides) ApplyOverride(&doc, o);
-  const IdentificationSetup setup = LoadIdentification(doc);
+  IdentificationSetup setup = LoadIdentification(doc);
   OutputSet files(common.output_dir);
   const bool moses = setup.method == "moses";
+  const KinematicsEstimate& est = setup.estimate;
+  const bool estimating = est.speed || est.spacing || est.entry_time;
+  KinematicsResult kin;
+  if (estimating) {
+    Config updated;
+    kin = EstimateAxleKinematics(setup.config, setup.record, est, &updated);
+    setup.config = updated;
+    if (!common.quiet) {
+      std::printf("estimate: speed %.4g m/s, entry time %.4g s, axle offsets", kin.speed, kin.entry_time);
+      for (double o : kin.axle_offsets) std::printf(" %.4g", o);
+      std::printf(" m; influence-line residual %.4g -> %.4g (%d evaluations, %.2f s)\n", kin.residual_initial,
+                  kin.residual_final, kin.evaluations, kin.seconds);
+    }
+  }
   const IdentificationResult r = moses ? IdentifyStaticWeights(setup.config, setup.record)
                                        : IdentifyForces(setup.config, setup.record, setup.spec);
   if (!r.warning.empty() && !common.quiet) std::fprintf(stderr, "brvean: warning: %s\n", r.warning.c_str());
@@ -56,6 +70,17 @@ int RunIdentify(const CommonOptions& common) {
   y << YAML::Key << "static_axle_weights_note" << YAML::Value
     << "mean of each identified force while the axle is on the span (N); forces.csv is nan off the span";
   y << YAML::Key << "gross_weight" << YAML::Value << r.gross_weight;
+  if (estimating) {
+    y << YAML::Key << "estimated" << YAML::Value << YAML::BeginMap;
+    if (est.speed) y << YAML::Key << "speed" << YAML::Value << kin.speed;
+    y << YAML::Key << "entry_time" << YAML::Value << kin.entry_time;
+    if (est.spacing) y << YAML::Key << "axle_offsets" << YAML::Value << YAML::Flow << kin.axle_offsets;
+    y << YAML::Key << "residual_initial" << YAML::Value << kin.residual_initial;
+    y << YAML::Key << "residual_final" << YAML::Value << kin.residual_final;
+    y << YAML::Key << "method" << YAML::Value
+      << "influence-line least squares over the whole record, weights projected out (grid + Nelder-Mead)";
+    y << YAML::EndMap;
+  }
   if (!moses) y << YAML::Key << "regularization" << YAML::Value << YAML::BeginMap << YAML::Key << "order" << YAML::Value
     << setup.spec.order << YAML::Key << "rule" << YAML::Value
     << (setup.spec.rule == WeightRule::kGcv ? "gcv" : setup.spec.rule == WeightRule::kLcurve ? "lcurve" : "given")

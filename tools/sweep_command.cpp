@@ -94,7 +94,13 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
 
   OutputSet files(common.output_dir);
   const int threads = jobs > 0 ? jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  std::vector<SimulationResult> results(total);
+  // Per run only what the tables need (peak and static peak per output), so
+  // that memory stays flat however many runs there are.
+  struct RunPeaks {
+    std::vector<double> peak, static_peak;
+  };
+  std::vector<RunPeaks> results(total);
+  std::vector<std::string> cols;
   std::atomic<size_t> next{0}, done{0};
   std::exception_ptr error;
   std::string error_run;
@@ -114,7 +120,16 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
   auto worker = [&] {
     for (size_t i = next++; i < total; i = next++) {
       try {
-        results[i] = Simulate(configs[i], prepared.get());
+        const SimulationResult run = Simulate(configs[i], prepared.get());
+        RunPeaks& p = results[i];
+        for (Eigen::Index o = 0; o < run.outputs.cols(); ++o) {
+          const auto dyn = run.outputs.col(o), stat = run.static_outputs.col(o);
+          const double smax = stat.maxCoeff(), smin = stat.minCoeff();
+          const bool positive = std::abs(smax) >= std::abs(smin);  // the sign of the static peak decides
+          p.static_peak.push_back(positive ? smax : smin);
+          p.peak.push_back(positive ? dyn.maxCoeff() : dyn.minCoeff());
+        }
+        if (i == 0) cols = run.output_columns;
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!error) {
@@ -143,7 +158,6 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
   }
 
   // sweep.csv: one row a run, cartesian order.
-  const auto& cols = results[0].output_columns;
   std::vector<std::string> header;
   for (const auto& a : axes) header.push_back(a.path);
   for (const auto& c : cols) {
@@ -157,10 +171,7 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
     int k = 0;
     for (double v : values[r]) table(r, k++) = v;
     for (size_t o = 0; o < cols.size(); ++o) {
-      const auto dyn = results[r].outputs.col(o), stat = results[r].static_outputs.col(o);
-      const double smax = stat.maxCoeff(), smin = stat.minCoeff();
-      const bool positive = std::abs(smax) >= std::abs(smin);
-      const double sp = positive ? smax : smin, dp = positive ? dyn.maxCoeff() : dyn.minCoeff();
+      const double sp = results[r].static_peak[o], dp = results[r].peak[o];
       table(r, k++) = dp;
       table(r, k++) = sp;
       table(r, k++) = sp != 0 ? dp / sp : 0.0;

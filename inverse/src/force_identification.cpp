@@ -406,4 +406,246 @@ IdentificationResult IdentifyStaticWeights(const Config& config, const MeasuredR
   return res;
 }
 
+namespace {
+
+// Nelder-Mead simplex minimisation of f over R^n from x0 with initial steps
+// `step` (Lagarias et al. 1998 coefficients), to a relative spread `tol` in
+// f or `max_evals` evaluations.
+template <class F>
+Vector NelderMead(F&& f, Vector x0, const Vector& step, double tol, int max_evals, int* evals) {
+  const int n = static_cast<int>(x0.size());
+  std::vector<Vector> x(n + 1, x0);
+  std::vector<double> fx(n + 1);
+  for (int i = 0; i < n; ++i) x[i + 1](i) += step(i);
+  for (int i = 0; i <= n; ++i) fx[i] = f(x[i]);
+  *evals += n + 1;
+  std::vector<int> order(n + 1);
+  while (*evals < max_evals) {
+    for (int i = 0; i <= n; ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return fx[a] < fx[b]; });
+    const int best = order[0], worst = order[n], second = order[n - 1];
+    if (std::abs(fx[worst] - fx[best]) <= tol * (std::abs(fx[best]) + 1e-300)) break;
+    Vector centroid = Vector::Zero(n);
+    for (int i = 0; i < n; ++i) centroid += x[order[i]] / n;
+    const Vector xr = centroid + (centroid - x[worst]);
+    const double fr = f(xr);
+    ++*evals;
+    if (fr < fx[best]) {
+      const Vector xe = centroid + 2.0 * (centroid - x[worst]);
+      const double fe = f(xe);
+      ++*evals;
+      if (fe < fr) {
+        x[worst] = xe, fx[worst] = fe;
+      } else {
+        x[worst] = xr, fx[worst] = fr;
+      }
+    } else if (fr < fx[second]) {
+      x[worst] = xr, fx[worst] = fr;
+    } else {
+      const bool outside = fr < fx[worst];
+      const Vector xc = outside ? Vector(centroid + 0.5 * (xr - centroid)) : Vector(centroid + 0.5 * (x[worst] - centroid));
+      const double fc = f(xc);
+      ++*evals;
+      if (fc < (outside ? fr : fx[worst])) {
+        x[worst] = xc, fx[worst] = fc;
+      } else {
+        for (int i = 1; i <= n; ++i) {
+          x[order[i]] = x[best] + 0.5 * (x[order[i]] - x[best]);
+          fx[order[i]] = f(x[order[i]]);
+        }
+        *evals += n;
+      }
+    }
+  }
+  int best = 0;
+  for (int i = 1; i <= n; ++i)
+    if (fx[i] < fx[best]) best = i;
+  return x[best];
+}
+
+}  // namespace
+
+KinematicsResult EstimateAxleKinematics(const Config& config, const MeasuredRecord& record,
+                                        const KinematicsEstimate& what, Config* updated) {
+  const auto start = std::chrono::steady_clock::now();
+  if (config.vehicles.size() != 1)
+    throw InputError(config.source_file + ": identification.estimate needs exactly one vehicle (got " +
+                     std::to_string(config.vehicles.size()) + ")");
+  const VehicleConfig& vehicle = config.vehicles[0];
+  if (vehicle.model == VehicleModel::kSprungMass && what.spacing)
+    throw InputError(config.source_file + ": identification.estimate: spacing needs a vehicle with two or more axles");
+  const auto prepared = PrepareBridge(config);
+  const BridgeModel& model = *prepared->model;
+  const std::vector<const ResponseFunctional*> rows = ChannelFunctionals(*prepared, record);
+  const int nc = static_cast<int>(rows.size()), n = model.dof_count();
+  Matrix kinv_rows(n, nc);
+  for (int c = 0; c < nc; ++c) kinv_rows.col(c) = rows[c]->row.dense(n);
+  kinv_rows = prepared->k_solver.solve(kinv_rows);
+
+  // Axles: their wheel lines (lateral positions and load shares) and offsets.
+  struct Axle {
+    std::vector<double> y, share;
+    double offset = 0;
+  };
+  std::vector<Axle> axles;
+  int last_axle = -1;
+  for (const auto& w : StaticWheelLoads(vehicle, config.bridge)) {
+    if (w.axle != last_axle) {
+      axles.push_back({{}, {}, w.offset});
+      last_axle = w.axle;
+    }
+    axles.back().y.push_back(w.y);
+    axles.back().share.push_back(w.force);
+  }
+  for (auto& a : axles) {
+    double total = 0;
+    for (double s : a.share) total += s;
+    for (double& s : a.share) s /= total;
+  }
+  const int na = static_cast<int>(axles.size());
+
+  // Axle influence lines tabulated on a fine grid (exact at the grid points;
+  // linear in between): IL[a](j, c) for a unit axle load at x_j.
+  const double span = config.bridge.span;
+  const int grid = 2000;
+  const double dx = span / grid;
+  std::vector<Matrix> il(na, Matrix::Zero(grid + 1, nc));
+  for (int a = 0; a < na; ++a)
+    for (int j = 0; j <= grid; ++j)
+      for (size_t w = 0; w < axles[a].y.size(); ++w) {
+        const LoadSite site = model.vertical_load(std::min(j * dx, span), axles[a].y[w]);
+        if (!site.on_bridge) continue;
+        for (int c = 0; c < nc; ++c)
+          il[a](j, c) += axles[a].share[w] * (site.load.dot(kinv_rows.col(c)) + rows[c]->load_term(site, 1.0));
+      }
+
+  // The record, weighted by channel, thinned to at most ~4000 samples (the
+  // static response is smooth; the fit needs its shape, not every sample).
+  const int nr = static_cast<int>(record.time.size());
+  const int stride = std::max(1, nr / 4000);
+  std::vector<double> t;
+  std::vector<Vector> yk;
+  Vector weight(nc);
+  for (int c = 0; c < nc; ++c) {
+    const double sigma = record.noise.empty() ? std::sqrt(record.values.col(c).squaredNorm() / nr) : record.noise[c];
+    if (!(sigma > 0)) throw InputError(record.file + ": channel '" + record.channels[c] + "' is all zeros");
+    weight(c) = 1.0 / sigma;
+  }
+  double yy = 0;
+  for (int k = 0; k < nr; k += stride) {
+    t.push_back(record.time[k]);
+    yk.push_back(record.values.row(k).transpose().cwiseProduct(weight));
+    yy += yk.back().squaredNorm();
+  }
+
+  // Parameters: speed v, the time t_front the front axle reaches x = 0, and
+  // the offsets of axles 2..na. Residual with the weights projected out.
+  const double approach = config.road.approach;
+  const double v0 = vehicle.speed, t_front0 = vehicle.entry_time + approach / v0;
+  std::vector<double> offsets0;
+  for (const auto& a : axles) offsets0.push_back(a.offset);
+  Matrix ata(na, na);
+  Vector atb(na);
+  Matrix row(nc, na);
+  auto residual = [&](double v, double t_front, const std::vector<double>& offsets) {
+    if (!(v > 0)) return std::sqrt(yy);
+    ata.setZero();
+    atb.setZero();
+    for (size_t k = 0; k < t.size(); ++k) {
+      bool any = false;
+      for (int a = 0; a < na; ++a) {
+        const double x = v * (t[k] - t_front) - offsets[a];
+        if (x <= 0 || x >= span) {
+          row.col(a).setZero();
+          continue;
+        }
+        const double u = x / dx;
+        const int j = std::min(grid - 1, static_cast<int>(u));
+        const double f = u - j;
+        row.col(a) = ((1 - f) * il[a].row(j) + f * il[a].row(j + 1)).transpose().cwiseProduct(weight);
+        any = true;
+      }
+      if (!any) continue;
+      ata.noalias() += row.transpose() * row;
+      atb.noalias() += row.transpose() * yk[k];
+    }
+    // Axles never on the span during the record contribute nothing.
+    for (int a = 0; a < na; ++a)
+      if (ata(a, a) <= 0) ata(a, a) = 1;
+    const Vector w = ata.ldlt().solve(atb);
+    return std::sqrt(std::max(0.0, yy - atb.dot(w)));
+  };
+
+  KinematicsResult res;
+  res.residual_initial = residual(v0, t_front0, offsets0);
+  double v = v0, t_front = t_front0;
+  std::vector<double> offsets = offsets0;
+  const double crossing = span / v0;  // s
+  // Coarse grid over speed (+-40%), arrival time (+-half a crossing) and a
+  // common scale of the spacings (+-30%), each only when it is free.
+  double spacing_scale = 1.0;
+  {
+    double best = res.residual_initial;
+    const int nv = what.speed ? 41 : 1, nt = what.entry_time ? 41 : 1, ns = what.spacing && na > 1 ? 13 : 1;
+    if (nv * nt * ns > 1) {
+      const int cv = nv > 1 && nt > 1 && ns > 1 ? 21 : nv, ct = nv > 1 && nt > 1 && ns > 1 ? 21 : nt;
+      std::vector<double> off(offsets0.size());
+      for (int i = 0; i < cv; ++i)
+        for (int j = 0; j < ct; ++j)
+          for (int m = 0; m < ns; ++m) {
+            const double vi = cv > 1 ? v0 * (0.6 + 0.8 * i / (cv - 1)) : v0;
+            const double tj = ct > 1 ? t_front0 + crossing * (-0.5 + 1.0 * j / (ct - 1)) : t_front0;
+            const double sm = ns > 1 ? 0.7 + 0.6 * m / (ns - 1) : 1.0;
+            for (size_t a = 0; a < off.size(); ++a) off[a] = offsets0[a] * sm;
+            const double r = residual(vi, tj, off);
+            ++res.evaluations;
+            if (r < best) best = r, v = vi, t_front = tj, spacing_scale = sm;
+          }
+    }
+  }
+  for (size_t a = 0; a < offsets.size(); ++a) offsets[a] = offsets0[a] * spacing_scale;
+  // Refinement over everything asked for, scaled to O(1).
+  std::vector<int> free_offsets;
+  if (what.spacing)
+    for (int a = 1; a < na; ++a) free_offsets.push_back(a);
+  const int dim = (what.speed ? 1 : 0) + (what.entry_time ? 1 : 0) + static_cast<int>(free_offsets.size());
+  // Nelder-Mead, restarted from its own result until it stops improving (a
+  // collapsed simplex in a curved valley is the usual failure).
+  for (int restart = 0; dim > 0 && restart < 4; ++restart) {
+    const double v_start = v, t_start = t_front, before = residual(v, t_front, offsets);
+    const std::vector<double> off_start = offsets;
+    auto unpack = [&](const Vector& p, double* vv, double* tt, std::vector<double>* off) {
+      int k = 0;
+      *vv = what.speed ? v_start * (1 + 0.1 * p(k++)) : v0;
+      *tt = what.entry_time ? t_start + 0.05 * crossing * p(k++) : t_front0;
+      *off = off_start;
+      for (int a : free_offsets) (*off)[a] = off_start[a] * (1 + 0.1 * p(k++));
+    };
+    auto objective = [&](const Vector& p) {
+      double vv, tt;
+      std::vector<double> off;
+      unpack(p, &vv, &tt, &off);
+      return residual(vv, tt, off);
+    };
+    const Vector p = NelderMead(objective, Vector::Zero(dim), Vector::Constant(dim, restart == 0 ? 0.2 : 0.05), 1e-12,
+                                400 * dim, &res.evaluations);
+    unpack(p, &v, &t_front, &offsets);
+    if (residual(v, t_front, offsets) > before * (1 - 1e-9)) break;
+  }
+  res.residual_final = residual(v, t_front, offsets);
+  res.speed = v;
+  res.entry_time = t_front - approach / v;
+  res.axle_offsets = offsets;
+  if (updated) {
+    *updated = config;
+    VehicleConfig& u = updated->vehicles[0];
+    u.speed = v;
+    u.entry_time = res.entry_time;
+    if (u.model == VehicleModel::kTwoAxle3d && offsets.size() > 1) u.axle_spacing = offsets[1];
+    if (u.model == VehicleModel::kMovingForce) u.axle_offsets = offsets;
+  }
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
+
 }  // namespace brvean

@@ -49,6 +49,7 @@ struct IdentificationSetup {
   MeasuredRecord record;
   IdentificationSpec spec;
   std::string method;  // tikhonov | moses
+  KinematicsEstimate estimate;  // identification.estimate
 };
 
 // The `identification` section. Throws InputError naming file, line, key.

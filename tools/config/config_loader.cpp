@@ -47,7 +47,12 @@ struct Context {
   std::ostringstream s;
   s << *ctx.file;
   const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
-  const auto set_by = ctx.overridden->find(path);
+  // The value itself or an item/key inside a value given on top of the file.
+  auto set_by = ctx.overridden->find(path);
+  for (auto it = ctx.overridden->begin(); set_by == ctx.overridden->end() && it != ctx.overridden->end(); ++it)
+    if (path.size() > it->first.size() && path.compare(0, it->first.size(), it->first) == 0 &&
+        (path[it->first.size()] == '[' || path[it->first.size()] == '.'))
+      set_by = it;
   if (set_by == ctx.overridden->end() && mark.line >= 0)
     s << ":" << mark.line + 1;
   else if (set_by != ctx.overridden->end())
@@ -577,7 +582,7 @@ void CheckKeysOnly(const MapReader& top) {
     top.map("calibration", {"measured", "time_shift", "parameters", "loss", "max_iterations", "threads",
                             "discretization_check"});
   if (top.has("identification"))
-    top.map("identification", {"measured", "method", "regularization", "rate_hz"});
+    top.map("identification", {"measured", "method", "regularization", "rate_hz", "estimate"});
 }
 
 YAML::Node Parse(const std::string& text, const std::string& name) {
@@ -670,6 +675,15 @@ void ApplyOverride(ConfigDocument* doc, const std::string& assignment, const std
   auto missing = [&](const std::string& where) {
     return InputError(source + " " + path + ": '" + where + "' does not exist in " + doc->file);
   };
+  // A value in brackets is a flow list (identification.estimate=[speed,spacing]).
+  auto as_node = [&]() -> YAML::Node {
+    if (value.front() != '[') return YAML::Node(value);
+    try {
+      return YAML::Load(value);
+    } catch (const YAML::Exception&) {
+      throw InputError(source + " " + path + ": '" + value + "' is not a valid list");
+    }
+  };
   YAML::Node node = doc->root;
   std::string walked;
   for (size_t k = 0; k < segments.size(); ++k) {
@@ -679,7 +693,7 @@ void ApplyOverride(ConfigDocument* doc, const std::string& assignment, const std
     if (!node.IsMap()) throw missing(walked);
     if (!node[s.key]) {
       if (!last_key) throw missing(walked);
-      node[s.key] = value;  // a new leaf: the parser decides whether the key is valid
+      node[s.key] = as_node();  // a new leaf: the parser decides whether the key is valid
       return;
     }
     YAML::Node child = node[s.key];
@@ -692,7 +706,7 @@ void ApplyOverride(ConfigDocument* doc, const std::string& assignment, const std
   }
   if (node.IsMap())
     throw InputError(source + " " + path + ": names a section, not a value; give a key inside it");
-  node = value;  // a list becomes one value for all items
+  node = as_node();  // a list set to a scalar becomes one value for all items
 }
 
 Config ParseConfig(const ConfigDocument& doc) {
@@ -1016,7 +1030,7 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
                                           "calibration", "identification"});
   IdentificationSetup setup;
   setup.config = ParseConfig(doc);
-  const MapReader id = top.map("identification", {"measured", "method", "regularization", "rate_hz"});
+  const MapReader id = top.map("identification", {"measured", "method", "regularization", "rate_hz", "estimate"});
   std::string units;
   setup.record = ParseMeasured(ctx, id.map("measured", {"file", "units", "channels", "noise"}), doc, setup.config, &units);
   setup.method = id.choice("method", {"tikhonov", "moses"}, "tikhonov");
@@ -1034,6 +1048,22 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
     }
   }
   setup.spec.rate_hz = id.number("rate_hz", Between(1, 1e5, "Hz"), 200.0);
+  if (id.has("estimate")) {
+    const YAML::Node list = id.get("estimate");
+    if (!list.IsSequence()) id.fail("estimate", "expected a list of speed, spacing, entry_time");
+    for (size_t k = 0; k < list.size(); ++k) {
+      const std::string where = id.path("estimate") + "[" + std::to_string(k) + "]";
+      const std::string item = ToString(ctx, list[k], where);
+      if (item == "speed") setup.estimate.speed = true;
+      else if (item == "spacing") setup.estimate.spacing = true;
+      else if (item == "entry_time") setup.estimate.entry_time = true;
+      else Fail(ctx, list[k], where, "'" + item + "' is not one of speed, spacing, entry_time");
+    }
+    if (setup.config.vehicles.size() != 1)
+      id.fail("estimate", "needs exactly one vehicle in the config (got " + std::to_string(setup.config.vehicles.size()) + ")");
+    if (setup.estimate.spacing && setup.config.vehicles[0].model == VehicleModel::kSprungMass)
+      id.fail("estimate", "spacing needs a vehicle with two or more axles");
+  }
   return setup;
 }
 

@@ -62,6 +62,30 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
 // `forces` are the constant weights while each axle is on the span.
 IdentificationResult IdentifyStaticWeights(const Config& config, const MeasuredRecord& record);
 
+// Axle kinematics from the record (identification.estimate): the speed, the
+// axle spacings and/or the entry time of the (single) vehicle that make the
+// static influence-line model fit the record best, in the least-squares
+// sense of Moses' method with the axle weights solved for at every trial
+// (variable projection). A coarse grid over speed and arrival time, then a
+// Nelder-Mead refinement over everything asked for. When the entry time is
+// not estimated, the time the front axle reaches the span (x = 0, where an
+// axle detector at the joint would see it) is held at its configured value.
+struct KinematicsEstimate {
+  bool speed = false, spacing = false, entry_time = false;  // what to estimate
+};
+struct KinematicsResult {
+  double speed = 0.0, entry_time = 0.0;
+  std::vector<double> axle_offsets;  // behind the front axle, first 0
+  double residual_initial = 0.0, residual_final = 0.0;  // weighted residual norms
+  int evaluations = 0;
+  double seconds = 0.0;
+};
+// Returns the estimate; `updated` (if given) receives `config` with the
+// estimated values substituted (vehicles[0].speed, entry_time, axle_spacing
+// or axle_offsets). InputError for more than one vehicle.
+KinematicsResult EstimateAxleKinematics(const Config& config, const MeasuredRecord& record,
+                                        const KinematicsEstimate& what, Config* updated = nullptr);
+
 // Relative percentage error || f_id - f_true || / || f_true || * 100 (RPE).
 double RelativePercentageError(const Vector& identified, const Vector& truth);
 
