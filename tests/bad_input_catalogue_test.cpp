@@ -221,6 +221,16 @@ std::vector<Case> Catalogue() {
                "'weight' is not one of speed, spacing, entry_time", "identification.estimate[1]"});
   k.push_back({"identify_estimate_not_list", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
                "--set identification.estimate=speed", "expected a list", "(--set): identification.estimate"});
+  k.push_back({"identify_lines_not_for_tikhonov", "identify",
+               {{"c.yaml", id + "  influence_lines: calibrate\n"}, {"rec.csv", rec}}, "", "only used by method: moses",
+               "identification.influence_lines"});
+  k.push_back({"identify_lines_file_missing", "identify",
+               {{"c.yaml", id + "  method: moses\n  influence_lines: il.csv\n"}, {"rec.csv", rec}}, "",
+               "is not model, calibrate or an existing influence_lines.csv", "identification.influence_lines"});
+  k.push_back({"identify_lines_wrong_extent", "identify",
+               {{"c.yaml", id + "  method: moses\n  influence_lines: il.csv\n"}, {"rec.csv", rec},
+                {"il.csv", "x,mid,g1\n0,0,0\n5,1,1\n10,0,0\n"}},
+               "", "must run from 0 to the span", "il.csv"});
   // ---- spectrum of a time history
   auto Spec = [](const std::string& name, const std::string& csv, const std::string& expect,
                  const std::string& where, const std::string& args = "") {

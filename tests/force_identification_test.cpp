@@ -281,6 +281,62 @@ TEST(ForceIdentification, EstimatesSpeedAndSpacingFromTheRecord) {
               all.entry_time);
 }
 
+// Moses with influence lines calibrated from a record of a known truck
+// (bridge WIM practice) instead of the model's. Calibration record: Test 3
+// (the control vehicle 6520 / 8860 kg at 8 m/s, dynamic axle forces on a
+// rough road, 84 x 30 full FE, 2% noise). The identification model is made
+// 10.6% too flexible (girder E 3.8e10 instead of the true 4.25e10), as an
+// uncalibrated model would be. Application record: another truck, 5000 /
+// 11000 kg at 10 m/s on a smooth deck, simulated on a 42 x 15 full-FE mesh
+// with the true bridge. Expected: the model's influence lines give weights
+// ~10% low (strain ~ 1/E: measured -9.9% / -9.0%); the calibrated lines do
+// not depend on E at all and recover the weights (measured +0.35% / -0.17%,
+// gross -0.00%); we require 3% per axle and 1% gross, and that the model's
+// lines are off by more than 5% (so the test can tell the two apart).
+TEST(ForceIdentification, MosesWithInfluenceLinesCalibratedFromAKnownTruck) {
+  ConfigDocument doc = LoadConfigDocument(std::string(BRVEAN_SOURCE_DIR) + "/configs/ma_tau_wai_identify.yaml");
+  for (const char* set : {"identification.method=moses", "identification.influence_lines=calibrate",
+                          "bridge.girders.youngs_modulus=3.8e10"})
+    ApplyOverride(&doc, set);
+  const IdentificationSetup s = LoadIdentification(doc);
+  EXPECT_EQ(s.influence_line_intervals, 14);  // ~2 m on the 28 m span
+  const InfluenceLineTable table = CalibrateInfluenceLines(s.config, s.record, s.influence_line_intervals);
+  ASSERT_EQ(table.x.size(), 15u);
+  // The other truck, on the true bridge and a finer mesh.
+  const Config truth = LoadConfig(std::string(BRVEAN_SOURCE_DIR) + "/configs/ma_tau_wai.yaml",
+                                  {"vehicles[0].axle_mass=[5000,11000]", "vehicles[0].unsprung_mass=500",
+                                   "vehicles[0].speed=10", "road.roughness.model=none", "bridge.mesh.longitudinal=42",
+                                   "bridge.mesh.transverse=15", "bridge.girders.youngs_modulus=4.25e10",
+                                   "bridge.girders.torsion_ratio=0.14", "analysis.method=full"});
+  const SimulationResult run = Simulate(truth);
+  MeasuredRecord rec;
+  rec.file = "(truck B)";
+  rec.channels = s.record.channels;
+  rec.time = run.time;
+  rec.values.resize(static_cast<int>(run.time.size()), static_cast<int>(rec.channels.size()));
+  for (size_t c = 0; c < rec.channels.size(); ++c) {
+    int col = -1;
+    for (size_t o = 0; o < run.output_columns.size(); ++o)
+      if (run.output_columns[o] == "strain:" + rec.channels[c]) col = static_cast<int>(o);
+    ASSERT_GE(col, 0) << rec.channels[c];
+    rec.values.col(c) = run.outputs.col(col);
+  }
+  Config id_config = s.config;
+  id_config.vehicles[0].speed = 10;
+  const IdentificationResult model = IdentifyStaticWeights(id_config, rec);
+  const IdentificationResult calibrated = IdentifyStaticWeights(id_config, rec, &table);
+  const double w1 = 5000 * kGravity, w2 = 11000 * kGravity;
+  std::printf("truck B with model lines (E 10.6%% low): %+.2f%% / %+.2f%%; calibrated lines: %+.2f%% / %+.2f%%, "
+              "gross %+.2f%%\n",
+              100 * (model.static_weights[0] / w1 - 1), 100 * (model.static_weights[1] / w2 - 1),
+              100 * (calibrated.static_weights[0] / w1 - 1), 100 * (calibrated.static_weights[1] / w2 - 1),
+              100 * (calibrated.gross_weight / (w1 + w2) - 1));
+  EXPECT_NEAR(calibrated.static_weights[0] / w1, 1.0, 0.03);
+  EXPECT_NEAR(calibrated.static_weights[1] / w2, 1.0, 0.03);
+  EXPECT_NEAR(calibrated.gross_weight / (w1 + w2), 1.0, 0.01);
+  EXPECT_LT(model.gross_weight / (w1 + w2), 0.95);
+}
+
 // Bridge weigh-in-motion (Moses 1979) on Ma Tau Wai: records of 2-, 3- and
 // 5-axle trucks (constant axle loads at 15 m/s, smooth deck) made by the
 // coupled full-FE model on a 42 x 15 mesh at 1 ms; weights from static

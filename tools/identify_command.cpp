@@ -32,7 +32,22 @@ int RunIdentify(const CommonOptions& common) {
                   kin.residual_final, kin.evaluations, kin.seconds);
     }
   }
-  const IdentificationResult r = moses ? IdentifyStaticWeights(setup.config, setup.record)
+  // Influence lines for Moses: the model's, calibrated now from this record of
+  // a known truck (and written for reuse), or read from a calibrated file.
+  const bool calibrate_il = moses && setup.influence_lines == "calibrate";
+  InfluenceLineTable calibrated;
+  if (calibrate_il) {
+    calibrated = CalibrateInfluenceLines(setup.config, setup.record, setup.influence_line_intervals);
+    std::vector<std::string> ih = {"x"};
+    ih.insert(ih.end(), calibrated.channels.begin(), calibrated.channels.end());
+    Matrix il(static_cast<int>(calibrated.x.size()), static_cast<int>(ih.size()));
+    il.col(0) = Eigen::Map<const Vector>(calibrated.x.data(), calibrated.x.size());
+    il.rightCols(calibrated.values.cols()) = calibrated.values;
+    files.write_csv("influence_lines.csv", ih, il);
+  }
+  const InfluenceLineTable* table =
+      calibrate_il ? &calibrated : (moses && setup.influence_lines != "model" ? &setup.table : nullptr);
+  const IdentificationResult r = moses ? IdentifyStaticWeights(setup.config, setup.record, table)
                                        : IdentifyForces(setup.config, setup.record, setup.spec);
   if (!r.warning.empty() && !common.quiet) std::fprintf(stderr, "brvean: warning: %s\n", r.warning.c_str());
 
@@ -86,7 +101,11 @@ int RunIdentify(const CommonOptions& common) {
     << (setup.spec.rule == WeightRule::kGcv ? "gcv" : setup.spec.rule == WeightRule::kLcurve ? "lcurve" : "given")
     << YAML::Key << "weight" << YAML::Value << r.lambda << YAML::Key << "weight_note" << YAML::Value
     << "relative to trace(A^T W^2 A) / trace(L^T L)" << YAML::EndMap;
-  if (moses) y << YAML::Key << "influence_lines" << YAML::Value << "static, from the bridge model (Moses 1979)";
+  if (moses)
+    y << YAML::Key << "influence_lines" << YAML::Value
+      << (calibrate_il ? std::string("calibrated from this record with the configured axle loads (influence_lines.csv)")
+          : table    ? "calibrated, read from " + setup.influence_lines
+                     : std::string("static, from the bridge model (Moses 1979)"));
   y << YAML::Key << "residual_norm" << YAML::Value << r.residual_norm;
   y << YAML::Key << "solution_norm" << YAML::Value << r.solution_norm;
   y << YAML::Key << "unknowns" << YAML::Value << r.unknowns << YAML::Key << "equations" << YAML::Value << r.equations;
@@ -112,8 +131,9 @@ int RunIdentify(const CommonOptions& common) {
     for (size_t a = 0; a < r.axle_columns.size(); ++a)
       std::printf("  %-12s static weight %.1f N (%.1f kg)\n", r.axle_columns[a].c_str(), r.static_weights[a],
                   r.static_weights[a] / 9.81);
-    std::printf("  gross weight %.1f N (%.1f kg)\nwrote %s/forces.csv, identification.yaml, fit.csv\n",
-                r.gross_weight, r.gross_weight / 9.81, common.output_dir.c_str());
+    std::printf("  gross weight %.1f N (%.1f kg)\nwrote %s/forces.csv, identification.yaml, fit.csv%s\n",
+                r.gross_weight, r.gross_weight / 9.81, common.output_dir.c_str(),
+                calibrate_il ? ", influence_lines.csv" : "");
   }
   return 0;
 }

@@ -316,7 +316,95 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   return res;
 }
 
-IdentificationResult IdentifyStaticWeights(const Config& config, const MeasuredRecord& record) {
+namespace {
+// Linear interpolation of column c of a table at x (0 outside the span).
+double TableAt(const InfluenceLineTable& t, int c, double x) {
+  if (x <= t.x.front() || x >= t.x.back()) return 0.0;
+  const auto it = std::upper_bound(t.x.begin(), t.x.end(), x);
+  const size_t j = static_cast<size_t>(it - t.x.begin()) - 1;
+  const double f = (x - t.x[j]) / (t.x[j + 1] - t.x[j]);
+  return (1 - f) * t.values(j, c) + f * t.values(j + 1, c);
+}
+}  // namespace
+
+InfluenceLineTable CalibrateInfluenceLines(const Config& config, const MeasuredRecord& record, int intervals) {
+  if (config.vehicles.size() != 1)
+    throw InputError(config.source_file + ": influence-line calibration needs exactly one (known) vehicle");
+  if (intervals < 4) throw InputError(config.source_file + ": influence-line calibration needs at least 4 intervals");
+  const VehicleConfig& vehicle = config.vehicles[0];
+  // Axles: static load (N) and offset.
+  std::vector<double> load, offset;
+  int last_axle = -1;
+  for (const auto& w : StaticWheelLoads(vehicle, config.bridge)) {
+    if (w.axle != last_axle) {
+      load.push_back(0);
+      offset.push_back(w.offset);
+      last_axle = w.axle;
+    }
+    load.back() += w.force;
+  }
+  const double span = config.bridge.span, approach = config.road.approach, dx = span / intervals;
+  const int nu = intervals - 1;  // interior ordinates; IL = 0 at both supports
+  const int nt = static_cast<int>(record.time.size()), nc = static_cast<int>(record.channels.size());
+  Matrix a = Matrix::Zero(nt, nu);
+  bool seen = false;
+  for (int k = 0; k < nt; ++k)
+    for (size_t i = 0; i < load.size(); ++i) {
+      const double x = -approach + vehicle.speed * std::max(0.0, record.time[k] - vehicle.entry_time) - offset[i];
+      if (x <= 0 || x >= span) continue;
+      seen = true;
+      const double u = x / dx;
+      const int j = std::min(intervals - 1, static_cast<int>(u));
+      const double f = u - j;
+      // hat functions of ordinates j and j+1 (ordinate m is unknown m-1)
+      if (j >= 1) a(k, j - 1) += load[i] * (1 - f);
+      if (j + 1 <= nu) a(k, j) += load[i] * f;
+    }
+  if (!seen) throw InputError(config.source_file + ": vehicles[0] is never on the span during the record");
+  // Second differences of the ordinates (with the zero end values).
+  Matrix d2 = Matrix::Zero(nu, nu);
+  for (int m = 0; m < nu; ++m) {
+    d2(m, m) = -2;
+    if (m > 0) d2(m, m - 1) = 1;
+    if (m + 1 < nu) d2(m, m + 1) = 1;
+  }
+  // The smoothing weight by generalised cross validation over all channels:
+  // GCV(mu) = n ||Y - A X_mu||^2 / (n - trace H_mu)^2 (a two-axle truck
+  // leaves the lines poorly determined at the wavelength 2 x spacing, where
+  // W1 + W2 e^{-ik s} is smallest, and the record's dynamics and noise are
+  // amplified there without it).
+  const Matrix ata = a.transpose() * a;
+  const Matrix reg = d2.transpose() * d2;
+  const Matrix aty = a.transpose() * record.values;
+  const double yty = record.values.squaredNorm(), scale = ata.trace() / reg.trace();
+  double best_gcv = INFINITY, mu = 0;
+  Matrix ordinates;
+  for (double e = -10; e <= 2.01; e += 0.25) {
+    const double m = scale * std::pow(10.0, e);
+    const Eigen::LDLT<Matrix> ldlt(ata + m * reg);
+    if (ldlt.info() != Eigen::Success) continue;
+    const Matrix x = ldlt.solve(aty);
+    // ||Y - A X||^2 = Y'Y - 2 X'A'Y + X'A'A X, per channel summed
+    const double rss = std::max(0.0, yty - 2 * (x.cwiseProduct(aty)).sum() + (x.cwiseProduct(ata * x)).sum());
+    const double dof = nt - ldlt.solve(ata).trace();
+    if (!(dof > 0)) continue;
+    const double gcv = nt * nc * rss / (dof * dof);
+    if (gcv < best_gcv) best_gcv = gcv, mu = m, ordinates = x;
+  }
+  if (!std::isfinite(best_gcv))
+    throw InputError(record.file + ": the record does not determine the influence lines (the axles cover too little of the span)");
+  InfluenceLineTable t;
+  t.channels = record.channels;
+  t.smoothing = mu / scale;
+  t.values = Matrix::Zero(intervals + 1, nc);
+  for (int m = 0; m <= intervals; ++m) t.x.push_back(m * dx);
+  t.x.back() = span;
+  t.values.middleRows(1, nu) = ordinates;
+  return t;
+}
+
+IdentificationResult IdentifyStaticWeights(const Config& config, const MeasuredRecord& record,
+                                           const InfluenceLineTable* table) {
   const auto start = std::chrono::steady_clock::now();
   IdentificationResult res;
   res.channels = record.channels;
@@ -335,6 +423,14 @@ IdentificationResult IdentifyStaticWeights(const Config& config, const MeasuredR
     if (!(sigma > 0)) throw InputError(record.file + ": channel '" + record.channels[c] + "' is all zeros");
     weight[c] = 1.0 / sigma;
   }
+  std::vector<int> table_column(nc, -1);
+  if (table)
+    for (int c = 0; c < nc; ++c) {
+      const auto it = std::find(table->channels.begin(), table->channels.end(), record.channels[c]);
+      if (it == table->channels.end())
+        throw InputError(record.file + ": channel '" + record.channels[c] + "' has no calibrated influence line");
+      table_column[c] = static_cast<int>(it - table->channels.begin());
+    }
   // Axles (as in IdentifyForces).
   struct StaticAxle {
     const VehicleConfig* v;
@@ -373,6 +469,10 @@ IdentificationResult IdentifyStaticWeights(const Config& config, const MeasuredR
       if (x <= 0 || x >= span) continue;
       ax.seen = true;
       res.forces(k, i) = 0;  // marks "on the span"; filled below
+      if (table) {
+        for (int c = 0; c < nc; ++c) a_mat(k * nc + c, i) += weight[c] * TableAt(*table, table_column[c], x);
+        continue;
+      }
       for (size_t w = 0; w < ax.y.size(); ++w) {
         const LoadSite site = model.vertical_load(x, ax.y[w]);
         if (!site.on_bridge) continue;

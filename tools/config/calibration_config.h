@@ -50,6 +50,9 @@ struct IdentificationSetup {
   IdentificationSpec spec;
   std::string method;  // tikhonov | moses
   KinematicsEstimate estimate;  // identification.estimate
+  std::string influence_lines = "model";  // model | calibrate | a file (read into `table`)
+  InfluenceLineTable table;
+  int influence_line_intervals = 0;  // calibrate: intervals of the span (default ~2 m each)
 };
 
 // The `identification` section. Throws InputError naming file, line, key.

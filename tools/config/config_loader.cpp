@@ -582,7 +582,7 @@ void CheckKeysOnly(const MapReader& top) {
     top.map("calibration", {"measured", "time_shift", "parameters", "loss", "max_iterations", "threads",
                             "discretization_check"});
   if (top.has("identification"))
-    top.map("identification", {"measured", "method", "regularization", "rate_hz", "estimate"});
+    top.map("identification", {"measured", "method", "regularization", "rate_hz", "estimate", "influence_lines", "influence_line_intervals"});
 }
 
 YAML::Node Parse(const std::string& text, const std::string& name) {
@@ -1030,7 +1030,7 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
                                           "calibration", "identification"});
   IdentificationSetup setup;
   setup.config = ParseConfig(doc);
-  const MapReader id = top.map("identification", {"measured", "method", "regularization", "rate_hz", "estimate"});
+  const MapReader id = top.map("identification", {"measured", "method", "regularization", "rate_hz", "estimate", "influence_lines", "influence_line_intervals"});
   std::string units;
   setup.record = ParseMeasured(ctx, id.map("measured", {"file", "units", "channels", "noise"}), doc, setup.config, &units);
   setup.method = id.choice("method", {"tikhonov", "moses"}, "tikhonov");
@@ -1063,6 +1063,40 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
       id.fail("estimate", "needs exactly one vehicle in the config (got " + std::to_string(setup.config.vehicles.size()) + ")");
     if (setup.estimate.spacing && setup.config.vehicles[0].model == VehicleModel::kSprungMass)
       id.fail("estimate", "spacing needs a vehicle with two or more axles");
+  }
+  if (id.has("influence_line_intervals") && !id.has("influence_lines"))
+    id.fail("influence_line_intervals", "only used with influence_lines: calibrate");
+  if (id.has("influence_lines")) {
+    const std::string il = id.text("influence_lines");
+    if (setup.method != "moses") id.fail("influence_lines", "only used by method: moses");
+    if (il == "calibrate" && setup.config.vehicles.size() != 1)
+      id.fail("influence_lines", "calibrate needs exactly one (known) vehicle in the config");
+    setup.influence_lines = il;
+    const int default_intervals = std::max(4, static_cast<int>(std::lround(setup.config.bridge.span / 2.0)));
+    setup.influence_line_intervals = id.integer("influence_line_intervals", 4, 1000, default_intervals);
+    if (id.has("influence_line_intervals") && il != "calibrate")
+      id.fail("influence_line_intervals", "only used with influence_lines: calibrate");
+    if (il != "model" && il != "calibrate") {
+      std::filesystem::path file(il);
+      if (file.is_relative()) file = std::filesystem::path(doc.directory) / file;
+      if (!doc.read_files) id.fail("influence_lines", "reading files is disabled for this document");
+      if (!std::filesystem::is_regular_file(file))
+        id.fail("influence_lines", "'" + il + "' is not model, calibrate or an existing influence_lines.csv");
+      const CsvTable t = ReadCsv(file.string());
+      const int cx = t.require_column("x");
+      RequireIncreasing(t, cx);
+      const double span = setup.config.bridge.span;
+      const Eigen::Index n = t.values.rows();
+      if (n < 3 || std::abs(t.values(0, cx)) > 1e-6 * span || std::abs(t.values(n - 1, cx) - span) > 1e-6 * span)
+        throw InputError(t.file + ": column 'x' must run from 0 to the span (" + FormatNumber(span) + " m)");
+      InfluenceLineTable& table = setup.table;
+      for (Eigen::Index r = 0; r < n; ++r) table.x.push_back(t.values(r, cx));
+      table.values.resize(n, static_cast<int>(setup.record.channels.size()));
+      for (size_t c = 0; c < setup.record.channels.size(); ++c) {
+        table.channels.push_back(setup.record.channels[c]);
+        table.values.col(c) = t.values.col(t.require_column(setup.record.channels[c]));
+      }
+    }
   }
   return setup;
 }

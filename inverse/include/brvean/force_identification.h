@@ -60,7 +60,32 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
 // axle's wheel lines, from the bridge model (one solve per channel, by
 // reciprocity). Every record sample is used (no resampling). The result's
 // `forces` are the constant weights while each axle is on the span.
-IdentificationResult IdentifyStaticWeights(const Config& config, const MeasuredRecord& record);
+// With `table`, the influence lines are the table's (calibrated from a record
+// of a known truck, below) instead of the model's.
+struct InfluenceLineTable;
+IdentificationResult IdentifyStaticWeights(const Config& config, const MeasuredRecord& record,
+                                           const InfluenceLineTable* table = nullptr);
+
+// Influence lines calibrated from a record of a known truck (bridge WIM
+// practice, after OBrien et al.'s matrix method): the ordinates IL_c(x_j) at
+// `intervals` + 1 equally spaced points of the span (IL = 0 at the supports,
+// linear in between) minimise
+//   sum_k (y_c(t_k) - sum_i W_i IL_c(x_i(t_k)))^2 + mu ||D2 IL_c||^2,
+// W_i the configured static axle loads of vehicles[0] and x_i(t) its axle
+// positions; mu by generalised cross validation over all channels
+// (smoothing against the record's dynamic part and noise). The lines are for
+// a unit axle of this vehicle's track on its lateral path: reuse them for
+// trucks in the same lane.
+struct InfluenceLineTable {
+  std::vector<double> x;               // m, 0 .. span
+  std::vector<std::string> channels;   // record channel names
+  Matrix values;                       // x.size() x channels, response per N of axle load
+  double smoothing = 0.0;              // mu / (trace(A^T A) / trace(D2^T D2)), chosen by GCV
+};
+// `intervals` of about 2 m suit highway trucks: finer lines take up the
+// record's dynamic part (axle-force oscillation, bridge vibration) and the
+// weights split wrongly; measured on Ma Tau Wai below.
+InfluenceLineTable CalibrateInfluenceLines(const Config& config, const MeasuredRecord& record, int intervals);
 
 // Axle kinematics from the record (identification.estimate): the speed, the
 // axle spacings and/or the entry time of the (single) vehicle that make the
