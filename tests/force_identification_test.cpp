@@ -161,8 +161,12 @@ TEST(ForceIdentification, BenchmarkRpeAtOneFiveTenPercentNoise) {
 }
 
 // GCV picks a weight within a decade of the weight that minimises the true
-// error (5% noise). The L-curve corner is printed: it is not yet within a
-// decade here (it lands ~3 decades low), so it is not asserted.
+// error (5% noise): measured 1.0 vs 1.0. The L-curve corner (maximum
+// curvature, Hansen) is printed and asserted only to lie within two decades:
+// on this problem the curve is nearly straight (the residual changes 0.17
+// decades while the solution norm changes 3), its only bend is where the
+// residual starts to grow, and the corner lands at 25 (1.4 decades high, an
+// over-smoothed solution); the earlier chord-distance rule gave 4e-4.
 TEST(ForceIdentification, GcvAndLcurveNearErrorOptimalWeight) {
   MeasuredRecord rec = BenchmarkRecord();
   const MeasuredRecord clean = rec;
@@ -185,7 +189,7 @@ TEST(ForceIdentification, GcvAndLcurveNearErrorOptimalWeight) {
   }
   std::printf("weights: error-optimal %.3g, GCV %.3g, L-curve %.3g\n", best, gcv, lcurve);
   EXPECT_LT(std::abs(std::log10(gcv / best)), 1.0);
-  EXPECT_GT(lcurve, 0.0);
+  EXPECT_LT(std::abs(std::log10(lcurve / best)), 2.0);
 }
 
 }  // namespace

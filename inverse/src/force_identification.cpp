@@ -268,27 +268,32 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
     pick = static_cast<int>(std::min_element(res.gcv.begin(), res.gcv.end()) - res.gcv.begin());
     res.lambda = res.lambdas[pick];
   } else {
-    // L-curve corner: in (log rho, log eta), normalised to the unit square,
-    // the point farthest below the chord between the curve's ends (robust
-    // where finite-difference curvature is noisy at the extremes).
-    const size_t nl = res.lambdas.size();
-    std::vector<double> lr(nl), le(nl);
-    for (size_t k = 0; k < nl; ++k) {
-      lr[k] = std::log10(std::max(res.lcurve_residual[k], 1e-300));
-      le[k] = std::log10(std::max(res.lcurve_solution[k], 1e-300));
+    // L-curve corner (Hansen): the point of maximum curvature of
+    // (log rho, log eta) as functions of log lambda, both analytic here, on a
+    // fine grid. Only where the curve is a curve: the residual above 1.001 x
+    // its floor (below it the solution norm grows with no change in fit) and
+    // the solution norm above 1.001 x its floor (first/second-order L leave
+    // constants/lines unpenalised, so eta tends to a floor for large lambda).
+    const double fine = 0.02;
+    const int nf = static_cast<int>(16.0 / fine);
+    std::vector<double> x(nf + 1), y(nf + 1), lg(nf + 1);
+    for (int k = 0; k <= nf; ++k) {
+      lg[k] = -14.0 + fine * k;
+      const double lk = scale * std::pow(10.0, lg[k]);
+      x[k] = 0.5 * std::log10(std::max(residual2(lk), 1e-300));
+      y[k] = 0.5 * std::log10(std::max(solution2(lk), 1e-300));
     }
-    const double rmin = *std::min_element(lr.begin(), lr.end()), rmax = *std::max_element(lr.begin(), lr.end());
-    const double emin = *std::min_element(le.begin(), le.end()), emax = *std::max_element(le.begin(), le.end());
-    double best = -1e300;
-    for (size_t k = 0; k < nl; ++k) {
-      const double u = (lr[k] - rmin) / std::max(1e-300, rmax - rmin), w = (le[k] - emin) / std::max(1e-300, emax - emin);
-      const double below = 1.0 - u - w;  // distance below the chord u + w = 1 (times 1/sqrt 2)
-      if (below > best) {
-        best = below;
-        pick = static_cast<int>(k);
-      }
+    const double xfloor = *std::min_element(x.begin(), x.end()), yfloor = *std::min_element(y.begin(), y.end());
+    double best = -1e300, pick_log = 0;
+    for (int k = 1; k < nf; ++k) {
+      if (x[k] < xfloor + std::log10(1.001) || y[k] < yfloor + std::log10(1.001)) continue;
+      const double dx = (x[k + 1] - x[k - 1]) / (2 * fine), dy = (y[k + 1] - y[k - 1]) / (2 * fine);
+      const double ddx = (x[k + 1] - 2 * x[k] + x[k - 1]) / (fine * fine),
+                   ddy = (y[k + 1] - 2 * y[k] + y[k - 1]) / (fine * fine);
+      const double kappa = (dx * ddy - ddx * dy) / std::pow(dx * dx + dy * dy + 1e-300, 1.5);
+      if (kappa > best) best = kappa, pick_log = lg[k];
     }
-    res.lambda = res.lambdas[pick];
+    res.lambda = std::pow(10.0, pick_log);
   }
   const double l = res.lambda * scale;
   const Vector f = v * cvec.cwiseQuotient(lam + Vector::Constant(lam.size(), l));
