@@ -3,10 +3,13 @@
 // True values: datasets/ma_tau_wai/truth.yaml.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
 
 #include "brvean/calibration.h"
+#include "brvean/interaction_solver.h"
+#include "brvean/road_profile.h"
 #include "brvean/synthetic_record.h"
 #include "config/calibration_config.h"
 
@@ -112,6 +115,84 @@ TEST(Calibration, UnobservableParameterIsReportedPoorlyDetermined) {
   // its true value (3.25e6 here) despite the unobservable partner.
   EXPECT_NEAR(r.estimate[0] / 3.25e6, 1.0, 0.05);
   EXPECT_TRUE(std::isfinite(r.std_dev[0]));
+}
+
+// Roughness as an unknown (fit: profile, 60 knots over the approach, span and
+// run-out, PSD increment prior): the record is made on a 42 x 15 full-FE
+// deck with a 0.5 ms step and the config's PSD road (seed 1), 2% noise; the
+// fit runs the calibration config's 56 x 20 modal model from a flat road. The
+// vehicle is the control vehicle without interleaf friction (with it, Test 3,
+// the fit does not yet converge; docs/calibration.md). Reference for "at the
+// noise level": the fit model driven by the TRUE road against the same noisy
+// record (1.22-1.39%: noise 1.2% of RMS plus the two meshes' difference).
+// Measured: fitted RMS error 1.33-1.52%, 1.08-1.12 x the reference; we require
+// <= 1.2 x. The fitted knots under the span, both detrended (a constant and a
+// grade are invisible to any response), correlate with the true profile
+// averaged over a knot spacing: measured 0.859 (amplitude 1.4 x); required
+// > 0.75. With a coarser fit model (28 x 10) the RMS is still at the reference
+// but the profile absorbs that model's error (correlation -0.65): the profile
+// is only as good as the bridge model.
+TEST(Calibration, RoughnessProfileFitReachesTheNoiseLevel) {
+  ConfigDocument doc =
+      LoadConfigDocument(std::string(BRVEAN_SOURCE_DIR) + "/configs/ma_tau_wai_calibrate.yaml");
+  for (const char* set : {"vehicles[0].interleaf_friction=0", "vehicles[0].tire_stiffness=2.6e6",
+                          "vehicles[0].unsprung_mass=700", "bridge.girders.torsion_ratio=0.14",
+                          "bridge.girders.youngs_modulus=4.25e10",
+                          "calibration.parameters=[{path: road.roughness, fit: profile, knots: 60}]"})
+    ApplyOverride(&doc, set);
+  const Config model_true_road = ParseConfig(doc);
+  Config truth = model_true_road;
+  truth.bridge.mesh_longitudinal = 42;
+  truth.bridge.mesh_transverse = 15;
+  truth.analysis.time_step = 0.0005;
+  truth.analysis.method = SolverMethod::kFull;
+  const std::vector<std::string> channels = {"ch1", "ch2", "ch3", "ch4", "ch5", "ch6", "ch7"};
+  const MeasuredRecord record = MakeSyntheticRecord(Simulate(truth), channels, 500.0, 0.02, 5);
+  CalibrationSetup s = LoadCalibration(doc);
+  CalibrationSpec spec = s.spec;
+  spec.quiet = true;
+  spec.fit_time_shift = false;
+  spec.discretization_check = false;
+  ASSERT_EQ(spec.parameters.size(), 60u);
+  const CalibrationResult r = Calibrate(s.factory, record, spec);
+  EXPECT_TRUE(r.converged) << r.termination;
+  // The reference: the fit model on the true road, same record.
+  const Matrix reference = SampleChannels(Simulate(model_true_road), record, 0.0);
+  for (size_t c = 0; c < channels.size(); ++c) {
+    const double rms_meas = std::sqrt(record.values.col(c).squaredNorm() / record.values.rows());
+    const double ref = 100 * std::sqrt((reference.col(c) - record.values.col(c)).squaredNorm() /
+                                       record.values.rows()) / rms_meas;
+    std::printf("profile fit %s: rms error %.2f%% (true road in the fit model: %.2f%%)\n", channels[c].c_str(),
+                r.channels[c].rms_error_percent, ref);
+    EXPECT_LT(r.channels[c].rms_error_percent, 1.2 * ref) << channels[c];
+  }
+  // Fitted knots under the span vs the true profile, averaged over a knot spacing.
+  const double x0 = -truth.road.approach, x1 = truth.bridge.span + truth.vehicles[0].axle_spacing + 1.0;
+  const double d = (x1 - x0) / 59;
+  const RoadProfile true_road(truth.road.roughness, x0, x1 + 10, std::min(5.0, truth.road.approach / 2));
+  std::vector<double> fitted, actual;
+  for (int k = 0; k < 60; ++k) {
+    const double x = x0 + k * d;
+    if (x < 0 || x > truth.bridge.span) continue;
+    double mean = 0;
+    for (int q = -50; q <= 50; ++q) mean += true_road.elevation(x + q * d / 100) / 101;
+    fitted.push_back(r.estimate[k]);
+    actual.push_back(mean);
+  }
+  // Up to a constant and a grade, which no response sees (the PSD prior on
+  // increments leaves them free): both detrended by their least-squares line.
+  auto detrend = [](const std::vector<double>& v) {
+    const int n = static_cast<int>(v.size());
+    Matrix basis(n, 2);
+    for (int k = 0; k < n; ++k) basis(k, 0) = 1, basis(k, 1) = k;
+    const Vector y = Eigen::Map<const Vector>(v.data(), n);
+    return Vector(y - basis * basis.colPivHouseholderQr().solve(y));
+  };
+  const Vector fc = detrend(fitted), ac = detrend(actual);
+  const double correlation = fc.dot(ac) / (fc.norm() * ac.norm());
+  std::printf("profile fit: %zu knots under the span, correlation with the true profile %.3f; %d iterations, "
+              "%d forward runs, %.1f s\n", fitted.size(), correlation, r.iterations, r.evaluations, r.wall_seconds);
+  EXPECT_GT(correlation, 0.75);
 }
 
 }  // namespace
