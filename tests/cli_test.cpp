@@ -245,6 +245,20 @@ TEST_F(CliTest, IdentifyFilesAndIllPosednessWarning) {
   const Result w = Run("identify " + one + " -o " + (dir_ / "w").string());
   EXPECT_EQ(w.status, 0) << w.err;
   EXPECT_NE(w.err.find("warning: fewer channels (1) than axles (2)"), std::string::npos) << w.err;
+  EXPECT_EQ(y.find("warning:"), std::string::npos) << "the well-posed case warns of nothing: " << y;
+  // A weight so large that the records determine few force values.
+  const Result heavy = Run("identify " + cfg + " -o " + (dir_ / "h").string() +
+                           " --set identification.regularization.weight=1e4");
+  EXPECT_EQ(heavy.status, 0) << heavy.err;
+  EXPECT_NE(heavy.err.find("warning: ill-conditioned or over-regularised"), std::string::npos) << heavy.err;
+  // Moses with axles too close together to weigh separately (0.1 m).
+  const Result close = Run("identify " + cfg + " -o " + (dir_ / "c").string() +
+                           " --set identification.method=moses --set vehicles[0].axle_spacing=0.1");
+  EXPECT_EQ(close.status, 0) << close.err;
+  EXPECT_NE(close.err.find("warning: ill-conditioned: the axle weights are poorly separable"), std::string::npos)
+      << close.err;
+  const Result apart = Run("identify " + cfg + " -o " + (dir_ / "a").string() + " --set identification.method=moses");
+  EXPECT_EQ(apart.err.find("warning"), std::string::npos) << apart.err;
 }
 
 // sweep: the cartesian rows in order, identical for -j 1 and -j 2, seed

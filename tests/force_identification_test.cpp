@@ -150,8 +150,8 @@ TEST(ForceIdentification, BenchmarkRpeAtOneFiveTenPercentNoise) {
     const auto [e1, e2] = Rpe(r);
     const auto [g1, g2] = Rpe(r, true);
     std::printf("benchmark noise %2.0f%%: RPE axle 1 %.2f%%, axle 2 %.2f%% (between gauges %.2f%%, %.2f%%); "
-                "lambda %.3g; gross %.1f N (true mean 25000)\n",
-                100 * noise, e1, e2, g1, g2, r.lambda, r.gross_weight);
+                "lambda %.3g (effective parameters %.0f of %d); gross %.1f N (true mean 25000)\n",
+                100 * noise, e1, e2, g1, g2, r.lambda, r.effective_parameters, r.unknowns, r.gross_weight);
     EXPECT_NEAR(r.gross_weight / 25000, 1.0, 0.02) << noise;
     if (noise > 0.02) {
       EXPECT_LT(e2, bound) << noise;

@@ -301,6 +301,17 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   res.solution_norm = std::sqrt(solution2(l));
   res.unknowns = unknowns;
   res.equations = neq;
+  // How much of the solution the records determine: the effective number of
+  // parameters trace(H) = sum lam_i / (lam_i + l) of the generalised problem
+  // (measured: Ma Tau Wai 47% of the unknowns; benchmark 31 / 17 / 10% at 1 /
+  // 5 / 10% noise). Below 2% the forces are essentially the regulariser's.
+  res.effective_parameters = (lam.array() / (lam.array() + l)).sum();
+  if (res.effective_parameters < 0.02 * unknowns) {
+    const std::string what = "ill-conditioned or over-regularised: the records determine about " +
+                             std::to_string(static_cast<int>(std::lround(res.effective_parameters))) + " of " +
+                             std::to_string(unknowns) + " force values; the rest come from the regularisation";
+    res.warning = res.warning.empty() ? what : res.warning + "; " + what;
+  }
 
   res.forces = Matrix::Constant(nt, static_cast<int>(axles.size()), NAN);
   for (size_t a = 0; a < axles.size(); ++a) {
@@ -492,6 +503,24 @@ IdentificationResult IdentifyStaticWeights(const Config& config, const MeasuredR
     if (!axles[i].seen) throw InputError(config.source_file + ": " + res.axle_columns[i] + " is never on the span during the record");
   if (nc * nt < na) throw InputError(record.file + ": fewer samples than axles");
   const Vector wts = a_mat.colPivHouseholderQr().solve(y);
+  {
+    // Axles whose influence-line columns are nearly dependent (e.g. a tandem
+    // spaced closer than the lines can resolve) cannot be weighed separately.
+    const Eigen::JacobiSVD<Matrix> svd(a_mat);
+    const Vector sv = svd.singularValues();
+    const double cond = sv(0) / std::max(sv(sv.size() - 1), 1e-300);
+    // Measured on Ma Tau Wai: 3.3 at 4.6 m spacing, 7 at 2 m, 14 at 1 m, 45 at
+    // 0.3 m (weights there off by a factor 10); the split errors grow with it.
+    res.condition_number = cond;
+    if (cond > 30) {
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "ill-conditioned: the axle weights are poorly separable from these records (condition number "
+                    "%.3g); the gross weight is reliable, the split is not",
+                    cond);
+      res.warning = text;
+    }
+  }
   const Vector fit = a_mat * wts;
   res.residual_norm = (fit - y).norm();
   for (int i = 0; i < na; ++i) {

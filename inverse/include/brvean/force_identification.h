@@ -46,6 +46,8 @@ struct IdentificationResult {
   Matrix measured;                     // time x channels (SI), resampled record
   std::vector<std::string> channels;
   int unknowns = 0, equations = 0;
+  double effective_parameters = 0.0;  // trace of the influence matrix (tikhonov)
+  double condition_number = 0.0;      // of the weighted influence-line matrix (moses)
   double seconds = 0.0;
   std::string warning;                 // e.g. fewer channels than axles
 };
