@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 #include "brvean/errors.h"
 #include "brvean/influence.h"
@@ -13,11 +14,30 @@
 namespace brvean {
 namespace {
 
-struct Axle {
-  int vehicle = 0, number = 0;
-  double offset = 0.0;
+// The axles of a vehicle, from its static wheel loads: number, offset behind
+// the front axle, static load (N), wheel lines and each wheel's share.
+struct AxleLines {
+  int number = 0;
+  double offset = 0.0, load = 0.0;
   std::vector<double> y;       // wheel lines
   std::vector<double> share;   // share of the axle force per wheel
+};
+
+std::vector<AxleLines> AxlesOf(const VehicleConfig& vehicle, const BridgeConfig& bridge) {
+  std::vector<AxleLines> axles;
+  for (const auto& w : StaticWheelLoads(vehicle, bridge)) {
+    if (axles.empty() || axles.back().number != w.axle) axles.push_back({w.axle, w.offset, 0.0, {}, {}});
+    axles.back().y.push_back(w.y);
+    axles.back().share.push_back(w.force);
+    axles.back().load += w.force;
+  }
+  for (auto& a : axles)
+    for (double& s : a.share) s /= a.load;
+  return axles;
+}
+
+struct Axle : AxleLines {
+  int vehicle = 0;
   const VehicleConfig* config = nullptr;
   int first = -1, last = -1;   // identification steps on the span
   int column = 0;              // first unknown
@@ -35,6 +55,47 @@ std::vector<const ResponseFunctional*> ChannelFunctionals(const PreparedBridge& 
     rows.push_back(&found->functional);
   }
   return rows;
+}
+
+// Static responses of the record's channels to a unit axle load, from the
+// model by reciprocity (one solve per channel).
+class StaticAxleResponse {
+ public:
+  StaticAxleResponse(const PreparedBridge& prepared, const MeasuredRecord& record)
+      : model_(*prepared.model), rows_(ChannelFunctionals(prepared, record)) {
+    const int n = model_.dof_count();
+    kinv_rows_.resize(n, static_cast<int>(rows_.size()));
+    for (size_t c = 0; c < rows_.size(); ++c) kinv_rows_.col(c) = rows_[c]->row.dense(n);
+    kinv_rows_ = prepared.k_solver.solve(kinv_rows_);
+  }
+  int channels() const { return static_cast<int>(rows_.size()); }
+  // out(c) += response of channel c to a unit load of `axle` at x.
+  void add(const AxleLines& axle, double x, Eigen::Ref<Vector> out) const {
+    for (size_t w = 0; w < axle.y.size(); ++w) {
+      const LoadSite site = model_.vertical_load(x, axle.y[w]);
+      if (!site.on_bridge) continue;
+      for (size_t c = 0; c < rows_.size(); ++c)
+        out(c) += axle.share[w] * (site.load.dot(kinv_rows_.col(c)) + rows_[c]->load_term(site, 1.0));
+    }
+  }
+
+ private:
+  const BridgeModel& model_;
+  std::vector<const ResponseFunctional*> rows_;
+  Matrix kinv_rows_;
+};
+
+// Channel weights of the static methods: 1 / the stated noise, or 1 / the
+// channel's RMS.
+Vector StaticChannelWeights(const MeasuredRecord& record) {
+  const int nc = static_cast<int>(record.channels.size()), nt = static_cast<int>(record.time.size());
+  Vector weight(nc);
+  for (int c = 0; c < nc; ++c) {
+    const double sigma = record.noise.empty() ? std::sqrt(record.values.col(c).squaredNorm() / nt) : record.noise[c];
+    if (!(sigma > 0)) throw InputError(record.file + ": channel '" + record.channels[c] + "' is all zeros");
+    weight(c) = 1.0 / sigma;
+  }
+  return weight;
 }
 
 }  // namespace
@@ -90,26 +151,16 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   // Axles and when they are on the span.
   std::vector<Axle> axles;
   const double span = config.bridge.span, approach = config.road.approach;
-  for (size_t v = 0; v < config.vehicles.size(); ++v) {
-    const auto loads = StaticWheelLoads(config.vehicles[v], config.bridge);
-    for (const auto& w : loads) {
-      if (axles.empty() || axles.back().vehicle != static_cast<int>(v) || axles.back().number != w.axle) {
-        Axle a;
-        a.vehicle = static_cast<int>(v);
-        a.number = w.axle;
-        a.offset = w.offset;
-        a.config = &config.vehicles[v];
-        axles.push_back(a);
-      }
-      axles.back().y.push_back(w.y);
-      axles.back().share.push_back(w.force);
+  for (size_t v = 0; v < config.vehicles.size(); ++v)
+    for (const AxleLines& lines : AxlesOf(config.vehicles[v], config.bridge)) {
+      Axle a;
+      static_cast<AxleLines&>(a) = lines;
+      a.vehicle = static_cast<int>(v);
+      a.config = &config.vehicles[v];
+      axles.push_back(a);
     }
-  }
   int unknowns = 0;
   for (auto& a : axles) {
-    double total = 0;
-    for (double s : a.share) total += s;
-    for (double& s : a.share) s /= total;
     for (int k = 0; k < nt; ++k) {
       const double x = -approach + a.config->speed * std::max(0.0, res.time[k] - a.config->entry_time) - a.offset;
       if (x > 0 && x < span) {
@@ -348,33 +399,23 @@ InfluenceLineTable CalibrateInfluenceLines(const Config& config, const MeasuredR
     throw InputError(config.source_file + ": influence-line calibration needs exactly one (known) vehicle");
   if (intervals < 4) throw InputError(config.source_file + ": influence-line calibration needs at least 4 intervals");
   const VehicleConfig& vehicle = config.vehicles[0];
-  // Axles: static load (N) and offset.
-  std::vector<double> load, offset;
-  int last_axle = -1;
-  for (const auto& w : StaticWheelLoads(vehicle, config.bridge)) {
-    if (w.axle != last_axle) {
-      load.push_back(0);
-      offset.push_back(w.offset);
-      last_axle = w.axle;
-    }
-    load.back() += w.force;
-  }
+  const std::vector<AxleLines> axles = AxlesOf(vehicle, config.bridge);
   const double span = config.bridge.span, approach = config.road.approach, dx = span / intervals;
   const int nu = intervals - 1;  // interior ordinates; IL = 0 at both supports
   const int nt = static_cast<int>(record.time.size()), nc = static_cast<int>(record.channels.size());
   Matrix a = Matrix::Zero(nt, nu);
   bool seen = false;
   for (int k = 0; k < nt; ++k)
-    for (size_t i = 0; i < load.size(); ++i) {
-      const double x = -approach + vehicle.speed * std::max(0.0, record.time[k] - vehicle.entry_time) - offset[i];
+    for (size_t i = 0; i < axles.size(); ++i) {
+      const double x = -approach + vehicle.speed * std::max(0.0, record.time[k] - vehicle.entry_time) - axles[i].offset;
       if (x <= 0 || x >= span) continue;
       seen = true;
       const double u = x / dx;
       const int j = std::min(intervals - 1, static_cast<int>(u));
       const double f = u - j;
       // hat functions of ordinates j and j+1 (ordinate m is unknown m-1)
-      if (j >= 1) a(k, j - 1) += load[i] * (1 - f);
-      if (j + 1 <= nu) a(k, j) += load[i] * f;
+      if (j >= 1) a(k, j - 1) += axles[i].load * (1 - f);
+      if (j + 1 <= nu) a(k, j) += axles[i].load * f;
     }
   if (!seen) throw InputError(config.source_file + ": vehicles[0] is never on the span during the record");
   // Second differences of the ordinates (with the zero end values).
@@ -425,78 +466,55 @@ IdentificationResult IdentifyStaticWeights(const Config& config, const MeasuredR
   IdentificationResult res;
   res.channels = record.channels;
   if (config.vehicles.empty()) throw InputError(config.source_file + ": vehicles: identify needs the axle positions");
-  const auto prepared = PrepareBridge(config);
-  const BridgeModel& model = *prepared->model;
-  const std::vector<const ResponseFunctional*> rows = ChannelFunctionals(*prepared, record);
-  const int nc = static_cast<int>(rows.size()), nt = static_cast<int>(record.time.size());
-  const int n = model.dof_count();
-  Matrix kinv_rows(n, nc);
-  for (int c = 0; c < nc; ++c) kinv_rows.col(c) = rows[c]->row.dense(n);
-  kinv_rows = prepared->k_solver.solve(kinv_rows);
-  std::vector<double> weight(nc);
-  for (int c = 0; c < nc; ++c) {
-    const double sigma = record.noise.empty() ? std::sqrt(record.values.col(c).squaredNorm() / nt) : record.noise[c];
-    if (!(sigma > 0)) throw InputError(record.file + ": channel '" + record.channels[c] + "' is all zeros");
-    weight[c] = 1.0 / sigma;
-  }
+  const int nc = static_cast<int>(record.channels.size()), nt = static_cast<int>(record.time.size());
+  const Vector weight = StaticChannelWeights(record);
+  // The influence lines: a calibrated table's, or the model's (the bridge is
+  // prepared only then).
   std::vector<int> table_column(nc, -1);
-  if (table)
+  std::shared_ptr<const PreparedBridge> prepared;
+  std::unique_ptr<StaticAxleResponse> model_lines;
+  if (table) {
     for (int c = 0; c < nc; ++c) {
       const auto it = std::find(table->channels.begin(), table->channels.end(), record.channels[c]);
       if (it == table->channels.end())
         throw InputError(record.file + ": channel '" + record.channels[c] + "' has no calibrated influence line");
       table_column[c] = static_cast<int>(it - table->channels.begin());
     }
-  // Axles (as in IdentifyForces).
+  } else {
+    prepared = PrepareBridge(config);
+    model_lines = std::make_unique<StaticAxleResponse>(*prepared, record);
+  }
   struct StaticAxle {
     const VehicleConfig* v;
-    double offset;
-    std::vector<double> y, share;
+    AxleLines lines;
     bool seen = false;
   };
   std::vector<StaticAxle> axles;
-  for (size_t v = 0; v < config.vehicles.size(); ++v) {
-    int last_axle = -1;
-    for (const auto& w : StaticWheelLoads(config.vehicles[v], config.bridge)) {
-      if (w.axle != last_axle) {
-        axles.push_back({&config.vehicles[v], w.offset, {}, {}});
-        res.axle_columns.push_back("axle:" + std::to_string(v) + ":" + std::to_string(w.axle));
-        last_axle = w.axle;
-      }
-      axles.back().y.push_back(w.y);
-      axles.back().share.push_back(w.force);
+  for (size_t v = 0; v < config.vehicles.size(); ++v)
+    for (const AxleLines& lines : AxlesOf(config.vehicles[v], config.bridge)) {
+      axles.push_back({&config.vehicles[v], lines});
+      res.axle_columns.push_back("axle:" + std::to_string(v) + ":" + std::to_string(lines.number));
     }
-  }
-  for (auto& a : axles) {
-    double total = 0;
-    for (double s : a.share) total += s;
-    for (double& s : a.share) s /= total;
-  }
   const int na = static_cast<int>(axles.size());
   const double span = config.bridge.span, approach = config.road.approach;
   Matrix a_mat = Matrix::Zero(nt * nc, na);
-  Vector y(nt * nc);
+  Vector y(nt * nc), line(nc);
   res.forces = Matrix::Constant(nt, na, NAN);
   for (int k = 0; k < nt; ++k) {
-    for (int c = 0; c < nc; ++c) y(k * nc + c) = weight[c] * record.values(k, c);
+    for (int c = 0; c < nc; ++c) y(k * nc + c) = weight(c) * record.values(k, c);
     for (int i = 0; i < na; ++i) {
       StaticAxle& ax = axles[i];
-      const double x = -approach + ax.v->speed * std::max(0.0, record.time[k] - ax.v->entry_time) - ax.offset;
+      const double x = -approach + ax.v->speed * std::max(0.0, record.time[k] - ax.v->entry_time) - ax.lines.offset;
       if (x <= 0 || x >= span) continue;
       ax.seen = true;
       res.forces(k, i) = 0;  // marks "on the span"; filled below
+      line.setZero();
       if (table) {
-        for (int c = 0; c < nc; ++c) a_mat(k * nc + c, i) += weight[c] * TableAt(*table, table_column[c], x);
-        continue;
+        for (int c = 0; c < nc; ++c) line(c) = TableAt(*table, table_column[c], x);
+      } else {
+        model_lines->add(ax.lines, x, line);
       }
-      for (size_t w = 0; w < ax.y.size(); ++w) {
-        const LoadSite site = model.vertical_load(x, ax.y[w]);
-        if (!site.on_bridge) continue;
-        for (int c = 0; c < nc; ++c) {
-          const double il = site.load.dot(kinv_rows.col(c)) + rows[c]->load_term(site, 1.0);
-          a_mat(k * nc + c, i) += weight[c] * ax.share[w] * il;
-        }
-      }
+      a_mat.block(k * nc, i, nc, 1) = weight.cwiseProduct(line);
     }
   }
   for (int i = 0; i < na; ++i)
@@ -533,7 +551,7 @@ IdentificationResult IdentifyStaticWeights(const Config& config, const MeasuredR
   res.measured = record.values;
   res.fit.resize(nt, nc);
   for (int k = 0; k < nt; ++k)
-    for (int c = 0; c < nc; ++c) res.fit(k, c) = fit(k * nc + c) / weight[c];
+    for (int c = 0; c < nc; ++c) res.fit(k, c) = fit(k * nc + c) / weight(c);
   res.unknowns = na;
   res.equations = nt * nc;
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -609,33 +627,9 @@ KinematicsResult EstimateAxleKinematics(const Config& config, const MeasuredReco
   if (vehicle.model == VehicleModel::kSprungMass && what.spacing)
     throw InputError(config.source_file + ": identification.estimate: spacing needs a vehicle with two or more axles");
   const auto prepared = PrepareBridge(config);
-  const BridgeModel& model = *prepared->model;
-  const std::vector<const ResponseFunctional*> rows = ChannelFunctionals(*prepared, record);
-  const int nc = static_cast<int>(rows.size()), n = model.dof_count();
-  Matrix kinv_rows(n, nc);
-  for (int c = 0; c < nc; ++c) kinv_rows.col(c) = rows[c]->row.dense(n);
-  kinv_rows = prepared->k_solver.solve(kinv_rows);
-
-  // Axles: their wheel lines (lateral positions and load shares) and offsets.
-  struct Axle {
-    std::vector<double> y, share;
-    double offset = 0;
-  };
-  std::vector<Axle> axles;
-  int last_axle = -1;
-  for (const auto& w : StaticWheelLoads(vehicle, config.bridge)) {
-    if (w.axle != last_axle) {
-      axles.push_back({{}, {}, w.offset});
-      last_axle = w.axle;
-    }
-    axles.back().y.push_back(w.y);
-    axles.back().share.push_back(w.force);
-  }
-  for (auto& a : axles) {
-    double total = 0;
-    for (double s : a.share) total += s;
-    for (double& s : a.share) s /= total;
-  }
+  const StaticAxleResponse lines(*prepared, record);
+  const int nc = lines.channels();
+  const std::vector<AxleLines> axles = AxlesOf(vehicle, config.bridge);
   const int na = static_cast<int>(axles.size());
 
   // Axle influence lines tabulated on a fine grid (exact at the grid points;
@@ -644,14 +638,13 @@ KinematicsResult EstimateAxleKinematics(const Config& config, const MeasuredReco
   const int grid = 2000;
   const double dx = span / grid;
   std::vector<Matrix> il(na, Matrix::Zero(grid + 1, nc));
+  Vector line(nc);
   for (int a = 0; a < na; ++a)
-    for (int j = 0; j <= grid; ++j)
-      for (size_t w = 0; w < axles[a].y.size(); ++w) {
-        const LoadSite site = model.vertical_load(std::min(j * dx, span), axles[a].y[w]);
-        if (!site.on_bridge) continue;
-        for (int c = 0; c < nc; ++c)
-          il[a](j, c) += axles[a].share[w] * (site.load.dot(kinv_rows.col(c)) + rows[c]->load_term(site, 1.0));
-      }
+    for (int j = 0; j <= grid; ++j) {
+      line.setZero();
+      lines.add(axles[a], std::min(j * dx, span), line);
+      il[a].row(j) = line.transpose();
+    }
 
   // The record, weighted by channel, thinned to at most ~4000 samples (the
   // static response is smooth; the fit needs its shape, not every sample).
@@ -659,12 +652,7 @@ KinematicsResult EstimateAxleKinematics(const Config& config, const MeasuredReco
   const int stride = std::max(1, nr / 4000);
   std::vector<double> t;
   std::vector<Vector> yk;
-  Vector weight(nc);
-  for (int c = 0; c < nc; ++c) {
-    const double sigma = record.noise.empty() ? std::sqrt(record.values.col(c).squaredNorm() / nr) : record.noise[c];
-    if (!(sigma > 0)) throw InputError(record.file + ": channel '" + record.channels[c] + "' is all zeros");
-    weight(c) = 1.0 / sigma;
-  }
+  const Vector weight = StaticChannelWeights(record);
   double yy = 0;
   for (int k = 0; k < nr; k += stride) {
     t.push_back(record.time[k]);
