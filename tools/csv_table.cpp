@@ -3,12 +3,12 @@
 
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
 #include "brvean/errors.h"
+#include "output_set.h"
 
 namespace brvean {
 namespace {
@@ -25,11 +25,6 @@ std::vector<std::string> Split(const std::string& line) {
   while (std::getline(ss, cell, ',')) out.push_back(Trim(cell));
   if (!line.empty() && line.back() == ',') out.push_back("");
   return out;
-}
-std::string Short(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
 }
 }  // namespace
 
@@ -103,8 +98,8 @@ void RequireIncreasing(const CsvTable& t, int c) {
   for (Eigen::Index r = 1; r < t.values.rows(); ++r)
     if (!(t.values(r, c) > t.values(r - 1, c)))
       throw InputError(t.file + ":" + std::to_string(t.lines[r]) + ": column '" + t.header[c] +
-                       "' must increase strictly (got " + Short(t.values(r, c)) + " after " +
-                       Short(t.values(r - 1, c)) + ")");
+                       "' must increase strictly (got " + FormatDouble(t.values(r, c)) + " after " +
+                       FormatDouble(t.values(r - 1, c)) + ")");
 }
 
 }  // namespace brvean

@@ -70,21 +70,15 @@ void WriteSimulation(const Config& config, const SimulationResult& r, double wal
   y << YAML::Key << "outputs" << YAML::Value << YAML::BeginMap;
   for (size_t o = 0; o < r.output_columns.size(); ++o) {
     const auto col = r.outputs.col(static_cast<int>(o));
-    const auto stat = r.static_outputs.col(static_cast<int>(o));
     Eigen::Index imax = 0, imin = 0;
     const double mx = col.maxCoeff(&imax), mn = col.minCoeff(&imin);
-    // Static peak: the extreme of larger magnitude of the static history;
-    // the dynamic peak is the extreme of the same sign.
-    const double smax = stat.maxCoeff(), smin = stat.minCoeff();
-    const bool positive = std::abs(smax) >= std::abs(smin);
-    const double static_peak = positive ? smax : smin;
+    const OutputPeaks peaks = PeaksOf(r, static_cast<int>(o));
     y << YAML::Key << r.output_columns[o] << YAML::Value << YAML::BeginMap;
     y << YAML::Key << "max" << YAML::Value << mx << YAML::Key << "min" << YAML::Value << mn;
     y << YAML::Key << "time_of_max" << YAML::Value << r.time[imax];
     y << YAML::Key << "time_of_min" << YAML::Value << r.time[imin];
-    y << YAML::Key << "static_peak" << YAML::Value << static_peak;
-    y << YAML::Key << "dynamic_amplification" << YAML::Value
-      << (static_peak != 0 ? (positive ? mx : mn) / static_peak : 0.0);
+    y << YAML::Key << "static_peak" << YAML::Value << peaks.static_peak;
+    y << YAML::Key << "dynamic_amplification" << YAML::Value << peaks.amplification();
     y << YAML::EndMap;
   }
   y << YAML::EndMap;

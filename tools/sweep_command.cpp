@@ -96,10 +96,7 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
   const int threads = jobs > 0 ? jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   // Per run only what the tables need (peak and static peak per output), so
   // that memory stays flat however many runs there are.
-  struct RunPeaks {
-    std::vector<double> peak, static_peak;
-  };
-  std::vector<RunPeaks> results(total);
+  std::vector<std::vector<OutputPeaks>> results(total);
   std::vector<std::string> cols;
   std::atomic<size_t> next{0}, done{0};
   std::exception_ptr error;
@@ -121,14 +118,7 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
     for (size_t i = next++; i < total; i = next++) {
       try {
         const SimulationResult run = Simulate(configs[i], prepared.get());
-        RunPeaks& p = results[i];
-        for (Eigen::Index o = 0; o < run.outputs.cols(); ++o) {
-          const auto dyn = run.outputs.col(o), stat = run.static_outputs.col(o);
-          const double smax = stat.maxCoeff(), smin = stat.minCoeff();
-          const bool positive = std::abs(smax) >= std::abs(smin);  // the sign of the static peak decides
-          p.static_peak.push_back(positive ? smax : smin);
-          p.peak.push_back(positive ? dyn.maxCoeff() : dyn.minCoeff());
-        }
+        for (Eigen::Index o = 0; o < run.outputs.cols(); ++o) results[i].push_back(PeaksOf(run, static_cast<int>(o)));
         if (i == 0) cols = run.output_columns;
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -171,11 +161,10 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
     int k = 0;
     for (double v : values[r]) table(r, k++) = v;
     for (size_t o = 0; o < cols.size(); ++o) {
-      const double sp = results[r].static_peak[o], dp = results[r].peak[o];
-      table(r, k++) = dp;
-      table(r, k++) = sp;
-      table(r, k++) = sp != 0 ? dp / sp : 0.0;
-      daf[r][o] = sp != 0 ? dp / sp : 0.0;
+      const OutputPeaks& p = results[r][o];
+      table(r, k++) = p.peak;
+      table(r, k++) = p.static_peak;
+      table(r, k++) = daf[r][o] = p.amplification();
     }
   }
   files.write_csv("sweep.csv", header, table);

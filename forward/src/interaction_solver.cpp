@@ -51,6 +51,13 @@ double RayleighFrequency(const BridgeModel& model, const SparseSpdSolver& k_solv
 
 }  // namespace
 
+OutputPeaks PeaksOf(const SimulationResult& result, int o) {
+  const auto dyn = result.outputs.col(o), stat = result.static_outputs.col(o);
+  const double smax = stat.maxCoeff(), smin = stat.minCoeff();
+  const bool positive = std::abs(smax) >= std::abs(smin);
+  return {positive ? dyn.maxCoeff() : dyn.minCoeff(), positive ? smax : smin};
+}
+
 double SimulationEndTime(const Config& c) {
   double end = 0;
   for (const auto& v : c.vehicles)

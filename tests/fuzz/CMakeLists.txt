@@ -4,7 +4,8 @@
 # only these executables get the libFuzzer main.
 add_library(brvean_fuzz_config STATIC
   ${PROJECT_SOURCE_DIR}/tools/config/config_loader.cpp
-  ${PROJECT_SOURCE_DIR}/tools/csv_table.cpp)
+  ${PROJECT_SOURCE_DIR}/tools/csv_table.cpp
+  ${PROJECT_SOURCE_DIR}/tools/output_set.cpp)
 target_include_directories(brvean_fuzz_config PUBLIC ${PROJECT_SOURCE_DIR}/tools ${PROJECT_SOURCE_DIR}/inverse/include)
 target_link_libraries(brvean_fuzz_config PUBLIC brvean_forward yaml-cpp)
 

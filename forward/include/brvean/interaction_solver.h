@@ -76,6 +76,16 @@ std::shared_ptr<const PreparedBridge> PrepareBridge(const Config& config);
 // analysis.
 SimulationResult Simulate(const Config& config, const PreparedBridge* prepared = nullptr);
 
+// Peaks of output column `o` of a run: the static peak is the extreme of
+// larger magnitude of the static history, the dynamic peak the extreme of the
+// same sign of the dynamic one; their ratio is the dynamic amplification
+// (summary.yaml, sweep.csv).
+struct OutputPeaks {
+  double peak = 0.0, static_peak = 0.0;
+  double amplification() const { return static_peak != 0 ? peak / static_peak : 0.0; }
+};
+OutputPeaks PeaksOf(const SimulationResult& result, int o);
+
 // End time of a run: the last axle of the last vehicle leaves the span, then
 // `analysis.free_vibration` seconds.
 double SimulationEndTime(const Config& config);
