@@ -58,13 +58,13 @@ const std::string kCalibration = R"(calibration:
 )";
 
 const std::string kIdentification = R"(identification:
-  measured: {file: rec.csv, units: si, channels: [mid, g1]}
+  measured: {file: rec.csv, units: si, channels: [moment:mid, g1]}
   regularization: {order: 1, weight: gcv}
   rate_hz: 100
 )";
 
 // A record of 2 s at 100 Hz with the channels the configs above name.
-std::string Record(const std::string& header = "time,mid,g1") {
+std::string Record(const std::string& header = "time,moment:mid,g1") {
   std::string r = header + "\n";
   for (int k = 0; k <= 200; ++k)
     r += std::to_string(0.01 * k) + "," + std::to_string(1.0 + 0.01 * k) + "," + std::to_string(2.0 - 0.005 * k) + "\n";
@@ -214,6 +214,16 @@ std::vector<Case> Catalogue() {
                     "0.0150,1,1\n");
   k.push_back({"identify_time_not_uniform", "identify", {{"c.yaml", id}, {"rec.csv", nonuniform}}, "", "not uniform",
                "rec.csv"});
+  k.push_back({"identify_channel_ambiguous", "identify",
+               {{"c.yaml", Replace(id, "channels: [moment:mid, g1]", "channels: [mid, g1]")}, {"rec.csv", rec}}, "",
+               "'mid' names more than one output; write moment:mid or deflection:mid",
+               "identification.measured.channels[0]"});
+  k.push_back({"identify_discrepancy_without_noise", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
+               "--set identification.regularization.weight=discrepancy", "discrepancy needs the records' noise",
+               "identification.regularization.weight"});
+  k.push_back({"identify_unknown_scale", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
+               "--set identification.regularization.scale=dlc", "is not one of",
+               "identification.regularization.scale"});
   k.push_back({"identify_unknown_method", "identify", {{"c.yaml", id + "  method: kalman\n"}, {"rec.csv", rec}}, "",
                "is not one of", "identification.method"});
   k.push_back({"identify_estimate_unknown", "identify",
@@ -229,7 +239,7 @@ std::vector<Case> Catalogue() {
                "is not model, calibrate or an existing influence_lines.csv", "identification.influence_lines"});
   k.push_back({"identify_lines_wrong_extent", "identify",
                {{"c.yaml", id + "  method: moses\n  influence_lines: il.csv\n"}, {"rec.csv", rec},
-                {"il.csv", "x,mid,g1\n0,0,0\n5,1,1\n10,0,0\n"}},
+                {"il.csv", "x,moment:mid,g1\n0,0,0\n5,1,1\n10,0,0\n"}},
                "", "must run from 0 to the span", "il.csv"});
   // ---- spectrum of a time history
   auto Spec = [](const std::string& name, const std::string& csv, const std::string& expect,

@@ -222,10 +222,11 @@ TEST_F(CliTest, IdentifyFilesAndIllPosednessWarning) {
   ASSERT_EQ(Run("simulate " + truth_cfg + " -q -o " + (dir_ / "truth").string() +
                 " --set bridge.mesh.longitudinal=18").status, 0);
   std::string rec = Slurp(dir_ / "truth" / "response.csv");
-  rec.replace(0, rec.find('\n'), "time,front_x,mid,mid_d,g1");
+  // "mid" is both a section (moment) and a deflection: the channel is named by its column.
+  rec.replace(0, rec.find('\n'), "time,front_x,moment:mid,mid_d,g1");
   std::ofstream(dir_ / "rec.csv") << rec;
   const std::string id = R"(identification:
-  measured: {file: rec.csv, units: si, channels: [mid, g1]}
+  measured: {file: rec.csv, units: si, channels: [moment:mid, g1]}
   regularization: {order: 1, weight: gcv}
   rate_hz: 100
 )";
@@ -239,9 +240,9 @@ TEST_F(CliTest, IdentifyFilesAndIllPosednessWarning) {
   for (const char* key : {"static_axle_weights:", "gross_weight:", "weight:", "residual_norm:", "gcv:"})
     EXPECT_NE(y.find(key), std::string::npos) << key;
   const std::string fit = Slurp(out / "fit.csv");
-  EXPECT_EQ(fit.substr(0, fit.find('\n')), "time,measured:mid,simulated:mid,measured:g1,simulated:g1");
+  EXPECT_EQ(fit.substr(0, fit.find('\n')), "time,measured:moment:mid,simulated:moment:mid,measured:g1,simulated:g1");
   // One channel, two axles: a warning, still a result.
-  const std::string one = Write("one.yaml", kConfig + analysis + Replace(id, "channels: [mid, g1]", "channels: [mid]"));
+  const std::string one = Write("one.yaml", kConfig + analysis + Replace(id, "channels: [moment:mid, g1]", "channels: [moment:mid]"));
   const Result w = Run("identify " + one + " -o " + (dir_ / "w").string());
   EXPECT_EQ(w.status, 0) << w.err;
   EXPECT_NE(w.err.find("warning: fewer channels (1) than axles (2)"), std::string::npos) << w.err;

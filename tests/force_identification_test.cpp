@@ -129,67 +129,107 @@ std::pair<double, double> Rpe(const IdentificationResult& r, bool between_gauges
 }
 
 // The target is an RPE of each force <= 3% / 8% / 15% at 1% / 5% /
-// 10% noise. Measured here (GCV, first order): the 20 kN rear axle meets 8%
-// and 15% but not 3% (3.6%); the 5 kN front axle does not (18-26%), its error
-// concentrated where both axles are beyond the last gauge (x > 3L/4), where
-// the three moments see only the left reaction, i.e. one combination
-// f1 (L - x1) + f2 (L - x2); between the gauges it is 7/17/18%. Asserted:
-// what is met (gross weight within 2%, the rear axle overall at 5% and 10%
-// and between the gauges at all three levels), so a regression fails; the
-// front axle's numbers are printed and reported, not asserted.
+// 10% noise. The regulariser is scaled per axle by Moses' static weights
+// (IdentificationSpec::scale_by_weight): without it the 5 kN front axle was
+// 25.7 / 19.7 / 17.5% (one noise seed), with it (mean of four seeds, GCV):
+//   front 6.5 / 9.5 / 11.7%   rear 2.95 / 4.55 / 6.1%.
+// The front axle's dynamic part is 7.9% RMS of its static weight (10% at
+// 5 Hz, 5% at 20 Hz), so an identified constant would score 7.9%: at 5% and
+// 10% noise its oscillation is hardly resolved, at 1% noise the first-order
+// smoothing that the noise calls for removes the 20 Hz part (3.5% RMS) — the
+// noise-free error at the same weight is 6.1%. Asserted: what is met (the
+// rear axle at 5% and 10%, the front at 10%, the gross weight within 2%),
+// and, so that a regression fails, the front at 1% / 5% below 8% / 12% and
+// the rear at 1% below 3.5%. The numbers are printed for the note.
 TEST(ForceIdentification, BenchmarkRpeAtOneFiveTenPercentNoise) {
   const MeasuredRecord clean = BenchmarkRecord();
   const Config config = BenchmarkConfig();
   for (const auto& [noise, bound] : {std::pair{0.01, 3.0}, {0.05, 8.0}, {0.10, 15.0}}) {
-    MeasuredRecord rec = clean;
-    AddRecordNoise(&rec, noise, 42);
-    // Noise level per channel as the user would state it: E_p mean|y|.
-    for (int c = 0; c < 3; ++c) rec.noise.push_back(std::max(1e-9, noise * clean.values.col(c).cwiseAbs().mean()));
-    IdentificationSpec spec;
-    const IdentificationResult r = IdentifyForces(config, rec, spec);
-    const auto [e1, e2] = Rpe(r);
-    const auto [g1, g2] = Rpe(r, true);
-    std::printf("benchmark noise %2.0f%%: RPE axle 1 %.2f%%, axle 2 %.2f%% (between gauges %.2f%%, %.2f%%); "
-                "lambda %.3g (effective parameters %.0f of %d); gross %.1f N (true mean 25000)\n",
-                100 * noise, e1, e2, g1, g2, r.lambda, r.effective_parameters, r.unknowns, r.gross_weight);
-    EXPECT_NEAR(r.gross_weight / 25000, 1.0, 0.02) << noise;
-    if (noise > 0.02) {
-      EXPECT_LT(e2, bound) << noise;
+    double mean1 = 0, mean2 = 0, max1 = 0, max2 = 0;
+    const std::vector<unsigned> seeds = {42, 7, 1, 2};
+    for (unsigned seed : seeds) {
+      MeasuredRecord rec = clean;
+      AddRecordNoise(&rec, noise, seed);
+      // Noise level per channel as the user would state it: E_p mean|y|.
+      for (int c = 0; c < 3; ++c) rec.noise.push_back(noise * clean.values.col(c).cwiseAbs().mean());
+      const IdentificationResult r = IdentifyForces(config, rec, IdentificationSpec{});
+      const auto [e1, e2] = Rpe(r);
+      const auto [g1, g2] = Rpe(r, true);
+      std::printf("benchmark noise %2.0f%% seed %2u: RPE axle 1 %.2f%%, axle 2 %.2f%% (between gauges %.2f%%, "
+                  "%.2f%%); lambda %.3g (effective parameters %.0f of %d); gross %.1f N (true mean 25000)\n",
+                  100 * noise, seed, e1, e2, g1, g2, r.lambda, r.effective_parameters, r.unknowns, r.gross_weight);
+      EXPECT_NEAR(r.gross_weight / 25000, 1.0, 0.02) << noise;
+      mean1 += e1 / seeds.size();
+      mean2 += e2 / seeds.size();
+      max1 = std::max(max1, e1);
+      max2 = std::max(max2, e2);
     }
-    EXPECT_LT(g2, bound) << noise;
+    std::printf("benchmark noise %2.0f%%: RPE mean (max) of %zu seeds: axle 1 %.2f%% (%.2f%%), axle 2 %.2f%% "
+                "(%.2f%%); target %.0f%%\n", 100 * noise, seeds.size(), mean1, max1, mean2, max2, bound);
+    if (noise > 0.02) {
+      EXPECT_LT(mean2, bound) << noise;
+    } else {
+      EXPECT_LT(mean2, 3.5) << noise;
+    }
+    EXPECT_LT(mean1, noise < 0.02 ? 8.0 : noise < 0.07 ? 12.0 : bound) << noise;
   }
 }
 
-// GCV picks a weight within a decade of the weight that minimises the true
-// error (5% noise): measured 1.0 vs 1.0. The L-curve corner (maximum
-// curvature, Hansen) is printed and asserted only to lie within two decades:
-// on this problem the curve is nearly straight (the residual changes 0.17
-// decades while the solution norm changes 3), its only bend is where the
-// residual starts to grow, and the corner lands at 25 (1.4 decades high, an
-// over-smoothed solution); the earlier chord-distance rule gave 4e-4.
-TEST(ForceIdentification, GcvAndLcurveNearErrorOptimalWeight) {
-  MeasuredRecord rec = BenchmarkRecord();
-  const MeasuredRecord clean = rec;
-  AddRecordNoise(&rec, 0.05, 7);
-  for (int c = 0; c < 3; ++c) rec.noise.push_back(0.05 * clean.values.col(c).cwiseAbs().mean());
+// The force error of the whole identification, both axles stacked (the
+// 20 kN axle dominates it, as it dominates the records).
+double TotalRpe(const IdentificationResult& r) {
+  std::vector<double> id, truth;
+  for (size_t k = 0; k < r.time.size(); ++k)
+    for (int a = 0; a < 2; ++a)
+      if (!std::isnan(r.forces(k, a))) {
+        id.push_back(r.forces(k, a));
+        truth.push_back(a == 0 ? F1(r.time[k]) : F2(r.time[k]));
+      }
+  return RelativePercentageError(Eigen::Map<Vector>(id.data(), id.size()),
+                                 Eigen::Map<Vector>(truth.data(), truth.size()));
+}
+
+// GCV and the discrepancy principle pick weights within a decade of the
+// weight that minimises the true force error (scanned every quarter decade
+// from 0.1 to 3e3), at 1, 5 and 10% noise and two noise seeds; measured
+// (log10 of the weights): error-optimal -0.1..2.3, GCV within 0.8 decades,
+// discrepancy within 0.8. The error is flat near its minimum (within 10% of
+// it over 1-2 decades), so "within a decade" is what the data can tell.
+// The L-curve corner (maximum curvature, Hansen) is printed and asserted only
+// at 1% and 5% noise, within two decades: on this problem the curve has no
+// horizontal branch (first-order L: the seminorm falls towards zero as the
+// forces become constant), at 10% noise its largest curvature sits where
+// the residual is still at its floor and it picks ~1e-5, useless. Users are
+// pointed to GCV (the default) or the discrepancy principle in the docs.
+TEST(ForceIdentification, GcvDiscrepancyAndLcurveNearErrorOptimalWeight) {
+  const MeasuredRecord clean = BenchmarkRecord();
   const Config config = BenchmarkConfig();
-  IdentificationSpec spec;
-  const double gcv = IdentifyForces(config, rec, spec).lambda;
-  spec.rule = WeightRule::kLcurve;
-  const double lcurve = IdentifyForces(config, rec, spec).lambda;
-  double best = 0, best_error = 1e30;
-  spec.rule = WeightRule::kGiven;
-  for (double e = -12; e <= 0; e += 0.25) {
-    spec.weight = std::pow(10.0, e);
-    const auto [e1, e2] = Rpe(IdentifyForces(config, rec, spec));
-    if (e1 + e2 < best_error) {
-      best_error = e1 + e2;
-      best = spec.weight;
+  for (unsigned seed : {7u, 2u})
+    for (double noise : {0.01, 0.05, 0.10}) {
+      MeasuredRecord rec = clean;
+      AddRecordNoise(&rec, noise, seed);
+      for (int c = 0; c < 3; ++c) rec.noise.push_back(noise * clean.values.col(c).cwiseAbs().mean());
+      IdentificationSpec spec;
+      const double gcv = IdentifyForces(config, rec, spec).lambda;
+      spec.rule = WeightRule::kDiscrepancy;
+      const double discrepancy = IdentifyForces(config, rec, spec).lambda;
+      spec.rule = WeightRule::kLcurve;
+      const double lcurve = IdentifyForces(config, rec, spec).lambda;
+      double best = 0, best_error = 1e30;
+      spec.rule = WeightRule::kGiven;
+      for (double e = -1; e <= 3.5; e += 0.25) {
+        spec.weight = std::pow(10.0, e);
+        const double err = TotalRpe(IdentifyForces(config, rec, spec));
+        if (err < best_error) best_error = err, best = spec.weight;
+      }
+      std::printf("noise %2.0f%% seed %u: weights error-optimal %.3g (RPE %.2f%%), GCV %.3g, discrepancy %.3g, "
+                  "L-curve %.3g\n", 100 * noise, seed, best, best_error, gcv, discrepancy, lcurve);
+      EXPECT_LT(std::abs(std::log10(gcv / best)), 1.0) << noise << " " << seed;
+      EXPECT_LT(std::abs(std::log10(discrepancy / best)), 1.0) << noise << " " << seed;
+      if (noise < 0.07) {
+        EXPECT_LT(std::abs(std::log10(lcurve / best)), 2.0) << noise << " " << seed;
+      }
     }
-  }
-  std::printf("weights: error-optimal %.3g, GCV %.3g, L-curve %.3g\n", best, gcv, lcurve);
-  EXPECT_LT(std::abs(std::log10(gcv / best)), 1.0);
-  EXPECT_LT(std::abs(std::log10(lcurve / best)), 2.0);
 }
 
 }  // namespace

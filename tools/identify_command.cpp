@@ -11,6 +11,17 @@
 #include "output_set.h"
 
 namespace brvean {
+namespace {
+const char* RuleName(WeightRule rule) {
+  switch (rule) {
+    case WeightRule::kGcv: return "gcv";
+    case WeightRule::kLcurve: return "lcurve";
+    case WeightRule::kDiscrepancy: return "discrepancy";
+    case WeightRule::kGiven: break;
+  }
+  return "given";
+}
+}  // namespace
 
 int RunIdentify(const CommonOptions& common) {
   ConfigDocument doc = LoadConfigDocument(common.config);
@@ -98,9 +109,11 @@ int RunIdentify(const CommonOptions& common) {
   }
   if (!moses) y << YAML::Key << "regularization" << YAML::Value << YAML::BeginMap << YAML::Key << "order" << YAML::Value
     << setup.spec.order << YAML::Key << "rule" << YAML::Value
-    << (setup.spec.rule == WeightRule::kGcv ? "gcv" : setup.spec.rule == WeightRule::kLcurve ? "lcurve" : "given")
+    << RuleName(setup.spec.rule)
     << YAML::Key << "weight" << YAML::Value << r.lambda << YAML::Key << "weight_note" << YAML::Value
-    << "relative to trace(A^T W^2 A) / trace(L^T L)" << YAML::EndMap;
+    << "relative to trace(A^T W^2 A) / trace(L^T L)" << YAML::Key << "scale" << YAML::Value
+    << (setup.spec.scale_by_weight ? "static_weights" : "none") << YAML::Key << "axle_scale" << YAML::Value
+    << YAML::Flow << r.regularization_scale << YAML::EndMap;
   if (moses)
     y << YAML::Key << "influence_lines" << YAML::Value
       << (calibrate_il ? std::string("calibrated from this record with the configured axle loads (influence_lines.csv)")
@@ -128,7 +141,7 @@ int RunIdentify(const CommonOptions& common) {
   if (!common.quiet) {
     std::printf("identify (%s): %d unknowns, %d equations, weight %.3g (%s), %.2f s\n", setup.method.c_str(),
                 r.unknowns, r.equations, r.lambda,
-                moses ? "none" : setup.spec.rule == WeightRule::kGcv ? "GCV" : setup.spec.rule == WeightRule::kLcurve ? "L-curve" : "given",
+                moses ? "none" : RuleName(setup.spec.rule),
                 r.seconds);
     for (size_t a = 0; a < r.axle_columns.size(); ++a)
       std::printf("  %-12s static weight %.1f N (%.1f kg)\n", r.axle_columns[a].c_str(), r.static_weights[a],

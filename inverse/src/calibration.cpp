@@ -20,10 +20,8 @@ namespace brvean {
 namespace {
 
 int ChannelColumn(const SimulationResult& run, const std::string& channel) {
-  for (size_t c = 0; c < run.output_columns.size(); ++c) {
-    const std::string& col = run.output_columns[c];
-    if (col.substr(col.find(':') + 1) == channel) return static_cast<int>(c);
-  }
+  for (size_t c = 0; c < run.output_columns.size(); ++c)
+    if (OutputColumnMatches(run.output_columns[c], channel)) return static_cast<int>(c);
   return -1;
 }
 

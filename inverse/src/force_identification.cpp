@@ -50,7 +50,7 @@ std::vector<const ResponseFunctional*> ChannelFunctionals(const PreparedBridge& 
   for (const auto& ch : record.channels) {
     const CompiledOutput* found = nullptr;
     for (const auto& o : prepared.outputs)
-      if (o.column.substr(o.column.find(':') + 1) == ch) found = &o;
+      if (!found && OutputColumnMatches(o.column, ch)) found = &o;
     if (!found) throw InputError(record.file + ": channel '" + ch + "' is not an output of the config");
     rows.push_back(&found->functional);
   }
@@ -263,6 +263,24 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
       }
     }
   }
+  // Per-axle scale of the regulariser: the static weights of Moses' fit
+  // relative to their mean (floored at 5% of the mean so that an axle the
+  // static fit sees as empty keeps some freedom).
+  res.regularization_scale.assign(axles.size(), 1.0);
+  if (spec.rule == WeightRule::kDiscrepancy && record.noise.empty())
+    throw InputError(config.source_file +
+                     ": identification.regularization.weight: discrepancy needs the records' noise "
+                     "(identification.measured.noise)");
+  if (spec.scale_by_weight && axles.size() > 1) {
+    const IdentificationResult moses = IdentifyStaticWeights(config, record);
+    double mean = 0;
+    for (double w : moses.static_weights) mean += std::abs(w) / moses.static_weights.size();
+    if (mean > 0)
+      for (size_t a = 0; a < axles.size(); ++a)
+        res.regularization_scale[a] = std::max(0.05, std::abs(moses.static_weights[a]) / mean);
+  }
+
+
   Vector y(neq), wvec(neq);
   for (int k = 0; k < nt; ++k)
     for (int c = 0; c < nc; ++c) {
@@ -276,17 +294,19 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
 
   // L^T L of the chosen order, block-diagonal over axles.
   Matrix ltl = Matrix::Zero(unknowns, unknowns);
-  for (const Axle& ax : axles) {
+  for (size_t a = 0; a < axles.size(); ++a) {
+    const Axle& ax = axles[a];
     const int len = ax.last - ax.first + 1, o = ax.column;
+    const double s2 = 1.0 / (res.regularization_scale[a] * res.regularization_scale[a]);
     if (spec.order == 0) {
-      ltl.block(o, o, len, len).diagonal().array() += 1.0;
+      ltl.block(o, o, len, len).diagonal().array() += s2;
     } else {
       const int rows_l = len - spec.order;
       for (int r = 0; r < rows_l; ++r) {
         Vector stencil = spec.order == 1 ? Vector((Vector(2) << -1, 1).finished())
                                          : Vector((Vector(3) << 1, -2, 1).finished());
         for (int p = 0; p < stencil.size(); ++p)
-          for (int q = 0; q < stencil.size(); ++q) ltl(o + r + p, o + r + q) += stencil(p) * stencil(q);
+          for (int q = 0; q < stencil.size(); ++q) ltl(o + r + p, o + r + q) += s2 * stencil(p) * stencil(q);
       }
     }
   }
@@ -304,7 +324,7 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
     return std::max(0.0, wy2 - (cvec.array().square() * (lam.array() + 2 * l) / (lam.array() + l).square()).sum());
   };
   auto solution2 = [&](double l) { return (cvec.array().square() / (lam.array() + l).square()).sum(); };
-  for (int i = 0; i <= 160; ++i) {
+  for (int i = 0; i <= 200; ++i) {
     const double l = scale * std::pow(10.0, -14.0 + 0.1 * i);
     const double trace_h = (lam.array() / (lam.array() + l)).sum();
     res.lambdas.push_back(l / scale);
@@ -318,6 +338,28 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   } else if (spec.rule == WeightRule::kGcv) {
     pick = static_cast<int>(std::min_element(res.gcv.begin(), res.gcv.end()) - res.gcv.begin());
     res.lambda = res.lambdas[pick];
+  } else if (spec.rule == WeightRule::kDiscrepancy) {
+    // Morozov's discrepancy principle: the weight whose residual equals the
+    // stated noise, ||W (A f - y)||^2 = number of equations (W = 1/sigma per
+    // sample). The residual grows monotonically with lambda: bisection on
+    // log lambda over the grid's range.
+    double lo = -14.0, hi = 6.0;
+    if (residual2(scale * std::pow(10.0, hi)) < neq) {
+      res.lambda = std::pow(10.0, hi);
+      res.warning = "discrepancy principle: even the strongest regularisation fits the records better than "
+                    "the stated noise (is measured.noise too large?); used the largest weight";
+    } else if (residual2(scale * std::pow(10.0, lo)) > neq) {
+      pick = static_cast<int>(std::min_element(res.gcv.begin(), res.gcv.end()) - res.gcv.begin());
+      res.lambda = res.lambdas[pick];
+      res.warning = "discrepancy principle: no weight fits the records to the stated noise (model error, or "
+                    "measured.noise too small); used the GCV weight";
+    } else {
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (residual2(scale * std::pow(10.0, mid)) < neq ? lo : hi) = mid;
+      }
+      res.lambda = std::pow(10.0, 0.5 * (lo + hi));
+    }
   } else {
     // L-curve corner (Hansen): the point of maximum curvature of
     // (log rho, log eta) as functions of log lambda, both analytic here, on a
@@ -326,7 +368,7 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
     // the solution norm above 1.001 x its floor (first/second-order L leave
     // constants/lines unpenalised, so eta tends to a floor for large lambda).
     const double fine = 0.02;
-    const int nf = static_cast<int>(16.0 / fine);
+    const int nf = static_cast<int>(20.0 / fine);
     std::vector<double> x(nf + 1), y(nf + 1), lg(nf + 1);
     for (int k = 0; k <= nf; ++k) {
       lg[k] = -14.0 + fine * k;

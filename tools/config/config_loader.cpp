@@ -825,18 +825,28 @@ MeasuredRecord ParseMeasured(const Context& ctx, const MapReader& meas, const Co
   const std::string units = meas.choice("units", {"strain", "microstrain", "si"}, "si");
   const YAML::Node chn = meas.require("channels");
   if (!chn.IsSequence() || chn.size() == 0) meas.fail("channels", "expected a list of output names");
-  std::vector<std::string> names, channels;
-  for (const auto& s : base.outputs.sections) names.push_back(s.name);
-  for (const auto& s : base.outputs.deflections) names.push_back(s.name);
-  for (const auto& s : base.outputs.gauges) names.push_back(s.name);
+  // A channel is an output's name, or its response.csv column
+  // (moment:<name>, deflection:<name>, strain:<name>) when a section and a
+  // deflection share a name.
+  std::vector<std::string> names, columns, channels;
+  for (const auto& s : base.outputs.sections) names.push_back(s.name), columns.push_back("moment:" + s.name);
+  for (const auto& s : base.outputs.deflections) names.push_back(s.name), columns.push_back("deflection:" + s.name);
+  for (const auto& s : base.outputs.gauges) names.push_back(s.name), columns.push_back("strain:" + s.name);
   for (size_t k = 0; k < chn.size(); ++k) {
     const std::string where = meas.path("channels") + "[" + std::to_string(k) + "]";
     const std::string ch = ToString(ctx, chn[k], where);
-    if (std::find(names.begin(), names.end(), ch) == names.end()) {
+    const long by_name = std::count(names.begin(), names.end(), ch);
+    if (by_name == 0 && std::find(columns.begin(), columns.end(), ch) == columns.end()) {
       std::string what = "'" + ch + "' is not an output of this config (outputs: sections, deflections, gauges)";
       const std::string guess = ClosestMatch(ch, names);
       if (!guess.empty()) what += " (did you mean '" + guess + "'?)";
       Fail(ctx, chn[k], where, what);
+    }
+    if (by_name > 1) {
+      std::string which;
+      for (size_t n = 0; n < names.size(); ++n)
+        if (names[n] == ch) which += (which.empty() ? "" : " or ") + columns[n];
+      Fail(ctx, chn[k], where, "'" + ch + "' names more than one output; write " + which);
     }
     channels.push_back(ch);
   }
@@ -1035,17 +1045,23 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
   setup.record = ParseMeasured(ctx, id.map("measured", {"file", "units", "channels", "noise"}), doc, setup.config, &units);
   setup.method = id.choice("method", {"tikhonov", "moses"}, "tikhonov");
   if (id.has("regularization")) {
-    const MapReader r = id.map("regularization", {"order", "weight"});
+    const MapReader r = id.map("regularization", {"order", "weight", "scale"});
     setup.spec.order = r.integer("order", 0, 2, 1);
     if (r.has("weight")) {
       const YAML::Node w = r.get("weight");
-      if (w.IsScalar() && (w.Scalar() == "gcv" || w.Scalar() == "lcurve")) {
-        setup.spec.rule = w.Scalar() == "gcv" ? WeightRule::kGcv : WeightRule::kLcurve;
+      if (w.IsScalar() && (w.Scalar() == "gcv" || w.Scalar() == "lcurve" || w.Scalar() == "discrepancy")) {
+        setup.spec.rule = w.Scalar() == "gcv"      ? WeightRule::kGcv
+                          : w.Scalar() == "lcurve" ? WeightRule::kLcurve
+                                                   : WeightRule::kDiscrepancy;
+        if (setup.spec.rule == WeightRule::kDiscrepancy && setup.record.noise.empty())
+          r.fail("weight", "discrepancy needs the records' noise (identification.measured.noise)");
       } else {
         setup.spec.rule = WeightRule::kGiven;
-        setup.spec.weight = r.number("weight", Positive("gcv, lcurve or a positive number (relative weight)"));
+        setup.spec.weight =
+            r.number("weight", Positive("gcv, lcurve, discrepancy or a positive number (relative weight)"));
       }
     }
+    setup.spec.scale_by_weight = r.choice("scale", {"static_weights", "none"}, "static_weights") == "static_weights";
   }
   setup.spec.rate_hz = id.number("rate_hz", Between(1, 1e5, "Hz"), 200.0);
   if (id.has("estimate")) {

@@ -41,11 +41,17 @@ struct PriorResidual {
 struct MeasuredRecord {
   std::string file;
   std::vector<double> time;
-  std::vector<std::string> channels;  // output names (gauges, sections, deflections)
+  std::vector<std::string> channels;  // output names, or output columns (moment:<name>, ...)
   Matrix values;                      // samples x channels, SI
   std::vector<double> noise;          // per channel std dev (SI); empty: 1% of channel RMS
   std::vector<int> lines;             // file line of each sample, for messages (may be empty)
 };
+
+// Whether the output column `column` (kind:name, as in response.csv) is the
+// record channel `channel` (the name, or the whole column).
+inline bool OutputColumnMatches(const std::string& column, const std::string& channel) {
+  return column == channel || column.compare(column.find(':') + 1, std::string::npos, channel) == 0;
+}
 
 enum class LossType { kNone, kHuber, kCauchy, kSoftL1 };
 

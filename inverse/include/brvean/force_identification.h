@@ -5,10 +5,13 @@
 // (the same modes, damping and static correction `simulate` uses), one
 // column per axle and force sample (a unit pulse at the axle's position at
 // that sample, propagated by the modal Newmark recursion). The forces solve
-//   min || W (A f - y) ||^2 + lambda || L f ||^2
-// with L the zeroth, first or second difference of each axle's history, for
-// all axles at once. lambda is given, or chosen by generalised cross
-// validation (GCV) or the L-curve corner, from one generalised eigen
+//   min || W (A f - y) ||^2 + lambda sum_i || L f_i ||^2 / s_i^2
+// with L the zeroth, first or second difference of axle i's history and s_i
+// the axle's static weight relative to the mean (from Moses' fit; 1 with
+// `scale_by_weight` off), for all axles at once. lambda is given, or chosen
+// by generalised cross
+// validation (GCV), the L-curve corner or Morozov's discrepancy principle
+// (the residual equals the stated noise), from one generalised eigen
 // decomposition of (A^T W^2 A, L^T L) that gives every lambda in closed form.
 // Records are resampled (block means) to the identification rate, so records
 // of tens of thousands of samples give systems of a few thousand unknowns.
@@ -23,13 +26,20 @@
 
 namespace brvean {
 
-enum class WeightRule { kGiven, kGcv, kLcurve };
+enum class WeightRule { kGiven, kGcv, kLcurve, kDiscrepancy };
 
 struct IdentificationSpec {
   int order = 1;  // 0, 1, 2
   WeightRule rule = WeightRule::kGcv;
   double weight = 0.0;    // lambda when rule == kGiven (relative to trace(A^T W^2 A)/n)
   double rate_hz = 200;   // identification rate; the record is block-averaged to it
+  // Scale each axle's regularisation by its static weight: penalise
+  // || L f_i ||^2 / (W_i / W_mean)^2, W_i from Moses' influence-line fit of
+  // the same record. The prior this encodes: an axle's dynamic force is in
+  // proportion to its static weight (a dynamic load coefficient shared by
+  // the axles), instead of the same absolute roughness for a 5 kN and a
+  // 20 kN axle.
+  bool scale_by_weight = true;
 };
 
 struct IdentificationResult {
@@ -48,6 +58,7 @@ struct IdentificationResult {
   int unknowns = 0, equations = 0;
   double effective_parameters = 0.0;  // trace of the influence matrix (tikhonov)
   double condition_number = 0.0;      // of the weighted influence-line matrix (moses)
+  std::vector<double> regularization_scale;  // per axle, W_i / W_mean (1 when not scaled)
   double seconds = 0.0;
   std::string warning;                 // e.g. fewer channels than axles
 };
