@@ -227,7 +227,7 @@ TEST_F(CliTest, IdentifyFilesAndIllPosednessWarning) {
   std::ofstream(dir_ / "rec.csv") << rec;
   const std::string id = R"(identification:
   measured: {file: rec.csv, units: si, channels: [moment:mid, g1]}
-  regularization: {order: 1, weight: gcv}
+  regularization: {order: 1, weight: 1.0}
   rate_hz: 100
 )";
   const std::string cfg = Write("id.yaml", kConfig + analysis + id);
@@ -247,6 +247,13 @@ TEST_F(CliTest, IdentifyFilesAndIllPosednessWarning) {
   EXPECT_EQ(w.status, 0) << w.err;
   EXPECT_NE(w.err.find("warning: fewer channels (1) than axles (2)"), std::string::npos) << w.err;
   EXPECT_EQ(y.find("warning:"), std::string::npos) << "the well-posed case warns of nothing: " << y;
+  // GCV on this noise-free record from another mesh under-smooths (the misfit
+  // is model error, not white noise): measured 1.6e-7, gross 23.5 t against
+  // Moses' 13.0 t (truth 13.0 t); the gross-weight check says so.
+  const Result gcv = Run("identify " + cfg + " -o " + (dir_ / "g").string() +
+                         " --set identification.regularization.weight=gcv");
+  EXPECT_EQ(gcv.status, 0) << gcv.err;
+  EXPECT_NE(gcv.err.find("differs from the static influence-line fit's"), std::string::npos) << gcv.err;
   // A weight so large that the records determine few force values.
   const Result heavy = Run("identify " + cfg + " -o " + (dir_ / "h").string() +
                            " --set identification.regularization.weight=1e4");

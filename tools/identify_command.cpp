@@ -123,6 +123,7 @@ int RunIdentify(const CommonOptions& common) {
   y << YAML::Key << "solution_norm" << YAML::Value << r.solution_norm;
   y << YAML::Key << "unknowns" << YAML::Value << r.unknowns << YAML::Key << "equations" << YAML::Value << r.equations;
   if (!moses) y << YAML::Key << "effective_parameters" << YAML::Value << r.effective_parameters;
+  if (!moses) y << YAML::Key << "static_fit_gross_weight" << YAML::Value << r.static_check_gross;
   if (moses) y << YAML::Key << "condition_number" << YAML::Value << r.condition_number;
   if (!moses) y << YAML::Key << "rate_hz" << YAML::Value << setup.spec.rate_hz;
   if (!r.warning.empty()) y << YAML::Key << "warning" << YAML::Value << r.warning;

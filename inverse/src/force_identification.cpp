@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "brvean/errors.h"
@@ -271,15 +272,17 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
     throw InputError(config.source_file +
                      ": identification.regularization.weight: discrepancy needs the records' noise "
                      "(identification.measured.noise)");
+  // Moses' static fit of the same record: the scales, and a check on the
+  // gross weight below.
+  const IdentificationResult moses = IdentifyStaticWeights(config, record);
+  res.static_check_gross = moses.gross_weight;
   if (spec.scale_by_weight && axles.size() > 1) {
-    const IdentificationResult moses = IdentifyStaticWeights(config, record);
     double mean = 0;
     for (double w : moses.static_weights) mean += std::abs(w) / moses.static_weights.size();
     if (mean > 0)
       for (size_t a = 0; a < axles.size(); ++a)
         res.regularization_scale[a] = std::max(0.05, std::abs(moses.static_weights[a]) / mean);
   }
-
 
   Vector y(neq), wvec(neq);
   for (int k = 0; k < nt; ++k)
@@ -416,6 +419,22 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
     }
     res.static_weights.push_back(sum / (ax.last - ax.first + 1));
     res.gross_weight += res.static_weights.back();
+  }
+  // The gross weight of a time-domain identification should agree with the
+  // static fit's (which has two orders fewer unknowns): far apart, the weight
+  // chosen is too small and the forces follow model error or noise (seen
+  // with GCV on a noise-free record from another mesh, where the misfit is
+  // correlated model error, not white noise).
+  if (std::abs(moses.gross_weight) > 0 &&
+      std::abs(res.gross_weight - moses.gross_weight) > 0.1 * std::abs(moses.gross_weight)) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "the gross weight (%.6g N) differs from the static influence-line fit's (%.6g N) by %.0f%%: the "
+                  "regularisation weight is probably too small (state measured.noise and use weight: discrepancy, "
+                  "or give a larger weight)",
+                  res.gross_weight, moses.gross_weight,
+                  100 * std::abs(res.gross_weight - moses.gross_weight) / std::abs(moses.gross_weight));
+    res.warning = res.warning.empty() ? std::string(buf) : res.warning + "; " + buf;
   }
   const Vector fit = a_mat * f;
   res.fit.resize(nt, nc);

@@ -59,6 +59,8 @@ struct IdentificationResult {
   double effective_parameters = 0.0;  // trace of the influence matrix (tikhonov)
   double condition_number = 0.0;      // of the weighted influence-line matrix (moses)
   std::vector<double> regularization_scale;  // per axle, W_i / W_mean (1 when not scaled)
+  double static_check_gross = 0.0;     // tikhonov: Moses' gross weight of the same record (N); a
+                                       // warning when the identified gross differs by > 10%
   double seconds = 0.0;
   std::string warning;                 // e.g. fewer channels than axles
 };
