@@ -122,7 +122,8 @@ TEST(Calibration, UnobservableParameterIsReportedPoorlyDetermined) {
 // deck with a 0.5 ms step and the config's PSD road (seed 1), 2% noise; the
 // fit runs the calibration config's 56 x 20 modal model from a flat road. The
 // vehicle is the control vehicle without interleaf friction (with it, Test 3,
-// the fit does not yet converge; docs/calibration.md). Reference for "at the
+// 60 knots cannot represent the road that drives the record; see
+// FrictionVehicleNeedsProfileKnotsAtADecimetre below). Reference for "at the
 // noise level": the fit model driven by the TRUE road against the same noisy
 // record (1.22-1.39%: noise 1.2% of RMS plus the two meshes' difference).
 // Measured: fitted RMS error 1.33-1.52%, 1.08-1.12 x the reference; we require
@@ -193,6 +194,85 @@ TEST(Calibration, RoughnessProfileFitReachesTheNoiseLevel) {
   std::printf("profile fit: %zu knots under the span, correlation with the true profile %.3f; %d iterations, "
               "%d forward runs, %.1f s\n", fitted.size(), correlation, r.iterations, r.evaluations, r.wall_seconds);
   EXPECT_GT(correlation, 0.75);
+}
+
+}  // namespace
+}  // namespace brvean
+namespace brvean {
+namespace {
+
+// Why a friction vehicle needs a fine profile basis: the record is driven by
+// roughness wavelengths down to the PSD band's 0.25 m, and with interleaf
+// friction the short ones decide when the suspension breaks loose. Measured
+// with the knots placed ON the true road (no fit; point values, cubic
+// Hermite), Test 3 vehicle, record 42 x 15 full FE, model 56 x 20 modal,
+// mean strain RMS error over the seven channels against the record (true
+// road in the model: 1.29%):
+//   knots   60 (0.91 m): 9.20%   120: 7.19%   240: 3.37%   480 (0.11 m): 1.39%
+// and without friction 3.19 / 2.46 / 1.78 / 1.73% (1.27%). So no 60-knot
+// profile can reproduce a friction vehicle's record (the fit from the true
+// knots stalls at 2.5-3.2%); 480 knots can. Asserted: 60 knots > 3 x the
+// true-road error, 480 knots < 1.2 x, with friction.
+TEST(Calibration, FrictionVehicleNeedsProfileKnotsAtADecimetre) {
+  double error[2] = {0, 0}, reference = 0;
+  const int knot_counts[2] = {60, 480};
+  for (int n = 0; n < 2; ++n) {
+    const int knots = knot_counts[n];
+    ConfigDocument doc =
+        LoadConfigDocument(std::string(BRVEAN_SOURCE_DIR) + "/configs/ma_tau_wai_calibrate.yaml");
+    for (const std::string& set :
+         {std::string("vehicles[0].tire_stiffness=2.6e6"), std::string("vehicles[0].unsprung_mass=700"),
+          std::string("bridge.girders.torsion_ratio=0.14"), std::string("bridge.girders.youngs_modulus=4.25e10"),
+          "calibration.parameters=[{path: road.roughness, fit: profile, knots: " + std::to_string(knots) + "}]"})
+      ApplyOverride(&doc, set);
+    const Config model_true_road = ParseConfig(doc);
+    ASSERT_GT(model_true_road.vehicles[0].interleaf_friction, 0.0);
+    Config truth = model_true_road;
+    truth.bridge.mesh_longitudinal = 42;
+    truth.bridge.mesh_transverse = 15;
+    truth.analysis.time_step = 0.0005;
+    truth.analysis.method = SolverMethod::kFull;
+    const std::vector<std::string> channels = {"ch1", "ch2", "ch3", "ch4", "ch5", "ch6", "ch7"};
+    static const MeasuredRecord record = MakeSyntheticRecord(Simulate(truth), channels, 500.0, 0.02, 5);
+    CalibrationSetup s = LoadCalibration(doc);
+    const double x0 = -truth.road.approach, x1 = truth.bridge.span + truth.vehicles[0].axle_spacing + 1.0;
+    const RoadProfile true_road(truth.road.roughness, x0, x1 + 10, std::min(5.0, truth.road.approach / 2));
+    std::vector<double> values(s.spec.parameters.size());
+    for (int k = 0; k < knots; ++k) values[k] = true_road.elevation(x0 + k * (x1 - x0) / (knots - 1));
+    const Matrix sim = SampleChannels(Simulate(s.factory(values)), record, 0.0);
+    const Matrix ref = n == 0 ? SampleChannels(Simulate(model_true_road), record, 0.0) : Matrix();
+    for (size_t c = 0; c < channels.size(); ++c) {
+      const double rms = std::sqrt(record.values.col(c).squaredNorm() / record.values.rows());
+      error[n] += 100 * std::sqrt((sim.col(c) - record.values.col(c)).squaredNorm() / record.values.rows()) / rms / 7;
+      if (n == 0)
+        reference += 100 * std::sqrt((ref.col(c) - record.values.col(c)).squaredNorm() / record.values.rows()) / rms / 7;
+    }
+    std::printf("friction vehicle, %d knots through the true road: strain RMS error %.2f%% (true road %.2f%%)\n",
+                knots, error[n], reference);
+  }
+  EXPECT_GT(error[0], 3 * reference);
+  EXPECT_LT(error[1], 1.2 * reference);
+}
+
+// calibrate warns about a coarse profile basis with a friction vehicle only:
+// the Ma Tau Wai profile runs from -20 m (the approach) to 1 m past where the
+// rear axle leaves the span, 53.6 m, so 60 knots are 0.91 m apart, 0.1 m
+// needs 537 knots and 0.2 m (the threshold) 269.
+TEST(Calibration, CoarseProfileKnotsWithFrictionAreWarned) {
+  auto warnings = [](const std::vector<std::string>& sets) {
+    ConfigDocument doc =
+        LoadConfigDocument(std::string(BRVEAN_SOURCE_DIR) + "/configs/ma_tau_wai_calibrate.yaml");
+    for (const auto& s : sets) ApplyOverride(&doc, s);
+    return LoadCalibration(doc).warnings;
+  };
+  const std::string coarse = "calibration.parameters=[{path: road.roughness, fit: profile, knots: 60}]";
+  const std::vector<std::string> w = warnings({coarse});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("knot spacing of 0.91 m"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("use about 537 knots"), std::string::npos) << w[0];
+  EXPECT_TRUE(warnings({coarse, "vehicles[0].interleaf_friction=0"}).empty());
+  EXPECT_TRUE(warnings({"calibration.parameters=[{path: road.roughness, fit: profile, knots: 300}]"}).empty());
+  EXPECT_TRUE(warnings({}).empty());
 }
 
 }  // namespace

@@ -19,6 +19,7 @@ int RunCalibrate(const CommonOptions& common) {
   for (const auto& o : common.overrides) ApplyOverride(&doc, o);
   CalibrationSetup setup = LoadCalibration(doc);
   setup.spec.quiet = common.quiet;
+  for (const auto& w : setup.warnings) std::fprintf(stderr, "brvean: warning: %s\n", w.c_str());
   OutputSet files(common.output_dir);
   const CalibrationResult r = Calibrate(setup.factory, setup.record, setup.spec);
   const CalibrationSpec& spec = setup.spec;
@@ -78,6 +79,7 @@ int RunCalibrate(const CommonOptions& common) {
       << YAML::Value << c.rms_error << YAML::Key << "rms_error_percent" << YAML::Value << c.rms_error_percent
       << YAML::Key << "peak_error_percent" << YAML::Value << c.peak_error_percent << YAML::EndMap;
   y << YAML::EndMap;
+  if (!setup.warnings.empty()) y << YAML::Key << "warnings" << YAML::Value << setup.warnings;
   y << YAML::Key << "wall_time_s" << YAML::Value << r.wall_seconds;
   y << YAML::EndMap;
   files.write_text("calibration.yaml", std::string(y.c_str()) + "\n");

@@ -19,6 +19,7 @@ struct CalibrationSetup {
   // Writes the document with `values` substituted, file paths made relative
   // to `output_dir`: a complete, runnable config (calibrated.yaml).
   std::function<std::string(const std::vector<double>&, const std::string&)> emit;
+  std::vector<std::string> warnings;  // printed by calibrate, written to calibration.yaml
 };
 
 // Throws InputError naming the file, line and key.

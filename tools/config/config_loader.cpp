@@ -927,6 +927,20 @@ CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
           rough["elevation"].push_back("0");
         }
         work.root["road"]["roughness"] = rough;
+        // With interleaf friction the record depends on wavelengths down to
+        // the roughness band's shortest (they decide when the suspension
+        // slips): knots through the TRUE road reproduce the Test 3 record to
+        // 9.2% RMS at 0.91 m spacing, 1.39% at 0.11 m (true road 1.29%;
+        // Calibration.FrictionVehicleNeedsProfileKnotsAtADecimetre).
+        bool friction = false;
+        for (const auto& v : base.vehicles) friction = friction || v.interleaf_friction > 0;
+        if (friction && spacing > 0.2) {
+          const int needed = static_cast<int>(std::ceil((x1 - x0) / 0.1)) + 1;
+          setup.warnings.push_back(p.path("knots") + ": a knot spacing of " + [&] { char b[32]; std::snprintf(b, sizeof b, "%.2f", spacing); return std::string(b); }() +
+                                   " m cannot represent the short roughness wavelengths that make an "
+                                   "interleaf-friction suspension slip; the fit will stall above the noise "
+                                   "level (use about " + std::to_string(needed) + " knots, 0.1 m)");
+        }
         const double sigma = std::sqrt(2 * M_PI * M_PI * a_r * spacing);
         const int first = static_cast<int>(spec.parameters.size());
         for (int i = 0; i < knots; ++i) {
