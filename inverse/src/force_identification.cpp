@@ -111,6 +111,10 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   IdentificationResult res;
   res.channels = record.channels;
   if (config.vehicles.empty()) throw InputError(config.source_file + ": vehicles: identify needs the axle positions");
+  if (spec.rule == WeightRule::kDiscrepancy && record.noise.empty())
+    throw InputError(config.source_file +
+                     ": identification.regularization.weight: discrepancy needs the records' noise "
+                     "(identification.measured.noise)");
   const auto prepared = PrepareBridge(config);
   const BridgeModel& model = *prepared->model;
   const NaturalModes& modes = prepared->modes;
@@ -264,16 +268,11 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
       }
     }
   }
-  // Per-axle scale of the regulariser: the static weights of Moses' fit
-  // relative to their mean (floored at 5% of the mean so that an axle the
-  // static fit sees as empty keeps some freedom).
+  // Per-axle scale of the regulariser: the static weights of Moses' fit of
+  // the same record relative to their mean (floored at 5% of the mean so
+  // that an axle the static fit sees as empty keeps some freedom); Moses'
+  // gross weight is also the check on the result below.
   res.regularization_scale.assign(axles.size(), 1.0);
-  if (spec.rule == WeightRule::kDiscrepancy && record.noise.empty())
-    throw InputError(config.source_file +
-                     ": identification.regularization.weight: discrepancy needs the records' noise "
-                     "(identification.measured.noise)");
-  // Moses' static fit of the same record: the scales, and a check on the
-  // gross weight below.
   const IdentificationResult moses = IdentifyStaticWeights(config, record);
   res.static_check_gross = moses.gross_weight;
   if (spec.scale_by_weight && axles.size() > 1) {
