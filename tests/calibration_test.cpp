@@ -2,6 +2,7 @@
 // full FE, 0.5 ms; the fit uses 56 x 20 modal, 1 ms), with and without noise.
 // True values: datasets/ma_tau_wai/truth.yaml.
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -97,7 +98,7 @@ TEST(Calibration, UnobservableParameterIsReportedPoorlyDetermined) {
                      {"vehicles[0].radius_of_gyration.roll", 0.898, 0.3, 2.0}};
   auto substituted = [doc, spec](const std::vector<double>& v) {
     ConfigDocument d = doc;
-    d.root = YAML::Clone(doc.root);
+    d.root.reset(YAML::Clone(doc.root));  // reset: operator= would make doc.root alias the clone
     for (size_t j = 0; j < v.size(); ++j) {
       char value[40];
       std::snprintf(value, sizeof value, "%.17g", v[j]);
@@ -252,6 +253,34 @@ TEST(Calibration, FrictionVehicleNeedsProfileKnotsAtADecimetre) {
   }
   EXPECT_GT(error[0], 3 * reference);
   EXPECT_LT(error[1], 1.2 * reference);
+}
+
+// The factory substitutes into a fresh copy of the tree on every call.
+// yaml-cpp's Node::operator= on a copied document rebinds the shared node to
+// the clone and merges the clone's node memory into the long-lived document,
+// so with `d.root = YAML::Clone(work.root)` every evaluation leaked a whole
+// tree: a 480-knot profile fit grew ~0.5 GB per iteration until the machine
+// (24 GB) killed it. Measured with glibc's in-use heap (mallinfo2) over 100
+// factory calls of a 480-knot profile document: before the fix +67.75 MB,
+// after it flat; asserted < 1 MB.
+TEST(Calibration, FactoryDoesNotAccumulateMemory) {
+  ConfigDocument doc =
+      LoadConfigDocument(std::string(BRVEAN_SOURCE_DIR) + "/configs/ma_tau_wai_calibrate.yaml");
+  ApplyOverride(&doc, "calibration.parameters=[{path: road.roughness, fit: profile, knots: 480}]");
+  const double before = NumericValueAt(doc, "vehicles[0].tire_stiffness");
+  const CalibrationSetup s = LoadCalibration(doc);
+  std::vector<double> values(s.spec.parameters.size(), 0.001);
+  s.factory(values);  // warm-up
+  const size_t start = mallinfo2().uordblks;
+  for (int k = 0; k < 100; ++k) {
+    values[k] = 0.002;
+    const Config c = s.factory(values);
+    ASSERT_EQ(c.road.roughness.profile_elevation.size(), 480u);
+  }
+  const double grown_mb = (static_cast<double>(mallinfo2().uordblks) - static_cast<double>(start)) / 1e6;
+  std::printf("factory: in-use heap after 100 calls %+.2f MB\n", grown_mb);
+  EXPECT_LT(grown_mb, 1.0);
+  EXPECT_EQ(NumericValueAt(doc, "vehicles[0].tire_stiffness"), before);
 }
 
 // calibrate warns about a coarse profile basis with a friction vehicle only:

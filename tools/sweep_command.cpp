@@ -76,7 +76,7 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
     size_t rest = r;
     std::vector<double> v(axes.size());
     ConfigDocument d = doc;
-    d.root = YAML::Clone(doc.root);
+    d.root.reset(YAML::Clone(doc.root));  // reset: operator= would make doc.root alias the clone
     for (size_t i = axes.size(); i-- > 0;) {  // last axis fastest
       v[i] = axes[i].values[rest % axes[i].values.size()];
       rest /= axes[i].values.size();

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <thread>
 
@@ -25,18 +26,19 @@ int ChannelColumn(const SimulationResult& run, const std::string& channel) {
   return -1;
 }
 
-// Runs `configs` through the forward model on `threads` threads; a config
-// whose `prepared` entry is set reuses that bridge preparation.
-std::vector<SimulationResult> RunAll(const std::vector<Config>& configs, int threads,
-                                     const std::vector<const PreparedBridge*>& prepared = {}) {
-  std::vector<SimulationResult> out(configs.size());
+// Runs `configs` through the forward model on `threads` threads and hands
+// each result to `use(i, run)` on the thread that made it (so a Jacobian of
+// hundreds of columns never holds hundreds of runs); a config whose
+// `prepared` entry is set reuses that bridge preparation.
+void ForEachRun(const std::vector<Config>& configs, int threads, const std::vector<const PreparedBridge*>& prepared,
+                const std::function<void(size_t, const SimulationResult&)>& use) {
   std::atomic<size_t> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
   auto worker = [&] {
     for (size_t i = next++; i < configs.size(); i = next++) {
       try {
-        out[i] = Simulate(configs[i], i < prepared.size() ? prepared[i] : nullptr);
+        use(i, Simulate(configs[i], i < prepared.size() ? prepared[i] : nullptr));
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
@@ -49,6 +51,12 @@ std::vector<SimulationResult> RunAll(const std::vector<Config>& configs, int thr
   worker();
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+}
+
+std::vector<SimulationResult> RunAll(const std::vector<Config>& configs, int threads,
+                                     const std::vector<const PreparedBridge*>& prepared = {}) {
+  std::vector<SimulationResult> out(configs.size());
+  ForEachRun(configs, threads, prepared, [&](size_t i, const SimulationResult& run) { out[i] = run; });
   return out;
 }
 
@@ -149,10 +157,12 @@ class Evaluator {
       steps.push_back(h);
       configs.push_back(config_of(xp.data()));
     }
-    const std::vector<SimulationResult> runs = RunAll(configs, threads_, prepared);
-    evaluations_ += static_cast<int>(runs.size());
     const double shift = shift_of(x_.data());
-    for (int j = 0; j < np_; ++j) jacobian_.col(j) = (residual_of(runs[j], shift) - residual_) / steps[j];
+    // Each column is formed on the thread that ran it (distinct columns: no race).
+    ForEachRun(configs, threads_, prepared, [&](size_t j, const SimulationResult& run) {
+      jacobian_.col(static_cast<int>(j)) = (residual_of(run, shift) - residual_) / steps[j];
+    });
+    evaluations_ += static_cast<int>(configs.size());
     if (spec_.fit_time_shift) {
       // d r / d shift from the simulated signal's slope (linear interpolation).
       const double dt = base_.time.size() > 1 ? base_.time[1] - base_.time[0] : 1.0;

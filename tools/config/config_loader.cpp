@@ -894,7 +894,7 @@ CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
   if (!plist.IsSequence()) cal.fail("parameters", "expected a list of {path, initial, bounds}");
   std::vector<std::string> paths;
   ConfigDocument work = doc;  // the document the factory edits (a roughness fit rewrites road.roughness)
-  work.root = YAML::Clone(doc.root);
+  work.root.reset(YAML::Clone(doc.root));  // reset, not =: yaml-cpp's operator= would make doc.root alias (and grow with) the clone
   for (size_t k = 0; k < plist.size(); ++k) {
     const std::string where = cal.path("parameters") + "[" + std::to_string(k) + "]";
     const MapReader p(ctx, plist[k], where, {"path", "initial", "bounds", "fit", "knots"});
@@ -1001,7 +1001,7 @@ CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
   // The factory: substitute, re-validate. Values at both bounds must be valid.
   auto substituted = [work, paths](const std::vector<double>& values) {
     ConfigDocument d = work;
-    d.root = YAML::Clone(work.root);
+    d.root.reset(YAML::Clone(work.root));  // reset, not =: see above (it grew 0.5 GB per iteration)
     for (size_t j = 0; j < paths.size(); ++j)
       ApplyOverride(&d, paths[j] + "=" + Number17(values[j]), "calibration.parameters");
     return d;
