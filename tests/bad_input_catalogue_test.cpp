@@ -224,6 +224,9 @@ std::vector<Case> Catalogue() {
   k.push_back({"identify_unknown_scale", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
                "--set identification.regularization.scale=dlc", "is not one of",
                "identification.regularization.scale"});
+  k.push_back({"identify_negative_correlation_time", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
+               "--set identification.regularization.correlation_time=-0.03", "s (0 = off)",
+               "identification.regularization.correlation_time"});
   k.push_back({"identify_unknown_method", "identify", {{"c.yaml", id + "  method: kalman\n"}, {"rec.csv", rec}}, "",
                "is not one of", "identification.method"});
   k.push_back({"identify_estimate_unknown", "identify",

@@ -130,22 +130,28 @@ std::pair<double, double> Rpe(const IdentificationResult& r, bool between_gauges
 
 // The target is an RPE of each force <= 3% / 8% / 15% at 1% / 5% /
 // 10% noise. The regulariser is scaled per axle by Moses' static weights
-// (IdentificationSpec::scale_by_weight): without it the 5 kN front axle was
-// 25.7 / 19.7 / 17.5% (one noise seed), with it (mean of four seeds, GCV):
-//   front 6.5 / 9.5 / 11.7%   rear 2.95 / 4.55 / 6.1%.
+// (IdentificationSpec::scale_by_weight; without it the 5 kN front axle was
+// 25.7 / 19.7 / 17.5%, one seed) and reverts to each axle's mean with a
+// correlation time of 0.03 s (IdentificationSpec::correlation_time). Mean
+// (max) of four noise seeds, GCV, measured:
+//   default      front 6.03 (6.32) / 8.42 (10.89) / 10.09 (15.28)%
+//                rear  2.86 (2.91) / 4.34 (4.51) / 5.61 (6.29)%
+//   tau = 0      front 6.43 (6.66) / 9.53 (11.97) / 11.70 (18.80)%
+//                rear  2.95 (3.27) / 4.56 (4.87) / 6.09 (7.05)%
 // The front axle's dynamic part is 7.9% RMS of its static weight (10% at
 // 5 Hz, 5% at 20 Hz), so an identified constant would score 7.9%: at 5% and
-// 10% noise its oscillation is hardly resolved, at 1% noise the first-order
-// smoothing that the noise calls for removes the 20 Hz part (3.5% RMS) — the
-// noise-free error at the same weight is 6.1%. Asserted: what is met (the
-// rear axle at 5% and 10%, the front at 10%, the gross weight within 2%),
-// and, so that a regression fails, the front at 1% / 5% below 8% / 12% and
-// the rear at 1% below 3.5%. The numbers are printed for the note.
+// 10% noise its oscillation is hardly resolved, at 1% noise the smoothing
+// that the noise calls for removes the 20 Hz part (3.5% RMS); with the best
+// weight in hindsight (scanned) it is still 5.1-5.8%. Asserted: what is met
+// (the rear axle at all three levels on the mean, the front at 10%, the gross
+// weight within 2%), the mean-reverting prior doing better than the random
+// walk for the front axle at every level, and, so that a regression fails,
+// the front at 1% / 5% below 7% / 10%. The numbers are printed for the note.
 TEST(ForceIdentification, BenchmarkRpeAtOneFiveTenPercentNoise) {
   const MeasuredRecord clean = BenchmarkRecord();
   const Config config = BenchmarkConfig();
   for (const auto& [noise, bound] : {std::pair{0.01, 3.0}, {0.05, 8.0}, {0.10, 15.0}}) {
-    double mean1 = 0, mean2 = 0, max1 = 0, max2 = 0;
+    double mean1 = 0, mean2 = 0, max1 = 0, max2 = 0, mean1_walk = 0;
     const std::vector<unsigned> seeds = {42, 7, 1, 2};
     for (unsigned seed : seeds) {
       MeasuredRecord rec = clean;
@@ -163,15 +169,16 @@ TEST(ForceIdentification, BenchmarkRpeAtOneFiveTenPercentNoise) {
       mean2 += e2 / seeds.size();
       max1 = std::max(max1, e1);
       max2 = std::max(max2, e2);
+      IdentificationSpec walk;
+      walk.correlation_time = 0;
+      mean1_walk += Rpe(IdentifyForces(config, rec, walk)).first / seeds.size();
     }
     std::printf("benchmark noise %2.0f%%: RPE mean (max) of %zu seeds: axle 1 %.2f%% (%.2f%%), axle 2 %.2f%% "
-                "(%.2f%%); target %.0f%%\n", 100 * noise, seeds.size(), mean1, max1, mean2, max2, bound);
-    if (noise > 0.02) {
-      EXPECT_LT(mean2, bound) << noise;
-    } else {
-      EXPECT_LT(mean2, 3.5) << noise;
-    }
-    EXPECT_LT(mean1, noise < 0.02 ? 8.0 : noise < 0.07 ? 12.0 : bound) << noise;
+                "(%.2f%%); target %.0f%%; axle 1 without mean reversion %.2f%%\n", 100 * noise, seeds.size(), mean1,
+                max1, mean2, max2, bound, mean1_walk);
+    EXPECT_LT(mean2, bound) << noise;
+    EXPECT_LT(mean1, noise < 0.02 ? 7.0 : noise < 0.07 ? 10.0 : bound) << noise;
+    EXPECT_LT(mean1, mean1_walk) << noise;
   }
 }
 
@@ -192,15 +199,17 @@ double TotalRpe(const IdentificationResult& r) {
 // GCV and the discrepancy principle pick weights within a decade of the
 // weight that minimises the true force error (scanned every quarter decade
 // from 0.1 to 3e3), at 1, 5 and 10% noise and two noise seeds; measured
-// (log10 of the weights): error-optimal -0.1..2.3, GCV within 0.8 decades,
-// discrepancy within 0.8. The error is flat near its minimum (within 10% of
-// it over 1-2 decades), so "within a decade" is what the data can tell.
-// The L-curve corner (maximum curvature, Hansen) is printed and asserted only
-// at 1% and 5% noise, within two decades: on this problem the curve has no
-// horizontal branch (first-order L: the seminorm falls towards zero as the
-// forces become constant), at 10% noise its largest curvature sits where
-// the residual is still at its floor and it picks ~1e-5, useless. Users are
-// pointed to GCV (the default) or the discrepancy principle in the docs.
+// (log10 of the weights): error-optimal 0..1.75, GCV within 0.35 decades,
+// discrepancy within 0.9 (it errs high). The error is flat near its minimum
+// (within 10% of it over 1-2 decades), so "within a decade" is what the data
+// can tell. The L-curve corner (maximum curvature, Hansen) is printed and
+// asserted only at 1% and 5% noise, within two decades (measured 0.4-1.3):
+// on this problem the curve is nearly vertical (the residual grows by a
+// factor 1.6 while the seminorm falls six decades) and has no horizontal
+// branch (the seminorm falls towards zero as the forces become constant); at
+// 10% noise its largest curvature sits where the residual leaves its floor
+// (~4e-5 for seed 2, useless). Users are pointed to GCV (the default) or the
+// discrepancy principle in the docs.
 TEST(ForceIdentification, GcvDiscrepancyAndLcurveNearErrorOptimalWeight) {
   const MeasuredRecord clean = BenchmarkRecord();
   const Config config = BenchmarkConfig();

@@ -113,7 +113,8 @@ int RunIdentify(const CommonOptions& common) {
     << YAML::Key << "weight" << YAML::Value << r.lambda << YAML::Key << "weight_note" << YAML::Value
     << "relative to trace(A^T W^2 A) / trace(L^T L)" << YAML::Key << "scale" << YAML::Value
     << (setup.spec.scale_by_weight ? "static_weights" : "none") << YAML::Key << "axle_scale" << YAML::Value
-    << YAML::Flow << r.regularization_scale << YAML::EndMap;
+    << YAML::Flow << r.regularization_scale << YAML::Key << "correlation_time" << YAML::Value
+    << (setup.spec.order > 0 ? setup.spec.correlation_time : 0.0) << YAML::EndMap;
   if (moses)
     y << YAML::Key << "influence_lines" << YAML::Value
       << (calibrate_il ? std::string("calibrated from this record with the configured axle loads (influence_lines.csv)")

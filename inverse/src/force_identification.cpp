@@ -99,6 +99,11 @@ Vector StaticChannelWeights(const MeasuredRecord& record) {
   return weight;
 }
 
+// Moses' fit with the influence lines of `table`, or of the bridge `prepared`
+// (exactly one of them given).
+IdentificationResult StaticWeights(const Config& config, const MeasuredRecord& record,
+                                   const InfluenceLineTable* table, const PreparedBridge* prepared);
+
 }  // namespace
 
 double RelativePercentageError(const Vector& identified, const Vector& truth) {
@@ -273,7 +278,7 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   // that an axle the static fit sees as empty keeps some freedom); Moses'
   // gross weight is also the check on the result below.
   res.regularization_scale.assign(axles.size(), 1.0);
-  const IdentificationResult moses = IdentifyStaticWeights(config, record);
+  const IdentificationResult moses = StaticWeights(config, record, nullptr, prepared.get());
   res.static_check_gross = moses.gross_weight;
   if (spec.scale_by_weight && axles.size() > 1) {
     double mean = 0;
@@ -310,6 +315,18 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
         for (int p = 0; p < stencil.size(); ++p)
           for (int q = 0; q < stencil.size(); ++q) ltl(o + r + p, o + r + q) += s2 * stencil(p) * stencil(q);
       }
+      // Mean reversion: + (dt / tau)^(2 order) ||f - mean(f)||^2. With
+      // order 1 this is the action of an Ornstein-Uhlenbeck process of
+      // correlation time tau about the axle's (free, unpenalised) mean:
+      // where the records hardly see the axle (entering, leaving, beside a
+      // heavier axle) its force returns to its mean instead of wandering
+      // like the random walk that ||D f||^2 alone encodes.
+      if (spec.correlation_time > 0) {
+        const double kappa = s2 * std::pow(dt / spec.correlation_time, 2 * spec.order);
+        auto block = ltl.block(o, o, len, len);
+        block.array() -= kappa / len;
+        block.diagonal().array() += kappa;
+      }
     }
   }
   const double ltl_trace = ltl.trace();
@@ -326,33 +343,36 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
     return std::max(0.0, wy2 - (cvec.array().square() * (lam.array() + 2 * l) / (lam.array() + l).square()).sum());
   };
   auto solution2 = [&](double l) { return (cvec.array().square() / (lam.array() + l).square()).sum(); };
-  for (int i = 0; i <= 200; ++i) {
-    const double l = scale * std::pow(10.0, -14.0 + 0.1 * i);
+  // The weights searched, by every rule: 10^kLogWeightMin ... 10^kLogWeightMax
+  // relative to trace(N) / trace(L^T L) (at 10% noise on the benchmark GCV
+  // picks ~1e2, on a noise-free record from another mesh ~1e-7).
+  constexpr double kLogWeightMin = -14.0, kLogWeightMax = 6.0, kLogWeightStep = 0.1;
+  const int grid = static_cast<int>(std::lround((kLogWeightMax - kLogWeightMin) / kLogWeightStep));
+  for (int i = 0; i <= grid; ++i) {
+    const double l = scale * std::pow(10.0, kLogWeightMin + kLogWeightStep * i);
     const double trace_h = (lam.array() / (lam.array() + l)).sum();
     res.lambdas.push_back(l / scale);
     res.gcv.push_back(neq * residual2(l) / std::pow(neq - trace_h, 2));
     res.lcurve_residual.push_back(std::sqrt(residual2(l)));
     res.lcurve_solution.push_back(std::sqrt(solution2(l)));
   }
-  int pick = 0;
+  const double gcv_weight = res.lambdas[std::min_element(res.gcv.begin(), res.gcv.end()) - res.gcv.begin()];
   if (spec.rule == WeightRule::kGiven) {
     res.lambda = spec.weight;
   } else if (spec.rule == WeightRule::kGcv) {
-    pick = static_cast<int>(std::min_element(res.gcv.begin(), res.gcv.end()) - res.gcv.begin());
-    res.lambda = res.lambdas[pick];
+    res.lambda = gcv_weight;
   } else if (spec.rule == WeightRule::kDiscrepancy) {
     // Morozov's discrepancy principle: the weight whose residual equals the
     // stated noise, ||W (A f - y)||^2 = number of equations (W = 1/sigma per
     // sample). The residual grows monotonically with lambda: bisection on
     // log lambda over the grid's range.
-    double lo = -14.0, hi = 6.0;
+    double lo = kLogWeightMin, hi = kLogWeightMax;
     if (residual2(scale * std::pow(10.0, hi)) < neq) {
       res.lambda = std::pow(10.0, hi);
       res.warning = "discrepancy principle: even the strongest regularisation fits the records better than "
                     "the stated noise (is measured.noise too large?); used the largest weight";
     } else if (residual2(scale * std::pow(10.0, lo)) > neq) {
-      pick = static_cast<int>(std::min_element(res.gcv.begin(), res.gcv.end()) - res.gcv.begin());
-      res.lambda = res.lambdas[pick];
+      res.lambda = gcv_weight;
       res.warning = "discrepancy principle: no weight fits the records to the stated noise (model error, or "
                     "measured.noise too small); used the GCV weight";
     } else {
@@ -370,18 +390,21 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
     // the solution norm above 1.001 x its floor (first/second-order L leave
     // constants/lines unpenalised, so eta tends to a floor for large lambda).
     const double fine = 0.02;
-    const int nf = static_cast<int>(20.0 / fine);
+    const int nf = static_cast<int>(std::lround((kLogWeightMax - kLogWeightMin) / fine));
     std::vector<double> x(nf + 1), y(nf + 1), lg(nf + 1);
     for (int k = 0; k <= nf; ++k) {
-      lg[k] = -14.0 + fine * k;
+      lg[k] = kLogWeightMin + fine * k;
       const double lk = scale * std::pow(10.0, lg[k]);
       x[k] = 0.5 * std::log10(std::max(residual2(lk), 1e-300));
       y[k] = 0.5 * std::log10(std::max(solution2(lk), 1e-300));
     }
     const double xfloor = *std::min_element(x.begin(), x.end()), yfloor = *std::min_element(y.begin(), y.end());
+    const double xceiling = *std::max_element(x.begin(), x.end());
     double best = -1e300, pick_log = 0;
     for (int k = 1; k < nf; ++k) {
-      if (x[k] < xfloor + std::log10(1.001) || y[k] < yfloor + std::log10(1.001)) continue;
+      if (x[k] < xfloor + std::log10(1.001) || y[k] < yfloor + std::log10(1.001) ||
+          x[k] > xceiling - std::log10(1.001))
+        continue;
       const double dx = (x[k + 1] - x[k - 1]) / (2 * fine), dy = (y[k + 1] - y[k - 1]) / (2 * fine);
       const double ddx = (x[k + 1] - 2 * x[k] + x[k - 1]) / (fine * fine),
                    ddy = (y[k + 1] - 2 * y[k] + y[k - 1]) / (fine * fine);
@@ -398,7 +421,7 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   res.equations = neq;
   // How much of the solution the records determine: the effective number of
   // parameters trace(H) = sum lam_i / (lam_i + l) of the generalised problem
-  // (measured: Ma Tau Wai 47% of the unknowns; benchmark 31 / 17 / 10% at 1 /
+  // (measured: Ma Tau Wai 49% of the unknowns; benchmark 28 / 14 / 9% at 1 /
   // 5 / 10% noise). Below 2% the forces are essentially the regulariser's.
   res.effective_parameters = (lam.array() / (lam.array() + l)).sum();
   if (res.effective_parameters < 0.02 * unknowns) {
@@ -522,16 +545,22 @@ InfluenceLineTable CalibrateInfluenceLines(const Config& config, const MeasuredR
 
 IdentificationResult IdentifyStaticWeights(const Config& config, const MeasuredRecord& record,
                                            const InfluenceLineTable* table) {
+  if (table) return StaticWeights(config, record, table, nullptr);
+  const auto prepared = PrepareBridge(config);
+  return StaticWeights(config, record, nullptr, prepared.get());
+}
+
+namespace {
+IdentificationResult StaticWeights(const Config& config, const MeasuredRecord& record,
+                                   const InfluenceLineTable* table, const PreparedBridge* prepared) {
   const auto start = std::chrono::steady_clock::now();
   IdentificationResult res;
   res.channels = record.channels;
   if (config.vehicles.empty()) throw InputError(config.source_file + ": vehicles: identify needs the axle positions");
   const int nc = static_cast<int>(record.channels.size()), nt = static_cast<int>(record.time.size());
   const Vector weight = StaticChannelWeights(record);
-  // The influence lines: a calibrated table's, or the model's (the bridge is
-  // prepared only then).
+  // The influence lines: a calibrated table's, or the model's.
   std::vector<int> table_column(nc, -1);
-  std::shared_ptr<const PreparedBridge> prepared;
   std::unique_ptr<StaticAxleResponse> model_lines;
   if (table) {
     for (int c = 0; c < nc; ++c) {
@@ -541,7 +570,6 @@ IdentificationResult IdentifyStaticWeights(const Config& config, const MeasuredR
       table_column[c] = static_cast<int>(it - table->channels.begin());
     }
   } else {
-    prepared = PrepareBridge(config);
     model_lines = std::make_unique<StaticAxleResponse>(*prepared, record);
   }
   struct StaticAxle {
@@ -617,8 +645,6 @@ IdentificationResult IdentifyStaticWeights(const Config& config, const MeasuredR
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }
-
-namespace {
 
 // Nelder-Mead simplex minimisation of f over R^n from x0 with initial steps
 // `step` (Lagarias et al. 1998 coefficients), to a relative spread `tol` in

@@ -1059,7 +1059,7 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
   setup.record = ParseMeasured(ctx, id.map("measured", {"file", "units", "channels", "noise"}), doc, setup.config, &units);
   setup.method = id.choice("method", {"tikhonov", "moses"}, "tikhonov");
   if (id.has("regularization")) {
-    const MapReader r = id.map("regularization", {"order", "weight", "scale"});
+    const MapReader r = id.map("regularization", {"order", "weight", "scale", "correlation_time"});
     setup.spec.order = r.integer("order", 0, 2, 1);
     if (r.has("weight")) {
       const YAML::Node w = r.get("weight");
@@ -1076,6 +1076,8 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
       }
     }
     setup.spec.scale_by_weight = r.choice("scale", {"static_weights", "none"}, "static_weights") == "static_weights";
+    setup.spec.correlation_time =
+        r.number("correlation_time", Between(0, 60, "s (0 = off)"), setup.spec.correlation_time);
   }
   setup.spec.rate_hz = id.number("rate_hz", Between(1, 1e5, "Hz"), 200.0);
   if (id.has("estimate")) {

@@ -40,6 +40,14 @@ struct IdentificationSpec {
   // the axles), instead of the same absolute roughness for a 5 kN and a
   // 20 kN axle.
   bool scale_by_weight = true;
+  // Orders 1 and 2: also penalise (dt / tau)^(2 order) ||f_i - mean(f_i)||^2,
+  // tau = correlation_time (s), 0 = off. With order 1, the prior of an
+  // Ornstein-Uhlenbeck process about each axle's unpenalised mean (spectrum
+  // flat below 1 / (2 pi tau), falling as f^-2 above: 5.3 Hz for 0.03 s,
+  // between body bounce and axle hop) instead of a random walk. Measured on
+  // the benchmark (docs/identification.md): front-axle RPE 6.4 -> 6.0% at 1%
+  // noise; where the records hardly see an axle it returns to its mean.
+  double correlation_time = 0.03;
 };
 
 struct IdentificationResult {
