@@ -7,12 +7,17 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
 
 #include "brvean/calibration.h"
 #include "brvean/interaction_solver.h"
 #include "brvean/road_profile.h"
 #include "brvean/synthetic_record.h"
 #include "config/calibration_config.h"
+#include "config/config_loader.h"
+#include "small_deck.h"
 
 namespace brvean {
 namespace {
@@ -302,6 +307,80 @@ TEST(Calibration, CoarseProfileKnotsWithFrictionAreWarned) {
   EXPECT_TRUE(warnings({coarse, "vehicles[0].interleaf_friction=0"}).empty());
   EXPECT_TRUE(warnings({"calibration.parameters=[{path: road.roughness, fit: profile, knots: 300}]"}).empty());
   EXPECT_TRUE(warnings({}).empty());
+}
+
+}  // namespace
+}  // namespace brvean
+
+namespace brvean {
+namespace {
+
+// The Jacobian's road-knot columns by the tangent-linear model (one run for
+// all knots, CalibrationSpec::profile_tangent, the default) give the same fit
+// as finite differences (one run per knot). Small deck, frictionless vehicle
+// (there the run is linear in the road and the two Jacobians agree to the
+// differencing error), tire stiffness + a 24-knot profile from a flat road;
+// the record is made by full FE on a finer mesh (18 x 9, 0.5 ms) on the
+// config's PSD road, 2% noise.
+// Measured: 46 iterations either way, costs equal to 6e-7 relative, the knots
+// to 5.6e-4 of their std dev (the profile has poorly determined directions,
+// along which the two stop at slightly different points of the same cost
+// valley); 253 forward runs (83 with the knot sensitivities), 3.3 s, against
+// 2110 runs, 9.6 s. Required: costs and tire stiffness within 1e-4, knots
+// within 1% of their std dev, fewer than a quarter of the runs.
+TEST(Calibration, ProfileJacobianByTangentLinearEqualsFiniteDifferences) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("brvean_tangent_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string road = "road: {approach: 8.0, roughness: {model: psd, coefficient: 4.0e-6, seed: 3}}\n";
+  Config truth = ParseConfig(ConfigDocumentFromString(
+      brvean_test::kSmallDeck + road + "analysis: {time_step: 0.0005, free_vibration: 0.3, method: full}\n", "truth"));
+  truth.vehicles[0].interleaf_friction = 0;
+  truth.bridge.mesh_longitudinal = 18;
+  truth.bridge.mesh_transverse = 9;
+  const MeasuredRecord rec = MakeSyntheticRecord(Simulate(truth), {"g1", "deflection:mid"}, 500.0, 0.02, 11);
+  {
+    std::ofstream csv(dir / "rec.csv");
+    csv << "time,g1,deflection:mid\n";
+    csv.precision(17);
+    for (size_t k = 0; k < rec.time.size(); ++k)
+      csv << rec.time[k] << "," << rec.values(k, 0) << "," << rec.values(k, 1) << "\n";
+  }
+  const std::string text = brvean_test::kSmallDeck + road +
+                           "analysis: {time_step: 0.001, free_vibration: 0.3, method: modal, modes: 12}\n"
+                           "calibration:\n"
+                           "  measured: {file: " + (dir / "rec.csv").string() + ", units: si, channels: [g1, deflection:mid]}\n"
+                           "  parameters:\n"
+                           "    - {path: \"vehicles[0].tire_stiffness\", initial: 1.6e6, bounds: [0.5e6, 5.0e6]}\n"
+                           "    - {path: road.roughness, fit: profile, knots: 24}\n"
+                           "  discretization_check: false\n";
+  ConfigDocument doc = ConfigDocumentFromString(text, (dir / "c.yaml").string());
+  ApplyOverride(&doc, "vehicles[0].interleaf_friction=0");
+  const CalibrationSetup s = LoadCalibration(doc);
+  CalibrationSpec spec = s.spec;
+  spec.quiet = true;
+  ASSERT_TRUE(spec.profile_tangent);
+  const CalibrationResult tangent = Calibrate(s.factory, s.record, spec);
+  spec.profile_tangent = false;
+  const CalibrationResult differences = Calibrate(s.factory, s.record, spec);
+  fs::remove_all(dir);
+  std::printf("profile Jacobian: tangent-linear %d iterations, %d forward runs (%d with sensitivities), %.2f s, "
+              "cost %.10g; finite differences %d iterations, %d forward runs, %.2f s, cost %.10g\n",
+              tangent.iterations, tangent.evaluations, tangent.tangent_runs, tangent.wall_seconds, tangent.cost_final,
+              differences.iterations, differences.evaluations, differences.wall_seconds, differences.cost_final);
+  EXPECT_EQ(tangent.profile_jacobian, "tangent-linear");
+  EXPECT_EQ(differences.profile_jacobian, "finite differences");
+  EXPECT_GT(tangent.tangent_runs, 0);
+  EXPECT_EQ(differences.tangent_runs, 0);
+  EXPECT_NEAR(tangent.cost_final / differences.cost_final, 1.0, 1e-4);
+  EXPECT_NEAR(tangent.estimate[0] / differences.estimate[0], 1.0, 1e-4);
+  double worst = 0;
+  for (size_t j = 1; j < spec.parameters.size(); ++j)
+    worst = std::max(worst, std::abs(tangent.estimate[j] - differences.estimate[j]) / tangent.std_dev[j]);
+  std::printf("profile Jacobian: largest knot difference %.3g of its std dev; converged %d %d (%s)\n", worst,
+              tangent.converged, differences.converged, tangent.termination.c_str());
+  EXPECT_LT(worst, 1e-2);
+  EXPECT_LT(tangent.evaluations * 4, differences.evaluations);
 }
 
 }  // namespace

@@ -4,11 +4,13 @@
 #include <cmath>
 #include <cstdio>
 #include <thread>
+#include <chrono>
 
 #include "brvean/interaction_solver.h"
 #include "brvean/road_profile.h"
 #include "brvean/spectrum.h"
 #include "config/config_loader.h"
+#include "small_deck.h"
 
 namespace brvean {
 namespace {
@@ -254,6 +256,82 @@ TEST(Dynamics, CoarseTimeStepIsWarned) {
       ShippedConfig("table1_20m_beam.yaml", {"analysis.method=modal", "analysis.modes=20", "analysis.time_step=0.01"}));
   ASSERT_EQ(coarse.warnings.size(), 1u);
   EXPECT_NE(coarse.warnings[0].find("steps per period"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace brvean
+
+
+namespace brvean {
+namespace {
+
+// Small deck on a road of cubic knots every 0.5 m (a smooth random profile,
+// +-5 mm), modal, 1 ms steps.
+Config KnotRoadDeck(double friction) {
+  std::string text = brvean_test::kSmallDeck +
+                     "road: {approach: 8.0}\nanalysis: {time_step: 0.001, free_vibration: 0.3, method: modal, modes: 12}\n";
+  Config c = ParseConfig(ConfigDocumentFromString(text, "knot_road"));
+  c.vehicles[0].interleaf_friction = friction;
+  RoughnessConfig& r = c.road.roughness;
+  r.model = RoughnessModel::kKnots;
+  const double x0 = -c.road.approach, x1 = c.bridge.span + 4.0 + 1.0;
+  const int n = static_cast<int>(std::round((x1 - x0) / 0.5)) + 1;
+  for (int i = 0; i < n; ++i) {
+    r.profile_x.push_back(x0 + i * (x1 - x0) / (n - 1));
+    r.profile_elevation.push_back(0.005 * std::sin(1.7 * i) * std::cos(0.37 * i));
+  }
+  return c;
+}
+
+// The tangent-linear road sensitivities (RoadSensitivity) against central
+// differences of the forward run itself (h = 1e-5 m on one knot elevation,
+// coupling converged to 1e-12), small deck, knots every 0.5 m, modal.
+// Without friction the run is linear in the road, so the two agree to the
+// differencing error: measured relative difference 4e-9 .. 2e-8 (required
+// < 1e-6). With interleaf friction the derivative is that of the branches
+// taken, and the +-h runs also cross branch switches: measured 5e-4 .. 4e-3
+// (required < 2e-2). Also: asking for the knots in another order (which turns
+// off the "only excited columns" shortcut) gives the same columns.
+TEST(RoadSensitivity, TangentLinearMatchesFiniteDifferences) {
+  for (double mu : {0.0, 0.1}) {
+    Config c = KnotRoadDeck(mu);
+    c.analysis.coupling_tolerance = 1e-12;
+    c.analysis.coupling_max_iterations = 200;
+    ASSERT_TRUE(RoadSensitivitySupported(c));
+    const int nk = static_cast<int>(c.road.roughness.profile_x.size());
+    RoadSensitivity s;
+    for (int j = 0; j < nk; ++j) s.knots.push_back(j);
+    const auto prepared = PrepareBridge(c);
+    const SimulationResult tl = Simulate(c, prepared.get(), &s);
+    const int nout = static_cast<int>(tl.output_columns.size());
+    ASSERT_EQ(static_cast<int>(tl.output_sensitivity.size()), nout);
+    double worst = 0;
+    for (int j : {10, 20, 30, 40}) {  // on the approach, the span, the span, leaving
+      const double h = 1e-5;
+      Config cp = c, cm = c;
+      cp.road.roughness.profile_elevation[j] += h;
+      cm.road.roughness.profile_elevation[j] -= h;
+      const SimulationResult rp = Simulate(cp, prepared.get()), rm = Simulate(cm, prepared.get());
+      for (int o = 0; o < nout; ++o) {
+        const Vector fd = (rp.outputs.col(o) - rm.outputs.col(o)) / (2 * h);
+        const Vector t = tl.output_sensitivity[o].row(j).transpose();
+        ASSERT_GT(fd.norm(), 0.0);
+        worst = std::max(worst, (fd - t).norm() / fd.norm());
+      }
+    }
+    std::printf("road sensitivity, friction %.1f: worst relative difference tangent vs finite difference %.3g\n",
+                mu, worst);
+    EXPECT_LT(worst, mu == 0 ? 1e-6 : 2e-2) << mu;
+    RoadSensitivity shuffled;
+    shuffled.knots = {30, 10, 20};
+    const SimulationResult ts = Simulate(c, prepared.get(), &shuffled);
+    for (int o = 0; o < nout; ++o)
+      for (int q = 0; q < 3; ++q) {
+        const Vector a = ts.output_sensitivity[o].row(q).transpose();
+        const Vector b = tl.output_sensitivity[o].row(shuffled.knots[q]).transpose();
+        EXPECT_LT((a - b).norm(), 1e-12 * b.norm()) << o << " " << q;
+      }
+  }
 }
 
 }  // namespace

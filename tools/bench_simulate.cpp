@@ -1,11 +1,16 @@
 // Benchmark (prints numbers; not a pass/fail test): wall time of a coupled
 // crossing, full FE and modal, at the default mesh. Usage:
-// bench_simulate [CONFIG] (default configs/ma_tau_wai.yaml).
+// bench_simulate [CONFIG] (default configs/ma_tau_wai.yaml). Then the road
+// sensitivities of the modal run (RoadSensitivity, tangent-linear) for 60 to
+// 480 knots along the wheel path, against the finite-difference cost of the
+// same columns (one run per knot).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
 
 #include "brvean/interaction_solver.h"
+#include "brvean/road_profile.h"
 #include "config/config_loader.h"
 
 using namespace brvean;
@@ -36,6 +41,36 @@ int main(int argc, char** argv) {
                   best_setup, best_loop, best_setup + best_loop, 1e6 * best_loop / steps,
                   best_loop / simulated);
     }
+  }
+  // Road knots through the config's road (its PSD sample), as a profile fit uses them.
+  std::printf("\nroad sensitivities (modal, 30 modes): knots, plain run s, run with all knot sensitivities s, "
+              "finite differences (knots x plain) s\n");
+  for (const int knots : {60, 120, 240, 480}) {
+    Config c = LoadConfig(file, {"analysis.method=modal", "analysis.modes=30"});
+    double max_offset = 0;
+    for (const auto& v : c.vehicles) max_offset = std::max(max_offset, v.axle_spacing);
+    const double x0 = -c.road.approach, x1 = c.bridge.span + max_offset + 1.0;
+    const RoadProfile road(c.road.roughness, x0, x1 + 10, std::min(5.0, c.road.approach / 2));
+    RoughnessConfig& r = c.road.roughness;
+    r.model = RoughnessModel::kKnots;
+    RoadSensitivity sens;
+    for (int k = 0; k < knots; ++k) {
+      r.profile_x.push_back(x0 + k * (x1 - x0) / (knots - 1));
+      r.profile_elevation.push_back(road.elevation(r.profile_x.back()));
+      sens.knots.push_back(k);
+    }
+    const auto prepared = PrepareBridge(c);
+    double plain = 1e30, tangent = 1e30;
+    for (int rep = 0; rep < 2; ++rep) {
+      auto t0 = std::chrono::steady_clock::now();
+      Simulate(c, prepared.get());
+      auto t1 = std::chrono::steady_clock::now();
+      Simulate(c, prepared.get(), &sens);
+      auto t2 = std::chrono::steady_clock::now();
+      plain = std::min(plain, std::chrono::duration<double>(t1 - t0).count());
+      tangent = std::min(tangent, std::chrono::duration<double>(t2 - t1).count());
+    }
+    std::printf("  %4d %10.4f %10.4f %10.2f\n", knots, plain, tangent, knots * plain);
   }
   return 0;
 }

@@ -71,6 +71,10 @@ int RunCalibrate(const CommonOptions& common) {
   y << YAML::Key << "residual_correlation_factor" << YAML::Value << r.correlation_factor;
   y << YAML::Key << "iterations" << YAML::Value << r.iterations;
   y << YAML::Key << "forward_runs" << YAML::Value << r.evaluations;
+  if (!r.profile_jacobian.empty()) {
+    y << YAML::Key << "profile_jacobian" << YAML::Value << r.profile_jacobian;
+    y << YAML::Key << "tangent_runs" << YAML::Value << r.tangent_runs;
+  }
   y << YAML::Key << "termination" << YAML::Value << r.termination;
   y << YAML::Key << "converged" << YAML::Value << r.converged;
   y << YAML::Key << "channels" << YAML::Value << YAML::BeginMap;
@@ -81,6 +85,9 @@ int RunCalibrate(const CommonOptions& common) {
   y << YAML::EndMap;
   if (!setup.warnings.empty()) y << YAML::Key << "warnings" << YAML::Value << setup.warnings;
   y << YAML::Key << "wall_time_s" << YAML::Value << r.wall_seconds;
+  y << YAML::Key << "time_s" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "jacobians" << YAML::Value
+    << r.jacobian_seconds << YAML::Key << "linear_solver" << YAML::Value << r.linear_solver_seconds << YAML::Key
+    << "covariance" << YAML::Value << r.covariance_seconds << YAML::EndMap;
   y << YAML::EndMap;
   files.write_text("calibration.yaml", std::string(y.c_str()) + "\n");
 

@@ -205,11 +205,63 @@ class ModalDynamics : public BridgeDynamics {
     values = out_modal_ * q_ + residual_out_ * load_w_;
   }
 
+  bool supports_tangent() const override { return true; }
+  void tangent_reset(int columns) override {
+    const int m = static_cast<int>(omega_.size());
+    for (Matrix* x : {&tq_, &tqd_, &tqdd_, &tq_hist_, &tq_new_}) x->setZero(m, columns);
+    t_out_.setZero(out_modal_.rows(), columns);
+    site_out_.setZero(out_modal_.rows());
+    inv_k_hat_ = k_hat_.cwiseInverse();
+    site_col_.setZero(m);
+  }
+  // Only the first db_hist.cols() / dp.cols() columns are advanced: the
+  // caller passes the columns the road has excited so far (the others are
+  // zero and stay zero).
+  void tangent_predict(const std::vector<const WheelSite*>& sites, Eigen::Ref<Matrix> db_hist) override {
+    const int nc = static_cast<int>(db_hist.cols());
+    auto hist = tq_hist_.leftCols(nc);
+    const auto q = tq_.leftCols(nc).array(), qd = tqd_.leftCols(nc).array(), qdd = tqdd_.leftCols(nc).array();
+    hist.array() = ((c_.a0 * q + c_.a2 * qd + c_.a3 * qdd) +
+                    (c_.a1 * q + c_.a4 * qd + c_.a5 * qdd).colwise() * two_zeta_omega_.array())
+                       .colwise() *
+                   inv_k_hat_.array();
+    const int ns = static_cast<int>(sites.size());
+    for (int j = 0; j < ns; ++j) db_hist.row(j).noalias() = site_modal_.col(j).transpose() * hist;
+  }
+  void tangent_commit(const std::vector<const WheelSite*>& sites, const Eigen::Ref<const Matrix>& dp) override {
+    const int ns = static_cast<int>(sites.size()), nc = static_cast<int>(dp.cols());
+    auto q = tq_.leftCols(nc), qd = tqd_.leftCols(nc), qdd = tqdd_.leftCols(nc), hist = tq_hist_.leftCols(nc),
+         q_new = tq_new_.leftCols(nc), out = t_out_.leftCols(nc);
+    q_new = hist;
+    out.setZero();
+    for (int j = 0; j < ns; ++j) {
+      if (!sites[j]->on_bridge) continue;
+      site_col_ = site_modal_.col(j).cwiseProduct(inv_k_hat_);
+      q_new.noalias() += site_col_ * dp.row(j);
+      // Quasi-static part of the truncated modes at the outputs.
+      if (static_correction_) {
+        site_out_.setZero();
+        for (size_t a = 0; a < sites[j]->w.size(); ++a)
+          site_out_ += sites[j]->val[a] * residual_out_.col(sites[j]->w[a]);
+        out.noalias() += site_out_ * dp.row(j);
+      }
+    }
+    // q'' = a0 (q_new - q) - a2 q' - a3 q''; q' += a6 q'' + a7 q''_new.
+    hist = c_.a0 * (q_new - q) - c_.a2 * qd - c_.a3 * qdd;  // reused as q''_new
+    qd += c_.a6 * qdd + c_.a7 * hist;
+    qdd = hist;
+    q = q_new;
+    out.noalias() += out_modal_ * q;
+  }
+  void tangent_outputs(Eigen::Ref<Matrix> values) const override { values = t_out_.leftCols(values.cols()); }
+
  private:
   NewmarkConstants c_;
   Vector omega_, k_hat_, two_zeta_omega_;
   Matrix phi_w_, out_modal_, residual_w_, residual_out_, site_modal_, site_residual_;
   Vector q_, qd_, qdd_, q_hist_, q_new_, qdd_new_, load_w_;
+  Matrix tq_, tqd_, tqdd_, tq_hist_, tq_new_, t_out_;  // tangent-linear state (modes x columns)
+  Vector site_out_, site_col_, inv_k_hat_;
   bool static_correction_ = true;
 };
 

@@ -34,6 +34,20 @@ double TireSuspensionUnit::path_force(double f, double* slope) const {
   return p_ + k_t_ * (f - f_);
 }
 
+TireSuspensionUnit::Branch TireSuspensionUnit::branch(double f) const {
+  double slope = 0;
+  const double p = path_force(f, &slope);
+  if (p >= 0) return mu_ > 0 && slope == k_t_ ? Branch::kStick : Branch::kSkeleton;
+  if (p_ <= 0) return Branch::kAirborne;
+  if (mu_ == 0.0) return Branch::kLiftOffSkeleton;
+  // Unloading from (f_, p_) follows k_t down to the lower skeleton line at
+  // f_l (Eq. 27); the wheel lifts off on the k_t line if it reaches P = 0
+  // before f_l.
+  const double c = k_t_ * f_ - p_;
+  const double f_l = (c + p_st_ * (1 - mu_ * (1 - k_ts_ / k_t_))) / (k_t_ - k_ts_);
+  return p_ + k_t_ * (f_l - f_) < 0 ? Branch::kLiftOffStick : Branch::kLiftOffSkeleton;
+}
+
 TireSuspensionUnit::Trial TireSuspensionUnit::trial(double f) const {
   Trial t;
   t.force = path_force(f, &t.slope);

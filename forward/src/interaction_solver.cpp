@@ -93,7 +93,15 @@ std::shared_ptr<const PreparedBridge> PrepareBridge(const Config& config) {
   return p;
 }
 
-SimulationResult Simulate(const Config& config, const PreparedBridge* prepared) {
+bool RoadSensitivitySupported(const Config& config) {
+  if (config.analysis.method != SolverMethod::kModal || config.road.roughness.model != RoughnessModel::kKnots)
+    return false;
+  for (const auto& v : config.vehicles)
+    if (v.model == VehicleModel::kSprungMass) return false;
+  return true;
+}
+
+SimulationResult Simulate(const Config& config, const PreparedBridge* prepared, const RoadSensitivity* sensitivity) {
   using Clock = std::chrono::steady_clock;
   const auto t_setup = Clock::now();
   if (config.vehicles.empty())
@@ -154,12 +162,39 @@ SimulationResult Simulate(const Config& config, const PreparedBridge* prepared) 
   // Flat where the vehicles start at rest, then a taper onto the rough road.
   const double taper = std::min(5.0, approach / 2);
   const RoadProfile road(config.road.roughness, -approach, x_end + 1.0, taper);
+  // The road is linear in the knot elevations: d road / d z_j is the road of
+  // unit elevation at knot j (same interpolation, same taper).
+  const int tcols = sensitivity ? static_cast<int>(sensitivity->knots.size()) : 0;
+  std::vector<RoadProfile> unit_roads;
+  std::vector<int> column_of_knot;
+  if (sensitivity) {
+    if (!RoadSensitivitySupported(config))
+      throw InternalError("road sensitivities need the modal method, road.roughness.model: knots and "
+                          "moving_force / two_axle_3d vehicles");
+    const size_t nk = config.road.roughness.profile_x.size();
+    column_of_knot.assign(nk, -1);
+    for (int c = 0; c < tcols; ++c) {
+      const int j = sensitivity->knots[c];
+      BRVEAN_CHECK(j >= 0 && static_cast<size_t>(j) < nk, "knot index out of range");
+      column_of_knot[j] = c;
+      RoughnessConfig unit = config.road.roughness;
+      unit.profile_elevation.assign(nk, 0.0);
+      unit.profile_elevation[j] = 1.0;
+      unit_roads.emplace_back(unit, -approach, x_end + 1.0, taper);
+    }
+  }
 
   // Wheel sites for every step, and the compact dof set W they touch.
   std::vector<LoadSite> raw_sites(static_cast<size_t>(steps + 1) * wheels);
   std::vector<double> road_u(raw_sites.size());
   res.time.resize(steps + 1);
   res.front_x.resize(steps + 1, static_cast<int>(vehicles.size()));
+  // d road_u / d z_c for every (step, wheel), sparse: the knots whose
+  // Catmull-Rom support (two intervals each side, and the 1 cm reading grid)
+  // covers the wheel.
+  std::vector<int> sens_start, sens_col;
+  std::vector<double> sens_val;
+  if (sensitivity) sens_start.reserve(raw_sites.size() + 1);
   std::vector<int> w_of_dof(model->dof_count(), -1);
   std::vector<int> w_dofs;
   for (int k = 0; k <= steps; ++k) {
@@ -173,6 +208,21 @@ SimulationResult Simulate(const Config& config, const PreparedBridge* prepared) 
         const size_t idx = static_cast<size_t>(k) * wheels + first_wheel[v] + j;
         raw_sites[idx] = model->vertical_load(front - w.offset, w.y);
         road_u[idx] = -road.elevation(front - w.offset);  // downward
+        if (sensitivity) {
+          const auto& px = config.road.roughness.profile_x;
+          const double x = front - w.offset;
+          const int nk = static_cast<int>(px.size());
+          const int in = static_cast<int>(std::upper_bound(px.begin(), px.end(), x) - px.begin()) - 1;
+          sens_start.push_back(static_cast<int>(sens_col.size()));
+          for (int j = std::max(0, in - 2); j <= std::min(nk - 1, in + 3); ++j)
+            if (column_of_knot[j] >= 0) {
+              const double d = -unit_roads[column_of_knot[j]].elevation(x);
+              if (d != 0.0) {
+                sens_col.push_back(column_of_knot[j]);
+                sens_val.push_back(d);
+              }
+            }
+        }
         for (int dof : raw_sites[idx].load.index)
           if (w_of_dof[dof] < 0) {
             w_of_dof[dof] = static_cast<int>(w_dofs.size());
@@ -181,6 +231,7 @@ SimulationResult Simulate(const Config& config, const PreparedBridge* prepared) 
       }
     }
   }
+  if (sensitivity) sens_start.push_back(static_cast<int>(sens_col.size()));
   std::vector<WheelSite> sites(raw_sites.size());
   for (size_t i = 0; i < raw_sites.size(); ++i) {
     const LoadSite& s = raw_sites[i];
@@ -286,6 +337,71 @@ SimulationResult Simulate(const Config& config, const PreparedBridge* prepared) 
     }
   };
   record(0);
+
+  // Tangent-linear storage (allocated once).
+  Matrix t_db, t_dr, t_dv, t_cv, t_a, t_rhs, t_dp, t_du, t_out;
+  Eigen::PartialPivLU<Matrix> t_lu(wheels);
+  if (sensitivity) {
+    if (!bridge->supports_tangent()) throw InternalError("road sensitivities need the modal bridge");
+    for (auto& veh : vehicles) {
+      if (!veh->supports_tangent()) throw InternalError("road sensitivities: vehicle model without a tangent");
+      veh->tangent_reset(tcols);
+    }
+    bridge->tangent_reset(tcols);
+    for (Matrix* m : {&t_db, &t_dr, &t_cv, &t_rhs, &t_dp, &t_du}) m->setZero(wheels, tcols);
+    t_dv.setZero(wheels, wheels);
+    t_a.setZero(wheels, wheels);
+    t_out.setZero(nout, tcols);
+    res.output_sensitivity.assign(nout, Matrix::Zero(tcols, steps + 1));
+  }
+  // Columns in increasing knot order are excited one after another as the
+  // wheels reach their knots: only the first `active` are advanced (the rest
+  // are zero and stay zero until a wheel reaches them).
+  bool ordered = true;
+  for (int c = 1; c < tcols; ++c) ordered = ordered && sensitivity->knots[c] > sensitivity->knots[c - 1];
+  int active = ordered ? 0 : tcols;
+  // One step of the tangent-linear model, after step k is committed:
+  //   du = dr + db_hist + G dP,  dP = Dv du + cv  =>  (I - Dv G) dP = Dv (dr + db_hist) + cv.
+  auto tangent_step = [&](int k) {
+    const size_t base = static_cast<size_t>(k) * wheels;
+    for (int e = sens_start[base]; e < sens_start[base + wheels]; ++e) active = std::max(active, sens_col[e] + 1);
+    if (active == 0) return;
+    const int nc = active;
+    auto db = t_db.leftCols(nc), dr = t_dr.leftCols(nc), rhs = t_rhs.leftCols(nc), dp = t_dp.leftCols(nc),
+         du = t_du.leftCols(nc), out = t_out.leftCols(nc);
+    bridge->tangent_predict(step_sites, db);
+    dr.setZero();
+    for (int j = 0; j < wheels; ++j)
+      for (int e = sens_start[base + j]; e < sens_start[base + j + 1]; ++e) t_dr(j, sens_col[e]) += sens_val[e];
+    t_dv.setZero();
+    for (size_t v = 0; v < vehicles.size(); ++v) {
+      const int n = vehicles[v]->wheel_count(), o = first_wheel[v];
+      vehicles[v]->tangent_forces(t_dv.block(o, o, n, n), t_cv.middleRows(o, n).leftCols(nc));
+    }
+    t_a.noalias() = -t_dv * g;
+    t_a.diagonal().array() += 1.0;
+    du = dr + db;
+    rhs = t_cv.leftCols(nc);
+    rhs.noalias() += t_dv * du;
+    t_lu.compute(t_a);
+    dp = t_lu.solve(rhs);
+    du.noalias() += g * dp;
+    for (size_t v = 0; v < vehicles.size(); ++v) {
+      const int n = vehicles[v]->wheel_count(), o = first_wheel[v];
+      vehicles[v]->tangent_commit(t_du.middleRows(o, n).leftCols(nc), t_dp.middleRows(o, n).leftCols(nc));
+    }
+    bridge->tangent_commit(step_sites, dp);
+    bridge->tangent_outputs(out);
+    for (int o = 0; o < nout; ++o) {
+      auto row = res.output_sensitivity[o].col(k).head(nc);
+      row = out.row(o).transpose();
+      for (int j = 0; j < wheels; ++j) {
+        if (!sites[base + j].on_bridge) continue;
+        const double unit = outputs[o].functional.load_term(raw_sites[base + j], 1.0);
+        if (unit != 0.0) row += unit * dp.row(j).transpose();
+      }
+    }
+  };
   res.setup_seconds = std::chrono::duration<double>(Clock::now() - t_setup).count();
 
   const auto t_loop = Clock::now();
@@ -335,6 +451,7 @@ SimulationResult Simulate(const Config& config, const PreparedBridge* prepared) 
       vehicles[v]->commit(u.segment(first_wheel[v], vehicles[v]->wheel_count()));
       res.airborne_wheel_steps += vehicles[v]->airborne();
     }
+    if (sensitivity) tangent_step(k);
     record(k);
   }
   res.loop_seconds = std::chrono::duration<double>(Clock::now() - t_loop).count();

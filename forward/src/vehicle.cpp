@@ -20,6 +20,12 @@ class MovingForceVehicle : public Vehicle {
     dp_du.setZero();
   }
   void commit(const Eigen::Ref<const Eigen::VectorXd>&) override {}
+  // The forces do not depend on the road: dP = 0.
+  bool supports_tangent() const override { return true; }
+  void tangent_forces(Eigen::Ref<Eigen::MatrixXd> dv, Eigen::Ref<Eigen::MatrixXd> cv) override {
+    dv.setZero();
+    cv.setZero();
+  }
   VehicleResponse response() const override { return {}; }
   double energy() const override { return 0.0; }
 };
@@ -178,7 +184,78 @@ void TwoAxleVehicle::commit(const Eigen::Ref<const Eigen::VectorXd>& u) {
   q_ = q_pred_ + nm_.beta * nm_.dt * nm_.dt * qddot_;
   qdot_ = qdot_pred_ + nm_.gamma * nm_.dt * qddot_;
   const Eigen::Vector4d z = a_ * q_;
-  for (int i = 0; i < 4; ++i) units_[i].commit(z(i) - u(i));
+  for (int i = 0; i < 4; ++i) {
+    using B = TireSuspensionUnit::Branch;
+    branch_[i] = units_[i].branch(z(i) - u(i));
+    branch_slope_(i) = branch_[i] == B::kStick      ? units_[i].tire_stiffness()
+                       : branch_[i] == B::kSkeleton ? units_[i].series_stiffness()
+                                                    : 0.0;
+    units_[i].commit(z(i) - u(i));
+  }
+}
+
+void TwoAxleVehicle::tangent_reset(int columns) {
+  for (Eigen::MatrixXd* m : {&tq_, &tqd_, &tqdd_, &tq_pred_, &tqd_pred_}) m->setZero(3, columns);
+  for (Eigen::MatrixXd* m : {&tz_, &tf_, &tp_, &te_}) m->setZero(4, columns);
+}
+
+void TwoAxleVehicle::tangent_forces(Eigen::Ref<Eigen::MatrixXd> dv, Eigen::Ref<Eigen::MatrixXd> cv) {
+  // Linearised predict() and solve_forces(): with f = z_pred - H P - u and
+  // dP_i = s_i df_i + e_i on unit i's branch (e_i = dP_t - k_t df_t on the
+  // k_t line, 0 on a skeleton line or off the road),
+  //   (I + S H) dP = S (dz_pred - du) + e.
+  // Only the first cv.cols() columns (the rest are zero and stay zero).
+  const int nc = static_cast<int>(cv.cols());
+  const double dt = nm_.dt;
+  auto q_pred = tq_pred_.leftCols(nc), qd_pred = tqd_pred_.leftCols(nc), z = tz_.leftCols(nc),
+       e = te_.leftCols(nc);
+  q_pred.noalias() = tq_.leftCols(nc) + dt * tqd_.leftCols(nc) + dt * dt * (0.5 - nm_.beta) * tqdd_.leftCols(nc);
+  qd_pred.noalias() = tqd_.leftCols(nc) + dt * (1 - nm_.gamma) * tqdd_.leftCols(nc);
+  z.noalias() = a_ * q_pred;
+  for (int i = 0; i < 4; ++i) {
+    if (branch_[i] == TireSuspensionUnit::Branch::kStick)
+      e.row(i) = tp_.row(i).head(nc) - units_[i].tire_stiffness() * tf_.row(i).head(nc);
+    else
+      e.row(i).setZero();
+  }
+  // The branches of this step: the committed ones (commit() ran before).
+  const Eigen::Matrix4d j = Eigen::Matrix4d::Identity() + branch_slope_.asDiagonal() * h_;
+  const Eigen::PartialPivLU<Eigen::Matrix4d> lu(j);
+  dv = -lu.solve(Eigen::Matrix4d(branch_slope_.asDiagonal()));
+  e.noalias() += branch_slope_.asDiagonal() * z;
+  cv = lu.solve(e);
+}
+
+void TwoAxleVehicle::tangent_commit(const Eigen::Ref<const Eigen::MatrixXd>& du,
+                                    const Eigen::Ref<const Eigen::MatrixXd>& dp) {
+  const int nc = static_cast<int>(dp.cols());
+  auto q = tq_.leftCols(nc), qd = tqd_.leftCols(nc), qdd = tqdd_.leftCols(nc), z = tz_.leftCols(nc);
+  qdd.noalias() = -mass_inv_ * (a_.transpose() * dp);
+  q = tq_pred_.leftCols(nc) + nm_.beta * nm_.dt * nm_.dt * qdd;
+  qd = tqd_pred_.leftCols(nc) + nm_.gamma * nm_.dt * qdd;
+  z.noalias() = a_ * q;
+  for (int i = 0; i < 4; ++i) {
+    using B = TireSuspensionUnit::Branch;
+    auto f = tf_.row(i).head(nc);
+    auto p = tp_.row(i).head(nc);
+    switch (branch_[i]) {
+      case B::kStick:
+      case B::kSkeleton:
+        f = z.row(i) - du.row(i);
+        p = dp.row(i);
+        break;
+      case B::kAirborne:
+        break;
+      case B::kLiftOffStick:  // P_t + k_t (f0 - f_t) = 0
+        f -= p / units_[i].tire_stiffness();
+        p.setZero();
+        break;
+      case B::kLiftOffSkeleton:  // f0 fixed by the skeleton line
+        f.setZero();
+        p.setZero();
+        break;
+    }
+  }
 }
 
 VehicleResponse TwoAxleVehicle::response() const { return {q_(0), qddot_(0), q_(1), q_(2)}; }

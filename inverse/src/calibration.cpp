@@ -30,27 +30,33 @@ int ChannelColumn(const SimulationResult& run, const std::string& channel) {
 // each result to `use(i, run)` on the thread that made it (so a Jacobian of
 // hundreds of columns never holds hundreds of runs); a config whose
 // `prepared` entry is set reuses that bridge preparation.
-void ForEachRun(const std::vector<Config>& configs, int threads, const std::vector<const PreparedBridge*>& prepared,
-                const std::function<void(size_t, const SimulationResult&)>& use) {
+// Runs job(0) ... job(n - 1) on `threads` threads (the first error is rethrown).
+void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& job) {
   std::atomic<size_t> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
   auto worker = [&] {
-    for (size_t i = next++; i < configs.size(); i = next++) {
+    for (size_t i = next++; i < n; i = next++) {
       try {
-        use(i, Simulate(configs[i], i < prepared.size() ? prepared[i] : nullptr));
+        job(i);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
       }
     }
   };
-  const int n = std::max(1, std::min<int>(threads, static_cast<int>(configs.size())));
+  const int t_count = std::max(1, std::min<int>(threads, static_cast<int>(n)));
   std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
+  for (int t = 1; t < t_count; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+}
+
+void ForEachRun(const std::vector<Config>& configs, int threads, const std::vector<const PreparedBridge*>& prepared,
+                const std::function<void(size_t, const SimulationResult&)>& use) {
+  ParallelFor(configs.size(), threads,
+              [&](size_t i) { use(i, Simulate(configs[i], i < prepared.size() ? prepared[i] : nullptr)); });
 }
 
 std::vector<SimulationResult> RunAll(const std::vector<Config>& configs, int threads,
@@ -63,6 +69,10 @@ std::vector<SimulationResult> RunAll(const std::vector<Config>& configs, int thr
 // Residuals r(x) and their Jacobian, x the scaled unknowns (parameters, then
 // the time shift). Cached per x: Ceres evaluates every residual block at the
 // same point.
+// Above this many unknowns (parameters + time shift) the normal equations
+// serve the step and the covariance (see Calibrate).
+constexpr int kLargeProblem = 50;
+
 class Evaluator {
  public:
   Evaluator(const ConfigFactory& factory, const MeasuredRecord& record, const CalibrationSpec& spec)
@@ -85,6 +95,16 @@ class Evaluator {
       weight_[c] = 1.0 / sigma;
     }
     threads_ = spec.threads > 0 ? spec.threads : std::max(1u, std::thread::hardware_concurrency());
+    const std::string knot_path = "road.roughness.elevation[";
+    for (const auto& p : spec.parameters)
+      knot_.push_back(p.path.rfind(knot_path, 0) == 0 ? std::stoi(p.path.substr(knot_path.size())) : -1);
+  }
+  int tangent_runs() const { return tangent_runs_; }
+  double jacobian_seconds() const { return jacobian_seconds_; }
+  // How the knot columns are formed (empty: no knot parameters).
+  std::string profile_jacobian() const {
+    if (std::all_of(knot_.begin(), knot_.end(), [](int k) { return k < 0; })) return "";
+    return use_tangent() ? "tangent-linear" : "finite differences";
   }
 
   int unknowns() const { return nx_; }
@@ -140,13 +160,72 @@ class Evaluator {
  private:
   static constexpr double kShiftScale = 0.01;  // s
 
+  bool use_tangent() const {
+    return spec_.profile_tangent && std::any_of(knot_.begin(), knot_.end(), [](int k) { return k >= 0; }) &&
+           RoadSensitivitySupported(config_of(x_.data()));
+  }
+
+  // The columns of knot parameters `param` from one tangent-linear run:
+  // d r / d x_j = w_c s_j d y_c / d z_knot, sampled like SampleChannels.
+  void tangent_columns(const Config& config, const std::vector<int>& param) {
+    RoadSensitivity s;
+    for (int j : param) s.knots.push_back(knot_[j]);
+    const SimulationResult run = Simulate(config, prepared_.get(), &s);
+    std::vector<int> cols;
+    for (const auto& ch : record_.channels) cols.push_back(ChannelColumn(run, ch));
+    const int n = static_cast<int>(run.time.size()), nc = static_cast<int>(cols.size());
+    const double t0 = run.time.front(), dt = n > 1 ? run.time[1] - run.time[0] : 1.0;
+    const double shift = shift_of(x_.data());
+    for (Eigen::Index k = 0; k < record_.values.rows(); ++k) {
+      const double u = std::clamp((record_.time[k] + shift - t0) / dt, 0.0, n - 1.0);
+      const int i = std::min(static_cast<int>(u), n - 2);
+      const double f = u - i;
+      for (int c = 0; c < nc; ++c) {
+        const Matrix& sens = run.output_sensitivity[cols[c]];
+        for (size_t q = 0; q < param.size(); ++q)
+          jacobian_(static_cast<int>(k) * nc + c, param[q]) =
+              weight_[c] * scale_[param[q]] * ((1 - f) * sens(static_cast<int>(q), i) + f * sens(static_cast<int>(q), i + 1));
+      }
+    }
+  }
+
   void compute_jacobian() {
     const int m = residuals();
     jacobian_.resize(m, nx_);
+    std::vector<bool> done(np_, false);
+    const auto start = std::chrono::steady_clock::now();
+    // Knot columns by the tangent-linear model, in contiguous chunks of knots
+    // (one run each, on the worker threads beside the finite differences):
+    // a knot's work is the rest of the run after the wheels reach it, so the
+    // chunks are cut at equal sums of (knots after it + a quarter of all, for
+    // the run-out and free vibration).
+    std::vector<std::vector<int>> chunks;
+    Config tangent_config;
+    if (use_tangent()) {
+      tangent_config = config_of(x_.data());
+      std::vector<int> knots;
+      for (int j = 0; j < np_; ++j)
+        if (knot_[j] >= 0) knots.push_back(j), done[j] = true;
+      const int nk = static_cast<int>(knots.size());
+      const int parts = std::max(1, std::min(threads_, nk / 16));
+      const double total = 0.5 * nk * (nk + 1) + 0.25 * nk * nk;
+      double sum = 0;
+      chunks.emplace_back();
+      for (int q = 0; q < nk; ++q) {
+        if (sum >= total * static_cast<double>(chunks.size()) / parts && !chunks.back().empty() &&
+            static_cast<int>(chunks.size()) < parts)
+          chunks.emplace_back();
+        chunks.back().push_back(knots[q]);
+        sum += (nk - q) + 0.25 * nk;
+      }
+    }
     std::vector<Config> configs;
     std::vector<const PreparedBridge*> prepared;
     std::vector<double> steps;
+    std::vector<int> column;
     for (int j = 0; j < np_; ++j) {
+      if (done[j]) continue;
+      column.push_back(j);
       // Values outside `bridge` leave the bridge as it is: reuse its modes and factors.
       prepared.push_back(spec_.parameters[j].path.rfind("bridge.", 0) == 0 ? nullptr : prepared_.get());
       std::vector<double> xp = x_;
@@ -159,10 +238,17 @@ class Evaluator {
     }
     const double shift = shift_of(x_.data());
     // Each column is formed on the thread that ran it (distinct columns: no race).
-    ForEachRun(configs, threads_, prepared, [&](size_t j, const SimulationResult& run) {
-      jacobian_.col(static_cast<int>(j)) = (residual_of(run, shift) - residual_) / steps[j];
+    ParallelFor(chunks.size() + configs.size(), threads_, [&](size_t i) {
+      if (i < chunks.size()) {
+        tangent_columns(tangent_config, chunks[i]);
+        return;
+      }
+      const size_t j = i - chunks.size();
+      const SimulationResult run = Simulate(configs[j], prepared[j]);
+      jacobian_.col(column[j]) = (residual_of(run, shift) - residual_) / steps[j];
     });
-    evaluations_ += static_cast<int>(configs.size());
+    evaluations_ += static_cast<int>(configs.size() + chunks.size());
+    tangent_runs_ += static_cast<int>(chunks.size());
     if (spec_.fit_time_shift) {
       // d r / d shift from the simulated signal's slope (linear interpolation).
       const double dt = base_.time.size() > 1 ? base_.time[1] - base_.time[0] : 1.0;
@@ -170,12 +256,15 @@ class Evaluator {
       jacobian_.col(np_) = (plus - minus) / dt * kShiftScale;
     }
     have_jacobian_ = true;
+    jacobian_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 
   const ConfigFactory& factory_;
   const MeasuredRecord& record_;
   const CalibrationSpec& spec_;
-  int np_ = 0, nx_ = 0, threads_ = 1, evaluations_ = 0;
+  int np_ = 0, nx_ = 0, threads_ = 1, evaluations_ = 0, tangent_runs_ = 0;
+  std::vector<int> knot_;  // per parameter: its road knot index, or -1
+  double jacobian_seconds_ = 0.0;
   std::vector<double> scale_, weight_, x_;
   SimulationResult base_;
   std::shared_ptr<const PreparedBridge> prepared_;
@@ -322,7 +411,12 @@ CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& 
   ceres::Solver::Options options;
   options.minimizer_type = ceres::TRUST_REGION;
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  options.linear_solver_type = ceres::DENSE_QR;
+  // Dense QR (2 m n^2) is the accurate choice for a handful of parameters;
+  // with hundreds (a fine roughness profile) the normal equations (m n^2 / 2
+  // for the symmetric product) halve the solve, and the PSD prior keeps them
+  // well conditioned. Measured on Ma Tau Wai with 485 unknowns (49k
+  // residuals): 2.1 s per iteration with QR.
+  options.linear_solver_type = nx > kLargeProblem ? ceres::DENSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
   options.max_num_iterations = spec.max_iterations;
   options.function_tolerance = 1e-10;
   options.parameter_tolerance = 1e-9;
@@ -336,6 +430,7 @@ CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& 
   }
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
+  res.linear_solver_seconds = summary.linear_solver_time_in_seconds;
   res.cost_initial = summary.initial_cost;
   res.cost_final = summary.final_cost;
   res.iterations = static_cast<int>(summary.iterations.size()) - 1;
@@ -389,26 +484,9 @@ CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& 
   res.std_dev_noise.assign(np, INFINITY);
   res.discretization_error.assign(np, 0.0);
   res.correlation = Matrix::Constant(nx, nx, NAN);
-  ceres::Covariance::Options copt;
-  copt.algorithm_type = ceres::DENSE_SVD;
-  copt.null_space_rank = 0;
-  copt.min_reciprocal_condition_number = 1e-12;
-  ceres::Covariance covariance(copt);
-  std::vector<std::pair<const double*, const double*>> blocks = {{x.data(), x.data()}};
-  Matrix cov(nx, nx);
-  res.covariance_ok = covariance.Compute(blocks, &problem) &&
-                      covariance.GetCovarianceBlock(x.data(), x.data(), cov.data());
-  if (res.covariance_ok) {
-    cov = 0.5 * (cov + cov.transpose()).eval();
-    const double s2 = res.residual_sigma * res.residual_sigma * res.correlation_factor;
-    for (int i = 0; i < nx; ++i)
-      for (int j = 0; j < nx; ++j) res.correlation(i, j) = cov(i, j) / std::sqrt(cov(i, i) * cov(j, j));
-    for (int j = 0; j < np; ++j) res.std_dev_noise[j] = std::sqrt(cov(j, j) * s2) * ev.scale(j);
-    if (spec.fit_time_shift) res.time_shift_std_dev = std::sqrt(cov(np, np) * s2) * ev.scale(np);
-  } else {
-    // Rank deficient: the pseudo-inverse of J^T J on the directions the
-    // records determine; a parameter with a share of the null space gets an
-    // infinite std dev, the others a finite one.
+  // The weighted Jacobian with the prior rows (the robust loss's
+  // down-weighting not applied).
+  auto full_jacobian = [&] {
     Matrix jac(m + static_cast<int>(spec.priors.size()), nx);
     jac.topRows(m) = ev.jacobian();
     for (size_t i = 0; i < spec.priors.size(); ++i) {
@@ -417,18 +495,22 @@ CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& 
       jac(m + i, p.a) = ev.scale(p.a) / p.sigma;
       if (p.b >= 0) jac(m + i, p.b) = -ev.scale(p.b) / p.sigma;
     }
-    const Eigen::JacobiSVD<Matrix> svd(jac, Eigen::ComputeThinV);
-    const Vector sv = svd.singularValues();
-    const Matrix& v = svd.matrixV();
+    return jac;
+  };
+  // Pseudo-inverse of J^T J on the directions the records determine
+  // (eigenvalues above 1e-12 of the largest, i.e. singular values of J above
+  // 1e-6): a parameter with a share of the null space gets an infinite std
+  // dev, the others a finite one. `lam` ascending, `v` the eigenvectors.
+  auto pseudo_inverse_covariance = [&](const Vector& lam, const Matrix& v) {
     const double s2 = res.residual_sigma * res.residual_sigma * res.correlation_factor;
-    const double cutoff = 1e-6 * sv(0);
+    const double cutoff = 1e-12 * lam(nx - 1);
     Matrix pinv = Matrix::Zero(nx, nx);
-    for (int i = 0; i < sv.size(); ++i)
-      if (sv(i) > cutoff) pinv += v.col(i) * v.col(i).transpose() / (sv(i) * sv(i));
+    for (int i = 0; i < nx; ++i)
+      if (lam(i) > cutoff) pinv.noalias() += v.col(i) * v.col(i).transpose() / lam(i);
     for (int p = 0; p < nx; ++p) {
       double null_share = 0;
-      for (int i = 0; i < sv.size(); ++i)
-        if (sv(i) <= cutoff) null_share += v(p, i) * v(p, i);
+      for (int i = 0; i < nx; ++i)
+        if (lam(i) <= cutoff) null_share += v(p, i) * v(p, i);
       const double sd = null_share > 1e-6 ? INFINITY : std::sqrt(pinv(p, p) * s2) * ev.scale(p);
       if (p < np) res.std_dev_noise[p] = sd;
       else res.time_shift_std_dev = sd;
@@ -436,7 +518,46 @@ CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& 
     for (int i = 0; i < nx; ++i)
       for (int j = 0; j < nx; ++j)
         res.correlation(i, j) = pinv(i, j) / std::sqrt(pinv(i, i) * pinv(j, j));
+    return lam(0) > cutoff;
+  };
+  const auto covariance_start = std::chrono::steady_clock::now();
+  std::unique_ptr<Eigen::SelfAdjointEigenSolver<Matrix>> normal_eigen;  // large problems
+  if (nx > kLargeProblem) {
+    // Many unknowns (a roughness profile): ceres::Covariance's dense SVD of
+    // the m x n Jacobian took 13 s for 485 unknowns on Ma Tau Wai; the
+    // eigen decomposition of J^T J (formed once) gives the same
+    // pseudo-inverse in about a second, and serves the discretisation check.
+    const Matrix jac = full_jacobian();
+    Matrix normal = Matrix::Zero(nx, nx);
+    normal.selfadjointView<Eigen::Lower>().rankUpdate(jac.transpose());
+    normal = normal.selfadjointView<Eigen::Lower>();
+    normal_eigen = std::make_unique<Eigen::SelfAdjointEigenSolver<Matrix>>(normal);
+    res.covariance_ok = pseudo_inverse_covariance(normal_eigen->eigenvalues().cwiseMax(0.0),
+                                                  normal_eigen->eigenvectors());
+  } else {
+    ceres::Covariance::Options copt;
+    copt.algorithm_type = ceres::DENSE_SVD;
+    copt.null_space_rank = 0;
+    copt.min_reciprocal_condition_number = 1e-12;
+    ceres::Covariance covariance(copt);
+    std::vector<std::pair<const double*, const double*>> blocks = {{x.data(), x.data()}};
+    Matrix cov(nx, nx);
+    res.covariance_ok = covariance.Compute(blocks, &problem) &&
+                        covariance.GetCovarianceBlock(x.data(), x.data(), cov.data());
+    if (res.covariance_ok) {
+      cov = 0.5 * (cov + cov.transpose()).eval();
+      const double s2 = res.residual_sigma * res.residual_sigma * res.correlation_factor;
+      for (int i = 0; i < nx; ++i)
+        for (int j = 0; j < nx; ++j) res.correlation(i, j) = cov(i, j) / std::sqrt(cov(i, i) * cov(j, j));
+      for (int j = 0; j < np; ++j) res.std_dev_noise[j] = std::sqrt(cov(j, j) * s2) * ev.scale(j);
+      if (spec.fit_time_shift) res.time_shift_std_dev = std::sqrt(cov(np, np) * s2) * ev.scale(np);
+    } else {
+      // Rank deficient: the pseudo-inverse, from the SVD of J itself.
+      const Eigen::JacobiSVD<Matrix> svd(full_jacobian(), Eigen::ComputeThinV);
+      pseudo_inverse_covariance(svd.singularValues().reverse().cwiseAbs2(), svd.matrixV().rowwise().reverse());
+    }
   }
+  res.covariance_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - covariance_start).count();
 
   // Discretisation error by one refinement at the estimate (see header).
   if (spec.discretization_check && res.covariance_ok) {
@@ -449,8 +570,21 @@ CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& 
     ++res.evaluations;
     const Vector dr = ev.residual_of(run, res.time_shift) - ev.residual();
     const Matrix& j = ev.jacobian();
-    const Eigen::JacobiSVD<Matrix> svd(j, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    const Vector delta = -svd.solve(dr);
+    Vector delta;
+    if (normal_eigen) {
+      // Large problems: the Gauss-Newton step with the priors in place,
+      // -(J^T J)^+ J^T dr on the determined directions.
+      const Vector& lam = normal_eigen->eigenvalues();
+      const Matrix& v = normal_eigen->eigenvectors();
+      const Vector g = v.transpose() * (j.transpose() * dr);
+      Vector c = Vector::Zero(nx);
+      for (int i = 0; i < nx; ++i)
+        if (lam(i) > 1e-12 * lam(nx - 1)) c(i) = g(i) / lam(i);
+      delta = -(v * c);
+    } else {
+      const Eigen::JacobiSVD<Matrix> svd(j, Eigen::ComputeThinU | Eigen::ComputeThinV);
+      delta = -svd.solve(dr);
+    }
     const double richardson = kRatio * kRatio / (kRatio * kRatio - 1);
     for (int p = 0; p < np; ++p) res.discretization_error[p] = richardson * std::abs(delta(p)) * ev.scale(p);
   }
@@ -478,6 +612,9 @@ CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& 
     res.channels.push_back(f);
   }
   res.evaluations = ev.evaluations();
+  res.tangent_runs = ev.tangent_runs();
+  res.jacobian_seconds = ev.jacobian_seconds();
+  res.profile_jacobian = ev.profile_jacobian();
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }

@@ -580,7 +580,7 @@ void ParseOutputs(const MapReader& top, const BridgeConfig& bridge, OutputsConfi
 void CheckKeysOnly(const MapReader& top) {
   if (top.has("calibration"))
     top.map("calibration", {"measured", "time_shift", "parameters", "loss", "max_iterations", "threads",
-                            "discretization_check"});
+                            "discretization_check", "profile_jacobian"});
   if (top.has("identification"))
     top.map("identification", {"measured", "method", "regularization", "rate_hz", "estimate", "influence_lines", "influence_line_intervals"});
 }
@@ -868,7 +868,8 @@ CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
                                           "calibration", "identification"});
   const Config base = ParseConfig(doc);
   const MapReader cal = top.map("calibration", {"measured", "time_shift", "parameters", "loss",
-                                                "max_iterations", "threads", "discretization_check"});
+                                                "max_iterations", "threads", "discretization_check",
+                                                "profile_jacobian"});
   CalibrationSetup setup;
   CalibrationSpec& spec = setup.spec;
 
@@ -990,6 +991,7 @@ CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
   }
   spec.max_iterations = cal.integer("max_iterations", 1, 10000, 50);
   spec.threads = cal.integer("threads", 0, 256, 0);
+  spec.profile_tangent = cal.choice("profile_jacobian", {"tangent", "finite_difference"}, "tangent") == "tangent";
   if (cal.has("discretization_check")) {
     try {
       spec.discretization_check = cal.get("discretization_check").as<bool>();

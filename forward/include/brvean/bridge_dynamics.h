@@ -48,6 +48,20 @@ class BridgeDynamics {
   virtual void commit(const std::vector<const WheelSite*>& sites, const Eigen::Ref<const Vector>& p) = 0;
   // Elastic part of each compiled output at the committed state.
   virtual void outputs(Eigen::Ref<Vector> values) const = 0;
+
+  // Tangent-linear model for `columns` parameters at once. The bridge is
+  // linear, so its sensitivities follow the same recursion driven by the
+  // force sensitivities dP. Call after predict() and commit() of the same
+  // step: tangent_predict gives the history part of the wheel-site
+  // deflection sensitivities (sites x columns; the flexibility g is the
+  // base step's), tangent_commit advances with dP (sites x columns) and
+  // tangent_outputs gives the outputs' elastic part (outputs x columns).
+  virtual bool supports_tangent() const { return false; }
+  virtual void tangent_reset(int /*columns*/) {}
+  virtual void tangent_predict(const std::vector<const WheelSite*>& /*sites*/, Eigen::Ref<Matrix> /*db_hist*/) {}
+  virtual void tangent_commit(const std::vector<const WheelSite*>& /*sites*/,
+                              const Eigen::Ref<const Matrix>& /*dp*/) {}
+  virtual void tangent_outputs(Eigen::Ref<Matrix> /*values*/) const {}
 };
 
 struct DynamicsSetup {

@@ -37,6 +37,16 @@ class TireSuspensionUnit {
   // Force for a trial deformation from the committed state (does not commit).
   Trial trial(double deformation) const;
   void commit(double deformation);
+  // Which part of the bilinear law a trial deformation lands on, from the
+  // committed state (for the tangent-linear model of the coupled run):
+  //   kStick     on the k_t line through the committed point: dP = dP_t + k_t (df - df_t)
+  //   kSkeleton  on a skeleton line (or mu = 0): dP = k_ts df, no memory
+  //   kAirborne  off the road and already was: P = 0, committed point kept
+  //   kLiftOffStick / kLiftOffSkeleton  leaves the road in this step, the
+  //     path reaching P = 0 on the k_t line (committed point moves by
+  //     -dP_t / k_t) or on a skeleton line (fixed point).
+  enum class Branch { kStick, kSkeleton, kAirborne, kLiftOffStick, kLiftOffSkeleton };
+  Branch branch(double deformation) const;
 
   double deformation() const { return f_; }
   double force() const { return p_; }

@@ -47,7 +47,24 @@ struct SimulationResult {
   int dofs = 0;
   int modes_used = 0;
   std::vector<std::string> warnings;  // e.g. a time step too coarse for the retained modes
+  // With a RoadSensitivity: d outputs / d (knot elevation), one matrix per
+  // output column, knots asked for x steps (a step's sensitivities contiguous).
+  std::vector<Matrix> output_sensitivity;
 };
+
+// Sensitivities of the run to the elevations of the road's knots
+// (road.roughness.model: knots), by the tangent-linear model of the coupled
+// integration along the run itself: the bridge and the vehicles linearised
+// on the branch each hysteretic unit took, all knots at once. Exact for a
+// linear vehicle (up to the coupling tolerance); with interleaf friction it is
+// the derivative of the piecewise-linear law on the branches taken, where a
+// finite difference would also see branch changes. Available for the modal
+// method with moving_force and two_axle_3d vehicles
+// (RoadSensitivitySupported).
+struct RoadSensitivity {
+  std::vector<int> knots;  // indices into road.roughness.x / elevation; one column each
+};
+bool RoadSensitivitySupported(const Config& config);
 
 // What a run needs of the bridge alone: the FE model, the compiled outputs,
 // the natural modes, Rayleigh damping and the factored stiffness. Runs that
@@ -74,7 +91,8 @@ std::shared_ptr<const PreparedBridge> PrepareBridge(const Config& config);
 // InputError on inputs that only the run can check. `prepared` (optional)
 // must come from PrepareBridge of a config with the same bridge, outputs and
 // analysis.
-SimulationResult Simulate(const Config& config, const PreparedBridge* prepared = nullptr);
+SimulationResult Simulate(const Config& config, const PreparedBridge* prepared = nullptr,
+                          const RoadSensitivity* sensitivity = nullptr);
 
 // Peaks of output column `o` of a run: the static peak is the extreme of
 // larger magnitude of the static history, the dynamic peak the extreme of the

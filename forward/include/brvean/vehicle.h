@@ -59,6 +59,20 @@ class Vehicle {
   // Wheels currently off the road.
   virtual int airborne() const { return 0; }
 
+  // Tangent-linear model along the committed run, for `columns` parameters
+  // at once (sensitivities of the run to the road profile, interaction_solver.h).
+  // After each committed step: tangent_forces gives the linearised wheel
+  // forces dP = dv du + cv (dv wheels x wheels, cv wheels x columns: the part
+  // carried by the vehicle's own state sensitivities), then tangent_commit
+  // advances those sensitivities with the converged du and dP. The branch of
+  // each hysteretic unit is the one the committed step took (the derivative of
+  // the piecewise-linear law on that branch).
+  virtual bool supports_tangent() const { return false; }
+  virtual void tangent_reset(int /*columns*/) {}
+  virtual void tangent_forces(Eigen::Ref<Eigen::MatrixXd> /*dv*/, Eigen::Ref<Eigen::MatrixXd> /*cv*/) {}
+  virtual void tangent_commit(const Eigen::Ref<const Eigen::MatrixXd>& /*du*/,
+                              const Eigen::Ref<const Eigen::MatrixXd>& /*dp*/) {}
+
  protected:
   std::vector<WheelLoad> wheels_;
 };
@@ -79,6 +93,11 @@ class TwoAxleVehicle : public Vehicle {
   VehicleResponse response() const override;
   double energy() const override;
   int airborne() const override;
+  bool supports_tangent() const override { return true; }
+  void tangent_reset(int columns) override;
+  void tangent_forces(Eigen::Ref<Eigen::MatrixXd> dv, Eigen::Ref<Eigen::MatrixXd> cv) override;
+  void tangent_commit(const Eigen::Ref<const Eigen::MatrixXd>& du,
+                      const Eigen::Ref<const Eigen::MatrixXd>& dp) override;
 
   // Rigid-body data: generalized coordinates q = (bounce, pitch, roll) of the
   // body's centre of gravity; wheel-node displacements z = A q.
@@ -101,6 +120,12 @@ class TwoAxleVehicle : public Vehicle {
   Eigen::Vector3d q_, qdot_, qddot_, q_pred_, qdot_pred_;
   Eigen::Vector4d z_pred_, p_trial_, slope_;
   Eigen::Matrix4d jac_;
+  // Tangent-linear state: sensitivities of q, q', q'' (3 x columns) and of
+  // each unit's committed point (4 x columns); the branch each unit took in
+  // the last committed step.
+  Eigen::MatrixXd tq_, tqd_, tqdd_, tq_pred_, tqd_pred_, tz_, tf_, tp_, te_;
+  TireSuspensionUnit::Branch branch_[4] = {};
+  Eigen::Vector4d branch_slope_ = Eigen::Vector4d::Zero();
 };
 
 }  // namespace brvean

@@ -7,8 +7,10 @@
 // parameter values onto a complete Config (tools/ does it on the YAML tree).
 // Each evaluation is a forward run (interaction_solver.h); the Jacobian is by
 // finite differences over the parameters, the perturbed runs done in
-// parallel threads, and the time shift's column comes free from the
-// simulated signal's time derivative.
+// parallel threads, except the road knots' columns (fit: profile), which
+// the tangent-linear model of the run gives for all knots at once
+// (RoadSensitivity); the time shift's column comes free from the simulated
+// signal's time derivative.
 #pragma once
 
 #include <functional>
@@ -68,6 +70,11 @@ struct CalibrationSpec {
   // Estimate the estimates' discretisation error by one refinement (mesh x1.5
   // both ways, half the time step) at the estimate; it enters std_dev.
   bool discretization_check = true;
+  // Jacobian columns of road knot elevations (road.roughness.elevation[i],
+  // i.e. fit: profile) by the tangent-linear model of the run, all knots in
+  // one run (RoadSensitivitySupported: modal, moving_force / two_axle_3d);
+  // false, or where unsupported: finite differences, one run per knot.
+  bool profile_tangent = true;
   bool quiet = false;
 };
 
@@ -101,13 +108,18 @@ struct CalibrationResult {
   double cost_initial = 0.0, cost_final = 0.0;
   double residual_sigma = 0.0;  // sqrt(2 cost / (m - n)), in noise units
   int iterations = 0;
-  int evaluations = 0;
+  int evaluations = 0;    // forward runs (a tangent-linear run counts as one)
+  int tangent_runs = 0;   // of which runs with the knot sensitivities
+  std::string profile_jacobian;  // "tangent-linear", "finite differences", or empty (no knots)
   std::string termination;
   bool converged = false;
   std::vector<ChannelFit> channels;
   Matrix fit_simulated;  // record samples x channels, SI, final model
   SimulationResult final_run;
   double wall_seconds = 0.0;
+  // Where the time went: forming Jacobians (forward runs), the Levenberg-
+  // Marquardt linear solves, the covariance.
+  double jacobian_seconds = 0.0, linear_solver_seconds = 0.0, covariance_seconds = 0.0;
 };
 
 // Throws InputError for inconsistent inputs (unknown channel, bounds),
