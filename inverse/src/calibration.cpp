@@ -69,6 +69,12 @@ std::vector<SimulationResult> RunAll(const std::vector<Config>& configs, int thr
 // Residuals r(x) and their Jacobian, x the scaled unknowns (parameters, then
 // the time shift). Cached per x: Ceres evaluates every residual block at the
 // same point.
+// Whether a config value may change the bridge preparation (model, outputs,
+// modes, factorisation): anything but the vehicles and the road.
+bool ChangesBridge(const std::string& path) {
+  return !(path.rfind("vehicles", 0) == 0 || path.rfind("road.", 0) == 0);
+}
+
 // Above this many unknowns (parameters + time shift) the normal equations
 // serve the step and the covariance (see Calibrate).
 constexpr int kLargeProblem = 50;
@@ -133,9 +139,14 @@ class Evaluator {
     std::lock_guard<std::mutex> lock(mutex_);
     const bool same = have_ && std::equal(x, x + nx_, x_.begin());
     if (!same) {
+      // The bridge preparation (modes, factorisation) is kept while only
+      // vehicle and road values change (a roughness profile fit).
+      bool bridge_same = prepared_ != nullptr;
+      for (int j = 0; j < np_ && bridge_same; ++j)
+        if (ChangesBridge(spec_.parameters[j].path) && x[j] != x_[j]) bridge_same = false;
       x_.assign(x, x + nx_);
       const Config c = config_of(x);
-      prepared_ = PrepareBridge(c);
+      if (!bridge_same) prepared_ = PrepareBridge(c);
       base_ = Simulate(c, prepared_.get());
       ++evaluations_;
       residual_ = residual_of(base_, shift_of(x));
@@ -145,7 +156,9 @@ class Evaluator {
     if (jacobian && !have_jacobian_) compute_jacobian();
   }
   const Vector& residual() const { return residual_; }
-  const Matrix& jacobian() const { return jacobian_; }
+  // Row-major: Ceres takes it one residual (row) at a time.
+  using JacobianMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const JacobianMatrix& jacobian() const { return jacobian_; }
   const SimulationResult& base_run() const { return base_; }
 
   Vector residual_of(const SimulationResult& run, double shift) const {
@@ -227,7 +240,7 @@ class Evaluator {
       if (done[j]) continue;
       column.push_back(j);
       // Values outside `bridge` leave the bridge as it is: reuse its modes and factors.
-      prepared.push_back(spec_.parameters[j].path.rfind("bridge.", 0) == 0 ? nullptr : prepared_.get());
+      prepared.push_back(ChangesBridge(spec_.parameters[j].path) ? nullptr : prepared_.get());
       std::vector<double> xp = x_;
       double h = spec_.relative_step * std::max(1.0, std::abs(x_[j]));
       const double hi = spec_.parameters[j].upper / scale_[j];
@@ -269,7 +282,7 @@ class Evaluator {
   SimulationResult base_;
   std::shared_ptr<const PreparedBridge> prepared_;
   Vector residual_;
-  Matrix jacobian_;
+  JacobianMatrix jacobian_;
   bool have_ = false, have_jacobian_ = false;
   std::mutex mutex_;
 };
@@ -288,7 +301,7 @@ class ResidualCost : public ceres::CostFunction {
     }
     residuals[0] = e_->residual()(index_);
     if (jacobians && jacobians[0])
-      for (int j = 0; j < e_->unknowns(); ++j) jacobians[0][j] = e_->jacobian()(index_, j);
+      std::copy_n(e_->jacobian().row(index_).data(), e_->unknowns(), jacobians[0]);
     return true;
   }
 
@@ -569,7 +582,7 @@ CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& 
     const SimulationResult run = RunAll({fine}, 1)[0];
     ++res.evaluations;
     const Vector dr = ev.residual_of(run, res.time_shift) - ev.residual();
-    const Matrix& j = ev.jacobian();
+    const Matrix j = ev.jacobian();
     Vector delta;
     if (normal_eigen) {
       // Large problems: the Gauss-Newton step with the priors in place,
