@@ -296,7 +296,10 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
     }
   const Matrix wa = wvec.asDiagonal() * a_mat;
   const Vector wy = wvec.cwiseProduct(y);
-  const Matrix normal = wa.transpose() * wa;
+  // A^T W^2 A by a symmetric rank update (half the flops of the product).
+  Matrix normal = Matrix::Zero(unknowns, unknowns);
+  normal.selfadjointView<Eigen::Lower>().rankUpdate(wa.transpose());
+  normal = normal.selfadjointView<Eigen::Lower>();
   const Vector rhs = wa.transpose() * wy;
 
   // L^T L of the chosen order, block-diagonal over axles.
