@@ -288,7 +288,8 @@ TEST(Calibration, FactoryDoesNotAccumulateMemory) {
   EXPECT_EQ(NumericValueAt(doc, "vehicles[0].tire_stiffness"), before);
 }
 
-// calibrate warns about a coarse profile basis with a friction vehicle only:
+// calibrate warns about a coarse profile basis with a friction vehicle only
+// (and about a profile fitted together with vehicle values):
 // the Ma Tau Wai profile runs from -20 m (the approach) to 1 m past where the
 // rear axle leaves the span, 53.6 m, so 60 knots are 0.91 m apart, 0.1 m
 // needs 537 knots and 0.2 m (the threshold) 269.
@@ -307,6 +308,16 @@ TEST(Calibration, CoarseProfileKnotsWithFrictionAreWarned) {
   EXPECT_TRUE(warnings({coarse, "vehicles[0].interleaf_friction=0"}).empty());
   EXPECT_TRUE(warnings({"calibration.parameters=[{path: road.roughness, fit: profile, knots: 300}]"}).empty());
   EXPECT_TRUE(warnings({}).empty());
+  // A profile fitted together with a vehicle value is warned about too (the
+  // road takes up the vehicle); with bridge values only it is not.
+  const std::vector<std::string> joint = warnings(
+      {"calibration.parameters=[{path: road.roughness, fit: profile, knots: 600}, "
+       "{path: \"vehicles[0].tire_stiffness\", initial: 3.0e6, bounds: [1.5e6, 5.0e6]}]"});
+  ASSERT_EQ(joint.size(), 1u);
+  EXPECT_NE(joint[0].find("the road can take up the vehicle's effect"), std::string::npos) << joint[0];
+  EXPECT_TRUE(warnings({"calibration.parameters=[{path: road.roughness, fit: profile, knots: 600}, "
+                        "{path: bridge.girders.youngs_modulus, initial: 4.0e10, bounds: [3.0e10, 5.0e10]}]"})
+                  .empty());
 }
 
 }  // namespace

@@ -989,6 +989,23 @@ CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
     spec.loss_scale = l.number("scale", Positive("in the record's units"), 1.0) * factor;
     if (spec.loss != LossType::kNone && !l.has("scale")) l.fail("scale", "a robust loss needs a scale");
   }
+  // A roughness profile fitted together with vehicle values: the road can
+  // take up the vehicle (a rougher road on softer tires gives the same
+  // forces). Measured on Ma Tau Wai Test 3 (docs/calibration.md): 60 knots,
+  // no friction: tire 1.93e6 +- 0.36e6 (truth 3.25e6); 480 knots with
+  // friction: tire 1.73e6 +- 0.05e6 (truth 2.6e6), unsprung mass at its bound.
+  {
+    bool profile = false, vehicle = false;
+    for (const auto& cp : spec.parameters) {
+      profile = profile || cp.path.rfind("road.roughness.elevation[", 0) == 0;
+      vehicle = vehicle || cp.path.rfind("vehicles", 0) == 0;
+    }
+    if (profile && vehicle)
+      setup.warnings.push_back(cal.path("parameters") +
+                               ": a roughness profile fitted together with vehicle values: the road can take up "
+                               "the vehicle's effect and the vehicle estimates (and their std devs) are not to be "
+                               "trusted; fit the profile with the vehicle known, or the vehicle on a known road");
+  }
   spec.max_iterations = cal.integer("max_iterations", 1, 10000, 50);
   spec.threads = cal.integer("threads", 0, 256, 0);
   spec.profile_tangent = cal.choice("profile_jacobian", {"tangent", "finite_difference"}, "tangent") == "tangent";
