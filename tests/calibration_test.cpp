@@ -139,21 +139,41 @@ TEST(Calibration, UnobservableParameterIsReportedPoorlyDetermined) {
 // > 0.75. With a coarser fit model (28 x 10) the RMS is still at the reference
 // but the profile absorbs that model's error (correlation -0.65): the profile
 // is only as good as the bridge model.
+// A profile fit on Ma Tau Wai Test 3: the calibration config with the true
+// vehicle and bridge values and `fit: profile` with `knots` knots (with or
+// without the vehicle's interleaf friction). `model_true_road` is the fit
+// model on the true road; `truth` the 42 x 15 full-FE, 0.5 ms model that
+// makes the record.
+struct ProfileFitCase {
+  ConfigDocument doc;
+  Config model_true_road, truth;
+};
+const std::vector<std::string> kTest3Channels = {"ch1", "ch2", "ch3", "ch4", "ch5", "ch6", "ch7"};
+
+ProfileFitCase MakeProfileFitCase(int knots, bool friction) {
+  ProfileFitCase p;
+  p.doc = LoadConfigDocument(std::string(BRVEAN_SOURCE_DIR) + "/configs/ma_tau_wai_calibrate.yaml");
+  std::vector<std::string> sets = {"vehicles[0].tire_stiffness=2.6e6", "vehicles[0].unsprung_mass=700",
+                                   "bridge.girders.torsion_ratio=0.14", "bridge.girders.youngs_modulus=4.25e10",
+                                   "calibration.parameters=[{path: road.roughness, fit: profile, knots: " +
+                                       std::to_string(knots) + "}]"};
+  if (!friction) sets.push_back("vehicles[0].interleaf_friction=0");
+  for (const auto& set : sets) ApplyOverride(&p.doc, set);
+  p.model_true_road = ParseConfig(p.doc);
+  p.truth = p.model_true_road;
+  p.truth.bridge.mesh_longitudinal = 42;
+  p.truth.bridge.mesh_transverse = 15;
+  p.truth.analysis.time_step = 0.0005;
+  p.truth.analysis.method = SolverMethod::kFull;
+  return p;
+}
+
 TEST(Calibration, RoughnessProfileFitReachesTheNoiseLevel) {
-  ConfigDocument doc =
-      LoadConfigDocument(std::string(BRVEAN_SOURCE_DIR) + "/configs/ma_tau_wai_calibrate.yaml");
-  for (const char* set : {"vehicles[0].interleaf_friction=0", "vehicles[0].tire_stiffness=2.6e6",
-                          "vehicles[0].unsprung_mass=700", "bridge.girders.torsion_ratio=0.14",
-                          "bridge.girders.youngs_modulus=4.25e10",
-                          "calibration.parameters=[{path: road.roughness, fit: profile, knots: 60}]"})
-    ApplyOverride(&doc, set);
-  const Config model_true_road = ParseConfig(doc);
-  Config truth = model_true_road;
-  truth.bridge.mesh_longitudinal = 42;
-  truth.bridge.mesh_transverse = 15;
-  truth.analysis.time_step = 0.0005;
-  truth.analysis.method = SolverMethod::kFull;
-  const std::vector<std::string> channels = {"ch1", "ch2", "ch3", "ch4", "ch5", "ch6", "ch7"};
+  const ProfileFitCase fit = MakeProfileFitCase(60, false);
+  const ConfigDocument& doc = fit.doc;
+  const Config& model_true_road = fit.model_true_road;
+  const Config& truth = fit.truth;
+  const std::vector<std::string>& channels = kTest3Channels;
   const MeasuredRecord record = MakeSyntheticRecord(Simulate(truth), channels, 500.0, 0.02, 5);
   CalibrationSetup s = LoadCalibration(doc);
   CalibrationSpec spec = s.spec;
@@ -222,25 +242,17 @@ namespace {
 TEST(Calibration, FrictionVehicleNeedsProfileKnotsAtADecimetre) {
   double error[2] = {0, 0}, reference = 0;
   const int knot_counts[2] = {60, 480};
+  const std::vector<std::string>& channels = kTest3Channels;
+  // One record for both bases (the truth does not depend on the knots).
+  const MeasuredRecord record =
+      MakeSyntheticRecord(Simulate(MakeProfileFitCase(knot_counts[0], true).truth), channels, 500.0, 0.02, 5);
   for (int n = 0; n < 2; ++n) {
     const int knots = knot_counts[n];
-    ConfigDocument doc =
-        LoadConfigDocument(std::string(BRVEAN_SOURCE_DIR) + "/configs/ma_tau_wai_calibrate.yaml");
-    for (const std::string& set :
-         {std::string("vehicles[0].tire_stiffness=2.6e6"), std::string("vehicles[0].unsprung_mass=700"),
-          std::string("bridge.girders.torsion_ratio=0.14"), std::string("bridge.girders.youngs_modulus=4.25e10"),
-          "calibration.parameters=[{path: road.roughness, fit: profile, knots: " + std::to_string(knots) + "}]"})
-      ApplyOverride(&doc, set);
-    const Config model_true_road = ParseConfig(doc);
+    const ProfileFitCase fit = MakeProfileFitCase(knots, true);
+    const Config& model_true_road = fit.model_true_road;
     ASSERT_GT(model_true_road.vehicles[0].interleaf_friction, 0.0);
-    Config truth = model_true_road;
-    truth.bridge.mesh_longitudinal = 42;
-    truth.bridge.mesh_transverse = 15;
-    truth.analysis.time_step = 0.0005;
-    truth.analysis.method = SolverMethod::kFull;
-    const std::vector<std::string> channels = {"ch1", "ch2", "ch3", "ch4", "ch5", "ch6", "ch7"};
-    static const MeasuredRecord record = MakeSyntheticRecord(Simulate(truth), channels, 500.0, 0.02, 5);
-    CalibrationSetup s = LoadCalibration(doc);
+    const Config& truth = fit.truth;
+    CalibrationSetup s = LoadCalibration(fit.doc);
     const double x0 = -truth.road.approach, x1 = truth.bridge.span + truth.vehicles[0].axle_spacing + 1.0;
     const RoadProfile true_road(truth.road.roughness, x0, x1 + 10, std::min(5.0, truth.road.approach / 2));
     std::vector<double> values(s.spec.parameters.size());

@@ -30,6 +30,30 @@ int ChannelColumn(const SimulationResult& run, const std::string& channel) {
 // each result to `use(i, run)` on the thread that made it (so a Jacobian of
 // hundreds of columns never holds hundreds of runs); a config whose
 // `prepared` entry is set reuses that bridge preparation.
+// How a record's samples are read off a run (model time = record time +
+// shift, linear interpolation between steps step[k] and step[k] + 1 with
+// weight frac[k] on the second), and the run's output column of each channel.
+struct RecordSampling {
+  std::vector<int> columns, step;
+  std::vector<double> frac;
+};
+RecordSampling SamplingOf(const SimulationResult& run, const MeasuredRecord& record, double shift) {
+  RecordSampling r;
+  for (const auto& ch : record.channels) {
+    const int c = ChannelColumn(run, ch);
+    if (c < 0) throw InputError(record.file + ": channel '" + ch + "' is not an output of the config");
+    r.columns.push_back(c);
+  }
+  const int n = static_cast<int>(run.time.size());
+  const double t0 = run.time.front(), dt = n > 1 ? run.time[1] - run.time[0] : 1.0;
+  for (Eigen::Index k = 0; k < record.values.rows(); ++k) {
+    const double u = std::clamp((record.time[k] + shift - t0) / dt, 0.0, n - 1.0);
+    r.step.push_back(std::min(static_cast<int>(u), n - 2));
+    r.frac.push_back(u - r.step.back());
+  }
+  return r;
+}
+
 // Runs job(0) ... job(n - 1) on `threads` threads (the first error is rethrown).
 void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& job) {
   std::atomic<size_t> next{0};
@@ -184,17 +208,13 @@ class Evaluator {
     RoadSensitivity s;
     for (int j : param) s.knots.push_back(knot_[j]);
     const SimulationResult run = Simulate(config, prepared_.get(), &s);
-    std::vector<int> cols;
-    for (const auto& ch : record_.channels) cols.push_back(ChannelColumn(run, ch));
-    const int n = static_cast<int>(run.time.size()), nc = static_cast<int>(cols.size());
-    const double t0 = run.time.front(), dt = n > 1 ? run.time[1] - run.time[0] : 1.0;
-    const double shift = shift_of(x_.data());
+    const RecordSampling at = SamplingOf(run, record_, shift_of(x_.data()));
+    const int nc = static_cast<int>(at.columns.size());
     for (Eigen::Index k = 0; k < record_.values.rows(); ++k) {
-      const double u = std::clamp((record_.time[k] + shift - t0) / dt, 0.0, n - 1.0);
-      const int i = std::min(static_cast<int>(u), n - 2);
-      const double f = u - i;
+      const int i = at.step[k];
+      const double f = at.frac[k];
       for (int c = 0; c < nc; ++c) {
-        const Matrix& sens = run.output_sensitivity[cols[c]];
+        const Matrix& sens = run.output_sensitivity[at.columns[c]];
         for (size_t q = 0; q < param.size(); ++q)
           jacobian_(static_cast<int>(k) * nc + c, param[q]) =
               weight_[c] * scale_[param[q]] * ((1 - f) * sens(static_cast<int>(q), i) + f * sens(static_cast<int>(q), i + 1));
@@ -361,21 +381,13 @@ ceres::LossFunction* MakeLoss(LossType type, double scale) {
 }  // namespace
 
 Matrix SampleChannels(const SimulationResult& run, const MeasuredRecord& record, double shift) {
-  std::vector<int> cols;
-  for (const auto& ch : record.channels) {
-    const int c = ChannelColumn(run, ch);
-    if (c < 0) throw InputError(record.file + ": channel '" + ch + "' is not an output of the config");
-    cols.push_back(c);
-  }
-  const int n = static_cast<int>(run.time.size());
-  const double t0 = run.time.front(), dt = n > 1 ? run.time[1] - run.time[0] : 1.0;
-  Matrix out(record.values.rows(), static_cast<int>(cols.size()));
+  const RecordSampling at = SamplingOf(run, record, shift);
+  Matrix out(record.values.rows(), static_cast<int>(at.columns.size()));
   for (Eigen::Index k = 0; k < record.values.rows(); ++k) {
-    const double u = std::clamp((record.time[k] + shift - t0) / dt, 0.0, n - 1.0);
-    const int i = std::min(static_cast<int>(u), n - 2);
-    const double s = u - i;
-    for (size_t c = 0; c < cols.size(); ++c)
-      out(k, c) = (1 - s) * run.outputs(i, cols[c]) + s * run.outputs(i + 1, cols[c]);
+    const int i = at.step[k];
+    const double s = at.frac[k];
+    for (size_t c = 0; c < at.columns.size(); ++c)
+      out(k, c) = (1 - s) * run.outputs(i, at.columns[c]) + s * run.outputs(i + 1, at.columns[c]);
   }
   return out;
 }
@@ -582,20 +594,19 @@ CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& 
     const SimulationResult run = RunAll({fine}, 1)[0];
     ++res.evaluations;
     const Vector dr = ev.residual_of(run, res.time_shift) - ev.residual();
-    const Matrix j = ev.jacobian();
     Vector delta;
     if (normal_eigen) {
       // Large problems: the Gauss-Newton step with the priors in place,
       // -(J^T J)^+ J^T dr on the determined directions.
       const Vector& lam = normal_eigen->eigenvalues();
       const Matrix& v = normal_eigen->eigenvectors();
-      const Vector g = v.transpose() * (j.transpose() * dr);
+      const Vector g = v.transpose() * (ev.jacobian().transpose() * dr);
       Vector c = Vector::Zero(nx);
       for (int i = 0; i < nx; ++i)
         if (lam(i) > 1e-12 * lam(nx - 1)) c(i) = g(i) / lam(i);
       delta = -(v * c);
     } else {
-      const Eigen::JacobiSVD<Matrix> svd(j, Eigen::ComputeThinU | Eigen::ComputeThinV);
+      const Eigen::JacobiSVD<Matrix> svd(Matrix(ev.jacobian()), Eigen::ComputeThinU | Eigen::ComputeThinV);
       delta = -svd.solve(dr);
     }
     const double richardson = kRatio * kRatio / (kRatio * kRatio - 1);
