@@ -228,6 +228,18 @@ std::vector<Case> Catalogue() {
   k.push_back({"identify_negative_correlation_time", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
                "--set identification.regularization.correlation_time=-0.03", "s (0 = off)",
                "identification.regularization.correlation_time"});
+  k.push_back({"identify_unknown_prior", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
+               "--set identification.regularization.prior=kalman", "is not one of",
+               "identification.regularization.prior"});
+  k.push_back({"identify_smooth_key_with_spectral_prior", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
+               "--set identification.regularization.prior=spectral", "applies to prior: smooth or auto",
+               "identification.regularization.order"});
+  k.push_back({"identify_max_frequency_with_smooth_prior", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
+               "--set identification.regularization.max_frequency=20", "applies to prior: spectral or auto",
+               "identification.regularization.max_frequency"});
+  k.push_back({"identify_max_frequency_above_nyquist", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
+               "--set identification.regularization.prior=auto --set identification.regularization.max_frequency=5000",
+               "Nyquist", "identification.regularization.max_frequency"});
   k.push_back({"identify_unknown_method", "identify", {{"c.yaml", id + "  method: kalman\n"}, {"rec.csv", rec}}, "",
                "is not one of", "identification.method"});
   k.push_back({"identify_estimate_unknown", "identify",

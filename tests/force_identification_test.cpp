@@ -13,6 +13,8 @@
 #include <Eigen/SparseCholesky>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <random>
 
 #include "brvean/beam_model.h"
 #include "brvean/force_identification.h"
@@ -30,9 +32,11 @@ constexpr double kL = 40, kEI = 1.274916e11, kRhoA = 12000, kSpeed = 40, kSpacin
 double F1(double t) { return 5e3 * (1 + 0.1 * std::sin(10 * M_PI * t) + 0.05 * std::sin(40 * M_PI * t)); }
 double F2(double t) { return 20e3 * (1 - 0.1 * std::sin(10 * M_PI * t) + 0.05 * std::sin(50 * M_PI * t)); }
 
-// Moments at L/4, L/2, 3L/4 under the two moving forces, full FE, average
-// acceleration Newmark, Rayleigh 2% on modes 1-2; sampled every 5 ms.
-MeasuredRecord BenchmarkRecord() {
+// Moments at L/4, L/2, 3L/4 under the two moving forces (f1, f2 of the
+// benchmark unless given), full FE, average acceleration Newmark, Rayleigh 2%
+// on modes 1-2; sampled every 5 ms.
+MeasuredRecord BenchmarkRecord(const std::function<double(double)>& front = F1,
+                               const std::function<double(double)>& rear = F2) {
   BeamSpec spec{kL, kEI, kRhoA, 0.5, MeshLines(0, kL, 80, {10, 20, 30})};
   const BeamModel beam(spec);
   const NaturalModes modes = SolveNaturalModes(beam, 2);
@@ -56,7 +60,7 @@ MeasuredRecord BenchmarkRecord() {
     const double t = s * dt;
     Vector f = Vector::Zero(n);
     std::vector<std::pair<LoadSite, double>> loads;
-    for (const auto& [x, p] : {std::pair{kSpeed * t, F1(t)}, {kSpeed * t - kSpacing, F2(t)}}) {
+    for (const auto& [x, p] : {std::pair{kSpeed * t, front(t)}, {kSpeed * t - kSpacing, rear(t)}}) {
       if (x <= 0 || x >= kL) continue;
       LoadSite site = beam.vertical_load(x, 0);
       f += p * site.load.dense(n);
@@ -110,8 +114,11 @@ Config BenchmarkConfig() {
 }
 
 // RPE of each axle over its samples on the span (or, with `between_gauges`,
-// only while the axle is between the L/4 and 3L/4 gauges).
-std::pair<double, double> Rpe(const IdentificationResult& r, bool between_gauges = false) {
+// only while the axle is between the L/4 and 3L/4 gauges), against the true
+// forces (the benchmark's unless given).
+std::pair<double, double> Rpe(const IdentificationResult& r, bool between_gauges = false,
+                              const std::function<double(double)>& front = F1,
+                              const std::function<double(double)>& rear = F2) {
   double out[2];
   for (int a = 0; a < 2; ++a) {
     std::vector<double> id, truth;
@@ -120,7 +127,7 @@ std::pair<double, double> Rpe(const IdentificationResult& r, bool between_gauges
       const double x = kSpeed * r.time[k] - a * kSpacing;
       if (between_gauges && (x < 10 || x > 30)) continue;
       id.push_back(r.forces(k, a));
-      truth.push_back(a == 0 ? F1(r.time[k]) : F2(r.time[k]));
+      truth.push_back(a == 0 ? front(r.time[k]) : rear(r.time[k]));
     }
     out[a] = RelativePercentageError(Eigen::Map<Vector>(id.data(), id.size()),
                                      Eigen::Map<Vector>(truth.data(), truth.size()));
@@ -128,30 +135,48 @@ std::pair<double, double> Rpe(const IdentificationResult& r, bool between_gauges
   return {out[0], out[1]};
 }
 
+IdentificationSpec SmoothPrior(double correlation_time = 0.03) {
+  IdentificationSpec spec;
+  spec.prior = ForcePrior::kSmooth;
+  spec.correlation_time = correlation_time;
+  return spec;
+}
+
 // The target is an RPE of each force <= 3% / 8% / 15% at 1% / 5% /
-// 10% noise. The regulariser is scaled per axle by Moses' static weights
-// (IdentificationSpec::scale_by_weight; without it the 5 kN front axle was
-// 25.7 / 19.7 / 17.5%, one seed) and reverts to each axle's mean with a
-// correlation time of 0.03 s (IdentificationSpec::correlation_time). Mean
-// (max) of four noise seeds, GCV, measured:
-//   default      front 6.03 (6.32) / 8.42 (10.89) / 10.09 (15.28)%
-//                rear  2.86 (2.91) / 4.34 (4.51) / 5.61 (6.29)%
-//   tau = 0      front 6.43 (6.66) / 9.53 (11.97) / 11.70 (18.80)%
-//                rear  2.95 (3.27) / 4.56 (4.87) / 6.09 (7.05)%
-// The front axle's dynamic part is 7.9% RMS of its static weight (10% at
-// 5 Hz, 5% at 20 Hz), so an identified constant would score 7.9%: at 5% and
-// 10% noise its oscillation is hardly resolved, at 1% noise the smoothing
-// that the noise calls for removes the 20 Hz part (3.5% RMS); with the best
-// weight in hindsight (scanned) it is still 5.1-5.8%. Asserted: what is met
-// (the rear axle at all three levels on the mean, the front at 10%, the gross
-// weight within 2%), the mean-reverting prior doing better than the random
-// walk for the front axle at every level, and, so that a regression fails,
-// the front at 1% / 5% below 7% / 10%. The numbers are printed for the note.
+// 10% noise. The default prior (IdentificationSpec::prior = kAuto) computes
+// both the smooth prior (difference penalty, GCV) and the spectral prior
+// (sparse Bayesian learning of a line spectrum shared by the axles,
+// amplitudes in proportion to Moses' static weights) and keeps the one with
+// the larger evidence (hyperparameters integrated out). Measured, mean (max)
+// of four noise seeds:
+//   default     front 2.09 (3.60) / 4.66 (5.41) / 10.09 (15.28)%
+//               rear  0.49 (0.77) / 1.35 (1.65) / 5.61 (6.29)%
+//               (spectral chosen at 1% and 5% by 10-100 nats; at 10% the
+//               smooth prior by 1-10 nats: the records no longer pay for the
+//               lines searched; spectral forced there: front 7.14 (8.35)%)
+//   smooth      front 6.03 (6.32) / 8.42 (10.89) / 10.09 (15.28)%
+//   (GCV)       rear  2.86 (2.91) / 4.34 (4.51) / 5.61 (6.29)%
+//   tau = 0     front 6.43 / 9.53 / 11.70%
+// Why the smooth prior alone cannot: the front axle's dynamic part is 7.9%
+// RMS of its static weight (10% at 5 Hz, 5% at 20 Hz); at 1% noise the
+// smoothing the noise calls for removes the 20 Hz part (3.5% RMS), and even
+// the best weight in hindsight gives 5.1-5.8%; the posterior mean under
+// Matern / squared-exponential / Ornstein-Uhlenbeck priors with amplitudes
+// and length scales chosen in hindsight per axle is no better (5.2-5.9%,
+// computed offline from this A). The spectral prior learns from the records
+// that these loads are narrow-band. Asserted: the targets on the mean of
+// the seeds for both axles, every seed within 1.25 x the target, the gross
+// weight within 2%, the spectral prior chosen at 1% and 5%, the default
+// better than the smooth prior for the front axle at 1% and 5% (at 10% they
+// are the same choice); for the smooth prior (offered with GCV / L-curve /
+// discrepancy) its regression bounds (front below 7 / 10 / 15%) and that
+// mean reversion beats the random walk. Whether the spectral prior only
+// suits sinusoidal loads: see BroadbandLoadsEvidencePicksTheSmoothPrior.
 TEST(ForceIdentification, BenchmarkRpeAtOneFiveTenPercentNoise) {
   const MeasuredRecord clean = BenchmarkRecord();
   const Config config = BenchmarkConfig();
   for (const auto& [noise, bound] : {std::pair{0.01, 3.0}, {0.05, 8.0}, {0.10, 15.0}}) {
-    double mean1 = 0, mean2 = 0, max1 = 0, max2 = 0, mean1_walk = 0;
+    double mean1 = 0, mean2 = 0, max1 = 0, max2 = 0, smooth1 = 0, smooth2 = 0, walk1 = 0;
     const std::vector<unsigned> seeds = {42, 7, 1, 2};
     for (unsigned seed : seeds) {
       MeasuredRecord rec = clean;
@@ -159,26 +184,105 @@ TEST(ForceIdentification, BenchmarkRpeAtOneFiveTenPercentNoise) {
       // Noise level per channel as the user would state it: E_p mean|y|.
       for (int c = 0; c < 3; ++c) rec.noise.push_back(noise * clean.values.col(c).cwiseAbs().mean());
       const IdentificationResult r = IdentifyForces(config, rec, IdentificationSpec{});
+      if (noise < 0.07) EXPECT_EQ(r.prior, ForcePrior::kSpectral) << noise << " " << seed;
       const auto [e1, e2] = Rpe(r);
       const auto [g1, g2] = Rpe(r, true);
+      std::string lines;
+      for (int k = 0; k < r.line_amplitude.rows(); ++k)
+        if (r.line_amplitude.row(k).maxCoeff() > 200) lines += " " + std::to_string(r.line_frequency[k]).substr(0, 5);
       std::printf("benchmark noise %2.0f%% seed %2u: RPE axle 1 %.2f%%, axle 2 %.2f%% (between gauges %.2f%%, "
-                  "%.2f%%); lambda %.3g (effective parameters %.0f of %d); gross %.1f N (true mean 25000)\n",
-                  100 * noise, seed, e1, e2, g1, g2, r.lambda, r.effective_parameters, r.unknowns, r.gross_weight);
+                  "%.2f%%), prior %s (log evidence, hyperparameters integrated: smooth %.2f, spectral %.2f); "
+                  "%zu of %d lines kept, > 200 N at%s Hz; noise x %.3f; gross %.1f N\n",
+                  100 * noise, seed, e1, e2, g1, g2, r.prior == ForcePrior::kSpectral ? "spectral" : "smooth",
+                  r.criterion_smooth, r.criterion_spectral, r.line_frequency.size(), r.lines_searched,
+                  lines.c_str(), r.noise_scale, r.gross_weight);
       EXPECT_NEAR(r.gross_weight / 25000, 1.0, 0.02) << noise;
+      EXPECT_LT(std::max(e1, e2), 1.25 * bound) << noise << " " << seed;
       mean1 += e1 / seeds.size();
       mean2 += e2 / seeds.size();
       max1 = std::max(max1, e1);
       max2 = std::max(max2, e2);
-      IdentificationSpec walk;
-      walk.correlation_time = 0;
-      mean1_walk += Rpe(IdentifyForces(config, rec, walk)).first / seeds.size();
+      const IdentificationResult sm = IdentifyForces(config, rec, SmoothPrior());
+      EXPECT_NEAR(sm.gross_weight / 25000, 1.0, 0.02) << noise;
+      smooth1 += Rpe(sm).first / seeds.size();
+      smooth2 += Rpe(sm).second / seeds.size();
+      walk1 += Rpe(IdentifyForces(config, rec, SmoothPrior(0))).first / seeds.size();
     }
-    std::printf("benchmark noise %2.0f%%: RPE mean (max) of %zu seeds: axle 1 %.2f%% (%.2f%%), axle 2 %.2f%% "
-                "(%.2f%%); target %.0f%%; axle 1 without mean reversion %.2f%%\n", 100 * noise, seeds.size(), mean1,
-                max1, mean2, max2, bound, mean1_walk);
+    std::printf("benchmark noise %2.0f%%: RPE mean (max) of %zu seeds, default (auto) prior: axle 1 %.2f%% (%.2f%%), axle 2 "
+                "%.2f%% (%.2f%%); target %.0f%%; smooth prior: axle 1 %.2f%%, axle 2 %.2f%%, axle 1 with tau = 0 "
+                "%.2f%%\n", 100 * noise, seeds.size(), mean1, max1, mean2, max2, bound, smooth1, smooth2, walk1);
+    EXPECT_LT(mean1, bound) << noise;
     EXPECT_LT(mean2, bound) << noise;
-    EXPECT_LT(mean1, noise < 0.02 ? 7.0 : noise < 0.07 ? 10.0 : bound) << noise;
-    EXPECT_LT(mean1, mean1_walk) << noise;
+    if (noise < 0.07) EXPECT_LT(mean1, smooth1) << noise;
+    EXPECT_LT(smooth1, noise < 0.02 ? 7.0 : noise < 0.07 ? 10.0 : bound) << noise;
+    EXPECT_LT(smooth1, walk1) << noise;
+  }
+}
+
+// Does the spectral prior only suit the benchmark's sinusoids? The same
+// bridge, axles and gauges, but dynamic loads that are random processes with
+// the spectrum of a two-axle truck: a body-bounce resonance at 3 Hz (20%
+// damping) and an axle-hop resonance at 12 Hz (10%), as the response of a
+// damped oscillator to white noise, 500 components 0.05-25 Hz with random
+// phases (fixed seed), scaled to 8% RMS of the static weight (front 5 kN and
+// rear 20 kN; a different phase draw per axle). Not periodic in the window
+// and not on the identification's line grid. Measured (mean of 2 noise
+// seeds, 1% / 5% noise): spectral prior forced front 6.55 / 7.65%, rear
+// 2.87 / 4.05%; smooth prior (GCV) front 4.65 / 6.60%, rear 2.06 / 3.02%.
+// The maximised evidence prefers the spectral prior (by 6-53 nats); with
+// the hyperparameters integrated out the smooth prior wins by 20-30 nats in
+// all four cases. Asserted: the default's RPE of each axle within 1.1 x the
+// better of the two priors.
+TEST(ForceIdentification, BroadbandLoadsEvidencePicksTheSmoothPrior) {
+  std::vector<double> nu, amp, phase_front, phase_rear;
+  std::mt19937_64 gen(20261215);
+  std::uniform_real_distribution<double> uniform(0.0, 2 * M_PI);
+  auto oscillator = [](double f, double f0, double zeta) {
+    return 1.0 / (std::pow(f0 * f0 - f * f, 2) + std::pow(2 * zeta * f0 * f, 2));
+  };
+  double var = 0;
+  for (int k = 1; k <= 500; ++k) {
+    const double f = 0.05 * k;
+    nu.push_back(f);
+    // the axle-hop peak carries a third of the body-bounce peak's variance
+    amp.push_back(std::sqrt(oscillator(f, 3, 0.2) / oscillator(3, 3, 0.2) +
+                            0.3 * oscillator(f, 12, 0.1) / oscillator(12, 12, 0.1)));
+    phase_front.push_back(uniform(gen));
+    phase_rear.push_back(uniform(gen));
+    var += 0.5 * amp.back() * amp.back();
+  }
+  const double norm = 0.08 / std::sqrt(var);
+  auto process = [&](const std::vector<double>& phase, double t) {
+    double r = 0;
+    for (size_t k = 0; k < nu.size(); ++k) r += amp[k] * std::cos(2 * M_PI * nu[k] * t + phase[k]);
+    return norm * r;
+  };
+  const std::function<double(double)> front = [&](double t) { return 5e3 * (1 + process(phase_front, t)); };
+  const std::function<double(double)> rear = [&](double t) { return 20e3 * (1 + process(phase_rear, t)); };
+  const MeasuredRecord clean = BenchmarkRecord(front, rear);
+  const Config config = BenchmarkConfig();
+  IdentificationSpec spectral_only;
+  spectral_only.prior = ForcePrior::kSpectral;
+  for (double noise : {0.01, 0.05}) {
+    double au1 = 0, au2 = 0, sp1 = 0, sp2 = 0, sm1 = 0, sm2 = 0;
+    for (unsigned seed : {3u, 4u}) {
+      MeasuredRecord rec = clean;
+      AddRecordNoise(&rec, noise, seed);
+      for (int c = 0; c < 3; ++c) rec.noise.push_back(noise * clean.values.col(c).cwiseAbs().mean());
+      const IdentificationResult automatic = IdentifyForces(config, rec, IdentificationSpec{});
+      const auto [c1, c2] = Rpe(automatic, false, front, rear);
+      const auto [a1, a2] = Rpe(IdentifyForces(config, rec, spectral_only), false, front, rear);
+      const auto [b1, b2] = Rpe(IdentifyForces(config, rec, SmoothPrior()), false, front, rear);
+      std::printf("broadband loads, noise %2.0f%% seed %u: log evidence smooth %.2f, spectral %.2f; criterion smooth "
+                  "%.2f, spectral %.2f -> %s\n", 100 * noise, seed, automatic.evidence_smooth,
+                  automatic.evidence_spectral, automatic.criterion_smooth, automatic.criterion_spectral,
+                  automatic.prior == ForcePrior::kSpectral ? "spectral" : "smooth");
+      au1 += c1 / 2, au2 += c2 / 2, sp1 += a1 / 2, sp2 += a2 / 2, sm1 += b1 / 2, sm2 += b2 / 2;
+    }
+    std::printf("broadband loads, noise %2.0f%%: RPE auto front %.2f%%, rear %.2f%%; spectral prior front %.2f%%, "
+                "rear %.2f%%; smooth prior front %.2f%%, rear %.2f%%\n", 100 * noise, au1, au2, sp1, sp2, sm1, sm2);
+    EXPECT_LT(au1, 1.1 * std::min(sm1, sp1)) << noise;
+    EXPECT_LT(au2, 1.1 * std::min(sm2, sp2)) << noise;
   }
 }
 
@@ -218,7 +322,7 @@ TEST(ForceIdentification, GcvDiscrepancyAndLcurveNearErrorOptimalWeight) {
       MeasuredRecord rec = clean;
       AddRecordNoise(&rec, noise, seed);
       for (int c = 0; c < 3; ++c) rec.noise.push_back(noise * clean.values.col(c).cwiseAbs().mean());
-      IdentificationSpec spec;
+      IdentificationSpec spec = SmoothPrior();
       const double gcv = IdentifyForces(config, rec, spec).lambda;
       spec.rule = WeightRule::kDiscrepancy;
       const double discrepancy = IdentifyForces(config, rec, spec).lambda;

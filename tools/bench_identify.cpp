@@ -32,24 +32,38 @@ int main() {
   c.analysis.free_vibration = 2.0 - 44.0 / 40;
   c.outputs.sections = {{"q1", 10}, {"mid", 20}, {"q3", 30}};
   const MeasuredRecord rec = MakeSyntheticRecord(Simulate(c), {"q1", "mid", "q3"}, 200, 0.01, 1);
-  IdentificationSpec spec;
-  auto t0 = std::chrono::steady_clock::now();
-  const IdentificationResult r = IdentifyForces(c, rec, spec);
-  const double t_beam = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("bench_identify: beam 40 m, 2 axles, 3 channels, %zu samples (%.1f s at 200 Hz): "
-              "%d unknowns, %d equations, %.3f s (tikhonov, GCV)\n",
-              rec.time.size(), rec.time.back(), r.unknowns, r.equations, t_beam);
+  // Each prior alone and the default (auto: both on two threads, the
+  // larger evidence kept).
+  auto timed = [](const Config& config, const MeasuredRecord& record, IdentificationSpec spec, ForcePrior prior,
+                  IdentificationResult* out) {
+    spec.prior = prior;
+    const auto t0 = std::chrono::steady_clock::now();
+    *out = IdentifyForces(config, record, spec);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  auto report = [&](const char* what, const Config& config, const MeasuredRecord& record,
+                    const IdentificationSpec& spec) {
+    IdentificationResult r;
+    const double t_smooth = timed(config, record, spec, ForcePrior::kSmooth, &r);
+    const double t_spectral = timed(config, record, spec, ForcePrior::kSpectral, &r);
+    const double t_auto = timed(config, record, spec, ForcePrior::kAuto, &r);
+    std::printf("bench_identify: %s: %d unknowns, %d equations; smooth (GCV) %.3f s, spectral %.3f s, auto %.3f s "
+                "(chose %s)\n", what, r.unknowns, r.equations, t_smooth, t_spectral, t_auto,
+                r.prior == ForcePrior::kSpectral ? "spectral" : "smooth");
+  };
+  char what[160];
+  std::snprintf(what, sizeof what, "beam 40 m, 2 axles, 3 channels, %zu samples (%.1f s at 200 Hz)", rec.time.size(),
+                rec.time.back());
+  report(what, c, rec, IdentificationSpec{});
   // (2) Ma Tau Wai Test 3, 7 channels at 1 kHz.
   const ConfigDocument doc = LoadConfigDocument(std::string(BRVEAN_SOURCE_DIR) + "/configs/ma_tau_wai_identify.yaml");
   const IdentificationSetup s = LoadIdentification(doc);
-  t0 = std::chrono::steady_clock::now();
-  const IdentificationResult m = IdentifyForces(s.config, s.record, s.spec);
-  const double t_mtw = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  t0 = std::chrono::steady_clock::now();
+  std::snprintf(what, sizeof what, "Ma Tau Wai, 2 axles, 7 channels, %zu samples at 1 kHz -> %g Hz",
+                s.record.time.size(), s.spec.rate_hz);
+  report(what, s.config, s.record, s.spec);
+  const auto t0 = std::chrono::steady_clock::now();
   const IdentificationResult w = IdentifyStaticWeights(s.config, s.record);
   const double t_moses = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("bench_identify: Ma Tau Wai, 2 axles, 7 channels, %zu samples at 1 kHz -> %g Hz: "
-              "%d unknowns, %d equations, %.2f s (tikhonov, GCV); moses %d equations %.2f s\n",
-              s.record.time.size(), s.spec.rate_hz, m.unknowns, m.equations, t_mtw, w.equations, t_moses);
+  std::printf("bench_identify: Ma Tau Wai moses: %d equations, %.2f s\n", w.equations, t_moses);
   return 0;
 }

@@ -6,7 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <memory>
+#include <thread>
 
 #include "brvean/errors.h"
 #include "brvean/influence.h"
@@ -103,6 +105,437 @@ Vector StaticChannelWeights(const MeasuredRecord& record) {
 // (exactly one of them given).
 IdentificationResult StaticWeights(const Config& config, const MeasuredRecord& record,
                                    const InfluenceLineTable* table, const PreparedBridge* prepared);
+
+// One axle's unknowns: its first column, how many samples, and its prior
+// scale s_i.
+struct AxleBlock {
+  int column = 0, length = 0;
+  double scale = 1.0;
+};
+
+// The spectral prior (ForcePrior::kSpectral, see force_identification.h):
+// sparse Bayesian learning on a line basis, from the normal equations of the
+// force samples (normal = A^T W^2 A, rhs = A^T W^2 y, wy2 = ||W y||^2, neq
+// equations). The basis coefficients z (per axle: the mean, then cos and sin
+// of each line, scaled by s_i) have X = W A Phi, so X^T X = Phi^T normal Phi
+// and X^T W y = Phi^T rhs: the records enter only through the normal
+// equations already formed. MacKay's updates (Tipping 2001, eq. 16; the two
+// coefficients of a line on every axle share one precision):
+//   H = beta X^T X + diag(alpha),  mu = beta H^-1 X^T W y,
+//   gamma_j = 1 - alpha_j (H^-1)_jj,
+//   alpha_b = sum_{j in b} gamma_j / sum_{j in b} mu_j^2,
+//   beta = (neq - sum gamma) / ||W y - X mu||^2,
+// until the log evidence changes by less than 1e-6 of itself. A line whose
+// prior amplitude falls below 1e-6 of the mean axle weight is pruned (its
+// columns leave H), so the later iterations run on the lines kept.
+Vector SpectralForces(const Matrix& normal, const Vector& rhs, double wy2, int neq,
+                      const std::vector<AxleBlock>& blocks, double dt, double max_frequency, double weight_mean,
+                      double charge, IdentificationResult* res) {
+  const int na = static_cast<int>(blocks.size()), unknowns = static_cast<int>(rhs.size());
+  int longest = 0;
+  for (const AxleBlock& b : blocks) longest = std::max(longest, b.length);
+  const double dnu = 1.0 / (2.0 * longest * dt);
+  const int nb = std::max(0, static_cast<int>(std::floor(max_frequency / dnu + 1e-9)));
+  const int per = 1 + 2 * nb, cols = na * per;
+  // Phi_a (length x per) of each axle; N Phi (unknowns x cols) axle by axle.
+  std::vector<Matrix> phi(na);
+  for (int a = 0; a < na; ++a) {
+    phi[a].resize(blocks[a].length, per);
+    for (int k = 0; k < blocks[a].length; ++k) {
+      phi[a](k, 0) = 1.0;
+      for (int b = 1; b <= nb; ++b) {
+        const double arg = 2 * M_PI * b * dnu * k * dt;
+        phi[a](k, 2 * b - 1) = blocks[a].scale * std::cos(arg);
+        phi[a](k, 2 * b) = blocks[a].scale * std::sin(arg);
+      }
+    }
+  }
+  Matrix n_phi(unknowns, cols);
+  for (int a = 0; a < na; ++a)
+    n_phi.middleCols(a * per, per).noalias() = normal.middleCols(blocks[a].column, blocks[a].length) * phi[a];
+  Matrix xtx(cols, cols);
+  Vector xty(cols);
+  for (int a = 0; a < na; ++a) {
+    xtx.middleRows(a * per, per).noalias() = phi[a].transpose() * n_phi.middleRows(blocks[a].column, blocks[a].length);
+    xty.segment(a * per, per).noalias() = phi[a].transpose() * rhs.segment(blocks[a].column, blocks[a].length);
+  }
+  n_phi.resize(0, 0);
+  xtx = 0.5 * (xtx + xtx.transpose()).eval();
+
+  // Column j: axle j / per, line (j % per + 1) / 2 (0 = the free mean), one
+  // hyperparameter per line for all axles. (One per line and axle was
+  // tried: on the benchmark the 5 kN axle's lines were then pruned at 5%
+  // noise, front RPE 7.3% against 4.7%.)
+  const int groups = nb;
+  auto line_of = [per](int j) { return (j % per + 1) / 2; };
+  std::vector<double> alpha(groups + 1, 1.0 / std::pow(0.1 * weight_mean, 2));  // start: lines of 10% of the weight
+  std::vector<char> active(groups + 1, 1);
+  const double prune = 1e12 / (weight_mean * weight_mean);
+  double beta = 1.0, log_evidence = -INFINITY, r2 = wy2, gamma_sum = 0;
+  std::vector<int> idx;
+  Vector mu;
+  int it = 0;
+  for (; it < 1000; ++it) {
+    idx.clear();
+    for (int j = 0; j < cols; ++j)
+      if (active[line_of(j)]) idx.push_back(j);
+    const int m = static_cast<int>(idx.size());
+    Matrix h(m, m);
+    Vector prec(m), b(m);
+    for (int q = 0; q < m; ++q) {
+      for (int p = 0; p < m; ++p) h(p, q) = beta * xtx(idx[p], idx[q]);
+      const int line = line_of(idx[q]);
+      // the free means get a vanishing precision (1e-12 of their data term)
+      prec(q) = line == 0 ? 1e-12 * h(q, q) : alpha[line];
+      b(q) = xty(idx[q]);
+    }
+    h.diagonal() += prec;
+    const Eigen::LLT<Matrix> llt(h);
+    if (llt.info() != Eigen::Success) throw RunError("identification: the spectral prior's system is not positive definite");
+    mu = beta * llt.solve(b);
+    Matrix linv = Matrix::Identity(m, m);
+    llt.matrixL().solveInPlace(linv);
+    const Vector sigma_diag = linv.colwise().squaredNorm().transpose();
+    Matrix xtx_a(m, m);
+    for (int q = 0; q < m; ++q)
+      for (int p = 0; p < m; ++p) xtx_a(p, q) = xtx(idx[p], idx[q]);
+    r2 = std::max(1e-300, wy2 - 2 * b.dot(mu) + mu.dot(xtx_a * mu));
+    double log_det = 0, log_prec = 0, penalty = 0;
+    for (int q = 0; q < m; ++q) {
+      log_det += 2 * std::log(llt.matrixLLT()(q, q));
+      if (line_of(idx[q]) > 0) log_prec += std::log(prec(q)), penalty += prec(q) * mu(q) * mu(q);
+    }
+    const double previous = log_evidence;
+    log_evidence = 0.5 * (-beta * r2 - penalty - log_det + log_prec + neq * std::log(beta / (2 * M_PI)) +
+                          na * std::log(2 * M_PI));
+    if (std::abs(log_evidence - previous) < 1e-6 * std::max(1.0, std::abs(log_evidence))) {
+      // Converged: the Occam test. A line's share of the log evidence, with
+      // the others' hyperparameters held, is (Tipping & Faul 2003, for a
+      // group of g coefficients; Sigma_bb its block of H^-1, which is
+      // (alpha_b I + S_b^-)^-1 with S_b^- the line's sparsity factor)
+      //   Delta L_b = [g log alpha_b + log |Sigma_bb| + mu_b^T Sigma_bb^-1 mu_b] / 2.
+      // Lines that do not earn their hyperparameter's charge (Schwarz,
+      // 1/2 log neq, as in the comparison with the smooth prior) are pruned
+      // and the iteration goes on; it ends when every kept line earns it.
+      std::vector<std::vector<int>> members(groups + 1);
+      for (int q = 0; q < m; ++q) members[line_of(idx[q])].push_back(q);
+      // A line's block of the posterior: Sigma_bb (from L^-1) and mu_b.
+      auto posterior_block = [&](const std::vector<int>& qs, Matrix* sbb, Vector* mub) {
+        const int gsize = static_cast<int>(qs.size());
+        sbb->resize(gsize, gsize);
+        mub->resize(gsize);
+        for (int p = 0; p < gsize; ++p) {
+          (*mub)(p) = mu(qs[p]);
+          for (int r = 0; r < gsize; ++r) (*sbb)(p, r) = linv.col(qs[p]).dot(linv.col(qs[r]));
+        }
+      };
+      bool pruned = false;
+      for (int line = 1; line <= groups; ++line) {
+        if (!active[line]) continue;
+        const std::vector<int>& qs = members[line];
+        const int gsize = static_cast<int>(qs.size());
+        Matrix sbb;
+        Vector mub;
+        posterior_block(qs, &sbb, &mub);
+        const Eigen::LLT<Matrix> sllt(sbb);
+        if (sllt.info() != Eigen::Success) continue;
+        double log_det_b = 0;
+        for (int p = 0; p < gsize; ++p) log_det_b += 2 * std::log(sllt.matrixLLT()(p, p));
+        const double gain = 0.5 * (gsize * std::log(prec(qs[0])) + log_det_b + mub.dot(sllt.solve(mub)));
+        if (gain < charge) active[line] = 0, pruned = true;
+      }
+      if (!pruned) {
+        // The evidence with the line hyperparameters integrated out (for the
+        // comparison with the smooth prior; the maximised evidence is
+        // optimistic in proportion to the lines searched): each line's
+        // share of the log evidence as a function of x = log alpha_b, the
+        // others held (Tipping & Faul 2003, s_k, q_k the eigenvalues of its
+        // sparsity matrix S_b^- and its quality vector Q_b^- in their basis),
+        //   l_b(x) = sum_k [x - log(e^x + s_k) + q_k^2 / (e^x + s_k)] / 2,  l_b(inf) = 0,
+        // integrated over a log-uniform hyperprior (line amplitudes from
+        // 1e-6 to 10 x the mean axle weight) by quadrature:
+        //   log p(y) ~ L(alpha^) - sum_kept l_b(x^_b) + sum_all log int l_b.
+        // Kept lines: Sigma_bb = (alpha_b I + S_b^-)^-1, mu_b = Sigma_bb Q_b^-.
+        // Pruned lines: S_b = beta X_b^T X_b - beta^2 X_b^T X_a Sigma X_a^T X_b,
+        // Q_b = beta X_b^T (W y - X_a mu).
+        const double x_lo = -2 * std::log(10 * weight_mean), x_hi = -2 * std::log(1e-6 * weight_mean);
+        constexpr int kQuadrature = 600;
+        auto share = [](const Vector& sk, const Vector& qk, double x) {
+          double l = 0;
+          for (int k = 0; k < sk.size(); ++k) {
+            const double d = std::exp(x) + std::max(0.0, sk(k));
+            l += 0.5 * (x - std::log(d) + qk(k) * qk(k) / d);
+          }
+          return l;
+        };
+        double marginal = log_evidence;
+        for (int line = 1; line <= groups; ++line) {
+          Matrix sb;
+          Vector qb;
+          if (active[line]) {
+            const std::vector<int>& qs = members[line];
+            Matrix sbb;
+            Vector mub;
+            posterior_block(qs, &sbb, &mub);
+            const Matrix sbb_inv = sbb.inverse();
+            sb = sbb_inv;
+            sb.diagonal().array() -= prec(qs[0]);
+            qb = sbb_inv * mub;
+          } else {
+            std::vector<int> cols_b;
+            for (int j = 0; j < cols; ++j)
+              if (line_of(j) == line) cols_b.push_back(j);
+            const int gsize = static_cast<int>(cols_b.size());
+            Matrix xab(m, gsize);
+            sb.resize(gsize, gsize);
+            qb.resize(gsize);
+            for (int p = 0; p < gsize; ++p) {
+              for (int q = 0; q < m; ++q) xab(q, p) = xtx(idx[q], cols_b[p]);
+              for (int r = 0; r < gsize; ++r) sb(p, r) = beta * xtx(cols_b[p], cols_b[r]);
+              qb(p) = beta * (xty(cols_b[p]) - xab.col(p).dot(mu));
+            }
+            const Matrix t = linv.triangularView<Eigen::Lower>() * xab;
+            sb -= beta * beta * t.transpose() * t;
+          }
+          const Eigen::SelfAdjointEigenSolver<Matrix> es(0.5 * (sb + sb.transpose()));
+          const Vector sk = es.eigenvalues(), qk = es.eigenvectors().transpose() * qb;
+          if (active[line]) marginal -= share(sk, qk, std::log(alpha[line]));
+          double top = -INFINITY;
+          std::vector<double> values(kQuadrature);
+          for (int i = 0; i < kQuadrature; ++i) {
+            values[i] = share(sk, qk, x_lo + (x_hi - x_lo) * (i + 0.5) / kQuadrature);
+            top = std::max(top, values[i]);
+          }
+          double sum = 0;
+          for (double v : values) sum += std::exp(v - top);
+          marginal += top + std::log(sum / kQuadrature);
+        }
+        res->criterion_spectral = marginal;
+        break;
+      }
+      log_evidence = -INFINITY;  // the iteration goes on without them
+      continue;
+    }
+    // Evidence updates.
+    std::vector<double> g(groups + 1, 0.0), mu2(groups + 1, 0.0);
+    gamma_sum = 0;
+    for (int q = 0; q < m; ++q) {
+      const double gamma = 1 - prec(q) * sigma_diag(q);
+      gamma_sum += gamma;
+      const int line = line_of(idx[q]);
+      g[line] += gamma;
+      mu2[line] += mu(q) * mu(q);
+    }
+    for (int line = 1; line <= groups; ++line) {
+      if (!active[line]) continue;
+      alpha[line] = std::max(g[line], 1e-300) / std::max(mu2[line], 1e-300);
+      if (alpha[line] > prune) active[line] = 0;
+    }
+    // beta: the stated noise's scale, bounded to [0.01, 100] x the stated noise
+    beta = std::clamp((neq - gamma_sum) / r2, 1e-4, 1e4);
+  }
+
+  // Forces, line amplitudes.
+  Vector z = Vector::Zero(cols);
+  for (size_t q = 0; q < idx.size(); ++q) z(idx[q]) = mu(static_cast<int>(q));
+  Vector f = Vector::Zero(unknowns);
+  double dynamic2 = 0;
+  for (int a = 0; a < na; ++a) {
+    f.segment(blocks[a].column, blocks[a].length) = phi[a] * z.segment(a * per, per);
+    dynamic2 += (phi[a].rightCols(per - 1) * z.segment(a * per + 1, per - 1)).squaredNorm();
+  }
+  res->prior = ForcePrior::kSpectral;
+  res->frequency_step = dnu;
+  res->max_frequency = max_frequency;
+  res->lines_searched = nb;
+  res->iterations = it + 1;
+  res->noise_scale = 1 / std::sqrt(beta);
+  res->log_evidence = log_evidence;
+  res->evidence_spectral = log_evidence;
+  res->residual_norm = std::sqrt(r2);
+  res->solution_norm = std::sqrt(dynamic2);
+  res->effective_parameters = gamma_sum;
+  res->lambda = 0;
+  std::vector<int> kept;
+  for (int line = 1; line <= nb; ++line)
+    if (active[line]) kept.push_back(line);
+  res->hyperparameters = 1;
+  for (int group = 1; group <= groups; ++group) res->hyperparameters += active[group];
+  res->line_frequency.clear();
+  res->line_amplitude.resize(static_cast<int>(kept.size()), na);
+  for (size_t r = 0; r < kept.size(); ++r) {
+    res->line_frequency.push_back(kept[r] * dnu);
+    for (int a = 0; a < na; ++a)
+      res->line_amplitude(static_cast<int>(r), a) =
+          blocks[a].scale * std::hypot(z(a * per + 2 * kept[r] - 1), z(a * per + 2 * kept[r]));
+  }
+  return f;
+}
+
+// The smooth prior (ForcePrior::kSmooth): the difference penalty of the
+// chosen order (with mean reversion), the weight by the chosen rule, every
+// weight in closed form from one generalised eigen decomposition of
+// (A^T W^2 A, L^T L). Also the prior's log evidence, maximised over the weight
+// and the noise scale (see below), for the comparison with the spectral prior.
+Vector SmoothForces(const Matrix& normal, const Vector& rhs, double wy2, int neq, const std::vector<AxleBlock>& blocks,
+                    double dt, const IdentificationSpec& spec, IdentificationResult* res) {
+  const int unknowns = static_cast<int>(rhs.size());
+  Vector f;
+  // L^T L of the chosen order, block-diagonal over axles.
+  Matrix ltl = Matrix::Zero(unknowns, unknowns);
+  for (const AxleBlock& ax : blocks) {
+    const int len = ax.length, o = ax.column;
+    const double s2 = 1.0 / (ax.scale * ax.scale);
+    if (spec.order == 0) {
+      ltl.block(o, o, len, len).diagonal().array() += s2;
+    } else {
+      const int rows_l = len - spec.order;
+      for (int r = 0; r < rows_l; ++r) {
+        Vector stencil = spec.order == 1 ? Vector((Vector(2) << -1, 1).finished())
+                                         : Vector((Vector(3) << 1, -2, 1).finished());
+        for (int p = 0; p < stencil.size(); ++p)
+          for (int q = 0; q < stencil.size(); ++q) ltl(o + r + p, o + r + q) += s2 * stencil(p) * stencil(q);
+      }
+      // Mean reversion: + (dt / tau)^(2 order) ||f - mean(f)||^2. With
+      // order 1 this is the action of an Ornstein-Uhlenbeck process of
+      // correlation time tau about the axle's (free, unpenalised) mean:
+      // where the records hardly see the axle (entering, leaving, beside a
+      // heavier axle) its force returns to its mean instead of wandering
+      // like the random walk that ||D f||^2 alone encodes.
+      if (spec.correlation_time > 0) {
+        const double kappa = s2 * std::pow(dt / spec.correlation_time, 2 * spec.order);
+        auto block = ltl.block(o, o, len, len);
+        block.array() -= kappa / len;
+        block.diagonal().array() += kappa;
+      }
+    }
+  }
+  const double ltl_trace = ltl.trace();
+  Matrix bmat = ltl;
+  bmat.diagonal().array() += 1e-10 * ltl_trace / unknowns;
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Matrix> ges(normal, bmat);
+  if (ges.info() != Eigen::Success) throw RunError("identification: generalised eigen decomposition failed");
+  const Vector lam = ges.eigenvalues().cwiseMax(0.0);
+  const Matrix& v = ges.eigenvectors();
+  const Vector cvec = v.transpose() * rhs;
+  const double scale = normal.trace() / bmat.trace();
+  auto residual2 = [&](double l) {
+    return std::max(0.0, wy2 - (cvec.array().square() * (lam.array() + 2 * l) / (lam.array() + l).square()).sum());
+  };
+  auto solution2 = [&](double l) { return (cvec.array().square() / (lam.array() + l).square()).sum(); };
+  // The weights searched, by every rule: 10^kLogWeightMin ... 10^kLogWeightMax
+  // relative to trace(N) / trace(L^T L) (at 10% noise on the benchmark GCV
+  // picks ~1e2, on a noise-free record from another mesh ~1e-7).
+  constexpr double kLogWeightMin = -14.0, kLogWeightMax = 6.0, kLogWeightStep = 0.1;
+  const int grid = static_cast<int>(std::lround((kLogWeightMax - kLogWeightMin) / kLogWeightStep));
+  for (int i = 0; i <= grid; ++i) {
+    const double l = scale * std::pow(10.0, kLogWeightMin + kLogWeightStep * i);
+    const double trace_h = (lam.array() / (lam.array() + l)).sum();
+    res->lambdas.push_back(l / scale);
+    res->gcv.push_back(neq * residual2(l) / std::pow(neq - trace_h, 2));
+    res->lcurve_residual.push_back(std::sqrt(residual2(l)));
+    res->lcurve_solution.push_back(std::sqrt(solution2(l)));
+  }
+  const double gcv_weight = res->lambdas[std::min_element(res->gcv.begin(), res->gcv.end()) - res->gcv.begin()];
+  // The log evidence of the prior (orders 1 and 2, whose axle means are free):
+  // f ~ N(0, (alpha B)^-1), noise precision beta, B = L^T L + delta I (delta
+  // the jitter above, the prior on each axle's unit mean direction). With
+  // B-orthonormal eigenvectors |beta N + alpha B| = |B| prod (beta lam_i +
+  // alpha), so with l = alpha / beta and E(l) = ||W y||^2 - sum c_i^2 /
+  // (lam_i + l) (the minimum of the Tikhonov functional)
+  //   log p = -beta E / 2 - sum log(lam_i + l) / 2 + u log(l) / 2 + neq log(beta / 2 pi) / 2.
+  // The means made flat in the axle-mean coordinate (as the spectral prior's
+  // are): - (n_means / 2) log(alpha delta / 2 pi) - sum log(len_i) / 2. The
+  // beta that maximises it is (neq - n_means) / E(l); maximised over the grid
+  // of l too.
+  res->evidence_smooth = NAN;
+  if (spec.order > 0) {
+    const double delta = 1e-10 * ltl_trace / unknowns;
+    const int n_means = static_cast<int>(blocks.size());
+    double log_len = 0;
+    for (const AxleBlock& b : blocks) log_len += std::log(static_cast<double>(b.length));
+    double best = -INFINITY;
+    std::vector<double> log_ps;
+    for (int i = 0; i <= grid; ++i) {
+      const double l = scale * std::pow(10.0, kLogWeightMin + kLogWeightStep * i);
+      const double e = wy2 - (cvec.array().square() / (lam.array() + l)).sum();
+      if (!(e > 0)) continue;
+      const double beta = (neq - n_means) / e;
+      const double log_p = -0.5 * beta * e - 0.5 * (lam.array() + l).log().sum() + 0.5 * unknowns * std::log(l) +
+                           0.5 * neq * std::log(beta / (2 * M_PI)) -
+                           0.5 * n_means * std::log(l * beta * delta / (2 * M_PI)) - 0.5 * log_len;
+      best = std::max(best, log_p);
+      log_ps.push_back(log_p);
+    }
+    res->evidence_smooth = best;
+    // Integrated over a log-uniform prior on l across the grid's range.
+    double sum = 0;
+    for (double v : log_ps) sum += std::exp(v - best);
+    res->criterion_smooth = best + std::log(sum * kLogWeightStep / (kLogWeightMax - kLogWeightMin));
+  }
+  if (spec.rule == WeightRule::kGiven) {
+    res->lambda = spec.weight;
+  } else if (spec.rule == WeightRule::kGcv) {
+    res->lambda = gcv_weight;
+  } else if (spec.rule == WeightRule::kDiscrepancy) {
+    // Morozov's discrepancy principle: the weight whose residual equals the
+    // stated noise, ||W (A f - y)||^2 = number of equations (W = 1/sigma per
+    // sample). The residual grows monotonically with lambda: bisection on
+    // log lambda over the grid's range.
+    double lo = kLogWeightMin, hi = kLogWeightMax;
+    if (residual2(scale * std::pow(10.0, hi)) < neq) {
+      res->lambda = std::pow(10.0, hi);
+      res->warning = "discrepancy principle: even the strongest regularisation fits the records better than "
+                    "the stated noise (is measured.noise too large?); used the largest weight";
+    } else if (residual2(scale * std::pow(10.0, lo)) > neq) {
+      res->lambda = gcv_weight;
+      res->warning = "discrepancy principle: no weight fits the records to the stated noise (model error, or "
+                    "measured.noise too small); used the GCV weight";
+    } else {
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (residual2(scale * std::pow(10.0, mid)) < neq ? lo : hi) = mid;
+      }
+      res->lambda = std::pow(10.0, 0.5 * (lo + hi));
+    }
+  } else {
+    // L-curve corner (Hansen): the point of maximum curvature of
+    // (log rho, log eta) as functions of log lambda, both analytic here, on a
+    // fine grid. Only where the curve is a curve: the residual above 1.001 x
+    // its floor (below it the solution norm grows with no change in fit) and
+    // the solution norm above 1.001 x its floor (first/second-order L leave
+    // constants/lines unpenalised, so eta tends to a floor for large lambda).
+    const double fine = 0.02;
+    const int nf = static_cast<int>(std::lround((kLogWeightMax - kLogWeightMin) / fine));
+    std::vector<double> x(nf + 1), y(nf + 1), lg(nf + 1);
+    for (int k = 0; k <= nf; ++k) {
+      lg[k] = kLogWeightMin + fine * k;
+      const double lk = scale * std::pow(10.0, lg[k]);
+      x[k] = 0.5 * std::log10(std::max(residual2(lk), 1e-300));
+      y[k] = 0.5 * std::log10(std::max(solution2(lk), 1e-300));
+    }
+    const double xfloor = *std::min_element(x.begin(), x.end()), yfloor = *std::min_element(y.begin(), y.end());
+    const double xceiling = *std::max_element(x.begin(), x.end());
+    double best = -1e300, pick_log = 0;
+    for (int k = 1; k < nf; ++k) {
+      if (x[k] < xfloor + std::log10(1.001) || y[k] < yfloor + std::log10(1.001) ||
+          x[k] > xceiling - std::log10(1.001))
+        continue;
+      const double dx = (x[k + 1] - x[k - 1]) / (2 * fine), dy = (y[k + 1] - y[k - 1]) / (2 * fine);
+      const double ddx = (x[k + 1] - 2 * x[k] + x[k - 1]) / (fine * fine),
+                   ddy = (y[k + 1] - 2 * y[k] + y[k - 1]) / (fine * fine);
+      const double kappa = (dx * ddy - ddx * dy) / std::pow(dx * dx + dy * dy + 1e-300, 1.5);
+      if (kappa > best) best = kappa, pick_log = lg[k];
+    }
+    res->lambda = std::pow(10.0, pick_log);
+  }
+  const double l = res->lambda * scale;
+  f = v * cvec.cwiseQuotient(lam + Vector::Constant(lam.size(), l));
+  res->residual_norm = std::sqrt(residual2(l));
+  res->solution_norm = std::sqrt(solution2(l));
+  res->effective_parameters = (lam.array() / (lam.array() + l)).sum();
+  return f;
+}
 
 }  // namespace
 
@@ -302,131 +735,75 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   normal = normal.selfadjointView<Eigen::Lower>();
   const Vector rhs = wa.transpose() * wy;
 
-  // L^T L of the chosen order, block-diagonal over axles.
-  Matrix ltl = Matrix::Zero(unknowns, unknowns);
-  for (size_t a = 0; a < axles.size(); ++a) {
-    const Axle& ax = axles[a];
-    const int len = ax.last - ax.first + 1, o = ax.column;
-    const double s2 = 1.0 / (res.regularization_scale[a] * res.regularization_scale[a]);
-    if (spec.order == 0) {
-      ltl.block(o, o, len, len).diagonal().array() += s2;
-    } else {
-      const int rows_l = len - spec.order;
-      for (int r = 0; r < rows_l; ++r) {
-        Vector stencil = spec.order == 1 ? Vector((Vector(2) << -1, 1).finished())
-                                         : Vector((Vector(3) << 1, -2, 1).finished());
-        for (int p = 0; p < stencil.size(); ++p)
-          for (int q = 0; q < stencil.size(); ++q) ltl(o + r + p, o + r + q) += s2 * stencil(p) * stencil(q);
-      }
-      // Mean reversion: + (dt / tau)^(2 order) ||f - mean(f)||^2. With
-      // order 1 this is the action of an Ornstein-Uhlenbeck process of
-      // correlation time tau about the axle's (free, unpenalised) mean:
-      // where the records hardly see the axle (entering, leaving, beside a
-      // heavier axle) its force returns to its mean instead of wandering
-      // like the random walk that ||D f||^2 alone encodes.
-      if (spec.correlation_time > 0) {
-        const double kappa = s2 * std::pow(dt / spec.correlation_time, 2 * spec.order);
-        auto block = ltl.block(o, o, len, len);
-        block.array() -= kappa / len;
-        block.diagonal().array() += kappa;
-      }
-    }
-  }
-  const double ltl_trace = ltl.trace();
-  Matrix bmat = ltl;
-  bmat.diagonal().array() += 1e-10 * ltl_trace / unknowns;
-  const Eigen::GeneralizedSelfAdjointEigenSolver<Matrix> ges(normal, bmat);
-  if (ges.info() != Eigen::Success) throw RunError("identification: generalised eigen decomposition failed");
-  const Vector lam = ges.eigenvalues().cwiseMax(0.0);
-  const Matrix& v = ges.eigenvectors();
-  const Vector cvec = v.transpose() * rhs;
   const double wy2 = wy.squaredNorm();
-  const double scale = normal.trace() / bmat.trace();
-  auto residual2 = [&](double l) {
-    return std::max(0.0, wy2 - (cvec.array().square() * (lam.array() + 2 * l) / (lam.array() + l).square()).sum());
+  std::vector<AxleBlock> blocks;
+  for (size_t a = 0; a < axles.size(); ++a)
+    blocks.push_back({axles[a].column, axles[a].last - axles[a].first + 1, res.regularization_scale[a]});
+  double weight_mean = 0;
+  for (double w : moses.static_weights) weight_mean += std::abs(w) / moses.static_weights.size();
+  const double fmax = spec.max_frequency > 0 ? spec.max_frequency : std::min(40.0, spec.rate_hz / 4);
+  if (spec.prior != ForcePrior::kSmooth && fmax >= 0.5 / dt)
+    throw InputError(config.source_file + ": identification.regularization.max_frequency (" + std::to_string(fmax) +
+                     " Hz) is not below the Nyquist frequency of the identification rate (" +
+                     std::to_string(0.5 / dt) + " Hz)");
+  // Schwarz's charge per hyperparameter (below).
+  const double charge = 0.5 * std::log(static_cast<double>(neq));
+  // kAuto: both priors, on the two cores (independent, each deterministic),
+  // and the forces of the one with the larger evidence.
+  IdentificationResult smooth = res, spectral = res;
+  Vector f_smooth, f_spectral;
+  auto run_spectral = [&] {
+    f_spectral = SpectralForces(normal, rhs, wy2, neq, blocks, dt, fmax, weight_mean > 0 ? weight_mean : 1e4, charge,
+                                &spectral);
   };
-  auto solution2 = [&](double l) { return (cvec.array().square() / (lam.array() + l).square()).sum(); };
-  // The weights searched, by every rule: 10^kLogWeightMin ... 10^kLogWeightMax
-  // relative to trace(N) / trace(L^T L) (at 10% noise on the benchmark GCV
-  // picks ~1e2, on a noise-free record from another mesh ~1e-7).
-  constexpr double kLogWeightMin = -14.0, kLogWeightMax = 6.0, kLogWeightStep = 0.1;
-  const int grid = static_cast<int>(std::lround((kLogWeightMax - kLogWeightMin) / kLogWeightStep));
-  for (int i = 0; i <= grid; ++i) {
-    const double l = scale * std::pow(10.0, kLogWeightMin + kLogWeightStep * i);
-    const double trace_h = (lam.array() / (lam.array() + l)).sum();
-    res.lambdas.push_back(l / scale);
-    res.gcv.push_back(neq * residual2(l) / std::pow(neq - trace_h, 2));
-    res.lcurve_residual.push_back(std::sqrt(residual2(l)));
-    res.lcurve_solution.push_back(std::sqrt(solution2(l)));
-  }
-  const double gcv_weight = res.lambdas[std::min_element(res.gcv.begin(), res.gcv.end()) - res.gcv.begin()];
-  if (spec.rule == WeightRule::kGiven) {
-    res.lambda = spec.weight;
-  } else if (spec.rule == WeightRule::kGcv) {
-    res.lambda = gcv_weight;
-  } else if (spec.rule == WeightRule::kDiscrepancy) {
-    // Morozov's discrepancy principle: the weight whose residual equals the
-    // stated noise, ||W (A f - y)||^2 = number of equations (W = 1/sigma per
-    // sample). The residual grows monotonically with lambda: bisection on
-    // log lambda over the grid's range.
-    double lo = kLogWeightMin, hi = kLogWeightMax;
-    if (residual2(scale * std::pow(10.0, hi)) < neq) {
-      res.lambda = std::pow(10.0, hi);
-      res.warning = "discrepancy principle: even the strongest regularisation fits the records better than "
-                    "the stated noise (is measured.noise too large?); used the largest weight";
-    } else if (residual2(scale * std::pow(10.0, lo)) > neq) {
-      res.lambda = gcv_weight;
-      res.warning = "discrepancy principle: no weight fits the records to the stated noise (model error, or "
-                    "measured.noise too small); used the GCV weight";
-    } else {
-      for (int it = 0; it < 60; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (residual2(scale * std::pow(10.0, mid)) < neq ? lo : hi) = mid;
+  auto run_smooth = [&] { f_smooth = SmoothForces(normal, rhs, wy2, neq, blocks, dt, spec, &smooth); };
+  if (spec.prior == ForcePrior::kAuto) {
+    std::exception_ptr failed;
+    std::thread worker([&] {
+      try {
+        run_spectral();
+      } catch (...) {
+        failed = std::current_exception();
       }
-      res.lambda = std::pow(10.0, 0.5 * (lo + hi));
+    });
+    try {
+      run_smooth();
+    } catch (...) {
+      worker.join();
+      throw;
     }
+    worker.join();
+    if (failed) std::rethrow_exception(failed);
+  } else if (spec.prior == ForcePrior::kSpectral) {
+    run_spectral();
   } else {
-    // L-curve corner (Hansen): the point of maximum curvature of
-    // (log rho, log eta) as functions of log lambda, both analytic here, on a
-    // fine grid. Only where the curve is a curve: the residual above 1.001 x
-    // its floor (below it the solution norm grows with no change in fit) and
-    // the solution norm above 1.001 x its floor (first/second-order L leave
-    // constants/lines unpenalised, so eta tends to a floor for large lambda).
-    const double fine = 0.02;
-    const int nf = static_cast<int>(std::lround((kLogWeightMax - kLogWeightMin) / fine));
-    std::vector<double> x(nf + 1), y(nf + 1), lg(nf + 1);
-    for (int k = 0; k <= nf; ++k) {
-      lg[k] = kLogWeightMin + fine * k;
-      const double lk = scale * std::pow(10.0, lg[k]);
-      x[k] = 0.5 * std::log10(std::max(residual2(lk), 1e-300));
-      y[k] = 0.5 * std::log10(std::max(solution2(lk), 1e-300));
-    }
-    const double xfloor = *std::min_element(x.begin(), x.end()), yfloor = *std::min_element(y.begin(), y.end());
-    const double xceiling = *std::max_element(x.begin(), x.end());
-    double best = -1e300, pick_log = 0;
-    for (int k = 1; k < nf; ++k) {
-      if (x[k] < xfloor + std::log10(1.001) || y[k] < yfloor + std::log10(1.001) ||
-          x[k] > xceiling - std::log10(1.001))
-        continue;
-      const double dx = (x[k + 1] - x[k - 1]) / (2 * fine), dy = (y[k + 1] - y[k - 1]) / (2 * fine);
-      const double ddx = (x[k + 1] - 2 * x[k] + x[k - 1]) / (fine * fine),
-                   ddy = (y[k + 1] - 2 * y[k] + y[k - 1]) / (fine * fine);
-      const double kappa = (dx * ddy - ddx * dy) / std::pow(dx * dx + dy * dy + 1e-300, 1.5);
-      if (kappa > best) best = kappa, pick_log = lg[k];
-    }
-    res.lambda = std::pow(10.0, pick_log);
+    run_smooth();
   }
-  const double l = res.lambda * scale;
-  const Vector f = v * cvec.cwiseQuotient(lam + Vector::Constant(lam.size(), l));
-  res.residual_norm = std::sqrt(residual2(l));
-  res.solution_norm = std::sqrt(solution2(l));
+  // The comparison (kAuto): each prior's evidence with its hyperparameters
+  // integrated out over log-uniform hyperpriors (the spectral prior's line
+  // precisions, the smooth prior's weight; the noise scale maximised in
+  // both), i.e. Bayesian model comparison. The maximised evidences are
+  // optimistic in proportion to the hyperparameters: with them the spectral
+  // prior won on broadband loads where its error was 1.3-1.6 x the smooth
+  // prior's. A prior whose evidence could not be computed loses.
+  bool use_spectral = spec.prior == ForcePrior::kSpectral;
+  if (spec.prior == ForcePrior::kAuto)
+    use_spectral = std::isnan(smooth.criterion_smooth) ||
+                   (!std::isnan(spectral.criterion_spectral) && spectral.criterion_spectral >= smooth.criterion_smooth);
+  res = use_spectral ? std::move(spectral) : std::move(smooth);
+  Vector f = use_spectral ? std::move(f_spectral) : std::move(f_smooth);
+  if (spec.prior == ForcePrior::kAuto) {
+    const IdentificationResult& sm = use_spectral ? smooth : res;
+    const IdentificationResult& sp = use_spectral ? res : spectral;
+    res.evidence_smooth = sm.evidence_smooth, res.criterion_smooth = sm.criterion_smooth;
+    res.evidence_spectral = sp.evidence_spectral, res.criterion_spectral = sp.criterion_spectral;
+  }
   res.unknowns = unknowns;
   res.equations = neq;
   // How much of the solution the records determine: the effective number of
   // parameters trace(H) = sum lam_i / (lam_i + l) of the generalised problem
   // (measured: Ma Tau Wai 49% of the unknowns; benchmark 28 / 14 / 9% at 1 /
   // 5 / 10% noise). Below 2% the forces are essentially the regulariser's.
-  res.effective_parameters = (lam.array() / (lam.array() + l)).sum();
   if (res.effective_parameters < 0.02 * unknowns) {
     const std::string what = "ill-conditioned or over-regularised: the records determine about " +
                              std::to_string(static_cast<int>(std::lround(res.effective_parameters))) + " of " +

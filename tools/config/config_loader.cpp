@@ -1078,7 +1078,22 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
   setup.record = ParseMeasured(ctx, id.map("measured", {"file", "units", "channels", "noise"}), doc, setup.config, &units);
   setup.method = id.choice("method", {"tikhonov", "moses"}, "tikhonov");
   if (id.has("regularization")) {
-    const MapReader r = id.map("regularization", {"order", "weight", "scale", "correlation_time"});
+    const MapReader r =
+        id.map("regularization", {"prior", "max_frequency", "order", "weight", "scale", "correlation_time"});
+    // The prior: auto (both, the larger evidence wins) unless stated, or
+    // unless a key of the smooth prior (order, weight, correlation_time) is
+    // given: SPEC.md's example `{order: 1, weight: gcv}` keeps its meaning.
+    const bool smooth_keys = r.has("order") || r.has("weight") || r.has("correlation_time");
+    const std::string prior = r.choice("prior", {"auto", "smooth", "spectral"}, smooth_keys ? "smooth" : "auto");
+    setup.spec.prior = prior == "spectral" ? ForcePrior::kSpectral
+                       : prior == "smooth" ? ForcePrior::kSmooth
+                                           : ForcePrior::kAuto;
+    if (setup.spec.prior == ForcePrior::kSpectral)
+      for (const char* key : {"order", "weight", "correlation_time"})
+        if (r.has(key)) r.fail(key, "applies to prior: smooth or auto (the spectral prior's line weights come from the evidence)");
+    if (setup.spec.prior == ForcePrior::kSmooth && r.has("max_frequency"))
+      r.fail("max_frequency", "applies to prior: spectral or auto");
+    setup.spec.max_frequency = r.number("max_frequency", Positive("Hz"), 0.0);
     setup.spec.order = r.integer("order", 0, 2, 1);
     if (r.has("weight")) {
       const YAML::Node w = r.get("weight");
@@ -1099,6 +1114,10 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
         r.number("correlation_time", Between(0, 60, "s (0 = off)"), setup.spec.correlation_time);
   }
   setup.spec.rate_hz = id.number("rate_hz", Between(1, 1e5, "Hz"), 200.0);
+  if (setup.spec.max_frequency >= 0.5 * setup.spec.rate_hz)
+    id.map("regularization", {"prior", "max_frequency", "order", "weight", "scale", "correlation_time"})
+        .fail("max_frequency", "must be below the Nyquist frequency of rate_hz (" +
+                                   std::to_string(0.5 * setup.spec.rate_hz) + " Hz)");
   if (id.has("estimate")) {
     const YAML::Node list = id.get("estimate");
     if (!list.IsSequence()) id.fail("estimate", "expected a list of speed, spacing, entry_time");

@@ -17,6 +17,7 @@
 // of tens of thousands of samples give systems of a few thousand unknowns.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,33 @@ namespace brvean {
 
 enum class WeightRule { kGiven, kGcv, kLcurve, kDiscrepancy };
 
+// The prior on the axle force histories.
+//  kSmooth:   the difference penalty above (order, weight rule, correlation
+//             time): a smooth random walk / Ornstein-Uhlenbeck history.
+//  kSpectral: sparse Bayesian learning of a line spectrum shared by the axles
+//             (Tipping 2001; MacKay's evidence updates): each axle's force is
+//               f_i(t) = m_i + s_i sum_b [a_ib cos(2 pi b dnu t') + c_ib sin(2 pi b dnu t')],
+//             t' the time since the axle entered, dnu = 1 / (2 T) for the
+//             longest time T an axle is on the span, b dnu up to
+//             max_frequency; the means m_i are free and the line coefficients
+//             a_ib, c_ib of frequency b are N(0, 1 / alpha_b) for every axle
+//             (s_i as in kSmooth). The precisions alpha_b and the scale of
+//             the stated noise are those that maximise the evidence
+//             (marginal likelihood) of the records; lines the records do not
+//             support are pruned (alpha_b -> infinity). The prior this
+//             encodes: the dynamic axle loads of one vehicle are narrow-band
+//             (body bounce, pitch, axle hop) at frequencies the axles share,
+//             with amplitudes in proportion to the static weights. No weight
+//             to choose: the evidence sets every line's.
+//  kAuto:     both; the one with the larger evidence (Bayesian model
+//             comparison; the smooth prior's evidence maximised over its
+//             weight) gives the forces.
+enum class ForcePrior { kAuto, kSmooth, kSpectral };
+
 struct IdentificationSpec {
+  ForcePrior prior = ForcePrior::kAuto;
+  // kSpectral: highest line frequency (Hz); 0 = min(40 Hz, rate_hz / 4).
+  double max_frequency = 0.0;
   int order = 1;  // 0, 1, 2
   WeightRule rule = WeightRule::kGcv;
   double weight = 0.0;    // lambda when rule == kGiven (relative to trace(A^T W^2 A)/n)
@@ -71,6 +98,26 @@ struct IdentificationResult {
                                        // warning when the identified gross differs by > 10%
   double seconds = 0.0;
   std::string warning;                 // e.g. fewer channels than axles
+  // kSpectral: the kept lines (ascending frequency, Hz) and each axle's line
+  // amplitude s_i sqrt(a_ib^2 + c_ib^2) (N; lines x axles); the line spacing
+  // and count searched; the evidence iterations; the estimated noise as a
+  // multiple of the stated (or default) noise; the log evidence (up to the
+  // constant of the free means).
+  ForcePrior prior = ForcePrior::kSmooth;
+  std::vector<double> line_frequency;
+  Matrix line_amplitude;
+  double frequency_step = 0.0, max_frequency = 0.0;
+  int lines_searched = 0, iterations = 0, hyperparameters = 0;
+  double noise_scale = 1.0, log_evidence = 0.0;
+  // The log evidence of each prior computed (NaN if not): the spectral at its
+  // estimate, the smooth maximised over weight and noise scale (orders 1, 2);
+  // both with each axle's mean free (flat) and the same constants, so that
+  // kAuto can compare them.
+  double evidence_smooth = NAN, evidence_spectral = NAN;
+  // kAuto's criterion: the log evidence with the prior's hyperparameters
+  // integrated out (log-uniform hyperpriors; the noise scale maximised). The
+  // larger wins.
+  double criterion_smooth = NAN, criterion_spectral = NAN;
 };
 
 IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& record,
