@@ -804,7 +804,9 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   // parameters trace(H) = sum lam_i / (lam_i + l) of the generalised problem
   // (measured: Ma Tau Wai 49% of the unknowns; benchmark 28 / 14 / 9% at 1 /
   // 5 / 10% noise). Below 2% the forces are essentially the regulariser's.
-  if (res.effective_parameters < 0.02 * unknowns) {
+  // (Smooth prior only: the spectral prior's forces are few lines by design,
+  // its sum gamma counts line coefficients, not force values.)
+  if (res.prior == ForcePrior::kSmooth && res.effective_parameters < 0.02 * unknowns) {
     const std::string what = "ill-conditioned or over-regularised: the records determine about " +
                              std::to_string(static_cast<int>(std::lround(res.effective_parameters))) + " of " +
                              std::to_string(unknowns) + " force values; the rest come from the regularisation";
