@@ -149,11 +149,12 @@ IdentificationSpec SmoothPrior(double correlation_time = 0.03) {
 // amplitudes in proportion to Moses' static weights) and keeps the one with
 // the larger evidence (hyperparameters integrated out). Measured, mean (max)
 // of four noise seeds:
-//   default     front 2.09 (3.60) / 4.66 (5.41) / 10.09 (15.28)%
-//               rear  0.49 (0.77) / 1.35 (1.65) / 5.61 (6.29)%
-//               (spectral chosen at 1% and 5% by 10-100 nats; at 10% the
-//               smooth prior by 1-10 nats: the records no longer pay for the
-//               lines searched; spectral forced there: front 7.14 (8.35)%)
+//   default     front 1.84 (2.56) / 4.63 (5.44) / 10.09 (15.28)%
+//               rear  0.54 (0.77) / 2.11 (3.06) / 5.61 (6.29)%
+//               (spectral chosen at 1% and 5%, by 89-102 and 7-18 nats;
+//               at 10% the smooth prior by 7-12 nats: the records no longer
+//               pay for the lines searched; spectral forced there: front
+//               7.49 (8.38)%, rear 4.07 (5.08)%)
 //   smooth      front 6.03 (6.32) / 8.42 (10.89) / 10.09 (15.28)%
 //   (GCV)       rear  2.86 (2.91) / 4.34 (4.51) / 5.61 (6.29)%
 //   tau = 0     front 6.43 / 9.53 / 11.70%
@@ -165,7 +166,9 @@ IdentificationSpec SmoothPrior(double correlation_time = 0.03) {
 // and length scales chosen in hindsight per axle is no better (5.2-5.9%,
 // computed offline from this A). The spectral prior learns from the records
 // that these loads are narrow-band. Asserted: the targets on the mean of
-// the seeds for both axles, every seed within 1.25 x the target, the gross
+// the seeds for both axles, every seed within 1.25 x the target (measured:
+// every seed within the target at 1% and 5%; at 10% one seed's front axle
+// at 15.28%), the gross
 // weight within 2%, the spectral prior chosen at 1% and 5%, the default
 // better than the smooth prior for the front axle at 1% and 5% (at 10% they
 // are the same choice); for the smooth prior (offered with GCV / L-curve /
@@ -227,10 +230,10 @@ TEST(ForceIdentification, BenchmarkRpeAtOneFiveTenPercentNoise) {
 // phases (fixed seed), scaled to 8% RMS of the static weight (front 5 kN and
 // rear 20 kN; a different phase draw per axle). Not periodic in the window
 // and not on the identification's line grid. Measured (mean of 2 noise
-// seeds, 1% / 5% noise): spectral prior forced front 6.55 / 7.65%, rear
-// 2.87 / 4.05%; smooth prior (GCV) front 4.65 / 6.60%, rear 2.06 / 3.02%.
-// The maximised evidence prefers the spectral prior (by 6-53 nats); with
-// the hyperparameters integrated out the smooth prior wins by 20-30 nats in
+// seeds, 1% / 5% noise): spectral prior forced front 6.46 / 7.51%, rear
+// 2.92 / 4.52%; smooth prior (GCV) front 4.65 / 6.60%, rear 2.06 / 3.02%.
+// The maximised evidence prefers the spectral prior (by 14-46 nats); with
+// the hyperparameters integrated out the smooth prior wins by 22-42 nats in
 // all four cases. Asserted: the default's RPE of each axle within 1.1 x the
 // better of the two priors.
 TEST(ForceIdentification, BroadbandLoadsEvidencePicksTheSmoothPrior) {

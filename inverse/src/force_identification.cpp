@@ -127,10 +127,12 @@ struct AxleBlock {
 //   beta = (neq - sum gamma) / ||W y - X mu||^2,
 // until the log evidence changes by less than 1e-6 of itself. A line whose
 // prior amplitude falls below 1e-6 of the mean axle weight is pruned (its
-// columns leave H), so the later iterations run on the lines kept.
+// columns leave H), so the later iterations run on the lines kept; at
+// convergence the lines whose Bayes factor is below 1 are pruned too (below)
+// and the iteration resumes.
 Vector SpectralForces(const Matrix& normal, const Vector& rhs, double wy2, int neq,
                       const std::vector<AxleBlock>& blocks, double dt, double max_frequency, double weight_mean,
-                      double charge, IdentificationResult* res) {
+                      IdentificationResult* res) {
   const int na = static_cast<int>(blocks.size()), unknowns = static_cast<int>(rhs.size());
   int longest = 0;
   for (const AxleBlock& b : blocks) longest = std::max(longest, b.length);
@@ -209,107 +211,97 @@ Vector SpectralForces(const Matrix& normal, const Vector& rhs, double wy2, int n
     log_evidence = 0.5 * (-beta * r2 - penalty - log_det + log_prec + neq * std::log(beta / (2 * M_PI)) +
                           na * std::log(2 * M_PI));
     if (std::abs(log_evidence - previous) < 1e-6 * std::max(1.0, std::abs(log_evidence))) {
-      // Converged: the Occam test. A line's share of the log evidence, with
-      // the others' hyperparameters held, is (Tipping & Faul 2003, for a
-      // group of g coefficients; Sigma_bb its block of H^-1, which is
-      // (alpha_b I + S_b^-)^-1 with S_b^- the line's sparsity factor)
-      //   Delta L_b = [g log alpha_b + log |Sigma_bb| + mu_b^T Sigma_bb^-1 mu_b] / 2.
-      // Lines that do not earn their hyperparameter's charge (Schwarz,
-      // 1/2 log neq, as in the comparison with the smooth prior) are pruned
-      // and the iteration goes on; it ends when every kept line earns it.
+      // Converged. Each line's share of the log evidence as a function of
+      // x = log alpha_b, the other hyperparameters held (Tipping & Faul 2003,
+      // for a group of g coefficients; s_k, q_k the eigenvalues of its
+      // sparsity matrix S_b^- and its quality vector Q_b^- in their basis):
+      //   l_b(x) = sum_k [x - log(e^x + s_k) + q_k^2 / (e^x + s_k)] / 2,  l_b(inf) = 0
+      // (the line absent). Kept lines: Sigma_bb = (alpha_b I + S_b^-)^-1 and
+      // mu_b = Sigma_bb Q_b^- from the posterior. Pruned lines:
+      //   S_b = beta X_b^T X_b - beta^2 X_b^T X_a Sigma X_a^T X_b,  Q_b = beta X_b^T (W y - X_a mu).
+      // With a log-uniform hyperprior on alpha_b (line amplitudes from 1e-6
+      // to 10 x the mean axle weight), exp(M_b) = mean of exp(l_b) over it
+      // (quadrature) is the Bayes factor of the line present (its precision
+      // free) against absent. A kept line with M_b < 0 is pruned and the
+      // iteration goes on (the maximised evidence keeps lines that fit the
+      // noise by a little; the Bayes factor charges them for their
+      // hyperparameter); at the end
+      //   log p(y) ~ L(alpha^) - sum_kept l_b(x^_b) + sum_all M_b,
+      // the evidence with every line's precision integrated out, for the
+      // comparison with the smooth prior.
       std::vector<std::vector<int>> members(groups + 1);
       for (int q = 0; q < m; ++q) members[line_of(idx[q])].push_back(q);
-      // A line's block of the posterior: Sigma_bb (from L^-1) and mu_b.
-      auto posterior_block = [&](const std::vector<int>& qs, Matrix* sbb, Vector* mub) {
-        const int gsize = static_cast<int>(qs.size());
-        sbb->resize(gsize, gsize);
-        mub->resize(gsize);
-        for (int p = 0; p < gsize; ++p) {
-          (*mub)(p) = mu(qs[p]);
-          for (int r = 0; r < gsize; ++r) (*sbb)(p, r) = linv.col(qs[p]).dot(linv.col(qs[r]));
+      const double x_lo = -2 * std::log(10 * weight_mean), x_hi = -2 * std::log(1e-6 * weight_mean);
+      constexpr int kQuadrature = 600;
+      // s_k, q_k of a line.
+      auto line_factors = [&](int line, Vector* sk, Vector* qk) {
+        Matrix sb;
+        Vector qb;
+        if (active[line]) {
+          const std::vector<int>& qs = members[line];
+          const int gsize = static_cast<int>(qs.size());
+          Matrix sbb(gsize, gsize);
+          Vector mub(gsize);
+          for (int p = 0; p < gsize; ++p) {
+            mub(p) = mu(qs[p]);
+            for (int r = 0; r < gsize; ++r) sbb(p, r) = linv.col(qs[p]).dot(linv.col(qs[r]));
+          }
+          const Matrix sbb_inv = sbb.inverse();
+          sb = sbb_inv;
+          sb.diagonal().array() -= prec(qs[0]);
+          qb = sbb_inv * mub;
+        } else {
+          std::vector<int> cols_b;
+          for (int j = 0; j < cols; ++j)
+            if (line_of(j) == line) cols_b.push_back(j);
+          const int gsize = static_cast<int>(cols_b.size());
+          Matrix xab(m, gsize);
+          sb.resize(gsize, gsize);
+          qb.resize(gsize);
+          for (int p = 0; p < gsize; ++p) {
+            for (int q = 0; q < m; ++q) xab(q, p) = xtx(idx[q], cols_b[p]);
+            for (int r = 0; r < gsize; ++r) sb(p, r) = beta * xtx(cols_b[p], cols_b[r]);
+            qb(p) = beta * (xty(cols_b[p]) - xab.col(p).dot(mu));
+          }
+          const Matrix t = linv.triangularView<Eigen::Lower>() * xab;
+          sb -= beta * beta * t.transpose() * t;
         }
+        const Eigen::SelfAdjointEigenSolver<Matrix> es(0.5 * (sb + sb.transpose()));
+        *sk = es.eigenvalues().cwiseMax(0.0);
+        *qk = es.eigenvectors().transpose() * qb;
+      };
+      auto share = [](const Vector& sk, const Vector& qk, double x) {
+        double l = 0;
+        for (int k = 0; k < sk.size(); ++k) {
+          const double d = std::exp(x) + sk(k);
+          l += 0.5 * (x - std::log(d) + qk(k) * qk(k) / d);
+        }
+        return l;
+      };
+      auto integrated = [&](const Vector& sk, const Vector& qk) {
+        double top = -INFINITY;
+        std::vector<double> values(kQuadrature);
+        for (int i = 0; i < kQuadrature; ++i) {
+          values[i] = share(sk, qk, x_lo + (x_hi - x_lo) * (i + 0.5) / kQuadrature);
+          top = std::max(top, values[i]);
+        }
+        double sum = 0;
+        for (double v : values) sum += std::exp(v - top);
+        return top + std::log(sum / kQuadrature);
       };
       bool pruned = false;
+      double marginal = log_evidence;
       for (int line = 1; line <= groups; ++line) {
-        if (!active[line]) continue;
-        const std::vector<int>& qs = members[line];
-        const int gsize = static_cast<int>(qs.size());
-        Matrix sbb;
-        Vector mub;
-        posterior_block(qs, &sbb, &mub);
-        const Eigen::LLT<Matrix> sllt(sbb);
-        if (sllt.info() != Eigen::Success) continue;
-        double log_det_b = 0;
-        for (int p = 0; p < gsize; ++p) log_det_b += 2 * std::log(sllt.matrixLLT()(p, p));
-        const double gain = 0.5 * (gsize * std::log(prec(qs[0])) + log_det_b + mub.dot(sllt.solve(mub)));
-        if (gain < charge) active[line] = 0, pruned = true;
+        Vector sk, qk;
+        line_factors(line, &sk, &qk);
+        const double m_b = integrated(sk, qk);
+        if (active[line]) {
+          if (m_b < 0) active[line] = 0, pruned = true;
+          marginal -= share(sk, qk, std::log(prec(members[line][0])));
+        }
+        marginal += m_b;
       }
       if (!pruned) {
-        // The evidence with the line hyperparameters integrated out (for the
-        // comparison with the smooth prior; the maximised evidence is
-        // optimistic in proportion to the lines searched): each line's
-        // share of the log evidence as a function of x = log alpha_b, the
-        // others held (Tipping & Faul 2003, s_k, q_k the eigenvalues of its
-        // sparsity matrix S_b^- and its quality vector Q_b^- in their basis),
-        //   l_b(x) = sum_k [x - log(e^x + s_k) + q_k^2 / (e^x + s_k)] / 2,  l_b(inf) = 0,
-        // integrated over a log-uniform hyperprior (line amplitudes from
-        // 1e-6 to 10 x the mean axle weight) by quadrature:
-        //   log p(y) ~ L(alpha^) - sum_kept l_b(x^_b) + sum_all log int l_b.
-        // Kept lines: Sigma_bb = (alpha_b I + S_b^-)^-1, mu_b = Sigma_bb Q_b^-.
-        // Pruned lines: S_b = beta X_b^T X_b - beta^2 X_b^T X_a Sigma X_a^T X_b,
-        // Q_b = beta X_b^T (W y - X_a mu).
-        const double x_lo = -2 * std::log(10 * weight_mean), x_hi = -2 * std::log(1e-6 * weight_mean);
-        constexpr int kQuadrature = 600;
-        auto share = [](const Vector& sk, const Vector& qk, double x) {
-          double l = 0;
-          for (int k = 0; k < sk.size(); ++k) {
-            const double d = std::exp(x) + std::max(0.0, sk(k));
-            l += 0.5 * (x - std::log(d) + qk(k) * qk(k) / d);
-          }
-          return l;
-        };
-        double marginal = log_evidence;
-        for (int line = 1; line <= groups; ++line) {
-          Matrix sb;
-          Vector qb;
-          if (active[line]) {
-            const std::vector<int>& qs = members[line];
-            Matrix sbb;
-            Vector mub;
-            posterior_block(qs, &sbb, &mub);
-            const Matrix sbb_inv = sbb.inverse();
-            sb = sbb_inv;
-            sb.diagonal().array() -= prec(qs[0]);
-            qb = sbb_inv * mub;
-          } else {
-            std::vector<int> cols_b;
-            for (int j = 0; j < cols; ++j)
-              if (line_of(j) == line) cols_b.push_back(j);
-            const int gsize = static_cast<int>(cols_b.size());
-            Matrix xab(m, gsize);
-            sb.resize(gsize, gsize);
-            qb.resize(gsize);
-            for (int p = 0; p < gsize; ++p) {
-              for (int q = 0; q < m; ++q) xab(q, p) = xtx(idx[q], cols_b[p]);
-              for (int r = 0; r < gsize; ++r) sb(p, r) = beta * xtx(cols_b[p], cols_b[r]);
-              qb(p) = beta * (xty(cols_b[p]) - xab.col(p).dot(mu));
-            }
-            const Matrix t = linv.triangularView<Eigen::Lower>() * xab;
-            sb -= beta * beta * t.transpose() * t;
-          }
-          const Eigen::SelfAdjointEigenSolver<Matrix> es(0.5 * (sb + sb.transpose()));
-          const Vector sk = es.eigenvalues(), qk = es.eigenvectors().transpose() * qb;
-          if (active[line]) marginal -= share(sk, qk, std::log(alpha[line]));
-          double top = -INFINITY;
-          std::vector<double> values(kQuadrature);
-          for (int i = 0; i < kQuadrature; ++i) {
-            values[i] = share(sk, qk, x_lo + (x_hi - x_lo) * (i + 0.5) / kQuadrature);
-            top = std::max(top, values[i]);
-          }
-          double sum = 0;
-          for (double v : values) sum += std::exp(v - top);
-          marginal += top + std::log(sum / kQuadrature);
-        }
         res->criterion_spectral = marginal;
         break;
       }
@@ -746,15 +738,12 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
     throw InputError(config.source_file + ": identification.regularization.max_frequency (" + std::to_string(fmax) +
                      " Hz) is not below the Nyquist frequency of the identification rate (" +
                      std::to_string(0.5 / dt) + " Hz)");
-  // Schwarz's charge per hyperparameter (below).
-  const double charge = 0.5 * std::log(static_cast<double>(neq));
   // kAuto: both priors, on the two cores (independent, each deterministic),
   // and the forces of the one with the larger evidence.
   IdentificationResult smooth = res, spectral = res;
   Vector f_smooth, f_spectral;
   auto run_spectral = [&] {
-    f_spectral = SpectralForces(normal, rhs, wy2, neq, blocks, dt, fmax, weight_mean > 0 ? weight_mean : 1e4, charge,
-                                &spectral);
+    f_spectral = SpectralForces(normal, rhs, wy2, neq, blocks, dt, fmax, weight_mean > 0 ? weight_mean : 1e4, &spectral);
   };
   auto run_smooth = [&] { f_smooth = SmoothForces(normal, rhs, wy2, neq, blocks, dt, spec, &smooth); };
   if (spec.prior == ForcePrior::kAuto) {
