@@ -351,8 +351,6 @@ Vector SpectralForces(const Matrix& normal, const Vector& rhs, double wy2, int n
   std::vector<int> kept;
   for (int line = 1; line <= nb; ++line)
     if (active[line]) kept.push_back(line);
-  res->hyperparameters = 1;
-  for (int group = 1; group <= groups; ++group) res->hyperparameters += active[group];
   res->line_frequency.clear();
   res->line_amplitude.resize(static_cast<int>(kept.size()), na);
   for (size_t r = 0; r < kept.size(); ++r) {

@@ -107,7 +107,7 @@ struct IdentificationResult {
   std::vector<double> line_frequency;
   Matrix line_amplitude;
   double frequency_step = 0.0, max_frequency = 0.0;
-  int lines_searched = 0, iterations = 0, hyperparameters = 0;
+  int lines_searched = 0, iterations = 0;
   double noise_scale = 1.0, log_evidence = 0.0;
   // The log evidence of each prior computed (NaN if not): the spectral at its
   // estimate, the smooth maximised over weight and noise scale (orders 1, 2);
