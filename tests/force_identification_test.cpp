@@ -187,7 +187,9 @@ TEST(ForceIdentification, BenchmarkRpeAtOneFiveTenPercentNoise) {
       // Noise level per channel as the user would state it: E_p mean|y|.
       for (int c = 0; c < 3; ++c) rec.noise.push_back(noise * clean.values.col(c).cwiseAbs().mean());
       const IdentificationResult r = IdentifyForces(config, rec, IdentificationSpec{});
-      if (noise < 0.07) EXPECT_EQ(r.prior, ForcePrior::kSpectral) << noise << " " << seed;
+      if (noise < 0.07) {
+        EXPECT_EQ(r.prior, ForcePrior::kSpectral) << noise << " " << seed;
+      }
       const auto [e1, e2] = Rpe(r);
       const auto [g1, g2] = Rpe(r, true);
       std::string lines;
@@ -216,7 +218,9 @@ TEST(ForceIdentification, BenchmarkRpeAtOneFiveTenPercentNoise) {
                 "%.2f%%\n", 100 * noise, seeds.size(), mean1, max1, mean2, max2, bound, smooth1, smooth2, walk1);
     EXPECT_LT(mean1, bound) << noise;
     EXPECT_LT(mean2, bound) << noise;
-    if (noise < 0.07) EXPECT_LT(mean1, smooth1) << noise;
+    if (noise < 0.07) {
+      EXPECT_LT(mean1, smooth1) << noise;
+    }
     EXPECT_LT(smooth1, noise < 0.02 ? 7.0 : noise < 0.07 ? 10.0 : bound) << noise;
     EXPECT_LT(smooth1, walk1) << noise;
   }
