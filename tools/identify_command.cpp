@@ -124,7 +124,7 @@ int RunIdentify(const CommonOptions& common) {
     y << YAML::Key << "noise_scale_note" << YAML::Value
       << "the records' noise estimated from the evidence, as a multiple of measured.noise (or of 1% of each "
          "channel's RMS when not stated)";
-    y << YAML::Key << "log_evidence" << YAML::Value << r.log_evidence;
+    y << YAML::Key << "log_evidence" << YAML::Value << r.evidence_spectral;
     y << YAML::Key << "scale" << YAML::Value << (setup.spec.scale_by_weight ? "static_weights" : "none");
     y << YAML::Key << "axle_scale" << YAML::Value << YAML::Flow << r.regularization_scale;
     y << YAML::EndMap;

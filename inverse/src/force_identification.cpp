@@ -198,10 +198,9 @@ Vector SpectralForces(const Matrix& normal, const Vector& rhs, double wy2, int n
     Matrix linv = Matrix::Identity(m, m);
     llt.matrixL().solveInPlace(linv);
     const Vector sigma_diag = linv.colwise().squaredNorm().transpose();
-    Matrix xtx_a(m, m);
-    for (int q = 0; q < m; ++q)
-      for (int p = 0; p < m; ++p) xtx_a(p, q) = xtx(idx[p], idx[q]);
-    r2 = std::max(1e-300, wy2 - 2 * b.dot(mu) + mu.dot(xtx_a * mu));
+    // ||W y - X mu||^2, with X_a^T X_a mu = (H mu - prec .* mu) / beta
+    const Vector xtx_mu = (h * mu - prec.cwiseProduct(mu)) / beta;
+    r2 = std::max(1e-300, wy2 - 2 * b.dot(mu) + mu.dot(xtx_mu));
     double log_det = 0, log_prec = 0, penalty = 0;
     for (int q = 0; q < m; ++q) {
       log_det += 2 * std::log(llt.matrixLLT()(q, q));
@@ -342,7 +341,6 @@ Vector SpectralForces(const Matrix& normal, const Vector& rhs, double wy2, int n
   res->lines_searched = nb;
   res->iterations = it + 1;
   res->noise_scale = 1 / std::sqrt(beta);
-  res->log_evidence = log_evidence;
   res->evidence_spectral = log_evidence;
   res->residual_norm = std::sqrt(r2);
   res->solution_norm = std::sqrt(dynamic2);
@@ -401,8 +399,9 @@ Vector SmoothForces(const Matrix& normal, const Vector& rhs, double wy2, int neq
     }
   }
   const double ltl_trace = ltl.trace();
+  const double delta = 1e-10 * ltl_trace / unknowns;  // jitter: B = L^T L + delta I
   Matrix bmat = ltl;
-  bmat.diagonal().array() += 1e-10 * ltl_trace / unknowns;
+  bmat.diagonal().array() += delta;
   const Eigen::GeneralizedSelfAdjointEigenSolver<Matrix> ges(normal, bmat);
   if (ges.info() != Eigen::Success) throw RunError("identification: generalised eigen decomposition failed");
   const Vector lam = ges.eigenvalues().cwiseMax(0.0);
@@ -417,16 +416,6 @@ Vector SmoothForces(const Matrix& normal, const Vector& rhs, double wy2, int neq
   // relative to trace(N) / trace(L^T L) (at 10% noise on the benchmark GCV
   // picks ~1e2, on a noise-free record from another mesh ~1e-7).
   constexpr double kLogWeightMin = -14.0, kLogWeightMax = 6.0, kLogWeightStep = 0.1;
-  const int grid = static_cast<int>(std::lround((kLogWeightMax - kLogWeightMin) / kLogWeightStep));
-  for (int i = 0; i <= grid; ++i) {
-    const double l = scale * std::pow(10.0, kLogWeightMin + kLogWeightStep * i);
-    const double trace_h = (lam.array() / (lam.array() + l)).sum();
-    res->lambdas.push_back(l / scale);
-    res->gcv.push_back(neq * residual2(l) / std::pow(neq - trace_h, 2));
-    res->lcurve_residual.push_back(std::sqrt(residual2(l)));
-    res->lcurve_solution.push_back(std::sqrt(solution2(l)));
-  }
-  const double gcv_weight = res->lambdas[std::min_element(res->gcv.begin(), res->gcv.end()) - res->gcv.begin()];
   // The log evidence of the prior (orders 1 and 2, whose axle means are free):
   // f ~ N(0, (alpha B)^-1), noise precision beta, B = L^T L + delta I (delta
   // the jitter above, the prior on each axle's unit mean direction). With
@@ -438,25 +427,31 @@ Vector SmoothForces(const Matrix& normal, const Vector& rhs, double wy2, int neq
   // are): - (n_means / 2) log(alpha delta / 2 pi) - sum log(len_i) / 2. The
   // beta that maximises it is (neq - n_means) / E(l); maximised over the grid
   // of l too.
-  res->evidence_smooth = NAN;
-  if (spec.order > 0) {
-    const double delta = 1e-10 * ltl_trace / unknowns;
-    const int n_means = static_cast<int>(blocks.size());
-    double log_len = 0;
-    for (const AxleBlock& b : blocks) log_len += std::log(static_cast<double>(b.length));
-    double best = -INFINITY;
-    std::vector<double> log_ps;
-    for (int i = 0; i <= grid; ++i) {
-      const double l = scale * std::pow(10.0, kLogWeightMin + kLogWeightStep * i);
-      const double e = wy2 - (cvec.array().square() / (lam.array() + l)).sum();
-      if (!(e > 0)) continue;
+  const bool free_means = spec.order > 0;
+  const int n_means = static_cast<int>(blocks.size());
+  double log_len = 0;
+  for (const AxleBlock& b : blocks) log_len += std::log(static_cast<double>(b.length));
+  std::vector<double> log_ps;
+  const int grid = static_cast<int>(std::lround((kLogWeightMax - kLogWeightMin) / kLogWeightStep));
+  for (int i = 0; i <= grid; ++i) {
+    const double l = scale * std::pow(10.0, kLogWeightMin + kLogWeightStep * i);
+    const double trace_h = (lam.array() / (lam.array() + l)).sum();
+    res->lambdas.push_back(l / scale);
+    res->gcv.push_back(neq * residual2(l) / std::pow(neq - trace_h, 2));
+    res->lcurve_residual.push_back(std::sqrt(residual2(l)));
+    res->lcurve_solution.push_back(std::sqrt(solution2(l)));
+    const double e = wy2 - (cvec.array().square() / (lam.array() + l)).sum();
+    if (free_means && e > 0) {
       const double beta = (neq - n_means) / e;
-      const double log_p = -0.5 * beta * e - 0.5 * (lam.array() + l).log().sum() + 0.5 * unknowns * std::log(l) +
-                           0.5 * neq * std::log(beta / (2 * M_PI)) -
-                           0.5 * n_means * std::log(l * beta * delta / (2 * M_PI)) - 0.5 * log_len;
-      best = std::max(best, log_p);
-      log_ps.push_back(log_p);
+      log_ps.push_back(-0.5 * beta * e - 0.5 * (lam.array() + l).log().sum() + 0.5 * unknowns * std::log(l) +
+                       0.5 * neq * std::log(beta / (2 * M_PI)) -
+                       0.5 * n_means * std::log(l * beta * delta / (2 * M_PI)) - 0.5 * log_len);
     }
+  }
+  const double gcv_weight = res->lambdas[std::min_element(res->gcv.begin(), res->gcv.end()) - res->gcv.begin()];
+  res->evidence_smooth = NAN;
+  if (!log_ps.empty()) {
+    const double best = *std::max_element(log_ps.begin(), log_ps.end());
     res->evidence_smooth = best;
     // Integrated over a log-uniform prior on l across the grid's range.
     double sum = 0;

@@ -1068,6 +1068,8 @@ CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
 namespace brvean {
 
 IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
+  const std::vector<std::string> kRegularizationKeys = {"prior", "max_frequency", "order",
+                                                        "weight", "scale",         "correlation_time"};
   const Context ctx{&doc.file, &doc.overridden};
   const MapReader top(ctx, doc.root, "", {"title", "bridge", "vehicles", "road", "analysis", "outputs",
                                           "calibration", "identification"});
@@ -1078,8 +1080,7 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
   setup.record = ParseMeasured(ctx, id.map("measured", {"file", "units", "channels", "noise"}), doc, setup.config, &units);
   setup.method = id.choice("method", {"tikhonov", "moses"}, "tikhonov");
   if (id.has("regularization")) {
-    const MapReader r =
-        id.map("regularization", {"prior", "max_frequency", "order", "weight", "scale", "correlation_time"});
+    const MapReader r = id.map("regularization", kRegularizationKeys);
     // The prior: auto (both, the larger evidence wins) unless stated, or
     // unless a key of the smooth prior (order, weight, correlation_time) is
     // given: SPEC.md's example `{order: 1, weight: gcv}` keeps its meaning.
@@ -1115,7 +1116,7 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
   }
   setup.spec.rate_hz = id.number("rate_hz", Between(1, 1e5, "Hz"), 200.0);
   if (setup.spec.max_frequency >= 0.5 * setup.spec.rate_hz)
-    id.map("regularization", {"prior", "max_frequency", "order", "weight", "scale", "correlation_time"})
+    id.map("regularization", kRegularizationKeys)
         .fail("max_frequency", "must be below the Nyquist frequency of rate_hz (" +
                                    std::to_string(0.5 * setup.spec.rate_hz) + " Hz)");
   if (id.has("estimate")) {

@@ -101,14 +101,13 @@ struct IdentificationResult {
   // kSpectral: the kept lines (ascending frequency, Hz) and each axle's line
   // amplitude s_i sqrt(a_ib^2 + c_ib^2) (N; lines x axles); the line spacing
   // and count searched; the evidence iterations; the estimated noise as a
-  // multiple of the stated (or default) noise; the log evidence (up to the
-  // constant of the free means).
+  // multiple of the stated (or default) noise (the log evidence: below).
   ForcePrior prior = ForcePrior::kSmooth;
   std::vector<double> line_frequency;
   Matrix line_amplitude;
   double frequency_step = 0.0, max_frequency = 0.0;
   int lines_searched = 0, iterations = 0;
-  double noise_scale = 1.0, log_evidence = 0.0;
+  double noise_scale = 1.0;
   // The log evidence of each prior computed (NaN if not): the spectral at its
   // estimate, the smooth maximised over weight and noise scale (orders 1, 2);
   // both with each axle's mean free (flat) and the same constants, so that
