@@ -1,38 +1,58 @@
-# Unit and command-line tests, run through ctest (GoogleTest).
+# Tests, run through ctest (GoogleTest), in three labels:
+#   unit  components against closed forms, published tables and independent
+#         algorithms; the whole set in well under a minute (ctest -L unit);
+#   e2e   the executable as a user runs it (CLI, bad-input catalogue, plotting)
+#         and the golden outputs that guard every refactor (golden_digest.h);
+#   slow  calibration and identification studies on the shipped records.
+# The README's test command runs all of them.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(brvean_tests
+function(brvean_test_executable name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE brvean_config brvean_io brvean_inverse GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE BRVEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             BRVEAN_EXE="$<TARGET_FILE:brvean>")
+  add_dependencies(${name} brvean)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+endfunction()
+
+brvean_test_executable(brvean_unit_tests unit
   beam_model_test.cpp
   shell_element_test.cpp
   eccentric_girder_test.cpp
   slab_girder_equilibrium_test.cpp
   shipped_configs_test.cpp
   config_loader_test.cpp
-  cli_test.cpp
-  bad_input_catalogue_test.cpp
+  calibration_setup_test.cpp
   hysteretic_spring_test.cpp
   vehicle_test.cpp
   dynamics_test.cpp
   road_profile_test.cpp
+)
+
+brvean_test_executable(brvean_e2e_tests e2e
+  cli_test.cpp
+  bad_input_catalogue_test.cpp
+  golden_digest.cpp
+  golden_test.cpp
+  golden_library_test.cpp
+)
+
+brvean_test_executable(brvean_slow_tests slow
   calibration_test.cpp
   force_identification_test.cpp
 )
-target_link_libraries(brvean_tests PRIVATE brvean_config brvean_io brvean_inverse GTest::gtest_main)
-target_compile_definitions(brvean_tests PRIVATE
-  BRVEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  BRVEAN_EXE="$<TARGET_FILE:brvean>")
-add_dependencies(brvean_tests brvean)
-gtest_discover_tests(brvean_tests DISCOVERY_TIMEOUT 60)
 
 # Thread safety, a separate small executable so that tools/tsan.sh can build
 # it alone with ThreadSanitizer.
 add_executable(brvean_thread_tests thread_safety_test.cpp)
 target_link_libraries(brvean_thread_tests PRIVATE brvean_config GTest::gtest_main)
 target_compile_definitions(brvean_thread_tests PRIVATE BRVEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(brvean_thread_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(brvean_thread_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The plotting tool on real outputs (figures are looked at by people; here we
 # check that every kind is produced from a short run).
 add_test(NAME PlotTool.DrawsEveryFigureKind
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_tool_test.sh $<TARGET_FILE:brvean> ${PROJECT_SOURCE_DIR})
+set_tests_properties(PlotTool.DrawsEveryFigureKind PROPERTIES LABELS e2e)

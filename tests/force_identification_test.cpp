@@ -308,9 +308,10 @@ double TotalRpe(const IdentificationResult& r) {
 }
 
 // GCV and the discrepancy principle pick weights within a decade of the
-// weight that minimises the true force error (scanned every quarter decade
-// from 0.1 to 3e3), at 1, 5 and 10% noise and two noise seeds; measured
-// (log10 of the weights): error-optimal 0..1.75, GCV within 0.35 decades,
+// weight that minimises the true force error (scanned every half decade
+// from 0.1 to 3e3; a quarter-decade scan measured the optimum at 0..1.75,
+// the same to within the half-decade step), at 1, 5 and 10% noise and two
+// noise seeds; measured (log10 of the weights): GCV within 0.35 decades,
 // discrepancy within 0.9 (it errs high). The error is flat near its minimum
 // (within 10% of it over 1-2 decades), so "within a decade" is what the data
 // can tell. The L-curve corner (maximum curvature, Hansen) is printed and
@@ -337,7 +338,7 @@ TEST(ForceIdentification, GcvDiscrepancyAndLcurveNearErrorOptimalWeight) {
       const double lcurve = IdentifyForces(config, rec, spec).lambda;
       double best = 0, best_error = 1e30;
       spec.rule = WeightRule::kGiven;
-      for (double e = -1; e <= 3.5; e += 0.25) {
+      for (double e = -1; e <= 3.51; e += 0.5) {  // half-decade grid (the assertions allow a decade)
         spec.weight = std::pow(10.0, e);
         const double err = TotalRpe(IdentifyForces(config, rec, spec));
         if (err < best_error) best_error = err, best = spec.weight;

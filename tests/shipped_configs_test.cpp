@@ -1,13 +1,7 @@
 // The shipped configs: each loads, and the bridges match their references.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <regex>
-#include <sstream>
 
 #include "brvean/bridge_model.h"
 #include "brvean/natural_modes.h"
@@ -65,63 +59,8 @@ TEST(ShippedConfigs, Table1SlabOnGirderAgreesWithBeam) {
   }
 }
 
-// Every shipped config runs as shipped through the executable, with the
-// command it is written for (a `calibration:` section -> calibrate, an
-// `identification:` section -> identify, otherwise simulate): exit 0, the
-// SPEC output files present, no NaN or inf in them. All run in full (the
-// longest, the Ma Tau Wai calibration, takes ~20 s).
-TEST(ShippedConfigs, EveryConfigRunsAsShipped) {
-  namespace fs = std::filesystem;
-  const fs::path work = fs::temp_directory_path() / ("brvean_shipped_" + std::to_string(::getpid()));
-  fs::remove_all(work);
-  // A non-finite number as a CSV cell or a YAML value (forces.csv is NaN off
-  // the span by design, SPEC.md, and is checked for finite values on it).
-  const std::regex not_finite("(^|,|: |\\[|, )[-+]?\\.?(nan|inf)(,|\\]|\n|$)", std::regex::icase);
-  int count = 0;
-  for (const auto& entry : fs::directory_iterator(std::string(BRVEAN_SOURCE_DIR) + "/configs")) {
-    if (entry.path().extension() != ".yaml") continue;
-    std::ifstream in(entry.path());
-    std::stringstream text;
-    text << in.rdbuf();
-    const std::string yaml = text.str();
-    std::string command = "simulate";
-    std::vector<std::string> files = {"response.csv", "wheel_forces.csv", "vehicle_response.csv", "summary.yaml"};
-    if (yaml.find("\ncalibration:") != std::string::npos) {
-      command = "calibrate";
-      files = {"calibrated.yaml", "calibration.yaml", "fit.csv", "wheel_forces.csv"};
-    } else if (yaml.find("\nidentification:") != std::string::npos) {
-      command = "identify";
-      files = {"forces.csv", "identification.yaml", "fit.csv"};
-    }
-    const fs::path out = work / entry.path().stem();
-    const std::string cmd = std::string(BRVEAN_EXE) + " " + command + " " + entry.path().string() + " -q -o " +
-                            out.string() + " 2>" + (work / "stderr").string();
-    fs::create_directories(work);
-    const int raw = std::system(cmd.c_str());
-    std::ifstream err_in(work / "stderr");
-    std::stringstream err;
-    err << err_in.rdbuf();
-    EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 0) << entry.path() << ": " << err.str();
-    for (const auto& f : files) {
-      std::ifstream result(out / f);
-      std::stringstream body;
-      body << result.rdbuf();
-      EXPECT_GT(body.str().size(), 20u) << entry.path() << ": " << f;
-      if (f == "forces.csv") {
-        int finite_rows = 0;
-        std::string line;
-        for (std::istringstream rows(body.str()); std::getline(rows, line);)
-          finite_rows += line.find("nan") == std::string::npos;
-        EXPECT_GT(finite_rows, 100) << "forces while the axles are on the span";
-      } else {
-        EXPECT_FALSE(std::regex_search(body.str(), not_finite)) << entry.path() << ": " << f;
-      }
-    }
-    ++count;
-  }
-  EXPECT_GE(count, 13);
-  fs::remove_all(work);
-}
+// Every shipped config run as shipped, and its outputs against the golden
+// digest: golden_test.cpp.
 
 }  // namespace
 }  // namespace brvean

@@ -1,0 +1,289 @@
+// Golden digests. See golden_digest.h.
+#include "golden_digest.h"
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace brvean_test {
+namespace {
+
+constexpr double kCsvTolerance = 1e-9;   // of the column's scale
+constexpr double kYamlTolerance = 2e-9;  // of the value (1e-9 number + 1e-9 printing)
+
+// Shortest of %.15g .. %.17g that reads back as v.
+std::string Number(double v) {
+  if (std::isnan(v)) return "nan";
+  char buf[40];
+  for (int precision = 15; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+std::string Tolerance(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+bool ParseNumber(const std::string& s, double* v) {
+  if (s == ".nan" || s == ".NaN" || s == "nan") {
+    *v = NAN;
+    return true;
+  }
+  if (s.empty()) return false;
+  char* end = nullptr;
+  *v = std::strtod(s.c_str(), &end);
+  return *end == '\0';
+}
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  return cells;
+}
+
+std::vector<int> SampleRows(int rows, int samples) {
+  std::vector<int> r;
+  if (rows <= samples) {
+    for (int i = 0; i < rows; ++i) r.push_back(i);
+    return r;
+  }
+  for (int i = 0; i < samples; ++i) r.push_back(static_cast<int>(std::lround(i * (rows - 1.0) / (samples - 1))));
+  return r;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void WalkYaml(const YAML::Node& node, const std::string& path, const std::vector<std::string>& skip,
+              std::vector<DigestEntry>* out) {
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      const std::string key = kv.first.Scalar();
+      if (std::find(skip.begin(), skip.end(), key) != skip.end()) continue;
+      WalkYaml(kv.second, path + "." + key, skip, out);
+    }
+  } else if (node.IsSequence()) {
+    // A list of numbers shares one scale (a correlation row, frequencies).
+    double scale = 0;
+    bool numbers = true;
+    for (const auto& item : node) {
+      double v = 0;
+      if (!item.IsScalar() || !ParseNumber(item.Scalar(), &v)) {
+        numbers = false;
+        break;
+      }
+      if (std::isfinite(v)) scale = std::max(scale, std::abs(v));
+    }
+    // Long lists of numbers (the GCV curve) are sampled like a CSV column.
+    std::vector<int> items = numbers ? SampleRows(static_cast<int>(node.size()), 17) : SampleRows(static_cast<int>(node.size()), 1 << 30);
+    for (int i : items) {
+      const std::string p = path + "[" + std::to_string(i) + "]";
+      if (numbers) {
+        DigestEntry e;
+        e.key = p;
+        ParseNumber(node[i].Scalar(), &e.value);
+        e.tolerance = kYamlTolerance * scale;
+        out->push_back(e);
+      } else {
+        WalkYaml(node[i], p, skip, out);
+      }
+    }
+  } else if (node.IsScalar()) {
+    DigestEntry e;
+    e.key = path;
+    if (ParseNumber(node.Scalar(), &e.value)) {
+      e.tolerance = std::isfinite(e.value) ? kYamlTolerance * std::abs(e.value) : 0.0;
+    } else {
+      e.numeric = false;
+      e.text = node.Scalar();
+    }
+    out->push_back(e);
+  }
+}
+
+}  // namespace
+
+void Digest::add_csv(const std::string& path, const std::string& label, int samples) {
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << "cannot read " << path;
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = SplitCsv(line);
+  std::vector<std::vector<double>> rows;
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    const std::vector<std::string> cells = SplitCsv(line);
+    ASSERT_EQ(cells.size(), header.size()) << path << ":" << line_no;
+    std::vector<double> row(cells.size());
+    for (size_t c = 0; c < cells.size(); ++c)
+      ASSERT_TRUE(ParseNumber(cells[c], &row[c])) << path << ":" << line_no << ": '" << cells[c] << "'";
+    rows.push_back(row);
+  }
+  brvean::Matrix m(static_cast<int>(rows.size()), static_cast<int>(header.size()));
+  for (size_t r = 0; r < rows.size(); ++r)
+    for (size_t c = 0; c < header.size(); ++c) m(static_cast<int>(r), static_cast<int>(c)) = rows[r][c];
+  add_matrix(label, header, m, samples);
+}
+
+void Digest::add_matrix(const std::string& label, const std::vector<std::string>& columns, const brvean::Matrix& m,
+                        int samples) {
+  std::string names;
+  for (const auto& c : columns) names += (names.empty() ? "" : ",") + c;
+  add_text(label + "|columns", names);
+  add_text(label + "|rows", std::to_string(m.rows()));
+  const std::vector<int> rows = SampleRows(static_cast<int>(m.rows()), samples);
+  for (int c = 0; c < m.cols(); ++c) {
+    double scale = 0;
+    for (int r = 0; r < m.rows(); ++r)
+      if (std::isfinite(m(r, c))) scale = std::max(scale, std::abs(m(r, c)));
+    for (int r : rows) {
+      DigestEntry e;
+      e.key = label + "|" + (c < static_cast<int>(columns.size()) ? columns[c] : std::to_string(c)) + "|row " +
+              std::to_string(r);
+      e.value = m(r, c);
+      e.tolerance = kCsvTolerance * scale;
+      entries_.push_back(e);
+    }
+  }
+}
+
+void Digest::add_yaml(const std::string& path, const std::string& label, const std::vector<std::string>& skip) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(Slurp(path));
+  } catch (const YAML::Exception& e) {
+    ADD_FAILURE() << path << ": " << e.what();
+    return;
+  }
+  WalkYaml(root, label, skip, &entries_);
+}
+
+void Digest::add_number(const std::string& key, double value, double relative_tolerance) {
+  DigestEntry e;
+  e.key = key;
+  e.value = value;
+  e.tolerance = std::isfinite(value) ? relative_tolerance * std::abs(value) : 0.0;
+  entries_.push_back(e);
+}
+
+void Digest::add_text(const std::string& key, const std::string& text) {
+  DigestEntry e;
+  e.key = key;
+  e.numeric = false;
+  e.text = text;
+  entries_.push_back(e);
+}
+
+std::string Digest::serialize() const {
+  std::string s =
+      "# brvean golden digest (tests/golden_digest.h): key, value, tolerance.\n"
+      "# Refresh with tools/scripts/refresh_golden.sh when a change is meant to move numbers.\n";
+  for (const DigestEntry& e : entries_) {
+    std::string text = e.text;
+    for (char& ch : text)
+      if (ch == '\n' || ch == '\t') ch = ' ';
+    s += e.key + "\t" + (e.numeric ? Number(e.value) + "\t" + Tolerance(e.tolerance) : "text\t" + text) + "\n";
+  }
+  return s;
+}
+
+Digest Digest::parse(const std::string& text) {
+  Digest d;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const size_t a = line.find('\t'), b = line.find('\t', a + 1);
+    if (a == std::string::npos || b == std::string::npos) continue;
+    DigestEntry e;
+    e.key = line.substr(0, a);
+    const std::string first = line.substr(a + 1, b - a - 1), second = line.substr(b + 1);
+    if (first == "text") {
+      e.numeric = false;
+      e.text = second;
+    } else {
+      ParseNumber(first, &e.value);
+      ParseNumber(second, &e.tolerance);
+    }
+    d.entries_.push_back(e);
+  }
+  return d;
+}
+
+std::vector<std::string> CompareDigests(const Digest& golden, const Digest& fresh, int limit) {
+  std::vector<std::string> diffs;
+  int more = 0;
+  auto report = [&](const std::string& line) {
+    if (static_cast<int>(diffs.size()) < limit)
+      diffs.push_back(line);
+    else
+      ++more;
+  };
+  std::map<std::string, const DigestEntry*> now;
+  for (const DigestEntry& e : fresh.entries()) now[e.key] = &e;
+  std::map<std::string, bool> seen;
+  for (const DigestEntry& g : golden.entries()) {
+    seen[g.key] = true;
+    const auto it = now.find(g.key);
+    if (it == now.end()) {
+      report(g.key + ": missing from the fresh outputs");
+      continue;
+    }
+    const DigestEntry& f = *it->second;
+    if (!g.numeric || !f.numeric) {
+      const std::string gt = g.numeric ? Number(g.value) : g.text, ft = f.numeric ? Number(f.value) : f.text;
+      if (gt != ft) report(g.key + ": '" + ft + "', golden '" + gt + "'");
+      continue;
+    }
+    const bool both_nan = std::isnan(g.value) && std::isnan(f.value);
+    if (both_nan) continue;
+    const double diff = std::abs(f.value - g.value);
+    if (!(diff <= g.tolerance))
+      report(g.key + ": " + Number(f.value) + ", golden " + Number(g.value) + " (difference " + Number(diff) +
+             ", tolerance " + Number(g.tolerance) + ")");
+  }
+  for (const DigestEntry& f : fresh.entries())
+    if (!seen.count(f.key)) report(f.key + ": new, not in the golden digest");
+  if (more > 0) diffs.push_back("... and " + std::to_string(more) + " more differences");
+  return diffs;
+}
+
+void CheckGolden(const std::string& name, const Digest& fresh) {
+  const std::string path = std::string(BRVEAN_SOURCE_DIR) + "/tests/golden/" + name + ".digest";
+  const char* refresh = std::getenv("BRVEAN_GOLDEN_REFRESH");
+  if (refresh && std::string(refresh) == "1") {
+    std::ofstream(path, std::ios::binary) << fresh.serialize();
+    std::printf("golden: wrote %s (%zu entries)\n", path.c_str(), fresh.entries().size());
+    return;
+  }
+  const std::string stored = Slurp(path);
+  ASSERT_FALSE(stored.empty()) << "no golden digest " << path
+                               << " (make it with tools/scripts/refresh_golden.sh)";
+  const std::vector<std::string> diffs = CompareDigests(Digest::parse(stored), fresh);
+  std::string all;
+  for (const auto& d : diffs) all += "\n  " + d;
+  EXPECT_TRUE(diffs.empty()) << name << ": the outputs moved from the golden digest" << all
+                             << "\n(if the change is meant to move them: tools/scripts/refresh_golden.sh, and say "
+                                "why in the commit message)";
+}
+
+}  // namespace brvean_test
