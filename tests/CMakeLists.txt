@@ -11,6 +11,8 @@ include(GoogleTest)
 function(brvean_test_executable name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE brvean_config brvean_io brvean_inverse GTest::gtest_main)
+  # White-box tests also see forward/'s internal headers (element kernels).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/forward/src)
   target_compile_definitions(${name} PRIVATE BRVEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              BRVEAN_EXE="$<TARGET_FILE:brvean>")
   add_dependencies(${name} brvean)

@@ -88,9 +88,10 @@ TEST(BeamModel, InfluenceLinePeakOfTwoAxleTruck) {
   BridgeConfig bridge;
   bridge.type = BridgeType::kBeam;
   VehicleConfig truck;
-  truck.model = VehicleModel::kTwoAxle3d;
-  truck.axle_spacing = 3.124;
-  truck.axle_mass = {4650, 9150};
+  RigidTruckParameters axles;
+  axles.axle_offsets = {0.0, 3.124};
+  axles.axle_mass = {4650, 9150};
+  truck.parameters = axles;
   const auto loads = StaticWheelLoads(truck, bridge);
   ASSERT_EQ(loads.size(), 2u);
   std::vector<double> positions;

@@ -14,6 +14,7 @@
 #include "brvean/calibration.h"
 #include "brvean/interaction_solver.h"
 #include "brvean/road_profile.h"
+#include "brvean/trajectory.h"
 #include "brvean/synthetic_record.h"
 #include "config/calibration_config.h"
 #include "config/config_loader.h"
@@ -201,7 +202,7 @@ TEST(Calibration, RoughnessProfileFitReachesTheNoiseLevel) {
     EXPECT_LT(r.channels[c].rms_error_percent, 1.2 * ref) << channels[c];
   }
   // Fitted knots under the span vs the true profile, averaged over a knot spacing.
-  const double x0 = -truth.road.approach, x1 = truth.bridge.span + truth.vehicles[0].axle_spacing + 1.0;
+  const double x0 = -truth.road.approach, x1 = truth.bridge.span + AxleLayoutOf(truth.vehicles[0], truth.bridge).length() + 1.0;
   const double d = (x1 - x0) / 59;
   const RoadProfile true_road(truth.road.roughness, x0, x1 + 10, std::min(5.0, truth.road.approach / 2));
   std::vector<double> fitted, actual;
@@ -257,10 +258,11 @@ TEST(Calibration, FrictionVehicleNeedsProfileKnotsAtADecimetre) {
     const int knots = knot_counts[n];
     const ProfileFitCase fit = MakeProfileFitCase(knots, true);
     const Config& model_true_road = fit.model_true_road;
-    ASSERT_GT(model_true_road.vehicles[0].interleaf_friction, 0.0);
+    ASSERT_GT(model_true_road.vehicles[0].get<RigidTruckParameters>()->interleaf_friction, 0.0);
     const Config& truth = fit.truth;
     CalibrationSetup s = LoadCalibration(fit.doc);
-    const double x0 = -truth.road.approach, x1 = truth.bridge.span + truth.vehicles[0].axle_spacing + 1.0;
+    const double x0 = -truth.road.approach,
+                 x1 = truth.bridge.span + AxleLayoutOf(truth.vehicles[0], truth.bridge).length() + 1.0;
     const RoadProfile true_road(truth.road.roughness, x0, x1 + 10, std::min(5.0, truth.road.approach / 2));
     std::vector<double> values(s.spec.parameters.size());
     for (int k = 0; k < knots; ++k) values[k] = true_road.elevation(x0 + k * (x1 - x0) / (knots - 1));
@@ -305,7 +307,7 @@ TEST(Calibration, ProfileJacobianByTangentLinearEqualsFiniteDifferences) {
   const std::string road = "road: {approach: 8.0, roughness: {model: psd, coefficient: 4.0e-6, seed: 3}}\n";
   Config truth = ParseConfig(ConfigDocumentFromString(
       brvean_test::kSmallDeck + road + "analysis: {time_step: 0.0005, free_vibration: 0.3, method: full}\n", "truth"));
-  truth.vehicles[0].interleaf_friction = 0;
+  truth.vehicles[0].get<RigidTruckParameters>()->interleaf_friction = 0;
   truth.bridge.mesh_longitudinal = 18;
   truth.bridge.mesh_transverse = 9;
   const MeasuredRecord rec = MakeSyntheticRecord(Simulate(truth), {"g1", "deflection:mid"}, 500.0, 0.02, 11);

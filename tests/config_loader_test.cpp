@@ -21,8 +21,10 @@ vehicles:
 TEST(ConfigLoader, ScalarAppliesToEveryAxle) {
   const Config c = ParseConfig(ConfigDocumentFromString(kBeam, "b.yaml"));
   ASSERT_EQ(c.vehicles.size(), 1u);
-  EXPECT_EQ(c.vehicles[0].unsprung_mass, (std::vector<double>{400, 400}));
-  EXPECT_EQ(c.vehicles[0].tire_stiffness, (std::vector<double>{1e6, 1e6}));
+  const RigidTruckParameters& t = *c.vehicles[0].get<RigidTruckParameters>();
+  EXPECT_EQ(t.unsprung_mass, (std::vector<double>{400, 400}));
+  EXPECT_EQ(t.tire_stiffness, (std::vector<double>{1e6, 1e6}));
+  EXPECT_EQ(t.axle_offsets, (std::vector<double>{0, 4}));  // axle_spacing: the rear axle's offset
   EXPECT_EQ(c.bridge.mesh_longitudinal, 40);  // documented default
 }
 
@@ -34,8 +36,8 @@ TEST(ConfigLoader, SetOverridesValuesListsAndListItems) {
   ApplyOverride(&doc, "bridge.span=22.5");
   const Config c = ParseConfig(doc);
   EXPECT_EQ(c.vehicles[0].speed, 25);
-  EXPECT_EQ(c.vehicles[0].axle_mass, (std::vector<double>{4000, 6500}));
-  EXPECT_EQ(c.vehicles[0].suspension_stiffness, (std::vector<double>{2.5e5, 2.5e5}));
+  EXPECT_EQ(c.vehicles[0].get<RigidTruckParameters>()->axle_mass, (std::vector<double>{4000, 6500}));
+  EXPECT_EQ(c.vehicles[0].get<RigidTruckParameters>()->suspension_stiffness, (std::vector<double>{2.5e5, 2.5e5}));
   EXPECT_EQ(c.bridge.span, 22.5);
 }
 

@@ -59,10 +59,9 @@ Config FrybaConfig(const FrybaBeam& b, double speed, SolverMethod method) {
   c.bridge.mesh_longitudinal = 40;
   c.bridge.damping.ratio = 0.0;
   VehicleConfig v;
-  v.model = VehicleModel::kMovingForce;
+  v.model = "moving_force";
   v.speed = speed;
-  v.axle_offsets = {0.0};
-  v.axle_load = {b.p};
+  v.parameters = MovingForceParameters{{0.0}, {b.p}};
   c.vehicles = {v};
   c.road.approach = 0.0;
   c.analysis.time_step = 0.0005;
@@ -211,11 +210,11 @@ TEST(Dynamics, TwoVehiclesSuperpose) {
   VehicleConfig second = both.vehicles[0];
   second.speed = 10.0;
   second.entry_time = 0.4;
-  second.axle_load = {3.0e4};
+  second.get<MovingForceParameters>()->axle_load = {3.0e4};
   both.vehicles.push_back(second);
   Config first_only = both, second_only = both;
-  first_only.vehicles[1].axle_load = {1e-9};
-  second_only.vehicles[0].axle_load = {1e-9};
+  first_only.vehicles[1].get<MovingForceParameters>()->axle_load = {1e-9};
+  second_only.vehicles[0].get<MovingForceParameters>()->axle_load = {1e-9};
   const SimulationResult r = Simulate(both), a = Simulate(first_only), c = Simulate(second_only);
   const double peak = r.outputs.cwiseAbs().maxCoeff();
   EXPECT_LT((r.outputs - a.outputs - c.outputs).cwiseAbs().maxCoeff(), 1e-6 * peak);
@@ -226,11 +225,9 @@ TEST(Dynamics, TwoVehiclesSuperpose) {
 TEST(Dynamics, WheelLiftOffIsHandled) {
   Config c = ShippedConfig("table1_20m_beam.yaml");
   VehicleConfig v;
-  v.model = VehicleModel::kSprungMass;
+  v.model = "sprung_mass";
   v.speed = 25;
-  v.mass = 500;
-  v.stiffness = 5e6;
-  v.damping = 2e3;
+  v.parameters = SprungMassParameters{500, 5e6, 2e3};
   c.vehicles = {v};
   c.road.approach = 20;
   c.road.roughness.model = RoughnessModel::kIso8608;
@@ -271,7 +268,7 @@ Config KnotRoadDeck(double friction) {
   std::string text = brvean_test::kSmallDeck +
                      "road: {approach: 8.0}\nanalysis: {time_step: 0.001, free_vibration: 0.3, method: modal, modes: 12}\n";
   Config c = ParseConfig(ConfigDocumentFromString(text, "knot_road"));
-  c.vehicles[0].interleaf_friction = friction;
+  c.vehicles[0].get<RigidTruckParameters>()->interleaf_friction = friction;
   RoughnessConfig& r = c.road.roughness;
   r.model = RoughnessModel::kKnots;
   const double x0 = -c.road.approach, x1 = c.bridge.span + 4.0 + 1.0;

@@ -101,10 +101,9 @@ Config BenchmarkConfig() {
   c.bridge.mesh_longitudinal = 40;
   c.bridge.damping.ratio = 0.02;
   VehicleConfig v;
-  v.model = VehicleModel::kMovingForce;
+  v.model = "moving_force";
   v.speed = kSpeed;
-  v.axle_offsets = {0, kSpacing};
-  v.axle_load = {5e3, 20e3};  // nominal; identify does not use them
+  v.parameters = MovingForceParameters{{0, kSpacing}, {5e3, 20e3}};  // nominal loads; identify does not use them
   c.vehicles = {v};
   c.road.approach = 0;
   c.analysis.method = SolverMethod::kModal;
@@ -431,7 +430,7 @@ TEST(ForceIdentification, EstimatesSpeedAndSpacingFromTheRecord) {
   EXPECT_NEAR(k.axle_offsets[1] / 4.6, 1.0, 0.03);
   EXPECT_LT(k.residual_final, 0.6 * k.residual_initial);
   EXPECT_DOUBLE_EQ(updated.vehicles[0].speed, k.speed);
-  EXPECT_DOUBLE_EQ(updated.vehicles[0].axle_spacing, k.axle_offsets[1]);
+  EXPECT_DOUBLE_EQ(updated.vehicles[0].get<RigidTruckParameters>()->axle_offsets[1], k.axle_offsets[1]);
   const IdentificationResult w = IdentifyStaticWeights(updated, s.record);
   EXPECT_NEAR(w.static_weights[0] / (6520 * kGravity), 1.0, 0.03);
   EXPECT_NEAR(w.static_weights[1] / (8860 * kGravity), 1.0, 0.03);
@@ -519,12 +518,10 @@ TEST(ForceIdentification, MosesTwoThreeFiveAxleTrucks) {
   for (const Truck& t : trucks) {
     Config c = LoadConfig(file, {"road.roughness.model=none", "vehicles[0].speed=15"});
     VehicleConfig v;
-    v.model = VehicleModel::kMovingForce;
+    v.model = "moving_force";
     v.speed = 15;
     v.centreline_y = 2.648;
-    v.track_width = 2.0;
-    v.axle_offsets = t.offsets;
-    v.axle_load = t.loads;
+    v.parameters = MovingForceParameters{t.offsets, t.loads, 2.0};
     c.vehicles = {v};
     c.analysis.free_vibration = 0.3;
     Config fine = c;

@@ -185,6 +185,14 @@ void Digest::add_number(const std::string& key, double value, double relative_to
   entries_.push_back(e);
 }
 
+void Digest::add_number_within(const std::string& key, double value, double absolute_tolerance) {
+  DigestEntry e;
+  e.key = key;
+  e.value = value;
+  e.tolerance = absolute_tolerance;
+  entries_.push_back(e);
+}
+
 void Digest::add_text(const std::string& key, const std::string& text) {
   DigestEntry e;
   e.key = key;
@@ -278,7 +286,29 @@ void CheckGolden(const std::string& name, const Digest& fresh) {
   const std::string stored = Slurp(path);
   ASSERT_FALSE(stored.empty()) << "no golden digest " << path
                                << " (make it with tools/scripts/refresh_golden.sh)";
-  const std::vector<std::string> diffs = CompareDigests(Digest::parse(stored), fresh);
+  const Digest golden = Digest::parse(stored);
+  const std::vector<std::string> diffs = CompareDigests(golden, fresh);
+  // BRVEAN_GOLDEN_REPORT=1: how far from the golden values the fresh ones
+  // are (0: bit-identical), as a fraction of the tolerance.
+  const char* report = std::getenv("BRVEAN_GOLDEN_REPORT");
+  if (report && std::string(report) == "1") {
+    std::map<std::string, double> now;
+    for (const DigestEntry& e : fresh.entries())
+      if (e.numeric) now[e.key] = e.value;
+    double worst = 0, worst_diff = 0;
+    std::string worst_key;
+    int moved = 0;
+    for (const DigestEntry& g : golden.entries()) {
+      const auto it = now.find(g.key);
+      if (!g.numeric || it == now.end() || (std::isnan(g.value) && std::isnan(it->second))) continue;
+      const double diff = std::abs(it->second - g.value);
+      moved += diff > 0;
+      const double ratio = g.tolerance > 0 ? diff / g.tolerance : (diff > 0 ? INFINITY : 0.0);
+      if (ratio > worst) worst = ratio, worst_key = g.key, worst_diff = diff;
+    }
+    std::printf("golden report %s: %d values moved, largest %.3g of its tolerance (%s, by %.3g)\n", name.c_str(),
+                moved, worst, worst_key.c_str(), worst_diff);
+  }
   std::string all;
   for (const auto& d : diffs) all += "\n  " + d;
   EXPECT_TRUE(diffs.empty()) << name << ": the outputs moved from the golden digest" << all

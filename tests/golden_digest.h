@@ -8,7 +8,13 @@
 //               so a sample near a zero crossing is held to the same absolute
 //               accuracy as the peak);
 //   YAML value: 2e-9 x |value| (or x the largest |value| of its list): 1e-9
-//               for the number and 1e-9 for the 10- or 12-digit printing.
+//               for the number and 1e-9 for the 10- or 12-digit printing;
+//   a library call's numbers: 1e-9 x |value|, except the estimates of an
+//               iterative fit along poorly determined directions (a
+//               roughness profile's knots: 0 +- 3 cm), which the optimiser
+//               fixes only to its tolerance and which round-off elsewhere
+//               moves by ~1e-8 of their std dev: 1e-6 x their std dev, and
+//               their std devs 1e-6 relative (golden_library_test.cpp).
 // A digest is stored as text in tests/golden/<case>.digest, one entry a line:
 //   key <TAB> value <TAB> tolerance
 // CheckGolden compares a fresh digest with the stored one; with the
@@ -43,6 +49,8 @@ class Digest {
   void add_matrix(const std::string& label, const std::vector<std::string>& columns, const brvean::Matrix& m,
                   int samples = 17);
   void add_number(const std::string& key, double value, double relative_tolerance = 1e-9);
+  // A number whose scale is not its own size (an estimate's is its std dev).
+  void add_number_within(const std::string& key, double value, double absolute_tolerance);
   void add_text(const std::string& key, const std::string& text);
 
   std::string serialize() const;

@@ -97,7 +97,7 @@ TEST(GoldenLibrary, InfluenceLineCalibrationAndKinematics) {
   Config off = c;
   off.vehicles[0].speed = 37;
   off.vehicles[0].entry_time = 0.02;
-  off.vehicles[0].axle_offsets = {0, 4.4};
+  off.vehicles[0].get<MovingForceParameters>()->axle_offsets = {0, 4.4};
   KinematicsEstimate what;
   what.speed = what.spacing = what.entry_time = true;
   const KinematicsResult k = EstimateAxleKinematics(off, rec, what);
@@ -178,11 +178,13 @@ TEST(GoldenLibrary, ProfileCalibration) {
   const CalibrationResult r = Calibrate(s.factory, s.record, spec);
   fs::remove_all(dir);
   Digest d;
+  // Estimates to 1e-6 of their std dev, std devs to 1e-6 (golden_digest.h).
   for (size_t j = 0; j < r.estimate.size(); ++j) {
-    d.add_number("estimate " + spec.parameters[j].path, r.estimate[j]);
-    d.add_number("std_dev " + spec.parameters[j].path, r.std_dev[j]);
+    d.add_number_within("estimate " + spec.parameters[j].path, r.estimate[j], 1e-6 * r.std_dev[j]);
+    d.add_number("std_dev " + spec.parameters[j].path, r.std_dev[j], 1e-6);
   }
-  d.add_number("time_shift", r.time_shift);
+  d.add_number_within("time_shift", r.time_shift, 1e-6 * r.time_shift_std_dev);
+  d.add_number("time_shift_std_dev", r.time_shift_std_dev, 1e-6);
   d.add_number("cost_final", r.cost_final);
   d.add_text("iterations", std::to_string(r.iterations));
   d.add_text("profile_jacobian", r.profile_jacobian);

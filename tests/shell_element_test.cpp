@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "brvean/natural_modes.h"
-#include "brvean/shell_element.h"
+#include "shell_element.h"
 #include "brvean/slab_girder_model.h"
 #include "brvean/sparse_solver.h"
 

@@ -6,22 +6,24 @@
 
 #include <Eigen/Dense>
 
-#include "brvean/vehicle.h"
+#include "brvean/rigid_truck.h"
 
 namespace brvean {
 namespace {
 
 VehicleConfig Truck(double unsprung_front, double unsprung_rear, double mu) {
   VehicleConfig v;
-  v.model = VehicleModel::kTwoAxle3d;
+  v.model = "two_axle_3d";
   v.speed = 10;
-  v.axle_spacing = 4.6;
-  v.track_width = 2.0;
-  v.axle_mass = {6520, 8860};
-  v.unsprung_mass = {unsprung_front, unsprung_rear};
-  v.tire_stiffness = {3.25e6, 3.25e6};
-  v.suspension_stiffness = {4.709e5, 7.946e5};
-  v.interleaf_friction = mu;
+  RigidTruckParameters t;
+  t.axle_offsets = {0.0, 4.6};
+  t.track_width = 2.0;
+  t.axle_mass = {6520, 8860};
+  t.unsprung_mass = {unsprung_front, unsprung_rear};
+  t.tire_stiffness = {3.25e6, 3.25e6};
+  t.suspension_stiffness = {4.709e5, 7.946e5};
+  t.interleaf_friction = mu;
+  v.parameters = t;
   return v;
 }
 
@@ -61,7 +63,7 @@ TEST(TwoAxleVehicle, StaticAxleLoadsForAnyCentreOfGravity) {
 // node masses about the body's CG.
 TEST(TwoAxleVehicle, UniformNodeAccelerationNeedsTotalMass) {
   const TwoAxleVehicle v(Truck(500, 500, 0.1), Deck(), {0.001, 0.25, 0.5});
-  const Eigen::Matrix<double, 4, 3>& a = v.node_map();
+  const Eigen::Matrix<double, 4, 3> a = v.node_map();
   const Eigen::Vector3d q = a.colPivHouseholderQr().solve(Eigen::Vector4d::Ones());
   EXPECT_NEAR((a * q - Eigen::Vector4d::Ones()).norm(), 0.0, 1e-12);
   const Eigen::Vector3d force = v.mass_matrix() * q;

@@ -4,12 +4,12 @@ add_library(brvean_io output_set.cpp csv_table.cpp)
 target_include_directories(brvean_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(brvean_io PUBLIC brvean_forward)
 
-add_library(brvean_config config/config_loader.cpp)
+include(config/sources.cmake)
+add_library(brvean_config ${BRVEAN_CONFIG_SOURCES})
 target_include_directories(brvean_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The config layer knows the inverse layer's spec types (headers only); code
-# that runs calibration or identification links brvean_inverse itself.
-target_include_directories(brvean_config PUBLIC ${PROJECT_SOURCE_DIR}/inverse/include)
-target_link_libraries(brvean_config PUBLIC brvean_forward brvean_io yaml-cpp)
+# The config layer maps YAML onto the forward and inverse layers' plain
+# structs (and asks the inverse layer for the profile-fit parametrisation).
+target_link_libraries(brvean_config PUBLIC brvean_inverse brvean_forward brvean_io yaml-cpp)
 
 add_executable(brvean main.cpp commands.cpp simulate_command.cpp spectrum_command.cpp calibrate_command.cpp identify_command.cpp sweep_command.cpp)
 target_link_libraries(brvean PRIVATE brvean_config brvean_inverse brvean_io CLI11::CLI11)

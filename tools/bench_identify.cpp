@@ -21,10 +21,9 @@ int main() {
   c.bridge.mass_per_length = 12000;
   c.bridge.mesh_longitudinal = 40;
   VehicleConfig v;
-  v.model = VehicleModel::kMovingForce;
+  v.model = "moving_force";
   v.speed = 40;
-  v.axle_offsets = {0, 4};
-  v.axle_load = {5e3, 20e3};
+  v.parameters = MovingForceParameters{{0, 4}, {5e3, 20e3}};
   c.vehicles = {v};
   c.road.approach = 0;
   c.analysis.method = SolverMethod::kModal;

@@ -11,6 +11,7 @@
 
 #include "brvean/interaction_solver.h"
 #include "brvean/road_profile.h"
+#include "brvean/trajectory.h"
 #include "config/config_loader.h"
 
 using namespace brvean;
@@ -48,8 +49,8 @@ int main(int argc, char** argv) {
   for (const int knots : {60, 120, 240, 480}) {
     Config c = LoadConfig(file, {"analysis.method=modal", "analysis.modes=30"});
     double max_offset = 0;
-    for (const auto& v : c.vehicles) max_offset = std::max(max_offset, v.axle_spacing);
-    const double x0 = -c.road.approach, x1 = c.bridge.span + max_offset + 1.0;
+    for (const auto& v : c.vehicles) max_offset = std::max(max_offset, AxleLayoutOf(v, c.bridge).length());
+    const double x0 = -c.road.approach, x1 = c.bridge.extent().length() + max_offset + 1.0;
     const RoadProfile road(c.road.roughness, x0, x1 + 10, std::min(5.0, c.road.approach / 2));
     RoughnessConfig& r = c.road.roughness;
     r.model = RoughnessModel::kKnots;

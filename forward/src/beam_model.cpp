@@ -32,7 +32,7 @@ Eigen::Vector4d HermiteShape(double s, double h) {
 }  // namespace
 
 BeamModel::BeamModel(const BeamSpec& spec) : spec_(spec) {
-  span_ = spec.span;
+  extent_ = BridgeExtent(spec.span);
   const int nodes = static_cast<int>(spec.x_lines.size());
   BRVEAN_CHECK(nodes >= 2, "beam needs two nodes");
   free_index_.assign(2 * nodes, -1);
@@ -90,7 +90,7 @@ int BeamModel::element_at(double x, double* s) const {
 
 int BeamModel::node_at(double x) const {
   const auto& xs = spec_.x_lines;
-  const double tol = 1e-9 * span_;
+  const double tol = 1e-9 * extent_.length();
   for (size_t i = 0; i < xs.size(); ++i)
     if (std::abs(xs[i] - x) <= tol) return static_cast<int>(i);
   throw InternalError("x = " + std::to_string(x) + " is not a beam node");
@@ -102,7 +102,7 @@ Eigen::Matrix4d BeamModel::element_stiffness(int e) const {
 
 LoadSite BeamModel::vertical_load(double x, double) const {
   LoadSite site;
-  if (x < 0 || x > span_) return site;
+  if (!extent_.contains(x)) return site;
   double s = 0;
   const int e = element_at(x, &s);
   const double h = spec_.x_lines[e + 1] - spec_.x_lines[e];

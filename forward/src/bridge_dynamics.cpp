@@ -1,5 +1,5 @@
 // Full-FE and modal Newmark operators for the bridge. See bridge_dynamics.h.
-#include "brvean/bridge_dynamics.h"
+#include "bridge_dynamics.h"
 
 #include <cmath>
 
@@ -7,22 +7,6 @@
 
 namespace brvean {
 namespace {
-
-// Newmark integration constants (Bathe's a0..a7).
-struct NewmarkConstants {
-  double a0, a1, a2, a3, a4, a5, a6, a7;
-  explicit NewmarkConstants(const NewmarkParameters& p) {
-    const double dt = p.dt, b = p.beta, g = p.gamma;
-    a0 = 1 / (b * dt * dt);
-    a1 = g / (b * dt);
-    a2 = 1 / (b * dt);
-    a3 = 1 / (2 * b) - 1;
-    a4 = g / b - 1;
-    a5 = dt / 2 * (g / b - 2);
-    a6 = dt * (1 - g);
-    a7 = g * dt;
-  }
-};
 
 // g_jl = sum over the two sites' W entries of val_j val_l flex(w_j, w_l).
 void SiteFlexibility(const std::vector<const WheelSite*>& sites, const Matrix& flex,
@@ -123,13 +107,13 @@ class ModalDynamics : public BridgeDynamics {
     omega_ = s.modes->omega.head(m);
     phi_w_.resize(nw, m);
     for (int j = 0; j < nw; ++j) phi_w_.row(j) = s.modes->shapes.row(s.w_dofs[j]).head(m);
-    k_hat_.resize(m);
     two_zeta_omega_.resize(m);
     for (int k = 0; k < m; ++k) {
       const double w = omega_(k);
       two_zeta_omega_(k) = s.damping.alpha + s.damping.beta * w * w;  // 2 zeta_k w_k
-      k_hat_(k) = w * w + c_.a0 + c_.a1 * two_zeta_omega_(k);
     }
+    oscillators_ = ModalNewmark(s.newmark, omega_, two_zeta_omega_);
+    k_hat_ = oscillators_.effective_stiffness();
     out_modal_.resize(nout, m);
     for (int o = 0; o < nout; ++o)
       for (int k = 0; k < m; ++k)
@@ -163,10 +147,7 @@ class ModalDynamics : public BridgeDynamics {
 
   void predict(const std::vector<const WheelSite*>& sites, Eigen::Ref<Vector> b_hist,
                Eigen::Ref<Matrix> g) override {
-    q_hist_ = ((c_.a0 * q_ + c_.a2 * qd_ + c_.a3 * qdd_).array() +
-               two_zeta_omega_.array() * (c_.a1 * q_ + c_.a4 * qd_ + c_.a5 * qdd_).array())
-                  .matrix()
-                  .cwiseQuotient(k_hat_);
+    oscillators_.history(q_, qd_, qdd_, q_hist_);
     const int ns = static_cast<int>(sites.size());
     BRVEAN_CHECK(ns <= site_modal_.cols(), "more wheel sites than set up for");
     for (int j = 0; j < ns; ++j) {
@@ -195,10 +176,7 @@ class ModalDynamics : public BridgeDynamics {
       q_new_ += p(j) * site_modal_.col(j).cwiseQuotient(k_hat_);
       for (size_t a = 0; a < sites[j]->w.size(); ++a) load_w_(sites[j]->w[a]) += p(j) * sites[j]->val[a];
     }
-    qdd_new_ = c_.a0 * (q_new_ - q_) - c_.a2 * qd_ - c_.a3 * qdd_;
-    qd_ += c_.a6 * qdd_ + c_.a7 * qdd_new_;
-    qdd_ = qdd_new_;
-    q_ = q_new_;
+    oscillators_.commit(q_new_, q_, qd_, qdd_, qdd_new_);
   }
 
   void outputs(Eigen::Ref<Vector> values) const override {
@@ -257,6 +235,7 @@ class ModalDynamics : public BridgeDynamics {
 
  private:
   NewmarkConstants c_;
+  ModalNewmark oscillators_;
   Vector omega_, k_hat_, two_zeta_omega_;
   Matrix phi_w_, out_modal_, residual_w_, residual_out_, site_modal_, site_residual_;
   Vector q_, qd_, qdd_, q_hist_, q_new_, qdd_new_, load_w_;

@@ -1,6 +1,6 @@
 // Eccentric girder element: linear Timoshenko 3-D beam at the centroid,
 // transformed to the deck nodes through the rigid offset. See girder_element.h.
-#include "brvean/girder_element.h"
+#include "girder_element.h"
 
 namespace brvean {
 namespace {

@@ -8,39 +8,6 @@
 
 namespace brvean {
 
-std::vector<WheelLoad> StaticWheelLoads(const VehicleConfig& v, const BridgeConfig& bridge) {
-  std::vector<double> offsets, forces;
-  switch (v.model) {
-    case VehicleModel::kTwoAxle3d:
-      for (size_t a = 0; a < v.axle_mass.size(); ++a) {
-        offsets.push_back(a == 0 ? 0.0 : v.axle_spacing);
-        forces.push_back(v.axle_mass[a] * kGravity);
-      }
-      break;
-    case VehicleModel::kMovingForce:
-      offsets = v.axle_offsets;
-      forces = v.axle_load;
-      break;
-    case VehicleModel::kSprungMass:
-      offsets = {0.0};
-      forces = {v.mass * kGravity};
-      break;
-  }
-  const bool beam = bridge.type == BridgeType::kBeam;
-  const double cy = v.centreline_y.value_or(beam ? 0.0 : bridge.width / 2);
-  std::vector<WheelLoad> loads;
-  for (size_t a = 0; a < offsets.size(); ++a) {
-    const int axle = static_cast<int>(a) + 1;
-    if (beam || v.track_width == 0.0 || v.model == VehicleModel::kSprungMass) {
-      loads.push_back({axle, "centre", offsets[a], cy, forces[a]});
-    } else {
-      loads.push_back({axle, "left", offsets[a], cy - v.track_width / 2, forces[a] / 2});
-      loads.push_back({axle, "right", offsets[a], cy + v.track_width / 2, forces[a] / 2});
-    }
-  }
-  return loads;
-}
-
 InfluenceTable StaticInfluence(const BridgeModel& model, const std::vector<CompiledOutput>& outputs,
                                const std::vector<WheelLoad>& loads,
                                const std::vector<double>& positions) {

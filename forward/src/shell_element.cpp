@@ -1,6 +1,6 @@
 // Flat shell element: QM6 membrane + MITC4 plate + drilling penalty.
 // See shell_element.h for the formulation and its sources.
-#include "brvean/shell_element.h"
+#include "shell_element.h"
 
 #include <Eigen/Dense>
 #include <cmath>

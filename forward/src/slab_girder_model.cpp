@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "brvean/errors.h"
+#include "girder_element.h"
+#include "shell_element.h"
 
 namespace brvean {
 namespace {
@@ -19,7 +21,7 @@ int IndexOf(const std::vector<double>& lines, double v, double tol) {
 }  // namespace
 
 SlabGirderModel::SlabGirderModel(const SlabGirderSpec& spec) : spec_(spec) {
-  span_ = spec.span;
+  extent_ = BridgeExtent(spec.span);
   const double tol_y = 1e-9 * spec.width;
   for (double yg : spec.girder_y) {
     const int j = IndexOf(spec.y_lines, yg, tol_y);
@@ -132,7 +134,7 @@ QuadCoords SlabGirderModel::element_coords(int i, int j) const {
 }
 
 int SlabGirderModel::x_line_at(double x) const {
-  const int i = IndexOf(spec_.x_lines, x, 1e-9 * span_);
+  const int i = IndexOf(spec_.x_lines, x, 1e-9 * extent_.length());
   BRVEAN_CHECK(i >= 0, "x = " + std::to_string(x) + " is not a mesh line");
   return i;
 }

@@ -93,12 +93,6 @@ std::vector<SimulationResult> RunAll(const std::vector<Config>& configs, int thr
 // Residuals r(x) and their Jacobian, x the scaled unknowns (parameters, then
 // the time shift). Cached per x: Ceres evaluates every residual block at the
 // same point.
-// Whether a config value may change the bridge preparation (model, outputs,
-// modes, factorisation): anything but the vehicles and the road.
-bool ChangesBridge(const std::string& path) {
-  return !(path.rfind("vehicles", 0) == 0 || path.rfind("road.", 0) == 0);
-}
-
 // Above this many unknowns (parameters + time shift) the normal equations
 // serve the step and the covariance (see Calibrate).
 constexpr int kLargeProblem = 50;
@@ -125,9 +119,7 @@ class Evaluator {
       weight_[c] = 1.0 / sigma;
     }
     threads_ = spec.threads > 0 ? spec.threads : std::max(1u, std::thread::hardware_concurrency());
-    const std::string knot_path = "road.roughness.elevation[";
-    for (const auto& p : spec.parameters)
-      knot_.push_back(p.path.rfind(knot_path, 0) == 0 ? std::stoi(p.path.substr(knot_path.size())) : -1);
+    for (const auto& p : spec.parameters) knot_.push_back(p.road_knot);
   }
   int tangent_runs() const { return tangent_runs_; }
   double jacobian_seconds() const { return jacobian_seconds_; }
@@ -165,12 +157,9 @@ class Evaluator {
     if (!same) {
       // The bridge preparation (modes, factorisation) is kept while only
       // vehicle and road values change (a roughness profile fit).
-      bool bridge_same = prepared_ != nullptr;
-      for (int j = 0; j < np_ && bridge_same; ++j)
-        if (ChangesBridge(spec_.parameters[j].path) && x[j] != x_[j]) bridge_same = false;
       x_.assign(x, x + nx_);
       const Config c = config_of(x);
-      if (!bridge_same) prepared_ = PrepareBridge(c);
+      if (!prepared_ || prepared_->key != PreparationKey(c)) prepared_ = PrepareBridge(c);
       base_ = Simulate(c, prepared_.get());
       ++evaluations_;
       residual_ = residual_of(base_, shift_of(x));
@@ -260,7 +249,7 @@ class Evaluator {
       if (done[j]) continue;
       column.push_back(j);
       // Values outside `bridge` leave the bridge as it is: reuse its modes and factors.
-      prepared.push_back(ChangesBridge(spec_.parameters[j].path) ? nullptr : prepared_.get());
+      prepared.push_back(nullptr);
       std::vector<double> xp = x_;
       double h = spec_.relative_step * std::max(1.0, std::abs(x_[j]));
       const double hi = spec_.parameters[j].upper / scale_[j];
@@ -268,6 +257,7 @@ class Evaluator {
       xp[j] += h;
       steps.push_back(h);
       configs.push_back(config_of(xp.data()));
+      if (PreparationKey(configs.back()) == prepared_->key) prepared.back() = prepared_.get();
     }
     const double shift = shift_of(x_.data());
     // Each column is formed on the thread that ran it (distinct columns: no race).

@@ -13,30 +13,14 @@
 #include "brvean/errors.h"
 #include "brvean/influence.h"
 #include "brvean/interaction_solver.h"
+#include "brvean/trajectory.h"
 
 namespace brvean {
 namespace {
 
-// The axles of a vehicle, from its static wheel loads: number, offset behind
-// the front axle, static load (N), wheel lines and each wheel's share.
-struct AxleLines {
-  int number = 0;
-  double offset = 0.0, load = 0.0;
-  std::vector<double> y;       // wheel lines
-  std::vector<double> share;   // share of the axle force per wheel
-};
-
+using AxleLines = AxleLine;
 std::vector<AxleLines> AxlesOf(const VehicleConfig& vehicle, const BridgeConfig& bridge) {
-  std::vector<AxleLines> axles;
-  for (const auto& w : StaticWheelLoads(vehicle, bridge)) {
-    if (axles.empty() || axles.back().number != w.axle) axles.push_back({w.axle, w.offset, 0.0, {}, {}});
-    axles.back().y.push_back(w.y);
-    axles.back().share.push_back(w.force);
-    axles.back().load += w.force;
-  }
-  for (auto& a : axles)
-    for (double& s : a.share) s /= a.load;
-  return axles;
+  return AxleLayoutOf(vehicle, bridge).axles;
 }
 
 struct Axle : AxleLines {
@@ -1074,7 +1058,7 @@ KinematicsResult EstimateAxleKinematics(const Config& config, const MeasuredReco
     throw InputError(config.source_file + ": identification.estimate needs exactly one vehicle (got " +
                      std::to_string(config.vehicles.size()) + ")");
   const VehicleConfig& vehicle = config.vehicles[0];
-  if (vehicle.model == VehicleModel::kSprungMass && what.spacing)
+  if (AxlesOf(vehicle, config.bridge).size() < 2 && what.spacing)
     throw InputError(config.source_file + ": identification.estimate: spacing needs a vehicle with two or more axles");
   const auto prepared = PrepareBridge(config);
   const StaticAxleResponse lines(*prepared, record);
@@ -1213,8 +1197,8 @@ KinematicsResult EstimateAxleKinematics(const Config& config, const MeasuredReco
     VehicleConfig& u = updated->vehicles[0];
     u.speed = v;
     u.entry_time = res.entry_time;
-    if (u.model == VehicleModel::kTwoAxle3d && offsets.size() > 1) u.axle_spacing = offsets[1];
-    if (u.model == VehicleModel::kMovingForce) u.axle_offsets = offsets;
+    if (auto* t = u.get<RigidTruckParameters>()) t->axle_offsets = offsets;
+    if (auto* m = u.get<MovingForceParameters>()) m->axle_offsets = offsets;
   }
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;

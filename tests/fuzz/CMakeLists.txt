@@ -2,8 +2,10 @@
 # configure with CXX=clang++ -DBRVEAN_FUZZ=ON; see tools/fuzz.sh). Everything
 # is built with -fsanitize=fuzzer-no-link,address,undefined from the top level;
 # only these executables get the libFuzzer main.
+include(${PROJECT_SOURCE_DIR}/tools/config/sources.cmake)
 add_library(brvean_fuzz_config STATIC
-  ${PROJECT_SOURCE_DIR}/tools/config/config_loader.cpp
+  ${BRVEAN_CONFIG_SOURCES}
+  ${PROJECT_SOURCE_DIR}/inverse/src/profile_fit.cpp
   ${PROJECT_SOURCE_DIR}/tools/csv_table.cpp
   ${PROJECT_SOURCE_DIR}/tools/output_set.cpp)
 target_include_directories(brvean_fuzz_config PUBLIC ${PROJECT_SOURCE_DIR}/tools ${PROJECT_SOURCE_DIR}/inverse/include)

@@ -54,7 +54,8 @@ class BridgeModel {
   int dof_count() const { return static_cast<int>(stiffness_.rows()); }
   const SparseMatrix& stiffness() const { return stiffness_; }
   const SparseMatrix& mass() const { return mass_; }
-  double span() const { return span_; }
+  // Where the structure is along x and where its supports are (config.h).
+  const BridgeExtent& extent() const { return extent_; }
   virtual double width() const = 0;  // 0 for a beam
   virtual std::string description() const = 0;
 
@@ -92,7 +93,7 @@ class BridgeModel {
  protected:
   SparseMatrix stiffness_;
   SparseMatrix mass_;
-  double span_ = 0.0;
+  BridgeExtent extent_;
 };
 
 // Positions along x that must be mesh lines (output sections, gauges,

@@ -8,6 +8,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace brvean {
@@ -44,6 +45,27 @@ struct DampingConfig {
 
 enum class BridgeType { kBeam, kSlabOnGirder };
 
+// The structure's extent along x and its support lines: the one source of
+// truth for "where is the bridge" (loads, outputs, trajectories, the road's
+// run-off, identification, the profile fit). Today one simply supported
+// span: supports at x = 0 and x = length.
+class BridgeExtent {
+ public:
+  BridgeExtent() = default;
+  explicit BridgeExtent(double span) : supports_{0.0, span} {}
+  double length() const { return supports_.back(); }
+  // x of each support line, ascending (the first at 0, the last at length()).
+  const std::vector<double>& supports() const { return supports_; }
+  // Between the end supports (a load there acts on the structure; one at a
+  // support line goes straight into the bearing).
+  bool on_deck(double x) const { return x > 0.0 && x < length(); }
+  // On the bridge, ends included (where an output may be asked for).
+  bool contains(double x) const { return x >= 0.0 && x <= length(); }
+
+ private:
+  std::vector<double> supports_{0.0, 0.0};
+};
+
 struct BridgeConfig {
   BridgeType type = BridgeType::kSlabOnGirder;
   double span = 0.0;
@@ -59,32 +81,50 @@ struct BridgeConfig {
   double mass_per_length = 0.0;
   double bottom_fibre = 0.0;  // neutral axis to gauge
   DampingConfig damping;
+  BridgeExtent extent() const { return BridgeExtent(span); }
 };
 
-enum class VehicleModel { kMovingForce, kSprungMass, kTwoAxle3d };
+// Vehicle models (SPEC.md vehicles[].model). Each model has its own
+// parameter struct; VehicleConfig holds one of them and the model's name (the
+// registry in vehicle.h maps the name to its struct and factory).
+//
+// moving_force: constant axle loads.
+struct MovingForceParameters {
+  std::vector<double> axle_offsets;  // behind the front axle, first 0, not decreasing
+  std::vector<double> axle_load;     // N, one per axle
+  double track_width = 0.0;          // 0: each axle one load on the centreline
+};
+// sprung_mass: one body on one spring-dashpot (no unsprung mass, one contact point).
+struct SprungMassParameters {
+  double mass = 0.0;       // kg
+  double stiffness = 0.0;  // N/m
+  double damping = 0.0;    // N s/m
+};
+// two_axle_3d (BRVEAN, seed paper 2.1-2.3): one rigid body with bounce, pitch
+// and roll on the axles' hysteretic tire-suspension units, two wheels an axle
+// (docs/vehicle.md). Written for any number of axles; two_axle_3d has two.
+struct RigidTruckParameters {
+  std::vector<double> axle_offsets;  // behind the front axle, first 0, increasing (two_axle_3d: 0, axle_spacing)
+  std::vector<double> axle_mass;     // per axle, front first: static axle load as mass (weighbridge)
+  std::vector<double> unsprung_mass;
+  std::vector<double> tire_stiffness;        // per axle (both tires together)
+  std::vector<double> suspension_stiffness;  // per axle
+  double interleaf_friction = 0.0;
+  double track_width = 0.0;
+  std::optional<double> radius_of_gyration_pitch;
+  std::optional<double> radius_of_gyration_roll;
+};
+using VehicleParameters = std::variant<RigidTruckParameters, MovingForceParameters, SprungMassParameters>;
 
 struct VehicleConfig {
-  VehicleModel model = VehicleModel::kTwoAxle3d;
+  std::string model = "two_axle_3d";  // a name of the vehicle registry (vehicle.h)
   double speed = 0.0;
   double entry_time = 0.0;
   std::optional<double> centreline_y;  // default: deck centre line
-  double track_width = 0.0;
-  // two_axle_3d
-  double axle_spacing = 0.0;
-  std::vector<double> axle_mass;  // per axle, front first
-  std::vector<double> unsprung_mass;
-  std::vector<double> tire_stiffness;
-  std::vector<double> suspension_stiffness;
-  double interleaf_friction = 0.0;
-  std::optional<double> radius_of_gyration_pitch;
-  std::optional<double> radius_of_gyration_roll;
-  // moving_force
-  std::vector<double> axle_offsets;  // behind the front axle, first 0
-  std::vector<double> axle_load;     // N
-  // sprung_mass
-  double mass = 0.0;
-  double stiffness = 0.0;
-  double damping = 0.0;
+  VehicleParameters parameters;
+  // The model's parameters, or nullptr if the vehicle is of another kind.
+  template <class P> const P* get() const { return std::get_if<P>(&parameters); }
+  template <class P> P* get() { return std::get_if<P>(&parameters); }
 };
 
 enum class RoughnessModel { kNone, kPsd, kIso8608, kProfile, kKnots };

@@ -17,6 +17,7 @@
 #include "brvean/natural_modes.h"
 #include "brvean/outputs.h"
 #include "brvean/sparse_solver.h"
+#include "brvean/trajectory.h"
 
 #include <map>
 #include <memory>
@@ -59,8 +60,8 @@ struct SimulationResult {
 // linear vehicle (up to the coupling tolerance); with interleaf friction it is
 // the derivative of the piecewise-linear law on the branches taken, where a
 // finite difference would also see branch changes. Available for the modal
-// method with moving_force and two_axle_3d vehicles
-// (RoadSensitivitySupported).
+// method with vehicle models that have a tangent-linear model (the registry's
+// road_tangent: moving_force, two_axle_3d) (RoadSensitivitySupported).
 struct RoadSensitivity {
   std::vector<int> knots;  // indices into road.roughness.x / elevation; one column each
 };
@@ -71,6 +72,7 @@ bool RoadSensitivitySupported(const Config& config);
 // differ only in vehicle or road values can share one (calibration does);
 // it is read-only during a run and may be shared between threads.
 struct PreparedBridge {
+  std::string key;  // PreparationKey of the config it was made from
   std::unique_ptr<BridgeModel> model;
   std::vector<CompiledOutput> outputs;
   NaturalModes modes;
@@ -86,6 +88,12 @@ struct PreparedBridge {
   mutable std::map<std::vector<int>, std::shared_ptr<const Matrix>> flexibility_cache_;
 };
 std::shared_ptr<const PreparedBridge> PrepareBridge(const Config& config);
+
+// Everything PrepareBridge reads of a config (the bridge, the outputs, the
+// method and mode count, the damping), as text: two configs with the same
+// key can share one preparation. The one rule for "does this value change the
+// bridge?" (calibration, sweep).
+std::string PreparationKey(const Config& config);
 
 // Runs the configured crossing. Throws RunError on non-convergence or NaN,
 // InputError on inputs that only the run can check. `prepared` (optional)
@@ -104,8 +112,5 @@ struct OutputPeaks {
 };
 OutputPeaks PeaksOf(const SimulationResult& result, int o);
 
-// End time of a run: the last axle of the last vehicle leaves the span, then
-// `analysis.free_vibration` seconds.
-double SimulationEndTime(const Config& config);
 
 }  // namespace brvean

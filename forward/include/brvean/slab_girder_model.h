@@ -13,8 +13,7 @@
 #pragma once
 
 #include "brvean/bridge_model.h"
-#include "brvean/girder_element.h"
-#include "brvean/shell_element.h"
+#include "brvean/sections.h"
 
 namespace brvean {
 
@@ -50,7 +49,7 @@ class SlabGirderModel : public BridgeModel {
  private:
   int node(int i, int j) const { return i * (ny() + 1) + j; }
   int free_dof(int node_id, int field) const { return free_index_[6 * node_id + field]; }
-  QuadCoords element_coords(int i, int j) const;
+  Eigen::Matrix<double, 4, 2> element_coords(int i, int j) const;  // QuadCoords
   int girder_line(int g) const { return girder_j_[g]; }
   int x_line_at(double x) const;  // throws InputError if x is not a mesh line
   bool locate(double x, double y, int* i, int* j, Eigen::Vector4d* shape) const;

@@ -8,12 +8,15 @@
 // - moving_force: constant axle loads (no dynamics).
 // - sprung_mass: one mass on a spring-dashpot, P = m g + k (z - u) + c (z' - u').
 // - two_axle_3d (BRVEAN, seed paper 2.1-2.3): a rigid body with bounce, pitch
-//   and roll; the axle masses ride with it at the four wheel nodes (top of the
-//   suspension, Fig. 1), each node on its own bilinear hysteretic
-//   tire-suspension unit. Equations of motion from rigid-body mechanics, see
-//   docs/vehicle.md (they replace the printed Eqs. 8-15, which do not conserve
-//   the total mass).
+//   and roll on its axles' bilinear hysteretic tire-suspension units
+//   (rigid_truck.h, docs/vehicle.md).
 // All use Newmark with the bridge's beta and gamma, about static equilibrium.
+//
+// Adding a model: a parameter struct in config.h (an alternative of
+// VehicleParameters), a class behind the Vehicle interface, and an entry in
+// the registry (src/vehicles/registry.cpp) with its name, factory, static
+// axle loads and validation; the config loader reads its keys
+// (tools/config/vehicle_section.cpp). Nothing else switches on the model.
 #pragma once
 
 #include <Eigen/Core>
@@ -23,13 +26,10 @@
 
 #include "brvean/config.h"
 #include "brvean/hysteretic_spring.h"
-#include "brvean/influence.h"
+#include "brvean/newmark.h"
+#include "brvean/trajectory.h"
 
 namespace brvean {
-
-struct NewmarkParameters {
-  double dt = 0.001, beta = 0.25, gamma = 0.5;
-};
 
 struct VehicleResponse {
   double body_displacement = 0.0;  // m, downward, from static equilibrium
@@ -77,55 +77,31 @@ class Vehicle {
   std::vector<WheelLoad> wheels_;
 };
 
+// The registry: one entry per model name (SPEC.md vehicles[].model).
+struct VehicleModelInfo {
+  const char* name;
+  // Which alternative of VehicleParameters the model reads.
+  size_t parameters_index;
+  // Whether its runs have a tangent-linear model (RoadSensitivity).
+  bool road_tangent;
+  std::unique_ptr<Vehicle> (*make)(const VehicleConfig&, const BridgeConfig&, const NewmarkParameters&);
+  // Static axle loads: offsets behind the front axle, forces (N), and the
+  // track width the two wheels of an axle are apart (0: one load on the
+  // centreline).
+  void (*static_axles)(const VehicleConfig&, std::vector<double>* offsets, std::vector<double>* forces,
+                       double* track_width);
+  // Problems with the parameters, as "field: what is wrong" (field relative to
+  // the vehicle, e.g. "axle_mass[1]"), appended to `problems`.
+  void (*validate)(const VehicleConfig&, std::vector<std::pair<std::string, std::string>>* problems);
+};
+const std::vector<VehicleModelInfo>& VehicleModels();
+// nullptr if no model has this name.
+const VehicleModelInfo* FindVehicleModel(const std::string& name);
+// The vehicle's model; InputError if its name is unknown or its parameters
+// are of another model's kind.
+const VehicleModelInfo& VehicleModelOf(const VehicleConfig& vehicle);
+
 std::unique_ptr<Vehicle> MakeVehicle(const VehicleConfig& config, const BridgeConfig& bridge,
                                      const NewmarkParameters& newmark);
-
-// The BRVEAN two-axle vehicle, exposed for tests.
-class TwoAxleVehicle : public Vehicle {
- public:
-  TwoAxleVehicle(const VehicleConfig& config, const BridgeConfig& bridge,
-                 const NewmarkParameters& newmark);
-  bool has_rotation() const override { return true; }
-  void predict() override;
-  void forces(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> p,
-              Eigen::Ref<Eigen::MatrixXd> dp_du) override;
-  void commit(const Eigen::Ref<const Eigen::VectorXd>& u) override;
-  VehicleResponse response() const override;
-  double energy() const override;
-  int airborne() const override;
-  bool supports_tangent() const override { return true; }
-  void tangent_reset(int columns) override;
-  void tangent_forces(Eigen::Ref<Eigen::MatrixXd> dv, Eigen::Ref<Eigen::MatrixXd> cv) override;
-  void tangent_commit(const Eigen::Ref<const Eigen::MatrixXd>& du,
-                      const Eigen::Ref<const Eigen::MatrixXd>& dp) override;
-
-  // Rigid-body data: generalized coordinates q = (bounce, pitch, roll) of the
-  // body's centre of gravity; wheel-node displacements z = A q.
-  const Eigen::Matrix3d& mass_matrix() const { return mass_; }
-  const Eigen::Matrix<double, 4, 3>& node_map() const { return a_; }
-  double front_axle_to_cg() const { return front_to_cg_; }
-  // Sets a velocity (for tests of free vibration).
-  void set_velocity(const Eigen::Vector3d& qdot) { qdot_ = qdot; }
-  const TireSuspensionUnit& unit(int i) const { return units_[i]; }
-
- private:
-  void solve_forces(const Eigen::Ref<const Eigen::VectorXd>& u);
-  NewmarkParameters nm_;
-  Eigen::Matrix3d mass_, mass_inv_;
-  Eigen::Matrix<double, 4, 3> a_;
-  Eigen::Matrix4d h_;  // beta dt^2 A M^-1 A^T
-  Eigen::Vector4d p_static_;
-  double front_to_cg_ = 0.0;
-  TireSuspensionUnit units_[4];
-  Eigen::Vector3d q_, qdot_, qddot_, q_pred_, qdot_pred_;
-  Eigen::Vector4d z_pred_, p_trial_, slope_;
-  Eigen::Matrix4d jac_;
-  // Tangent-linear state: sensitivities of q, q', q'' (3 x columns) and of
-  // each unit's committed point (4 x columns); the branch each unit took in
-  // the last committed step.
-  Eigen::MatrixXd tq_, tqd_, tqdd_, tq_pred_, tqd_pred_, tz_, tf_, tp_, te_;
-  TireSuspensionUnit::Branch branch_[4] = {};
-  Eigen::Vector4d branch_slope_ = Eigen::Vector4d::Zero();
-};
 
 }  // namespace brvean

@@ -24,12 +24,16 @@
 namespace brvean {
 
 struct CalibrationParameter {
-  std::string path;
+  std::string path;  // what the factory substitutes (tools: a config path); the inverse layer only reports it
   double initial = 0.0, lower = 0.0, upper = 0.0;
   // Flag as poorly determined when std_dev > 25% of the estimate (off for
   // values near zero by nature, e.g. roughness knots, judged against their prior).
   bool relative_check = true;
   double prior_sigma = 0.0;  // for relative_check == false: poorly determined if std_dev > 0.7 prior_sigma
+  // The road knot (index into road.roughness profile_x / profile_elevation)
+  // whose elevation this parameter is, or -1: such columns come from the
+  // tangent-linear model (RoadSensitivity) instead of finite differences.
+  int road_knot = -1;
 };
 
 // A Gaussian prior residual (theta_a - theta_b) / sigma (b = -1: theta_a / sigma),

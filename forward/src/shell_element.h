@@ -16,17 +16,11 @@
 
 #include <Eigen/Core>
 
+#include "brvean/sections.h"
+
 namespace brvean {
 
 using ShellMatrix = Eigen::Matrix<double, 24, 24>;
-
-struct ShellSection {
-  double thickness = 0.0;
-  double youngs_modulus = 0.0;
-  double poisson_ratio = 0.0;
-  double density = 0.0;
-  double added_mass = 0.0;  // kg/m^2, translational only
-};
 
 // Node coordinates counter-clockwise: row a = (x_a, y_a).
 using QuadCoords = Eigen::Matrix<double, 4, 2>;

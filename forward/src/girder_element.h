@@ -13,21 +13,11 @@
 
 #include <Eigen/Core>
 
+#include "brvean/sections.h"
+
 namespace brvean {
 
 using GirderMatrix = Eigen::Matrix<double, 12, 12>;
-
-struct GirderSection {
-  double eccentricity = 0.0;
-  double area = 0.0;
-  double inertia = 0.0;          // vertical bending (about y)
-  double inertia_lateral = 0.0;  // lateral bending (about z)
-  double torsional_rigidity = 0.0;  // GJ
-  double youngs_modulus = 0.0;
-  double shear_modulus = 0.0;
-  double density = 0.0;
-  double bottom_fibre = 0.0;
-};
 
 // Matrices over the two *deck* nodes' 6 dofs each (rigid link applied).
 GirderMatrix GirderStiffness(double length, const GirderSection& section);

@@ -15,6 +15,7 @@
 //   modes (mode-acceleration correction) at the wheel dofs and the outputs.
 // Rayleigh damping C = alpha M + beta K in both (modal ratios
 // zeta_k = alpha / 2 w_k + beta w_k / 2), so they converge to each other.
+// Internal to forward/ (the crossing's bridge operator); not installed.
 #pragma once
 
 #include <memory>
@@ -23,8 +24,8 @@
 #include "brvean/bridge_model.h"
 #include "brvean/natural_modes.h"
 #include "brvean/outputs.h"
+#include "brvean/newmark.h"
 #include "brvean/sparse_solver.h"
-#include "brvean/vehicle.h"
 
 namespace brvean {
 

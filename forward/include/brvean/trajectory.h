@@ -1,0 +1,74 @@
+// Where the axles are: a vehicle's axle layout (its axles behind the front
+// axle, their static loads and wheel lines) and its trajectory along the
+// road. The one place that knows "front axle at x = -approach at the entry
+// time, then at the vehicle's speed" (SPEC.md vehicles[].entry_time); the
+// simulation, the static influence lines, identification, kinematics and the
+// profile fit all ask here.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "brvean/config.h"
+
+namespace brvean {
+
+constexpr double kGravity = 9.81;  // m/s^2
+
+// A static wheel (or axle) load of a vehicle, positioned relative to its front
+// axle: x = front_x - offset, on the line y.
+struct WheelLoad {
+  int axle = 0;          // 1-based from the front
+  std::string side;      // left | right | centre
+  double offset = 0.0;   // behind the front axle
+  double y = 0.0;
+  double force = 0.0;    // N, downward
+};
+
+// Static wheel loads of a vehicle: each axle's static load (axle_mass g, or
+// axle_load), split equally between the two wheels at centreline_y -/+
+// track_width / 2 on a slab-on-girder deck; one load per axle on the axis of a
+// beam, or where the model has no track (sprung_mass, moving_force without
+// track_width).
+std::vector<WheelLoad> StaticWheelLoads(const VehicleConfig& vehicle, const BridgeConfig& bridge);
+
+// The axles of a vehicle, from its static wheel loads: number, offset behind
+// the front axle, static load (N), wheel lines and each wheel's share.
+struct AxleLine {
+  int number = 0;
+  double offset = 0.0, load = 0.0;
+  std::vector<double> y;      // wheel lines
+  std::vector<double> share;  // share of the axle force per wheel
+};
+struct AxleLayout {
+  std::vector<AxleLine> axles;
+  // Front to last axle (m): how far behind the front axle the vehicle still loads the road.
+  double length() const { return axles.empty() ? 0.0 : axles.back().offset; }
+};
+AxleLayout AxleLayoutOf(const VehicleConfig& vehicle, const BridgeConfig& bridge);
+
+// The front axle's position x(t) along the road (x = 0 at the first support):
+// -approach until the entry time, then moving at the vehicle's speed.
+class Trajectory {
+ public:
+  Trajectory(const VehicleConfig& vehicle, double approach)
+      : approach_(approach), speed_(vehicle.speed), entry_time_(vehicle.entry_time) {}
+  Trajectory(double speed, double entry_time, double approach)
+      : approach_(approach), speed_(speed), entry_time_(entry_time) {}
+  double front(double t) const { return -approach_ + speed_ * (t > entry_time_ ? t - entry_time_ : 0.0); }
+  // An axle `offset` behind the front axle.
+  double axle(double t, double offset) const { return front(t) - offset; }
+  // When the front axle reaches x (the entry time if it starts there or beyond).
+  double time_at(double x) const { return entry_time_ + (x + approach_) / speed_; }
+  double speed() const { return speed_; }
+  double entry_time() const { return entry_time_; }
+
+ private:
+  double approach_, speed_, entry_time_;
+};
+
+// End time of a run: the last axle of the last vehicle leaves the bridge, then
+// `analysis.free_vibration` seconds.
+double SimulationEndTime(const Config& config);
+
+}  // namespace brvean

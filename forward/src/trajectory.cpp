@@ -1,0 +1,51 @@
+// Axle layouts and trajectories. See trajectory.h.
+#include "brvean/trajectory.h"
+
+#include <algorithm>
+
+#include "brvean/vehicle.h"
+
+namespace brvean {
+
+std::vector<WheelLoad> StaticWheelLoads(const VehicleConfig& v, const BridgeConfig& bridge) {
+  std::vector<double> offsets, forces;
+  double track_width = 0.0;
+  VehicleModelOf(v).static_axles(v, &offsets, &forces, &track_width);
+  const bool beam = bridge.type == BridgeType::kBeam;
+  const double cy = v.centreline_y.value_or(beam ? 0.0 : bridge.width / 2);
+  std::vector<WheelLoad> loads;
+  for (size_t a = 0; a < offsets.size(); ++a) {
+    const int axle = static_cast<int>(a) + 1;
+    if (beam || track_width == 0.0) {
+      loads.push_back({axle, "centre", offsets[a], cy, forces[a]});
+    } else {
+      loads.push_back({axle, "left", offsets[a], cy - track_width / 2, forces[a] / 2});
+      loads.push_back({axle, "right", offsets[a], cy + track_width / 2, forces[a] / 2});
+    }
+  }
+  return loads;
+}
+
+AxleLayout AxleLayoutOf(const VehicleConfig& vehicle, const BridgeConfig& bridge) {
+  AxleLayout layout;
+  std::vector<AxleLine>& axles = layout.axles;
+  for (const auto& w : StaticWheelLoads(vehicle, bridge)) {
+    if (axles.empty() || axles.back().number != w.axle) axles.push_back({w.axle, w.offset, 0.0, {}, {}});
+    axles.back().y.push_back(w.y);
+    axles.back().share.push_back(w.force);
+    axles.back().load += w.force;
+  }
+  for (auto& a : axles)
+    for (double& s : a.share) s /= a.load;
+  return layout;
+}
+
+double SimulationEndTime(const Config& c) {
+  double end = 0;
+  const double length = c.bridge.extent().length();
+  for (const auto& v : c.vehicles)
+    end = std::max(end, v.entry_time + (c.road.approach + length + AxleLayoutOf(v, c.bridge).length()) / v.speed);
+  return end + c.analysis.free_vibration;
+}
+
+}  // namespace brvean

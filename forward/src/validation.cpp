@@ -1,0 +1,277 @@
+// Validation of the config structs. See validation.h.
+#include "brvean/validation.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "brvean/errors.h"
+#include "brvean/trajectory.h"
+#include "brvean/vehicle.h"
+
+namespace brvean {
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+class Checker {
+ public:
+  explicit Checker(std::vector<ConfigProblem>* out) : out_(out) {}
+  void fail(const std::string& path, const std::string& what) { out_->push_back({path, what}); }
+  void positive(double v, const std::string& path) {
+    if (!(std::isfinite(v) && v > 0)) fail(path, "must be positive (got " + Num(v) + ")");
+  }
+  void not_negative(double v, const std::string& path) {
+    if (!(std::isfinite(v) && v >= 0)) fail(path, "must not be negative (got " + Num(v) + ")");
+  }
+  void finite(double v, const std::string& path) {
+    if (!std::isfinite(v)) fail(path, "must be a finite number (got " + Num(v) + ")");
+  }
+  // One value per girder, each checked.
+  void per_girder(const std::vector<double>& v, size_t n, const std::string& path, bool positive_values) {
+    if (v.size() != n) {
+      fail(path, "expected " + std::to_string(n) + " values (one per girder), got " + std::to_string(v.size()));
+      return;
+    }
+    for (size_t k = 0; k < n; ++k) {
+      const std::string p = path + "[" + std::to_string(k) + "]";
+      positive_values ? positive(v[k], p) : not_negative(v[k], p);
+    }
+  }
+  bool ok() const { return out_->empty(); }
+
+ private:
+  std::vector<ConfigProblem>* out_;
+};
+
+void CheckGirders(const BridgeConfig& b, Checker& c) {
+  const GirderConfig& g = b.girders;
+  const size_t n = g.count();
+  if (n == 0) {
+    c.fail("bridge.girders.y", "a slab-on-girder deck needs at least one girder");
+    return;
+  }
+  for (size_t k = 0; k < n; ++k) {
+    const std::string p = "bridge.girders.y[" + std::to_string(k) + "]";
+    if (!(g.y[k] >= 0 && g.y[k] <= b.width)) c.fail(p, "girder lines must lie on the deck (0 <= y <= width)");
+    if (k > 0 && !(g.y[k] > g.y[k - 1])) c.fail(p, "girder positions must be strictly increasing");
+  }
+  c.per_girder(g.eccentricity, n, "bridge.girders.eccentricity", false);
+  c.per_girder(g.area, n, "bridge.girders.area", true);
+  c.per_girder(g.inertia, n, "bridge.girders.inertia", true);
+  c.per_girder(g.inertia_lateral, n, "bridge.girders.inertia_lateral", true);
+  c.per_girder(g.youngs_modulus, n, "bridge.girders.youngs_modulus", true);
+  c.per_girder(g.density, n, "bridge.girders.density", true);
+  c.per_girder(g.bottom_fibre, n, "bridge.girders.bottom_fibre", false);
+  if (!g.shear_modulus.empty()) c.per_girder(g.shear_modulus, n, "bridge.girders.shear_modulus", true);
+  if (g.torsion_ratio.empty() == g.torsion_constant.empty())
+    c.fail("bridge.girders.torsion_ratio", "give torsion_ratio or torsion_constant (one of them)");
+  else if (!g.torsion_ratio.empty())
+    c.per_girder(g.torsion_ratio, n, "bridge.girders.torsion_ratio", true);
+  else
+    c.per_girder(g.torsion_constant, n, "bridge.girders.torsion_constant", true);
+}
+
+void CheckBridge(const BridgeConfig& b, Checker& c) {
+  c.positive(b.span, "bridge.span");
+  if (b.mesh_longitudinal < 1) c.fail("bridge.mesh_longitudinal", "must be at least 1");
+  if (!(b.damping.ratio >= 0 && b.damping.ratio < 1)) c.fail("bridge.damping.ratio", "must be in [0, 1)");
+  if (b.damping.modes[0] < 1 || b.damping.modes[1] < 1 || b.damping.modes[0] == b.damping.modes[1])
+    c.fail("bridge.damping.modes", "two different mode numbers, 1-based");
+  if (b.type == BridgeType::kBeam) {
+    c.positive(b.flexural_rigidity, "bridge.flexural_rigidity");
+    c.positive(b.mass_per_length, "bridge.mass_per_length");
+    c.not_negative(b.bottom_fibre, "bridge.bottom_fibre");
+    return;
+  }
+  c.positive(b.width, "bridge.width");
+  if (b.mesh_transverse < 1) c.fail("bridge.mesh_transverse", "must be at least 1");
+  c.positive(b.deck.thickness, "bridge.deck.thickness");
+  c.positive(b.deck.youngs_modulus, "bridge.deck.youngs_modulus");
+  c.positive(b.deck.density, "bridge.deck.density");
+  if (!(b.deck.poisson_ratio > -1 && b.deck.poisson_ratio < 0.5)) c.fail("bridge.deck.poisson_ratio", "must be in (-1, 0.5)");
+  c.not_negative(b.added_mass, "bridge.added_mass");
+  CheckGirders(b, c);
+  // Meshes that would not fit in memory, with an estimate: 6 dofs a node;
+  // with a nested-dissection ordering the Cholesky factor of a grid holds
+  // about 6 (transverse + 1) * 6 entries per dof at worst (banded bound), 8
+  // bytes each, plus the element matrices.
+  const double across = b.mesh_transverse + b.girders.count() + 1.0;
+  const double nodes = (b.mesh_longitudinal + 1.0) * across;
+  const double bytes = 6 * nodes * 6 * across * 8 * 2 + nodes * 6 * 400;
+  if (bytes > kMaxFactorBytes) {
+    char what[200];
+    std::snprintf(what, sizeof what,
+                  "a %d x %d mesh would need about %.0f GB for its factorization (limit %.0f GB); use fewer elements",
+                  b.mesh_longitudinal, b.mesh_transverse, bytes / 1e9, kMaxFactorBytes / 1e9);
+    c.fail("bridge.mesh_longitudinal", what);
+  }
+}
+
+void CheckOutputs(const BridgeConfig& b, const OutputsConfig& o, Checker& c) {
+  const BridgeExtent extent = b.extent();
+  const bool beam = b.type == BridgeType::kBeam;
+  auto along = [&](double x, const std::string& path) {
+    if (!(std::isfinite(x) && extent.contains(x))) c.fail(path, "on the bridge: 0 <= x <= " + Num(extent.length()));
+  };
+  auto named = [&](const std::string& name, const std::string& path) {
+    if (name.empty()) c.fail(path, "every output needs a name");
+  };
+  for (size_t k = 0; k < o.sections.size(); ++k) {
+    const std::string p = "outputs.sections[" + std::to_string(k) + "]";
+    named(o.sections[k].name, p + ".name");
+    along(o.sections[k].x, p + ".x");
+  }
+  for (size_t k = 0; k < o.deflections.size(); ++k) {
+    const std::string p = "outputs.deflections[" + std::to_string(k) + "]";
+    named(o.deflections[k].name, p + ".name");
+    along(o.deflections[k].x, p + ".x");
+    if (!beam && !(o.deflections[k].y >= 0 && o.deflections[k].y <= b.width))
+      c.fail(p + ".y", "on the deck: 0 <= y <= width");
+  }
+  for (size_t k = 0; k < o.gauges.size(); ++k) {
+    const std::string p = "outputs.gauges[" + std::to_string(k) + "]";
+    named(o.gauges[k].name, p + ".name");
+    along(o.gauges[k].x, p + ".x");
+    if (beam) {
+      if (!(b.bottom_fibre > 0)) c.fail(p + ".x", "a strain gauge on a beam needs bridge.bottom_fibre > 0");
+      continue;
+    }
+    if (o.gauges[k].girders.empty()) c.fail(p + ".girders", "a gauge averages at least one girder");
+    for (int gi : o.gauges[k].girders)
+      if (gi < 0 || static_cast<size_t>(gi) >= b.girders.count())
+        c.fail(p + ".girders", "girder index " + std::to_string(gi) + " is not a girder of the deck (0-based)");
+  }
+}
+
+void CheckAnalysis(const AnalysisConfig& a, Checker& c) {
+  c.positive(a.time_step, "analysis.time_step");
+  if (!(a.newmark_beta > 0 && a.newmark_beta <= 0.5)) c.fail("analysis.newmark_beta", "must be in (0, 0.5]");
+  if (!(a.newmark_gamma >= 0.5 && a.newmark_gamma <= 1)) c.fail("analysis.newmark_gamma", "must be in [0.5, 1]");
+  if (!(a.coupling_tolerance > 0 && a.coupling_tolerance < 1))
+    c.fail("analysis.coupling_tolerance", "must be in (0, 1)");
+  if (a.coupling_max_iterations < 1) c.fail("analysis.coupling_max_iterations", "must be at least 1");
+  if (a.modes < 1) c.fail("analysis.modes", "must be at least 1");
+  c.not_negative(a.free_vibration, "analysis.free_vibration");
+}
+
+void CheckVehicle(const Config& config, size_t index, Checker& c) {
+  const VehicleConfig& v = config.vehicles[index];
+  const std::string p = "vehicles[" + std::to_string(index) + "]";
+  const VehicleModelInfo* model = FindVehicleModel(v.model);
+  if (!model) {
+    c.fail(p + ".model", "'" + v.model + "' is not a vehicle model");
+    return;
+  }
+  if (v.parameters.index() != model->parameters_index) {
+    c.fail(p + ".model", "the parameters are of another model than '" + v.model + "'");
+    return;
+  }
+  c.positive(v.speed, p + ".speed");
+  if (!(std::isfinite(v.entry_time) && v.entry_time >= 0)) c.fail(p + ".entry_time", "must not be negative");
+  std::vector<std::pair<std::string, std::string>> own;
+  model->validate(v, &own);
+  for (const auto& [field, what] : own) c.fail(p + "." + field, what);
+  if (!own.empty() || config.bridge.type == BridgeType::kBeam) return;
+  // The wheels on the deck.
+  const double width = config.bridge.width;
+  for (const WheelLoad& w : StaticWheelLoads(v, config.bridge))
+    if (!(w.y >= 0 && w.y <= width)) {
+      c.fail(p + (v.centreline_y ? ".centreline_y" : ".track_width"),
+             "a wheel at y = " + Num(w.y) + " is off the deck (width " + Num(width) + ")");
+      return;
+    }
+}
+
+void CheckRoad(const RoadConfig& r, Checker& c) {
+  c.not_negative(r.approach, "road.approach");
+  const RoughnessConfig& q = r.roughness;
+  switch (q.model) {
+    case RoughnessModel::kNone:
+      return;
+    case RoughnessModel::kPsd:
+      c.positive(q.coefficient, "road.roughness.coefficient");
+      c.positive(q.exponent, "road.roughness.exponent");
+      break;
+    case RoughnessModel::kIso8608:
+      if (q.gd0) c.positive(*q.gd0, "road.roughness.gd0");
+      else if (q.iso_class.size() != 1 || q.iso_class[0] < 'A' || q.iso_class[0] > 'H')
+        c.fail("road.roughness.iso_class", "one of A..H");
+      break;
+    case RoughnessModel::kProfile:
+    case RoughnessModel::kKnots: {
+      const auto& x = q.profile_x;
+      if (x.size() < 2 || q.profile_elevation.size() != x.size()) {
+        c.fail("road.roughness.profile_x", "at least two points, with one elevation each");
+        return;
+      }
+      for (size_t k = 0; k < x.size(); ++k) {
+        c.finite(q.profile_elevation[k], "road.roughness.profile_elevation[" + std::to_string(k) + "]");
+        if (!std::isfinite(x[k]) || (k > 0 && !(x[k] > x[k - 1])))
+          c.fail("road.roughness.profile_x[" + std::to_string(k) + "]", "positions must increase strictly");
+      }
+      return;
+    }
+  }
+  if (!(q.band[0] > 0 && q.band[1] > q.band[0] && std::isfinite(q.band[1])))
+    c.fail("road.roughness.band", "expected 0 < Omega_min < Omega_max (cycles/m)");
+  if (q.terms < 1) c.fail("road.roughness.terms", "must be at least 1");
+}
+
+[[noreturn]] void Throw(const Config& config, const ConfigProblem& p) {
+  throw InputError((config.source_file.empty() ? std::string("config") : config.source_file) + ": " + p.path + ": " +
+                   p.message);
+}
+
+}  // namespace
+
+double RunSteps(const Config& config) {
+  return std::ceil(SimulationEndTime(config) / config.analysis.time_step - 1e-9);
+}
+
+std::vector<ConfigProblem> BridgeConfigProblems(const Config& config) {
+  std::vector<ConfigProblem> problems;
+  Checker c(&problems);
+  CheckBridge(config.bridge, c);
+  if (c.ok()) CheckOutputs(config.bridge, config.outputs, c);
+  CheckAnalysis(config.analysis, c);
+  return problems;
+}
+
+std::vector<ConfigProblem> ConfigProblems(const Config& config) {
+  std::vector<ConfigProblem> problems = BridgeConfigProblems(config);
+  Checker c(&problems);
+  const bool bridge_ok = problems.empty();
+  if (bridge_ok)
+    for (size_t v = 0; v < config.vehicles.size(); ++v) CheckVehicle(config, v, c);
+  CheckRoad(config.road, c);
+  if (c.ok() && !config.vehicles.empty()) {
+    const double steps = RunSteps(config);
+    if (!(steps <= kMaxSteps)) {
+      char what[220];
+      std::snprintf(what, sizeof what,
+                    "the run would take %.3g steps of %.3g s (limit %.0e): a vehicle this slow or a step this short "
+                    "is not a crossing; use a larger time_step, a higher speed or a shorter free_vibration",
+                    steps, config.analysis.time_step, kMaxSteps);
+      c.fail("analysis.time_step", what);
+    }
+  }
+  return problems;
+}
+
+void ValidateBridgeConfig(const Config& config) {
+  const std::vector<ConfigProblem> p = BridgeConfigProblems(config);
+  if (!p.empty()) Throw(config, p.front());
+}
+
+void ValidateConfig(const Config& config) {
+  const std::vector<ConfigProblem> p = ConfigProblems(config);
+  if (!p.empty()) Throw(config, p.front());
+}
+
+}  // namespace brvean

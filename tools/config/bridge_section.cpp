@@ -1,0 +1,112 @@
+// The `bridge` section: beam or slab-on-girder deck, damping. See sections.h.
+#include <algorithm>
+
+#include "config/sections.h"
+
+namespace brvean {
+namespace {
+
+// Plausibility ranges that catch values given in the wrong unit (GPa for Pa,
+// mm for m, tonnes for kg). Wide enough for any real bridge or truck.
+const Range kModulus = Between(1e8, 1e12, "SI units expected (Pa), e.g. 3.4e10 for concrete");
+const Range kDensity = Between(10, 30000, "SI units expected (kg/m^3), e.g. 2400 for concrete");
+const Range kSpan = Between(0.5, 2000, "SI units expected (m)");
+
+void ParseDeck(const MapReader& r, DeckConfig* d) {
+  d->thickness = r.number("thickness", Between(1e-3, 5.0, "SI units expected (m)"));
+  d->youngs_modulus = r.number("youngs_modulus", kModulus);
+  d->poisson_ratio = r.number("poisson_ratio", {-1.0, 0.5, true, true, ""}, 0.2);
+  d->density = r.number("density", kDensity);
+}
+
+void ParseGirders(const MapReader& r, double width, GirderConfig* g) {
+  g->y = r.list("y", Between(0, width, "girder lines must lie on the deck (0 <= y <= width)"));
+  for (size_t k = 1; k < g->y.size(); ++k)
+    if (g->y[k] <= g->y[k - 1]) r.fail("y", "girder positions must be strictly increasing");
+  const size_t n = g->count();
+  g->eccentricity = r.per_item("eccentricity", n, Between(0, 20, "SI units expected (m)"), "girder");
+  g->area = r.per_item("area", n, Between(1e-6, 100, "SI units expected (m^2)"), "girder");
+  g->inertia = r.per_item("inertia", n, Between(1e-12, 1e3, "SI units expected (m^4)"), "girder");
+  g->inertia_lateral =
+      r.per_item("inertia_lateral", n, Between(1e-12, 1e3, "SI units expected (m^4)"), "girder");
+  if (r.has("torsion_ratio") && r.has("torsion_constant"))
+    r.fail("torsion_constant", "give torsion_ratio or torsion_constant, not both");
+  if (r.has("torsion_constant"))
+    g->torsion_constant =
+        r.per_item("torsion_constant", n, Between(1e-12, 1e3, "SI units expected (m^4)"), "girder");
+  else  // the seed paper's assumption (section 6.1): GJ = 10% of EI
+    g->torsion_ratio = r.per_item("torsion_ratio", n, Between(1e-6, 100), "girder", 0.10);
+  g->youngs_modulus = r.per_item("youngs_modulus", n, kModulus, "girder");
+  if (r.has("shear_modulus")) g->shear_modulus = r.per_item("shear_modulus", n, kModulus, "girder");
+  g->density = r.per_item("density", n, kDensity, "girder");
+  g->bottom_fibre = r.per_item("bottom_fibre", n, Between(0, 20, "SI units expected (m)"), "girder");
+}
+
+}  // namespace
+
+void ParseBridge(const MapReader& top, BridgeConfig* b) {
+  const YAML::Node node = top.require("bridge");
+  // Peek at the type to know which keys are allowed.
+  const MapReader probe(top.ctx(), node, "bridge",
+                        {"type", "span", "width", "deck", "girders", "added_mass", "mesh",
+                         "flexural_rigidity", "youngs_modulus", "inertia", "mass_per_length",
+                         "bottom_fibre", "damping"});
+  const std::string type = probe.choice("type", {"slab_on_girder", "beam"});
+  const bool beam = type == "beam";
+  const std::vector<std::string> allowed =
+      beam ? std::vector<std::string>{"type", "span", "flexural_rigidity", "youngs_modulus",
+                                      "inertia", "mass_per_length", "bottom_fibre", "mesh",
+                                      "damping"}
+           : std::vector<std::string>{"type", "span", "width", "deck", "girders", "added_mass",
+                                      "mesh", "damping"};
+  RefuseKeysOutside(top.ctx(), node, "bridge", allowed, "not used by bridge type " + type + " (see SPEC.md, section bridge)",
+                    false);
+  const MapReader r(top.ctx(), node, "bridge", allowed);
+  b->type = beam ? BridgeType::kBeam : BridgeType::kSlabOnGirder;
+  b->span = r.number("span", kSpan);
+  if (beam) {
+    if (r.has("flexural_rigidity") && (r.has("youngs_modulus") || r.has("inertia")))
+      r.fail("flexural_rigidity", "give flexural_rigidity or youngs_modulus + inertia, not both");
+    if (r.has("flexural_rigidity"))
+      b->flexural_rigidity = r.number("flexural_rigidity", Between(1e3, 1e16, "SI units expected (N m^2)"));
+    else
+      b->flexural_rigidity = r.number("youngs_modulus", kModulus) *
+                             r.number("inertia", Between(1e-12, 1e4, "SI units expected (m^4)"));
+    b->mass_per_length = r.number("mass_per_length", Between(1, 1e7, "SI units expected (kg/m)"));
+    b->bottom_fibre = r.number("bottom_fibre", Between(0, 50, "SI units expected (m)"), 0.0);
+    if (r.has("mesh")) {
+      const MapReader m = r.map("mesh", {"longitudinal"});
+      b->mesh_longitudinal = m.integer("longitudinal", 1, 100000, 40);
+    } else {
+      b->mesh_longitudinal = 40;
+    }
+  } else {
+    b->width = r.number("width", Between(0.1, 500, "SI units expected (m)"));
+    ParseDeck(r.map("deck", {"thickness", "youngs_modulus", "poisson_ratio", "density"}), &b->deck);
+    ParseGirders(r.map("girders", {"y", "eccentricity", "area", "inertia", "inertia_lateral",
+                                   "torsion_ratio", "torsion_constant", "youngs_modulus",
+                                   "shear_modulus", "density", "bottom_fibre"}),
+                 b->width, &b->girders);
+    b->added_mass = r.number("added_mass", Between(0, 1e4, "kg/m^2 over the deck"), 0.0);
+    if (r.has("mesh")) {
+      const MapReader m = r.map("mesh", {"longitudinal", "transverse"});
+      b->mesh_longitudinal = m.integer("longitudinal", 1, 100000, 20);
+      b->mesh_transverse = m.integer("transverse", 1, 100000, 8);
+    }
+  }
+  if (r.has("damping")) {
+    const MapReader d = r.map("damping", {"ratio", "modes"});
+    b->damping.ratio = d.number("ratio", {0.0, 1.0, false, true, "a fraction of critical, e.g. 0.02"},
+                                0.02);
+    if (d.has("modes")) {
+      const YAML::Node m = d.get("modes");
+      if (!m.IsSequence() || m.size() != 2) d.fail("modes", "expected two mode numbers, e.g. [1, 2]");
+      for (int k = 0; k < 2; ++k)
+        b->damping.modes[k] = ToInteger(d.ctx(), m[k], d.path("modes") + "[" + std::to_string(k) + "]", 1, 10000);
+      if (b->damping.modes[0] == b->damping.modes[1]) d.fail("modes", "the two modes must differ");
+    }
+  }
+}
+
+
+}  // namespace brvean

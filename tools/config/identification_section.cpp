@@ -1,0 +1,120 @@
+// The `identification` section: the measured record, the method (the
+// time-domain forces or Moses' static weights), the prior and its
+// regularisation, the rate, kinematics to estimate, influence lines. See
+// calibration_config.h.
+#include <filesystem>
+
+#include "brvean/errors.h"
+#include "brvean/trajectory.h"
+#include "config/calibration_config.h"
+#include "config/sections.h"
+#include "csv_table.h"
+
+namespace brvean {
+
+IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
+  const std::vector<std::string> kRegularizationKeys = {"prior", "max_frequency", "order",
+                                                        "weight", "scale",         "correlation_time"};
+  const Context ctx{&doc.file, &doc.overridden};
+  const MapReader top(ctx, doc.root, "", TopLevelKeys());
+  IdentificationSetup setup;
+  setup.config = ParseConfig(doc);
+  const MapReader id = top.map("identification", {"measured", "method", "regularization", "rate_hz", "estimate", "influence_lines", "influence_line_intervals"});
+  std::string units;
+  setup.record = ParseMeasured(ctx, id.map("measured", {"file", "units", "channels", "noise"}), doc, setup.config, &units);
+  setup.method = id.choice("method", {"tikhonov", "moses"}, "tikhonov");
+  if (id.has("regularization")) {
+    const MapReader r = id.map("regularization", kRegularizationKeys);
+    // The prior: auto (both, the larger evidence wins) unless stated, or
+    // unless a key of the smooth prior (order, weight, correlation_time) is
+    // given: SPEC.md's example `{order: 1, weight: gcv}` keeps its meaning.
+    const bool smooth_keys = r.has("order") || r.has("weight") || r.has("correlation_time");
+    const std::string prior = r.choice("prior", {"auto", "smooth", "spectral"}, smooth_keys ? "smooth" : "auto");
+    setup.spec.prior = prior == "spectral" ? ForcePrior::kSpectral
+                       : prior == "smooth" ? ForcePrior::kSmooth
+                                           : ForcePrior::kAuto;
+    if (setup.spec.prior == ForcePrior::kSpectral)
+      for (const char* key : {"order", "weight", "correlation_time"})
+        if (r.has(key)) r.fail(key, "applies to prior: smooth or auto (the spectral prior's line weights come from the evidence)");
+    if (setup.spec.prior == ForcePrior::kSmooth && r.has("max_frequency"))
+      r.fail("max_frequency", "applies to prior: spectral or auto");
+    setup.spec.max_frequency = r.number("max_frequency", Positive("Hz"), 0.0);
+    setup.spec.order = r.integer("order", 0, 2, 1);
+    if (r.has("weight")) {
+      const YAML::Node w = r.get("weight");
+      if (w.IsScalar() && (w.Scalar() == "gcv" || w.Scalar() == "lcurve" || w.Scalar() == "discrepancy")) {
+        setup.spec.rule = w.Scalar() == "gcv"      ? WeightRule::kGcv
+                          : w.Scalar() == "lcurve" ? WeightRule::kLcurve
+                                                   : WeightRule::kDiscrepancy;
+        if (setup.spec.rule == WeightRule::kDiscrepancy && setup.record.noise.empty())
+          r.fail("weight", "discrepancy needs the records' noise (identification.measured.noise)");
+      } else {
+        setup.spec.rule = WeightRule::kGiven;
+        setup.spec.weight =
+            r.number("weight", Positive("gcv, lcurve, discrepancy or a positive number (relative weight)"));
+      }
+    }
+    setup.spec.scale_by_weight = r.choice("scale", {"static_weights", "none"}, "static_weights") == "static_weights";
+    setup.spec.correlation_time =
+        r.number("correlation_time", Between(0, 60, "s (0 = off)"), setup.spec.correlation_time);
+  }
+  setup.spec.rate_hz = id.number("rate_hz", Between(1, 1e5, "Hz"), 200.0);
+  if (setup.spec.max_frequency >= 0.5 * setup.spec.rate_hz)
+    id.map("regularization", kRegularizationKeys)
+        .fail("max_frequency", "must be below the Nyquist frequency of rate_hz (" +
+                                   std::to_string(0.5 * setup.spec.rate_hz) + " Hz)");
+  if (id.has("estimate")) {
+    const YAML::Node list = id.get("estimate");
+    if (!list.IsSequence()) id.fail("estimate", "expected a list of speed, spacing, entry_time");
+    for (size_t k = 0; k < list.size(); ++k) {
+      const std::string where = id.path("estimate") + "[" + std::to_string(k) + "]";
+      const std::string item = ToString(ctx, list[k], where);
+      if (item == "speed") setup.estimate.speed = true;
+      else if (item == "spacing") setup.estimate.spacing = true;
+      else if (item == "entry_time") setup.estimate.entry_time = true;
+      else Fail(ctx, list[k], where, "'" + item + "' is not one of speed, spacing, entry_time");
+    }
+    if (setup.config.vehicles.size() != 1)
+      id.fail("estimate", "needs exactly one vehicle in the config (got " + std::to_string(setup.config.vehicles.size()) + ")");
+    if (setup.estimate.spacing && AxleLayoutOf(setup.config.vehicles[0], setup.config.bridge).axles.size() < 2)
+      id.fail("estimate", "spacing needs a vehicle with two or more axles");
+  }
+  if (id.has("influence_line_intervals") && !id.has("influence_lines"))
+    id.fail("influence_line_intervals", "only used with influence_lines: calibrate");
+  if (id.has("influence_lines")) {
+    const std::string il = id.text("influence_lines");
+    if (setup.method != "moses") id.fail("influence_lines", "only used by method: moses");
+    if (il == "calibrate" && setup.config.vehicles.size() != 1)
+      id.fail("influence_lines", "calibrate needs exactly one (known) vehicle in the config");
+    setup.influence_lines = il;
+    const int default_intervals =
+        std::max(4, static_cast<int>(std::lround(setup.config.bridge.extent().length() / 2.0)));
+    setup.influence_line_intervals = id.integer("influence_line_intervals", 4, 1000, default_intervals);
+    if (id.has("influence_line_intervals") && il != "calibrate")
+      id.fail("influence_line_intervals", "only used with influence_lines: calibrate");
+    if (il != "model" && il != "calibrate") {
+      std::filesystem::path file(il);
+      if (file.is_relative()) file = std::filesystem::path(doc.directory) / file;
+      if (!doc.read_files) id.fail("influence_lines", "reading files is disabled for this document");
+      if (!std::filesystem::is_regular_file(file))
+        id.fail("influence_lines", "'" + il + "' is not model, calibrate or an existing influence_lines.csv");
+      const CsvTable t = ReadCsv(file.string());
+      const int cx = t.require_column("x");
+      RequireIncreasing(t, cx);
+      const double span = setup.config.bridge.extent().length();
+      const Eigen::Index n = t.values.rows();
+      if (n < 3 || std::abs(t.values(0, cx)) > 1e-6 * span || std::abs(t.values(n - 1, cx) - span) > 1e-6 * span)
+        throw InputError(t.file + ": column 'x' must run from 0 to the span (" + FormatNumber(span) + " m)");
+      InfluenceLineTable& table = setup.table;
+      for (Eigen::Index r = 0; r < n; ++r) table.x.push_back(t.values(r, cx));
+      table.values.resize(n, static_cast<int>(setup.record.channels.size()));
+      for (size_t c = 0; c < setup.record.channels.size(); ++c) {
+        table.channels.push_back(setup.record.channels[c]);
+        table.values.col(c) = t.values.col(t.require_column(setup.record.channels[c]));
+      }
+    }
+  }
+  return setup;
+}
+
+}  // namespace brvean

@@ -1,0 +1,123 @@
+// The `vehicles` section: one reader per vehicle model (its keys and how they
+// fill the model's parameter struct), the keys every vehicle has, and the
+// lane. See sections.h. Adding a model: an entry in kReaders (and the model
+// in the library's registry, vehicle.h).
+#include <algorithm>
+#include <functional>
+
+#include "brvean/vehicle.h"
+#include "config/sections.h"
+
+namespace brvean {
+namespace {
+
+const Range kMass = Between(1, 2e5, "SI units expected (kg)");
+const Range kStiffness = Between(1e2, 1e10, "SI units expected (N/m)");
+
+void ReadTwoAxle(const MapReader& r, VehicleConfig* v) {
+  RigidTruckParameters t;
+  const double spacing = r.number("axle_spacing", Between(0.1, 50, "SI units expected (m)"));
+  t.axle_offsets = {0.0, spacing};
+  t.track_width = r.number("track_width", Between(0.1, 10, "SI units expected (m)"));
+  t.axle_mass = r.per_item("axle_mass", 2, kMass, "axle");
+  t.unsprung_mass = r.per_item("unsprung_mass", 2, kMass, "axle");
+  for (int a = 0; a < 2; ++a)
+    if (t.unsprung_mass[a] >= t.axle_mass[a])
+      r.fail("unsprung_mass", "must be smaller than axle_mass of axle " + std::to_string(a + 1));
+  t.tire_stiffness = r.per_item("tire_stiffness", 2, kStiffness, "axle");
+  t.suspension_stiffness = r.per_item("suspension_stiffness", 2, kStiffness, "axle");
+  t.interleaf_friction = r.number("interleaf_friction", {0.0, 1.0, false, true, ""}, 0.0);
+  if (r.has("radius_of_gyration")) {
+    const MapReader g = r.map("radius_of_gyration", {"pitch", "roll"});
+    t.radius_of_gyration_pitch = g.optional_number("pitch", Between(1e-3, 50, "m"));
+    t.radius_of_gyration_roll = g.optional_number("roll", Between(1e-3, 50, "m"));
+  }
+  v->parameters = t;
+}
+
+void ReadMovingForce(const MapReader& r, VehicleConfig* v) {
+  MovingForceParameters m;
+  m.axle_offsets = r.list("axle_offsets", Between(0, 200, "m behind the front axle"));
+  if (m.axle_offsets.front() != 0.0) r.fail("axle_offsets", "the first offset (front axle) must be 0");
+  for (size_t k = 1; k < m.axle_offsets.size(); ++k)
+    if (m.axle_offsets[k] < m.axle_offsets[k - 1]) r.fail("axle_offsets", "offsets must not decrease (front axle first)");
+  m.axle_load = r.per_item("axle_load", m.axle_offsets.size(), Between(1e-9, 1e7, "SI units expected (N)"), "axle");
+  m.track_width = r.number("track_width", Between(0, 10, "SI units expected (m)"), 0.0);
+  v->parameters = m;
+}
+
+void ReadSprungMass(const MapReader& r, VehicleConfig* v) {
+  SprungMassParameters s;
+  s.mass = r.number("mass", kMass);
+  s.stiffness = r.number("stiffness", kStiffness);
+  s.damping = r.number("damping", Between(0, 1e9, "N s/m"), 0.0);
+  v->parameters = s;
+}
+
+struct ModelReader {
+  const char* name;
+  std::vector<std::string> keys;  // besides the keys every vehicle has
+  void (*read)(const MapReader&, VehicleConfig*);
+  double track_width(const VehicleConfig& v) const {
+    if (const auto* t = v.get<RigidTruckParameters>()) return t->track_width;
+    if (const auto* m = v.get<MovingForceParameters>()) return m->track_width;
+    return 0.0;
+  }
+};
+
+const std::vector<ModelReader>& Readers() {
+  static const std::vector<ModelReader> kReaders = {
+      {"two_axle_3d",
+       {"track_width", "axle_spacing", "axle_mass", "unsprung_mass", "tire_stiffness", "suspension_stiffness",
+        "interleaf_friction", "radius_of_gyration"},
+       &ReadTwoAxle},
+      {"moving_force", {"track_width", "axle_offsets", "axle_load"}, &ReadMovingForce},
+      {"sprung_mass", {"mass", "stiffness", "damping"}, &ReadSprungMass},
+  };
+  return kReaders;
+}
+
+const std::vector<std::string> kCommonKeys = {"model", "speed", "entry_time", "centreline_y"};
+
+}  // namespace
+
+void ParseVehicle(const Context& ctx, const YAML::Node& node, const std::string& path, const BridgeConfig& bridge,
+                  VehicleConfig* v) {
+  std::vector<std::string> all = kCommonKeys, names;
+  for (const ModelReader& m : Readers()) {
+    names.push_back(m.name);
+    for (const auto& k : m.keys)
+      if (std::find(all.begin(), all.end(), k) == all.end()) all.push_back(k);
+  }
+  std::sort(names.begin(), names.end());
+  const MapReader probe(ctx, node, path, all);
+  const std::string model = probe.choice("model", names);
+  const ModelReader& reader = *std::find_if(Readers().begin(), Readers().end(),
+                                            [&](const ModelReader& m) { return model == m.name; });
+  std::vector<std::string> allowed = kCommonKeys;
+  allowed.insert(allowed.end(), reader.keys.begin(), reader.keys.end());
+  RefuseKeysOutside(ctx, node, path, allowed, "not used by vehicle model " + model, true);
+  const MapReader r(ctx, node, path, allowed);
+  v->model = model;
+  v->speed = r.number("speed", {0.0, 150.0, true, false, "m/s expected (e.g. 10 for 36 km/h)"});
+  v->entry_time = r.number("entry_time", Between(0, 1e5, "s"), 0.0);
+  reader.read(r, v);
+  const double track = reader.track_width(*v);
+  if (bridge.type == BridgeType::kSlabOnGirder) {
+    const double cy = r.number("centreline_y", Between(0, bridge.width, "on the deck: 0 <= y <= width"), bridge.width / 2);
+    v->centreline_y = cy;
+    if (cy - track / 2 < 0 || cy + track / 2 > bridge.width)
+      r.fail(r.has("centreline_y") ? "centreline_y" : "track_width",
+             "wheels at y = " + FormatNumber(cy - track / 2) + " and " + FormatNumber(cy + track / 2) +
+                 " are off the deck (width " + FormatNumber(bridge.width) + ")");
+  } else if (r.has("centreline_y")) {
+    r.fail("centreline_y", "not used on a beam bridge (every wheel acts on the beam axis)");
+  }
+}
+
+std::string VehicleYamlField(const VehicleConfig& vehicle, const std::string& field) {
+  if (vehicle.model == "two_axle_3d" && field.rfind("axle_offsets", 0) == 0) return "axle_spacing";
+  return field;
+}
+
+}  // namespace brvean
