@@ -9,6 +9,7 @@ add_library(brvean_forward
   src/crossing.cpp
   src/girder_element.cpp
   src/hysteretic_spring.cpp
+  src/impulse_response.cpp
   src/interaction_solver.cpp
   src/influence.cpp
   src/natural_modes.cpp

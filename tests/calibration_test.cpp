@@ -30,7 +30,6 @@ CalibrationSetup Test3Setup(const std::string& record) {
       LoadConfigDocument(std::string(BRVEAN_SOURCE_DIR) + "/configs/ma_tau_wai_calibrate.yaml");
   ApplyOverride(&doc, "calibration.measured.file=../datasets/ma_tau_wai/" + record);
   CalibrationSetup s = LoadCalibration(doc);
-  s.spec.quiet = true;
   return s;
 }
 
@@ -103,7 +102,6 @@ TEST(Calibration, UnobservableParameterIsReportedPoorlyDetermined) {
       Simulate(truth), {"ch1", "ch2", "ch3", "ch4", "ch5", "ch6", "ch7"}, 500.0, 0.02, 5);
   CalibrationSetup s = LoadCalibration(doc);
   CalibrationSpec spec = s.spec;
-  spec.quiet = true;
   spec.fit_time_shift = false;
   spec.discretization_check = false;
   spec.parameters = {{"vehicles[0].tire_stiffness", 3.25e6, 1.5e6, 5e6},
@@ -185,7 +183,6 @@ TEST(Calibration, RoughnessProfileFitReachesTheNoiseLevel) {
   const MeasuredRecord record = MakeSyntheticRecord(Simulate(truth), channels, 500.0, 0.02, 5);
   CalibrationSetup s = LoadCalibration(doc);
   CalibrationSpec spec = s.spec;
-  spec.quiet = true;
   spec.fit_time_shift = false;
   spec.discretization_check = false;
   ASSERT_EQ(spec.parameters.size(), 60u);
@@ -330,7 +327,6 @@ TEST(Calibration, ProfileJacobianByTangentLinearEqualsFiniteDifferences) {
   ApplyOverride(&doc, "vehicles[0].interleaf_friction=0");
   const CalibrationSetup s = LoadCalibration(doc);
   CalibrationSpec spec = s.spec;
-  spec.quiet = true;
   ASSERT_TRUE(spec.profile_tangent);
   const CalibrationResult tangent = Calibrate(s.factory, s.record, spec);
   spec.profile_tangent = false;

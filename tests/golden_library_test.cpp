@@ -174,7 +174,6 @@ TEST(GoldenLibrary, ProfileCalibration) {
   ApplyOverride(&doc, "vehicles[0].interleaf_friction=0");
   const CalibrationSetup s = LoadCalibration(doc);
   CalibrationSpec spec = s.spec;
-  spec.quiet = true;
   const CalibrationResult r = Calibrate(s.factory, s.record, spec);
   fs::remove_all(dir);
   Digest d;

@@ -18,7 +18,11 @@ int RunCalibrate(const CommonOptions& common) {
   ConfigDocument doc = LoadConfigDocument(common.config);
   for (const auto& o : common.overrides) ApplyOverride(&doc, o);
   CalibrationSetup setup = LoadCalibration(doc);
-  setup.spec.quiet = common.quiet;
+  if (!common.quiet)
+    setup.spec.progress = [](const CalibrationIteration& s) {
+      std::fprintf(stderr, "calibrate: iteration %3d  cost %.6e  change %+.3e  |step| %.3e  %s\n", s.iteration, s.cost,
+                   s.cost_change, s.step_norm, s.successful ? "" : "(rejected)");
+    };
   for (const auto& w : setup.warnings) std::fprintf(stderr, "brvean: warning: %s\n", w.c_str());
   OutputSet files(common.output_dir);
   const CalibrationResult r = Calibrate(setup.factory, setup.record, setup.spec);

@@ -9,6 +9,7 @@
 #include <malloc.h>
 #endif
 
+#include "brvean/calibration.h"
 #include "brvean/errors.h"
 #include "commands.h"
 
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 #endif
+  brvean::QuietCeresLogging();  // brvean reports rank deficiency and failures itself
   CLI::App app{"brvean: bridge-vehicle interaction analysis (forward simulation, calibration, "
                "axle-force identification)"};
   app.require_subcommand(1);

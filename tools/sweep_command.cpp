@@ -3,17 +3,16 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <map>
 #include <mutex>
 #include <thread>
 
 #include "brvean/errors.h"
 #include "brvean/interaction_solver.h"
+#include "brvean/thread_pool.h"
 #include "commands.h"
 #include "config/config_loader.h"
 #include "output_set.h"
@@ -85,22 +84,20 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
     configs.push_back(ParseConfig(d));
     values.push_back(v);
   }
-  // Runs that vary nothing of the bridge, its outputs or the analysis share one preparation.
+  // Runs with one bridge preparation (PreparationKey: nothing varied of the
+  // bridge, its outputs or the modes) share it.
   bool share = true;
-  for (const auto& a : axes)
-    for (const char* prefix : {"bridge.", "outputs.", "analysis."})
-      if (a.path.rfind(prefix, 0) == 0) share = false;
+  const std::string key = PreparationKey(configs[0]);
+  for (size_t r = 1; r < total && share; ++r) share = PreparationKey(configs[r]) == key;
   std::shared_ptr<const PreparedBridge> prepared = share ? PrepareBridge(configs[0]) : nullptr;
 
   OutputSet files(common.output_dir);
-  const int threads = jobs > 0 ? jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = jobs > 0 ? jobs : HardwareThreads();
   // Per run only what the tables need (peak and static peak per output), so
   // that memory stays flat however many runs there are.
   std::vector<std::vector<OutputPeaks>> results(total);
   std::vector<std::string> cols;
-  std::atomic<size_t> next{0}, done{0};
-  std::exception_ptr error;
-  std::string error_run;
+  size_t done = 0;
   std::mutex mutex;
   const bool tty = isatty(fileno(stderr));
   auto progress = [&](bool final_line) {
@@ -114,38 +111,20 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
                  rate > 0 ? (total - d) / rate : 0.0, (tty && !final_line) ? "" : "\n");
     std::fflush(stderr);
   };
-  auto worker = [&] {
-    for (size_t i = next++; i < total; i = next++) {
-      try {
-        const SimulationResult run = Simulate(configs[i], prepared.get());
-        for (Eigen::Index o = 0; o < run.outputs.cols(); ++o) results[i].push_back(PeaksOf(run, static_cast<int>(o)));
-        if (i == 0) cols = run.output_columns;
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!error) {
-          error = std::current_exception();
-          std::string what;
-          for (size_t a = 0; a < axes.size(); ++a) what += (a ? ", " : "") + axes[a].path + "=" + Number17(values[i][a]);
-          error_run = what;
-        }
-        next = total;
-      }
-      const size_t d = ++done;
-      std::lock_guard<std::mutex> lock(mutex);
-      if (tty || d == total || d % std::max<size_t>(1, total / 10) == 0) progress(d == total);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) {
+  ParallelFor(total, threads, [&](size_t i) {
     try {
-      std::rethrow_exception(error);
+      const SimulationResult run = Simulate(configs[i], prepared.get());
+      for (Eigen::Index o = 0; o < run.outputs.cols(); ++o) results[i].push_back(PeaksOf(run, static_cast<int>(o)));
+      if (i == 0) cols = run.output_columns;
     } catch (const std::exception& e) {
-      throw RunError("sweep run (" + error_run + ") failed: " + e.what());
+      std::string what;
+      for (size_t a = 0; a < axes.size(); ++a) what += (a ? ", " : "") + axes[a].path + "=" + Number17(values[i][a]);
+      throw RunError("sweep run (" + what + ") failed: " + e.what());
     }
-  }
+    std::lock_guard<std::mutex> lock(mutex);
+    const size_t d = ++done;
+    if (tty || d == total || d % std::max<size_t>(1, total / 10) == 0) progress(d == total);
+  });
 
   // sweep.csv: one row a run, cartesian order.
   std::vector<std::string> header;

@@ -173,7 +173,9 @@ void CheckVehicle(const Config& config, size_t index, Checker& c) {
     return;
   }
   c.positive(v.speed, p + ".speed");
-  if (!(std::isfinite(v.entry_time) && v.entry_time >= 0)) c.fail(p + ".entry_time", "must not be negative");
+  // (A negative entry time is a vehicle already moving at t = 0, as the
+  // kinematics estimate may find; the config file asks for >= 0.)
+  c.finite(v.entry_time, p + ".entry_time");
   std::vector<std::pair<std::string, std::string>> own;
   model->validate(v, &own);
   for (const auto& [field, what] : own) c.fail(p + "." + field, what);

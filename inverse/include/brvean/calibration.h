@@ -5,12 +5,12 @@
 //
 // The inverse layer never reads YAML: the caller passes a function that maps
 // parameter values onto a complete Config (tools/ does it on the YAML tree).
-// Each evaluation is a forward run (interaction_solver.h); the Jacobian is by
-// finite differences over the parameters, the perturbed runs done in
-// parallel threads, except the road knots' columns (fit: profile), which
-// the tangent-linear model of the run gives for all knots at once
-// (RoadSensitivity); the time shift's column comes free from the simulated
-// signal's time derivative.
+// Each evaluation is a forward run (interaction_solver.h), made once per
+// point by Ceres' EvaluationCallback; the Jacobian is by finite differences
+// over the parameters, the perturbed runs done in parallel threads, except
+// the road knots' columns (fit: profile), which the tangent-linear model of
+// the run gives for all knots at once (RoadSensitivity); the time shift's
+// column comes free from the simulated signal's time derivative.
 #pragma once
 
 #include <functional>
@@ -20,6 +20,7 @@
 #include "brvean/config.h"
 #include "brvean/interaction_solver.h"
 #include "brvean/linear_algebra.h"
+#include "brvean/record.h"
 
 namespace brvean {
 
@@ -43,23 +44,14 @@ struct PriorResidual {
   double sigma = 1.0;
 };
 
-// A measured record in SI units, on its own time base.
-struct MeasuredRecord {
-  std::string file;
-  std::vector<double> time;
-  std::vector<std::string> channels;  // output names, or output columns (moment:<name>, ...)
-  Matrix values;                      // samples x channels, SI
-  std::vector<double> noise;          // per channel std dev (SI); empty: 1% of channel RMS
-  std::vector<int> lines;             // file line of each sample, for messages (may be empty)
-};
-
-// Whether the output column `column` (kind:name, as in response.csv) is the
-// record channel `channel` (the name, or the whole column).
-inline bool OutputColumnMatches(const std::string& column, const std::string& channel) {
-  return column == channel || column.compare(column.find(':') + 1, std::string::npos, channel) == 0;
-}
-
 enum class LossType { kNone, kHuber, kCauchy, kSoftL1 };
+
+// One iteration of the fit, for progress reports.
+struct CalibrationIteration {
+  int iteration = 0;
+  double cost = 0.0, cost_change = 0.0, step_norm = 0.0;
+  bool successful = true;
+};
 
 struct CalibrationSpec {
   std::vector<CalibrationParameter> parameters;
@@ -79,7 +71,9 @@ struct CalibrationSpec {
   // one run (RoadSensitivitySupported: modal, moving_force / two_axle_3d);
   // false, or where unsupported: finite differences, one run per knot.
   bool profile_tangent = true;
-  bool quiet = false;
+  // Called after each Levenberg-Marquardt iteration (the CLI prints a line);
+  // empty: silent.
+  std::function<void(const CalibrationIteration&)> progress;
 };
 
 // Builds the complete forward config for parameter values (in `parameters` order).
@@ -131,9 +125,9 @@ struct CalibrationResult {
 CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& record,
                             const CalibrationSpec& spec);
 
-// The model's response for the record's channels at the record's times
-// (model time = record time + shift), linear interpolation. Samples outside
-// the simulated time are InputError.
-Matrix SampleChannels(const SimulationResult& run, const MeasuredRecord& record, double shift);
+// Silences Ceres' own log output (glog) in this process: brvean reports rank
+// deficiency and failures itself. The library does not call it (a host
+// application's logging is its own); the command line does, once.
+void QuietCeresLogging();
 
 }  // namespace brvean

@@ -15,13 +15,17 @@
 // decomposition of (A^T W^2 A, L^T L) that gives every lambda in closed form.
 // Records are resampled (block means) to the identification rate, so records
 // of tens of thousands of samples give systems of a few thousand unknowns.
+// The code: force_identification.cpp (the method), moving_force_operator.cpp
+// (A, on the forward model's modal impulse responses), smooth_prior.cpp and
+// spectral_prior.cpp (the priors behind one interface, src/identification.h),
+// static_weighing.cpp (Moses, calibrated influence lines), kinematics.cpp.
 #pragma once
 
 #include <cmath>
 #include <string>
 #include <vector>
 
-#include "brvean/calibration.h"
+#include "brvean/record.h"
 #include "brvean/config.h"
 #include "brvean/linear_algebra.h"
 

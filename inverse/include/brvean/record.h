@@ -1,0 +1,51 @@
+// A measured record and how the model is compared with it: the channels'
+// noise (the one weighting rule of calibration, identification and Moses'
+// weighing) and the model's response at the record's times.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "brvean/interaction_solver.h"
+#include "brvean/linear_algebra.h"
+
+namespace brvean {
+
+// A measured record in SI units, on its own time base.
+struct MeasuredRecord {
+  std::string file;
+  std::vector<double> time;
+  std::vector<std::string> channels;  // output names, or output columns (moment:<name>, ...)
+  Matrix values;                      // samples x channels, SI
+  std::vector<double> noise;          // per channel std dev (SI); empty: 1% of channel RMS
+  std::vector<int> lines;             // file line of each sample, for messages (may be empty)
+};
+
+// Whether the output column `column` (kind:name, as in response.csv) is the
+// record channel `channel` (the name, or the whole column).
+inline bool OutputColumnMatches(const std::string& column, const std::string& channel) {
+  return column == channel || column.compare(column.find(':') + 1, std::string::npos, channel) == 0;
+}
+
+// Each channel's noise std dev per sample (SI): the stated one
+// (measured.noise), or, where none is stated, 1% of the channel's RMS (a
+// scale, not an estimate of the noise: the evidence-based identification
+// estimates the noise itself, as a multiple of this). For means of `block`
+// samples (identification's resampling) a stated noise is divided by
+// sqrt(block). InputError for a channel of zeros.
+std::vector<double> ChannelNoise(const MeasuredRecord& record, int block = 1);
+
+// How a record's samples are read off a run (model time = record time +
+// shift, linear interpolation between steps step[k] and step[k] + 1 with
+// weight frac[k] on the second), and the run's output column of each channel.
+// InputError for a channel that is not an output of the run.
+struct RecordSampling {
+  std::vector<int> columns, step;
+  std::vector<double> frac;
+};
+RecordSampling SamplingOf(const SimulationResult& run, const MeasuredRecord& record, double shift);
+
+// The model's response for the record's channels at the record's times.
+Matrix SampleChannels(const SimulationResult& run, const MeasuredRecord& record, double shift);
+
+}  // namespace brvean

@@ -1,0 +1,117 @@
+// The pieces of identification, internal to inverse/:
+//   - the records' channels as the bridge model's response functionals, and
+//     the static response of a channel to a unit axle load (Moses' weighing,
+//     influence-line calibration, kinematics and the time-domain method);
+//   - the moving-force operator: the records as a linear map of the axle
+//     force samples, built on the forward model's modal dynamics
+//     (impulse_response.h), and the record resampled to the identification
+//     rate;
+//   - the priors on the force histories behind one interface, working from
+//     the normal equations of the weighted problem (smooth_prior.cpp,
+//     spectral_prior.cpp);
+//   - Moses' static fit shared by identify and its gross-weight check.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "brvean/force_identification.h"
+#include "brvean/interaction_solver.h"
+#include "brvean/trajectory.h"
+
+namespace brvean::identification {
+
+// The compiled outputs behind the record's channels.
+std::vector<const ResponseFunctional*> ChannelFunctionals(const PreparedBridge& prepared, const MeasuredRecord& record);
+
+// Static responses of the record's channels to a unit axle load, from the
+// model by reciprocity (one solve per channel).
+class StaticAxleResponse {
+ public:
+  StaticAxleResponse(const PreparedBridge& prepared, const MeasuredRecord& record);
+  int channels() const { return static_cast<int>(rows_.size()); }
+  // out(c) += response of channel c to a unit load of `axle` at x.
+  void add(const AxleLine& axle, double x, Eigen::Ref<Vector> out) const;
+
+ private:
+  const BridgeModel& model_;
+  std::vector<const ResponseFunctional*> rows_;
+  Matrix kinv_rows_;
+};
+
+// Channel weights of the static methods (Moses, influence-line calibration,
+// kinematics): 1 / the stated noise, or 1 / the channel's RMS.
+Vector StaticChannelWeights(const MeasuredRecord& record);
+
+// Moses' fit with the influence lines of `table`, or of the bridge `prepared`
+// (exactly one of them given).
+IdentificationResult StaticWeights(const Config& config, const MeasuredRecord& record,
+                                   const InfluenceLineTable* table, const PreparedBridge* prepared);
+
+// The record as block means at the identification rate.
+struct ResampledRecord {
+  std::vector<double> time;
+  Matrix values;  // time x channels
+  int block = 1;  // record samples a mean
+  double dt = 0.0;
+};
+ResampledRecord Resample(const MeasuredRecord& record, double rate_hz);
+
+// An axle of the run and the identification samples while it is on the
+// bridge: its unknowns are columns [column, column + last - first].
+struct AxleWindow : AxleLine {
+  int vehicle = 0;
+  Trajectory trajectory{0.0, 0.0, 0.0};
+  int first = -1, last = -1;
+  int column = 0;
+  int length() const { return last - first + 1; }
+};
+// InputError for an axle never on the bridge during the record.
+std::vector<AxleWindow> AxleWindows(const Config& config, const std::vector<double>& time, int* unknowns);
+
+// A: rows step-major, channel-minor over the resampled record; columns the
+// axles' force samples (piecewise linear between samples, moving with the
+// axle inside a step on fine sub-steps of at most 1 ms and T1/100), through
+// the retained modes plus the quasi-static response of the truncated ones.
+Matrix MovingForceOperator(const PreparedBridge& prepared, const Config& config,
+                           const std::vector<const ResponseFunctional*>& rows, const std::vector<AxleWindow>& axles,
+                           const std::vector<double>& time, double dt, int unknowns);
+
+// One axle's unknowns: its first column, how many samples, and its prior
+// scale s_i (its static weight relative to the mean).
+struct AxleBlock {
+  int column = 0, length = 0;
+  double scale = 1.0;
+};
+
+// What every prior works from: the normal equations of the weighted problem.
+struct NormalEquations {
+  Matrix normal;  // A^T W^2 A
+  Vector rhs;     // A^T W^2 y
+  double wy2 = 0.0;  // ||W y||^2
+  int equations = 0;
+  std::vector<AxleBlock> blocks;
+  double dt = 0.0;           // identification step
+  double weight_mean = 0.0;  // mean static axle weight (N), the prior's amplitude scale
+};
+
+// A prior on the axle force histories (force_identification.h, ForcePrior).
+class Prior {
+ public:
+  virtual ~Prior() = default;
+  virtual ForcePrior kind() const = 0;
+  // The force samples under this prior; fills its part of `res` (weight or
+  // lines, residual and solution norms, evidence, criterion).
+  virtual Vector solve(const NormalEquations& ne, IdentificationResult* res) const = 0;
+  // Its log evidence with the hyperparameters integrated out (NaN if none):
+  // what `prior: auto` compares.
+  virtual double criterion(const IdentificationResult& res) const = 0;
+  // Copies its evidence fields from one result to another (auto reports
+  // every prior's).
+  virtual void copy_evidence(const IdentificationResult& from, IdentificationResult* to) const = 0;
+};
+std::unique_ptr<Prior> MakeSmoothPrior(const IdentificationSpec& spec);
+std::unique_ptr<Prior> MakeSpectralPrior(double max_frequency);
+
+}  // namespace brvean::identification

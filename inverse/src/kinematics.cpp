@@ -1,0 +1,266 @@
+// Axle kinematics from the record (identification.estimate): speed, axle
+// spacings and arrival time by influence-line least squares with the axle
+// weights projected out (variable projection), a coarse grid then
+// Nelder-Mead. See force_identification.h.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "brvean/errors.h"
+#include "brvean/validation.h"
+#include "identification.h"
+
+namespace brvean {
+namespace {
+
+using identification::StaticAxleResponse;
+
+// Nelder-Mead simplex minimisation of f over R^n from x0 with initial steps
+// `step` (Lagarias et al. 1998 coefficients), to a relative spread `tol` in
+// f or `max_evals` evaluations.
+template <class F>
+Vector NelderMead(F&& f, Vector x0, const Vector& step, double tol, int max_evals, int* evals) {
+  const int n = static_cast<int>(x0.size());
+  std::vector<Vector> x(n + 1, x0);
+  std::vector<double> fx(n + 1);
+  for (int i = 0; i < n; ++i) x[i + 1](i) += step(i);
+  for (int i = 0; i <= n; ++i) fx[i] = f(x[i]);
+  *evals += n + 1;
+  std::vector<int> order(n + 1);
+  while (*evals < max_evals) {
+    for (int i = 0; i <= n; ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return fx[a] < fx[b]; });
+    const int best = order[0], worst = order[n], second = order[n - 1];
+    if (std::abs(fx[worst] - fx[best]) <= tol * (std::abs(fx[best]) + 1e-300)) break;
+    Vector centroid = Vector::Zero(n);
+    for (int i = 0; i < n; ++i) centroid += x[order[i]] / n;
+    const Vector xr = centroid + (centroid - x[worst]);
+    const double fr = f(xr);
+    ++*evals;
+    if (fr < fx[best]) {
+      const Vector xe = centroid + 2.0 * (centroid - x[worst]);
+      const double fe = f(xe);
+      ++*evals;
+      if (fe < fr) {
+        x[worst] = xe, fx[worst] = fe;
+      } else {
+        x[worst] = xr, fx[worst] = fr;
+      }
+    } else if (fr < fx[second]) {
+      x[worst] = xr, fx[worst] = fr;
+    } else {
+      const bool outside = fr < fx[worst];
+      const Vector xc = outside ? Vector(centroid + 0.5 * (xr - centroid)) : Vector(centroid + 0.5 * (x[worst] - centroid));
+      const double fc = f(xc);
+      ++*evals;
+      if (fc < (outside ? fr : fx[worst])) {
+        x[worst] = xc, fx[worst] = fc;
+      } else {
+        for (int i = 1; i <= n; ++i) {
+          x[order[i]] = x[best] + 0.5 * (x[order[i]] - x[best]);
+          fx[order[i]] = f(x[order[i]]);
+        }
+        *evals += n;
+      }
+    }
+  }
+  int best = 0;
+  for (int i = 1; i <= n; ++i)
+    if (fx[i] < fx[best]) best = i;
+  return x[best];
+}
+
+
+// The fit's objective: the weighted residual norm of the record against the
+// static influence-line model of the vehicle's axles at a trial speed v,
+// arrival time t_front (front axle at x = 0) and axle offsets, the weights
+// solved for (least squares) at every trial.
+class KinematicsObjective {
+ public:
+  KinematicsObjective(const Config& config, const MeasuredRecord& record, const std::vector<AxleLine>& axles)
+      : axles_(axles), extent_(config.bridge.extent()) {
+    const auto prepared = PrepareBridge(config);
+    const StaticAxleResponse lines(*prepared, record);
+    nc_ = lines.channels();
+    na_ = static_cast<int>(axles.size());
+    // Axle influence lines tabulated on a fine grid (exact at the grid points;
+    // linear in between): IL[a](j, c) for a unit axle load at x_j.
+    const double span = extent_.length();
+    dx_ = span / kGrid;
+    il_.assign(na_, Matrix::Zero(kGrid + 1, nc_));
+    Vector line(nc_);
+    for (int a = 0; a < na_; ++a)
+      for (int j = 0; j <= kGrid; ++j) {
+        line.setZero();
+        lines.add(axles[a], std::min(j * dx_, span), line);
+        il_[a].row(j) = line.transpose();
+      }
+    // The record, weighted by channel, thinned to at most ~4000 samples (the
+    // static response is smooth; the fit needs its shape, not every sample).
+    const int nr = static_cast<int>(record.time.size());
+    const int stride = std::max(1, nr / 4000);
+    weight_ = identification::StaticChannelWeights(record);
+    for (int k = 0; k < nr; k += stride) {
+      t_.push_back(record.time[k]);
+      yk_.push_back(record.values.row(k).transpose().cwiseProduct(weight_));
+      yy_ += yk_.back().squaredNorm();
+    }
+    ata_.resize(na_, na_);
+    atb_.resize(na_);
+    row_.resize(nc_, na_);
+  }
+
+  double operator()(double v, double t_front, const std::vector<double>& offsets) {
+    if (!(v > 0)) return std::sqrt(yy_);
+    const Trajectory trajectory(v, t_front, 0.0);
+    ata_.setZero();
+    atb_.setZero();
+    for (size_t k = 0; k < t_.size(); ++k) {
+      bool any = false;
+      for (int a = 0; a < na_; ++a) {
+        const double x = trajectory.axle(t_[k], offsets[a]);
+        if (!extent_.on_deck(x)) {
+          row_.col(a).setZero();
+          continue;
+        }
+        const double u = x / dx_;
+        const int j = std::min(kGrid - 1, static_cast<int>(u));
+        const double f = u - j;
+        row_.col(a) = ((1 - f) * il_[a].row(j) + f * il_[a].row(j + 1)).transpose().cwiseProduct(weight_);
+        any = true;
+      }
+      if (!any) continue;
+      ata_.noalias() += row_.transpose() * row_;
+      atb_.noalias() += row_.transpose() * yk_[k];
+    }
+    // Axles never on the bridge during the record contribute nothing.
+    for (int a = 0; a < na_; ++a)
+      if (ata_(a, a) <= 0) ata_(a, a) = 1;
+    const Vector w = ata_.ldlt().solve(atb_);
+    return std::sqrt(std::max(0.0, yy_ - atb_.dot(w)));
+  }
+
+ private:
+  static constexpr int kGrid = 2000;
+  const std::vector<AxleLine>& axles_;
+  BridgeExtent extent_;
+  int nc_ = 0, na_ = 0;
+  double dx_ = 0.0, yy_ = 0.0;
+  std::vector<Matrix> il_;
+  Vector weight_;
+  std::vector<double> t_;
+  std::vector<Vector> yk_;
+  Matrix ata_, row_;
+  Vector atb_;
+};
+
+// The trial point: speed, arrival time and axle offsets.
+struct Kinematics {
+  double v = 0.0, t_front = 0.0;
+  std::vector<double> offsets;
+};
+
+// Coarse grid over speed (+-40%), arrival time (+-half a crossing) and a
+// common scale of the spacings (+-30%), each only when it is free.
+Kinematics GridSearch(KinematicsObjective& residual, const Kinematics& start, double crossing,
+                      const KinematicsEstimate& what, double best, int* evaluations) {
+  Kinematics found = start;
+  double spacing_scale = 1.0;
+  const int na = static_cast<int>(start.offsets.size());
+  const int nv = what.speed ? 41 : 1, nt = what.entry_time ? 41 : 1, ns = what.spacing && na > 1 ? 13 : 1;
+  if (nv * nt * ns > 1) {
+    const int cv = nv > 1 && nt > 1 && ns > 1 ? 21 : nv, ct = nv > 1 && nt > 1 && ns > 1 ? 21 : nt;
+    std::vector<double> off(start.offsets.size());
+    for (int i = 0; i < cv; ++i)
+      for (int j = 0; j < ct; ++j)
+        for (int m = 0; m < ns; ++m) {
+          const double vi = cv > 1 ? start.v * (0.6 + 0.8 * i / (cv - 1)) : start.v;
+          const double tj = ct > 1 ? start.t_front + crossing * (-0.5 + 1.0 * j / (ct - 1)) : start.t_front;
+          const double sm = ns > 1 ? 0.7 + 0.6 * m / (ns - 1) : 1.0;
+          for (size_t a = 0; a < off.size(); ++a) off[a] = start.offsets[a] * sm;
+          const double r = residual(vi, tj, off);
+          ++*evaluations;
+          if (r < best) best = r, found.v = vi, found.t_front = tj, spacing_scale = sm;
+        }
+  }
+  for (size_t a = 0; a < found.offsets.size(); ++a) found.offsets[a] = start.offsets[a] * spacing_scale;
+  return found;
+}
+
+// Nelder-Mead over everything asked for, scaled to O(1), restarted from its
+// own result until it stops improving (a collapsed simplex in a curved
+// valley is the usual failure).
+Kinematics Refine(KinematicsObjective& residual, Kinematics k, const Kinematics& initial, double crossing,
+                  const KinematicsEstimate& what, int* evaluations) {
+  std::vector<int> free_offsets;
+  const int na = static_cast<int>(k.offsets.size());
+  if (what.spacing)
+    for (int a = 1; a < na; ++a) free_offsets.push_back(a);
+  const int dim = (what.speed ? 1 : 0) + (what.entry_time ? 1 : 0) + static_cast<int>(free_offsets.size());
+  for (int restart = 0; dim > 0 && restart < 4; ++restart) {
+    const Kinematics from = k;
+    const double before = residual(k.v, k.t_front, k.offsets);
+    auto unpack = [&](const Vector& p, Kinematics* out) {
+      int i = 0;
+      out->v = what.speed ? from.v * (1 + 0.1 * p(i++)) : initial.v;
+      out->t_front = what.entry_time ? from.t_front + 0.05 * crossing * p(i++) : initial.t_front;
+      out->offsets = from.offsets;
+      for (int a : free_offsets) out->offsets[a] = from.offsets[a] * (1 + 0.1 * p(i++));
+    };
+    auto objective = [&](const Vector& p) {
+      Kinematics trial;
+      unpack(p, &trial);
+      return residual(trial.v, trial.t_front, trial.offsets);
+    };
+    const Vector p = NelderMead(objective, Vector::Zero(dim), Vector::Constant(dim, restart == 0 ? 0.2 : 0.05), 1e-12,
+                                400 * dim, evaluations);
+    unpack(p, &k);
+    if (residual(k.v, k.t_front, k.offsets) > before * (1 - 1e-9)) break;
+  }
+  return k;
+}
+
+}  // namespace
+
+KinematicsResult EstimateAxleKinematics(const Config& config, const MeasuredRecord& record,
+                                        const KinematicsEstimate& what, Config* updated) {
+  const auto start = std::chrono::steady_clock::now();
+  if (config.vehicles.size() != 1)
+    throw InputError(config.source_file + ": identification.estimate needs exactly one vehicle (got " +
+                     std::to_string(config.vehicles.size()) + ")");
+  ValidateConfig(config);
+  const VehicleConfig& vehicle = config.vehicles[0];
+  const std::vector<AxleLine> axles = AxleLayoutOf(vehicle, config.bridge).axles;
+  if (axles.size() < 2 && what.spacing)
+    throw InputError(config.source_file + ": identification.estimate: spacing needs a vehicle with two or more axles");
+  KinematicsObjective residual(config, record, axles);
+  // Parameters: speed v, the time t_front the front axle reaches x = 0, and
+  // the offsets of axles 2..na.
+  const double approach = config.road.approach;
+  Kinematics initial;
+  initial.v = vehicle.speed;
+  initial.t_front = Trajectory(vehicle, approach).time_at(0.0);
+  for (const auto& a : axles) initial.offsets.push_back(a.offset);
+  KinematicsResult res;
+  res.residual_initial = residual(initial.v, initial.t_front, initial.offsets);
+  const double crossing = config.bridge.extent().length() / initial.v;  // s
+  Kinematics k = GridSearch(residual, initial, crossing, what, res.residual_initial, &res.evaluations);
+  k = Refine(residual, k, initial, crossing, what, &res.evaluations);
+  res.residual_final = residual(k.v, k.t_front, k.offsets);
+  res.speed = k.v;
+  res.entry_time = k.t_front - approach / k.v;
+  res.axle_offsets = k.offsets;
+  if (updated) {
+    *updated = config;
+    VehicleConfig& u = updated->vehicles[0];
+    u.speed = k.v;
+    u.entry_time = res.entry_time;
+    if (auto* t = u.get<RigidTruckParameters>()) t->axle_offsets = k.offsets;
+    if (auto* m = u.get<MovingForceParameters>()) m->axle_offsets = k.offsets;
+  }
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
+
+}  // namespace brvean

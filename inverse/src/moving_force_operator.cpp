@@ -1,0 +1,141 @@
+// The moving-force operator of the time-domain identification and the
+// record at the identification rate. See identification.h.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "brvean/errors.h"
+#include "brvean/impulse_response.h"
+#include "identification.h"
+
+namespace brvean::identification {
+
+ResampledRecord Resample(const MeasuredRecord& record, double rate_hz) {
+  const int nr = static_cast<int>(record.time.size()), nc = static_cast<int>(record.channels.size());
+  if (nr < 4) throw InputError(record.file + ": too few samples");
+  const double dt_rec = (record.time.back() - record.time.front()) / (nr - 1);
+  for (int k = 1; k < nr; ++k)
+    if (std::abs(record.time[k] - record.time[k - 1] - dt_rec) > 1e-3 * dt_rec)
+      throw InputError(record.file + ":" +
+                       std::to_string(static_cast<size_t>(k) < record.lines.size() ? record.lines[k] : k + 2) +
+                       ": time step is not uniform");
+  ResampledRecord r;
+  r.block = std::max(1, static_cast<int>(std::lround(1.0 / (rate_hz * dt_rec))));
+  const int nt = nr / r.block;
+  r.dt = r.block * dt_rec;
+  r.time.resize(nt);
+  r.values = Matrix::Zero(nt, nc);
+  for (int k = 0; k < nt; ++k) {
+    double t = 0;
+    for (int b = 0; b < r.block; ++b) t += record.time[k * r.block + b];
+    r.time[k] = t / r.block;
+    for (int b = 0; b < r.block; ++b) r.values.row(k) += record.values.row(k * r.block + b) / r.block;
+  }
+  return r;
+}
+
+std::vector<AxleWindow> AxleWindows(const Config& config, const std::vector<double>& time, int* unknowns) {
+  std::vector<AxleWindow> axles;
+  const BridgeExtent extent = config.bridge.extent();
+  for (size_t v = 0; v < config.vehicles.size(); ++v)
+    for (const AxleLine& line : AxleLayoutOf(config.vehicles[v], config.bridge).axles) {
+      AxleWindow a;
+      static_cast<AxleLine&>(a) = line;
+      a.vehicle = static_cast<int>(v);
+      a.trajectory = Trajectory(config.vehicles[v], config.road.approach);
+      axles.push_back(a);
+    }
+  *unknowns = 0;
+  for (auto& a : axles) {
+    for (size_t k = 0; k < time.size(); ++k)
+      if (extent.on_deck(a.trajectory.axle(time[k], a.offset))) {
+        if (a.first < 0) a.first = static_cast<int>(k);
+        a.last = static_cast<int>(k);
+      }
+    if (a.first < 0)
+      throw InputError(config.source_file + ": vehicles[" + std::to_string(a.vehicle) + "] axle " +
+                       std::to_string(a.number) + " is never on the span during the record");
+    a.column = *unknowns;
+    *unknowns += a.length();
+  }
+  return axles;
+}
+
+namespace {
+
+// Nodal loads of a unit axle force at x (and, if asked, each wheel's site).
+Vector UnitAxleLoad(const BridgeModel& model, const AxleLine& ax, double x, std::vector<LoadSite>* sites) {
+  const int n = model.dof_count();
+  Vector f = Vector::Zero(n);
+  if (sites) sites->clear();
+  for (size_t w = 0; w < ax.y.size(); ++w) {
+    LoadSite site = model.vertical_load(x, ax.y[w]);
+    if (site.on_bridge) f += ax.share[w] * site.load.dense(n);
+    if (sites) sites->push_back(site);
+  }
+  return f;
+}
+
+}  // namespace
+
+Matrix MovingForceOperator(const PreparedBridge& prepared, const Config& config,
+                           const std::vector<const ResponseFunctional*>& rows, const std::vector<AxleWindow>& axles,
+                           const std::vector<double>& time, double dt, int unknowns) {
+  const BridgeModel& model = *prepared.model;
+  const NaturalModes& modes = prepared.modes;
+  const BridgeExtent extent = config.bridge.extent();
+  const int nm = std::min<int>(config.analysis.modes, static_cast<int>(modes.omega.size()));
+  const int nc = static_cast<int>(rows.size()), nt = static_cast<int>(time.size());
+  // Modal impulse responses h_m(l) on q_sub sub-steps per identification
+  // step (at most 1 ms and T1/100): the forces are piecewise linear between
+  // identification samples and move with the axles inside a step.
+  const int q_sub = std::max(1, static_cast<int>(std::ceil(dt / std::min(1e-3, 2 * M_PI / modes.omega(0) / 100))));
+  const double dtf = dt / q_sub;
+  const int nf = (nt - 1) * q_sub + 1;
+  const NewmarkParameters fine{dtf, config.analysis.newmark_beta, config.analysis.newmark_gamma};
+  const Matrix h = ModalImpulseResponses(modes, nm, prepared.damping, fine, nf);
+  // Output rows on the modes, and the static correction of the truncated modes.
+  const int n = model.dof_count();
+  Matrix out_modal(nc, nm);
+  Matrix kinv_rows(n, nc);
+  for (int c = 0; c < nc; ++c) {
+    for (int m = 0; m < nm; ++m) out_modal(c, m) = rows[c]->row.dot(modes.shapes.col(m));
+    kinv_rows.col(c) = rows[c]->row.dense(n);
+  }
+  kinv_rows = prepared.k_solver.solve(kinv_rows);
+  const Vector inv_w2 = modes.omega.head(nm).cwiseInverse().cwiseAbs2();
+
+  Matrix a_mat = Matrix::Zero(nt * nc, unknowns);
+  const double t0 = time.front();
+  for (const AxleWindow& ax : axles) {
+    for (int j = ax.first; j <= ax.last; ++j) {
+      const int col = ax.column + (j - ax.first);
+      // The hat of sample j over fine steps i in (j-1, j+1) identification steps.
+      Matrix qcoarse = Matrix::Zero(nt, nm);  // modal displacement at the coarse samples
+      for (int i = std::max(0, (j - 1) * q_sub + 1); i <= std::min(nf - 1, (j + 1) * q_sub - 1); ++i) {
+        const double hat = 1.0 - std::abs(i - j * q_sub) / static_cast<double>(q_sub);
+        const double x = ax.trajectory.axle(t0 + i * dtf, ax.offset);
+        if (hat <= 0 || !extent.on_deck(x)) continue;
+        const Vector s = modes.shapes.leftCols(nm).transpose() * UnitAxleLoad(model, ax, x, nullptr);
+        for (int k = (i + q_sub - 1) / q_sub; k < nt; ++k)
+          qcoarse.row(k) += hat * s.transpose().cwiseProduct(h.row(k * q_sub - i));
+      }
+      const Matrix resp = qcoarse * out_modal.transpose();  // nt x nc
+      for (int k = 0; k < nt; ++k)
+        for (int c = 0; c < nc; ++c) a_mat(k * nc + c, col) = resp(k, c);
+      std::vector<LoadSite> sites;
+      const Vector f = UnitAxleLoad(model, ax, ax.trajectory.axle(time[j], ax.offset), &sites);
+      const Vector s = modes.shapes.leftCols(nm).transpose() * f;
+      // Quasi-static response of the truncated modes, at the loaded step.
+      for (int c = 0; c < nc; ++c) {
+        double corr = kinv_rows.col(c).dot(f) - out_modal.row(c).dot(s.cwiseProduct(inv_w2));
+        for (size_t w = 0; w < sites.size(); ++w)
+          if (sites[w].on_bridge) corr += rows[c]->load_term(sites[w], ax.share[w]);
+        a_mat(j * nc + c, col) += corr;
+      }
+    }
+  }
+  return a_mat;
+}
+
+}  // namespace brvean::identification

@@ -1,0 +1,229 @@
+// The smooth prior (ForcePrior::kSmooth, see force_identification.h): the
+// difference penalty of the chosen order (with mean reversion), the weight by
+// the chosen rule (given, GCV, L-curve, discrepancy), every weight in closed
+// form from one generalised eigen decomposition of (A^T W^2 A, L^T L). Also
+// the prior's log evidence, maximised over the weight and the noise scale,
+// and integrated over a log-uniform prior on the weight, for prior: auto.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "brvean/errors.h"
+#include "identification.h"
+
+namespace brvean::identification {
+namespace {
+
+// The weights searched, by every rule: 10^kLogWeightMin ... 10^kLogWeightMax
+// relative to trace(N) / trace(L^T L) (at 10% noise on the benchmark GCV
+// picks ~1e2, on a noise-free record from another mesh ~1e-7).
+constexpr double kLogWeightMin = -14.0, kLogWeightMax = 6.0, kLogWeightStep = 0.1;
+
+// L^T L of the chosen order, block-diagonal over axles, each axle's block
+// divided by its scale s_i^2.
+Matrix DifferencePenalty(const std::vector<AxleBlock>& blocks, int unknowns, double dt, const IdentificationSpec& spec) {
+  Matrix ltl = Matrix::Zero(unknowns, unknowns);
+  for (const AxleBlock& ax : blocks) {
+    const int len = ax.length, o = ax.column;
+    const double s2 = 1.0 / (ax.scale * ax.scale);
+    if (spec.order == 0) {
+      ltl.block(o, o, len, len).diagonal().array() += s2;
+      continue;
+    }
+    const int rows_l = len - spec.order;
+    for (int r = 0; r < rows_l; ++r) {
+      Vector stencil = spec.order == 1 ? Vector((Vector(2) << -1, 1).finished())
+                                       : Vector((Vector(3) << 1, -2, 1).finished());
+      for (int p = 0; p < stencil.size(); ++p)
+        for (int q = 0; q < stencil.size(); ++q) ltl(o + r + p, o + r + q) += s2 * stencil(p) * stencil(q);
+    }
+    // Mean reversion: + (dt / tau)^(2 order) ||f - mean(f)||^2. With order 1
+    // this is the action of an Ornstein-Uhlenbeck process of correlation time
+    // tau about the axle's (free, unpenalised) mean: where the records hardly
+    // see the axle (entering, leaving, beside a heavier axle) its force
+    // returns to its mean instead of wandering like the random walk that
+    // ||D f||^2 alone encodes.
+    if (spec.correlation_time > 0) {
+      const double kappa = s2 * std::pow(dt / spec.correlation_time, 2 * spec.order);
+      auto block = ltl.block(o, o, len, len);
+      block.array() -= kappa / len;
+      block.diagonal().array() += kappa;
+    }
+  }
+  return ltl;
+}
+
+// The Tikhonov solutions for every weight l, in closed form from the
+// generalised eigen decomposition N v = lam B v (B = L^T L + delta I,
+// B-orthonormal v): f(l) = V c / (lam + l), c = V^T rhs.
+struct Spectrum {
+  Vector lam, c;
+  Matrix v;
+  double scale = 0.0, delta = 0.0;  // trace(N) / trace(B); the jitter
+  double wy2 = 0.0;
+  double residual2(double l) const {
+    return std::max(0.0, wy2 - (c.array().square() * (lam.array() + 2 * l) / (lam.array() + l).square()).sum());
+  }
+  double solution2(double l) const { return (c.array().square() / (lam.array() + l).square()).sum(); }
+};
+
+Spectrum Decompose(const NormalEquations& ne, const Matrix& ltl) {
+  const int unknowns = static_cast<int>(ne.rhs.size());
+  Spectrum s;
+  s.wy2 = ne.wy2;
+  const double ltl_trace = ltl.trace();
+  s.delta = 1e-10 * ltl_trace / unknowns;  // jitter: B = L^T L + delta I
+  Matrix bmat = ltl;
+  bmat.diagonal().array() += s.delta;
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Matrix> ges(ne.normal, bmat);
+  if (ges.info() != Eigen::Success) throw RunError("identification: generalised eigen decomposition failed");
+  s.lam = ges.eigenvalues().cwiseMax(0.0);
+  s.v = ges.eigenvectors();
+  s.c = s.v.transpose() * ne.rhs;
+  s.scale = ne.normal.trace() / bmat.trace();
+  return s;
+}
+
+// The weight grid: GCV, the L-curve's points and the log evidence of the
+// prior (orders 1 and 2, whose axle means are free): f ~ N(0, (alpha B)^-1),
+// noise precision beta. With B-orthonormal eigenvectors |beta N + alpha B| =
+// |B| prod (beta lam_i + alpha), so with l = alpha / beta and E(l) = ||W y||^2
+// - sum c_i^2 / (lam_i + l) (the minimum of the Tikhonov functional)
+//   log p = -beta E / 2 - sum log(lam_i + l) / 2 + u log(l) / 2 + neq log(beta / 2 pi) / 2.
+// The means made flat in the axle-mean coordinate (as the spectral prior's
+// are): - (n_means / 2) log(alpha delta / 2 pi) - sum log(len_i) / 2. The beta
+// that maximises it is (neq - n_means) / E(l); maximised over the grid of l
+// too, and integrated over a log-uniform prior on l across the grid's range.
+void WeightGrid(const Spectrum& s, const NormalEquations& ne, int order, IdentificationResult* res) {
+  const int unknowns = static_cast<int>(ne.rhs.size()), neq = ne.equations;
+  const bool free_means = order > 0;
+  const int n_means = static_cast<int>(ne.blocks.size());
+  double log_len = 0;
+  for (const AxleBlock& b : ne.blocks) log_len += std::log(static_cast<double>(b.length));
+  std::vector<double> log_ps;
+  const int grid = static_cast<int>(std::lround((kLogWeightMax - kLogWeightMin) / kLogWeightStep));
+  for (int i = 0; i <= grid; ++i) {
+    const double l = s.scale * std::pow(10.0, kLogWeightMin + kLogWeightStep * i);
+    const double trace_h = (s.lam.array() / (s.lam.array() + l)).sum();
+    res->lambdas.push_back(l / s.scale);
+    res->gcv.push_back(neq * s.residual2(l) / std::pow(neq - trace_h, 2));
+    res->lcurve_residual.push_back(std::sqrt(s.residual2(l)));
+    res->lcurve_solution.push_back(std::sqrt(s.solution2(l)));
+    const double e = s.wy2 - (s.c.array().square() / (s.lam.array() + l)).sum();
+    if (free_means && e > 0) {
+      const double beta = (neq - n_means) / e;
+      log_ps.push_back(-0.5 * beta * e - 0.5 * (s.lam.array() + l).log().sum() + 0.5 * unknowns * std::log(l) +
+                       0.5 * neq * std::log(beta / (2 * M_PI)) -
+                       0.5 * n_means * std::log(l * beta * s.delta / (2 * M_PI)) - 0.5 * log_len);
+    }
+  }
+  res->evidence_smooth = NAN;
+  if (!log_ps.empty()) {
+    const double best = *std::max_element(log_ps.begin(), log_ps.end());
+    res->evidence_smooth = best;
+    double sum = 0;
+    for (double v : log_ps) sum += std::exp(v - best);
+    res->criterion_smooth = best + std::log(sum * kLogWeightStep / (kLogWeightMax - kLogWeightMin));
+  }
+}
+
+// Morozov's discrepancy principle: the weight whose residual equals the
+// stated noise, ||W (A f - y)||^2 = number of equations (W = 1/sigma per
+// sample). The residual grows monotonically with lambda: bisection on log
+// lambda over the grid's range.
+double DiscrepancyWeight(const Spectrum& s, int neq, double gcv_weight, IdentificationResult* res) {
+  double lo = kLogWeightMin, hi = kLogWeightMax;
+  if (s.residual2(s.scale * std::pow(10.0, hi)) < neq) {
+    res->warning = "discrepancy principle: even the strongest regularisation fits the records better than "
+                   "the stated noise (is measured.noise too large?); used the largest weight";
+    return std::pow(10.0, hi);
+  }
+  if (s.residual2(s.scale * std::pow(10.0, lo)) > neq) {
+    res->warning = "discrepancy principle: no weight fits the records to the stated noise (model error, or "
+                   "measured.noise too small); used the GCV weight";
+    return gcv_weight;
+  }
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (s.residual2(s.scale * std::pow(10.0, mid)) < neq ? lo : hi) = mid;
+  }
+  return std::pow(10.0, 0.5 * (lo + hi));
+}
+
+// L-curve corner (Hansen): the point of maximum curvature of (log rho, log
+// eta) as functions of log lambda, both analytic here, on a fine grid. Only
+// where the curve is a curve: the residual above 1.001 x its floor (below it
+// the solution norm grows with no change in fit) and the solution norm above
+// 1.001 x its floor (first/second-order L leave constants/lines unpenalised,
+// so eta tends to a floor for large lambda).
+double LcurveWeight(const Spectrum& s) {
+  const double fine = 0.02;
+  const int nf = static_cast<int>(std::lround((kLogWeightMax - kLogWeightMin) / fine));
+  std::vector<double> x(nf + 1), y(nf + 1), lg(nf + 1);
+  for (int k = 0; k <= nf; ++k) {
+    lg[k] = kLogWeightMin + fine * k;
+    const double lk = s.scale * std::pow(10.0, lg[k]);
+    x[k] = 0.5 * std::log10(std::max(s.residual2(lk), 1e-300));
+    y[k] = 0.5 * std::log10(std::max(s.solution2(lk), 1e-300));
+  }
+  const double xfloor = *std::min_element(x.begin(), x.end()), yfloor = *std::min_element(y.begin(), y.end());
+  const double xceiling = *std::max_element(x.begin(), x.end());
+  double best = -1e300, pick_log = 0;
+  for (int k = 1; k < nf; ++k) {
+    if (x[k] < xfloor + std::log10(1.001) || y[k] < yfloor + std::log10(1.001) ||
+        x[k] > xceiling - std::log10(1.001))
+      continue;
+    const double dx = (x[k + 1] - x[k - 1]) / (2 * fine), dy = (y[k + 1] - y[k - 1]) / (2 * fine);
+    const double ddx = (x[k + 1] - 2 * x[k] + x[k - 1]) / (fine * fine),
+                 ddy = (y[k + 1] - 2 * y[k] + y[k - 1]) / (fine * fine);
+    const double kappa = (dx * ddy - ddx * dy) / std::pow(dx * dx + dy * dy + 1e-300, 1.5);
+    if (kappa > best) best = kappa, pick_log = lg[k];
+  }
+  return std::pow(10.0, pick_log);
+}
+
+class SmoothPrior : public Prior {
+ public:
+  explicit SmoothPrior(const IdentificationSpec& spec) : spec_(spec) {}
+  ForcePrior kind() const override { return ForcePrior::kSmooth; }
+  Vector solve(const NormalEquations& ne, IdentificationResult* res) const override {
+    const int unknowns = static_cast<int>(ne.rhs.size());
+    const Spectrum s = Decompose(ne, DifferencePenalty(ne.blocks, unknowns, ne.dt, spec_));
+    WeightGrid(s, ne, spec_.order, res);
+    const double gcv_weight = res->lambdas[std::min_element(res->gcv.begin(), res->gcv.end()) - res->gcv.begin()];
+    switch (spec_.rule) {
+      case WeightRule::kGiven:
+        res->lambda = spec_.weight;
+        break;
+      case WeightRule::kGcv:
+        res->lambda = gcv_weight;
+        break;
+      case WeightRule::kDiscrepancy:
+        res->lambda = DiscrepancyWeight(s, ne.equations, gcv_weight, res);
+        break;
+      case WeightRule::kLcurve:
+        res->lambda = LcurveWeight(s);
+        break;
+    }
+    const double l = res->lambda * s.scale;
+    const Vector f = s.v * s.c.cwiseQuotient(s.lam + Vector::Constant(s.lam.size(), l));
+    res->residual_norm = std::sqrt(s.residual2(l));
+    res->solution_norm = std::sqrt(s.solution2(l));
+    res->effective_parameters = (s.lam.array() / (s.lam.array() + l)).sum();
+    return f;
+  }
+  double criterion(const IdentificationResult& r) const override { return r.criterion_smooth; }
+  void copy_evidence(const IdentificationResult& from, IdentificationResult* to) const override {
+    to->evidence_smooth = from.evidence_smooth;
+    to->criterion_smooth = from.criterion_smooth;
+  }
+
+ private:
+  IdentificationSpec spec_;
+};
+
+}  // namespace
+
+std::unique_ptr<Prior> MakeSmoothPrior(const IdentificationSpec& spec) { return std::make_unique<SmoothPrior>(spec); }
+
+}  // namespace brvean::identification
