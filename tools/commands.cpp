@@ -119,7 +119,7 @@ int RunInfluence(const CommonOptions& common, const InfluenceOptions& options) {
     throw InputError(config.source_file + ": outputs: influence needs at least one output "
                      "(sections, deflections or gauges)");
   std::vector<WheelLoad> loads;
-  double length = config.bridge.span;
+  double length = config.bridge.extent().length();
   if (options.unit) {
     double y = config.bridge.width / 2;
     if (!config.vehicles.empty() && config.vehicles[0].centreline_y)

@@ -44,14 +44,18 @@ std::vector<double> RequiredMeshLinesX(const OutputsConfig& outputs) {
 }
 
 std::unique_ptr<BridgeModel> BuildBridgeModel(const BridgeConfig& c,
-                                              const std::vector<double>& required_x) {
+                                              const std::vector<double>& outputs_x) {
+  // Support lines are mesh lines too.
+  const BridgeExtent extent = c.extent();
+  std::vector<double> required_x = outputs_x;
+  required_x.insert(required_x.end(), extent.supports().begin(), extent.supports().end());
   if (c.type == BridgeType::kBeam) {
     BeamSpec spec;
     spec.span = c.span;
     spec.flexural_rigidity = c.flexural_rigidity;
     spec.mass_per_length = c.mass_per_length;
     spec.bottom_fibre = c.bottom_fibre;
-    spec.x_lines = MeshLines(0, c.span, c.mesh_longitudinal, required_x);
+    spec.x_lines = MeshLines(0, extent.length(), c.mesh_longitudinal, required_x);
     return std::make_unique<BeamModel>(spec);
   }
   SlabGirderSpec spec;
@@ -81,7 +85,7 @@ std::unique_ptr<BridgeModel> BuildBridgeModel(const BridgeConfig& c,
     spec.girders.push_back(s);
     spec.girder_y.push_back(g.y[k]);
   }
-  spec.x_lines = MeshLines(0, c.span, c.mesh_longitudinal, required_x);
+  spec.x_lines = MeshLines(0, extent.length(), c.mesh_longitudinal, required_x);
   spec.y_lines = MeshLines(0, c.width, c.mesh_transverse, g.y);
   return std::make_unique<SlabGirderModel>(spec);
 }

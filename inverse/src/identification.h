@@ -40,9 +40,9 @@ class StaticAxleResponse {
   Matrix kinv_rows_;
 };
 
-// Channel weights of the static methods (Moses, influence-line calibration,
-// kinematics): 1 / the stated noise, or 1 / the channel's RMS.
-Vector StaticChannelWeights(const MeasuredRecord& record);
+// 1 / ChannelNoise (record.h): the channel weights of Moses' fit and the
+// kinematics estimate, as of calibration and the time-domain method.
+Vector ChannelWeights(const MeasuredRecord& record);
 
 // Moses' fit with the influence lines of `table`, or of the bridge `prepared`
 // (exactly one of them given).

@@ -100,7 +100,7 @@ class KinematicsObjective {
     // static response is smooth; the fit needs its shape, not every sample).
     const int nr = static_cast<int>(record.time.size());
     const int stride = std::max(1, nr / 4000);
-    weight_ = identification::StaticChannelWeights(record);
+    weight_ = identification::ChannelWeights(record);
     for (int k = 0; k < nr; k += stride) {
       t_.push_back(record.time[k]);
       yk_.push_back(record.values.row(k).transpose().cwiseProduct(weight_));

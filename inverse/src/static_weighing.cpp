@@ -46,14 +46,10 @@ void StaticAxleResponse::add(const AxleLine& axle, double x, Eigen::Ref<Vector> 
   }
 }
 
-Vector StaticChannelWeights(const MeasuredRecord& record) {
-  const int nc = static_cast<int>(record.channels.size()), nt = static_cast<int>(record.time.size());
-  Vector weight(nc);
-  for (int c = 0; c < nc; ++c) {
-    const double sigma = record.noise.empty() ? std::sqrt(record.values.col(c).squaredNorm() / nt) : record.noise[c];
-    if (!(sigma > 0)) throw InputError(record.file + ": channel '" + record.channels[c] + "' is all zeros");
-    weight(c) = 1.0 / sigma;
-  }
+Vector ChannelWeights(const MeasuredRecord& record) {
+  const std::vector<double> sigma = ChannelNoise(record);
+  Vector weight(static_cast<int>(sigma.size()));
+  for (size_t c = 0; c < sigma.size(); ++c) weight(c) = 1.0 / sigma[c];
   return weight;
 }
 
@@ -76,7 +72,7 @@ IdentificationResult StaticWeights(const Config& config, const MeasuredRecord& r
   res.channels = record.channels;
   if (config.vehicles.empty()) throw InputError(config.source_file + ": vehicles: identify needs the axle positions");
   const int nc = static_cast<int>(record.channels.size()), nt = static_cast<int>(record.time.size());
-  const Vector weight = StaticChannelWeights(record);
+  const Vector weight = ChannelWeights(record);
   // The influence lines: a calibrated table's, or the model's.
   std::vector<int> table_column(nc, -1);
   std::unique_ptr<StaticAxleResponse> model_lines;
