@@ -31,6 +31,7 @@ brvean_test_executable(brvean_unit_tests unit
   vehicle_test.cpp
   dynamics_test.cpp
   road_profile_test.cpp
+  validation_test.cpp
 )
 
 brvean_test_executable(brvean_e2e_tests e2e

@@ -118,5 +118,45 @@ TEST(TwoAxleVehicle, InterleafFrictionDissipates) {
   EXPECT_LT(last, 0.5 * first);
 }
 
+// The same body on three axles (a rigid truck with a tandem): statically
+// indeterminate, the stated axle loads are the units' preloads and the CG the
+// resultant of the body's shares, so at rest on a flat road the forces stay
+// at the stated loads and the body does not move; without friction the free
+// vehicle conserves its energy (as with two axles).
+TEST(RigidTruckVehicle, ThreeAxlesRestOnTheirStatedLoadsAndConserveEnergy) {
+  VehicleConfig v = Truck(500, 900, 0.0);
+  RigidTruckParameters& t = *v.get<RigidTruckParameters>();
+  t.axle_offsets = {0.0, 4.2, 5.55};
+  t.axle_mass = {6000, 9000, 9500};
+  t.unsprung_mass = {600, 800, 850};
+  t.tire_stiffness = {1.8e6, 3.5e6, 3.5e6};
+  t.suspension_stiffness = {3.0e5, 1.0e6, 1.1e6};
+  RigidTruckVehicle truck(v, Deck(), {0.002, 0.25, 0.5});
+  ASSERT_EQ(truck.wheel_count(), 6);
+  // CG: sum of body shares x offset / sum of shares.
+  EXPECT_NEAR(truck.front_axle_to_cg(), (8200 * 4.2 + 8650 * 5.55) / (5400 + 8200 + 8650), 1e-12);
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(6), p(6);
+  Eigen::MatrixXd dp(6, 6);
+  for (int step = 0; step < 200; ++step) {
+    truck.predict();
+    truck.forces(u, p, dp);
+    truck.commit(u);
+  }
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(p(2 * k) + p(2 * k + 1), t.axle_mass[k] * kGravity, 1e-9 * p(2 * k)) << k;
+  EXPECT_NEAR(truck.response().body_displacement, 0.0, 1e-15);
+  EXPECT_NEAR(truck.response().pitch, 0.0, 1e-15);
+  truck.set_velocity(Eigen::Vector3d(0.2, 0.05, -0.03));
+  const double e0 = truck.energy();
+  double worst = 0;
+  for (int step = 0; step < 3000; ++step) {
+    truck.predict();
+    truck.forces(u, p, dp);
+    truck.commit(u);
+    worst = std::max(worst, std::abs(truck.energy() / e0 - 1));
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT(std::abs(truck.response().pitch), 0.0);
+}
+
 }  // namespace
 }  // namespace brvean

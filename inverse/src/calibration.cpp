@@ -94,8 +94,8 @@ ceres::LossFunction* MakeLoss(LossType type, double scale) {
 }
 
 void ValidateSpec(const CalibrationSpec& spec, const MeasuredRecord& record) {
-  auto bad = [](const std::string& what) { throw InputError("calibration: " + what); };
-  if (spec.parameters.empty() && !spec.fit_time_shift) throw InputError("calibration.parameters: nothing to fit");
+  auto bad = [](const std::string& what) { throw InputError("CalibrationSpec: " + what); };
+  if (spec.parameters.empty() && !spec.fit_time_shift) bad("nothing to fit (no parameters, no time shift)");
   const int nx = static_cast<int>(spec.parameters.size()) + (spec.fit_time_shift ? 1 : 0);
   for (const CalibrationParameter& p : spec.parameters) {
     if (!(std::isfinite(p.lower) && std::isfinite(p.upper) && p.lower < p.upper))

@@ -143,9 +143,8 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   res.channels = record.channels;
   if (config.vehicles.empty()) throw InputError(config.source_file + ": vehicles: identify needs the axle positions");
   if (spec.rule == WeightRule::kDiscrepancy && record.noise.empty())
-    throw InputError(config.source_file +
-                     ": identification.regularization.weight: discrepancy needs the records' noise "
-                     "(identification.measured.noise)");
+    throw InputError(record.file + ": the discrepancy principle (IdentificationSpec::rule) needs the records' noise "
+                     "(MeasuredRecord::noise)");
   ValidateConfig(config);
   const auto prepared = PrepareBridge(config);
   const std::vector<const ResponseFunctional*> rows = ChannelFunctionals(*prepared, record);
@@ -176,7 +175,7 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   ne.weight_mean = weight_mean > 0 ? weight_mean : 1e4;
   const double fmax = spec.max_frequency > 0 ? spec.max_frequency : std::min(40.0, spec.rate_hz / 4);
   if (spec.prior != ForcePrior::kSmooth && fmax >= 0.5 / r.dt)
-    throw InputError(config.source_file + ": identification.regularization.max_frequency (" + std::to_string(fmax) +
+    throw InputError("IdentificationSpec::max_frequency (" + std::to_string(fmax) +
                      " Hz) is not below the Nyquist frequency of the identification rate (" +
                      std::to_string(0.5 / r.dt) + " Hz)");
   // Every candidate prior, on the cores (independent, each deterministic).

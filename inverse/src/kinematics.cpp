@@ -227,13 +227,13 @@ KinematicsResult EstimateAxleKinematics(const Config& config, const MeasuredReco
                                         const KinematicsEstimate& what, Config* updated) {
   const auto start = std::chrono::steady_clock::now();
   if (config.vehicles.size() != 1)
-    throw InputError(config.source_file + ": identification.estimate needs exactly one vehicle (got " +
+    throw InputError(config.source_file + ": vehicles: estimating the axle kinematics needs exactly one vehicle (got " +
                      std::to_string(config.vehicles.size()) + ")");
   ValidateConfig(config);
   const VehicleConfig& vehicle = config.vehicles[0];
   const std::vector<AxleLine> axles = AxleLayoutOf(vehicle, config.bridge).axles;
   if (axles.size() < 2 && what.spacing)
-    throw InputError(config.source_file + ": identification.estimate: spacing needs a vehicle with two or more axles");
+    throw InputError(config.source_file + ": vehicles[0]: estimating the axle spacing needs two or more axles");
   KinematicsObjective residual(config, record, axles);
   // Parameters: speed v, the time t_front the front axle reaches x = 0, and
   // the offsets of axles 2..na.

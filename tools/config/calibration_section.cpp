@@ -103,6 +103,7 @@ CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
     paths.push_back(path);
     spec.parameters.push_back(cp);
   }
+  if (spec.parameters.empty() && !spec.fit_time_shift) cal.fail("parameters", "nothing to fit (no parameters, no time_shift)");
   if (cal.has("loss")) {
     const MapReader l = cal.map("loss", {"type", "scale"});
     const std::string type = l.choice("type", {"none", "huber", "cauchy", "soft_l1"});

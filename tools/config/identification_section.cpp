@@ -2,6 +2,8 @@
 // time-domain forces or Moses' static weights), the prior and its
 // regularisation, the rate, kinematics to estimate, influence lines. See
 // calibration_config.h.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "brvean/errors.h"
@@ -63,6 +65,24 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
     id.map("regularization", kRegularizationKeys)
         .fail("max_frequency", "must be below the Nyquist frequency of rate_hz (" +
                                    std::to_string(0.5 * setup.spec.rate_hz) + " Hz)");
+  // The rate the record is resampled to (block means of whole samples) can
+  // be below rate_hz: the spectral prior's highest line (given, or the
+  // default min(40 Hz, rate_hz / 4)) must stay below its Nyquist frequency.
+  const auto& time = setup.record.time;
+  if (setup.spec.prior != ForcePrior::kSmooth && time.size() >= 4 && time.back() > time.front()) {
+    const double dt_rec = (time.back() - time.front()) / (time.size() - 1);
+    const int block = std::max(1, static_cast<int>(std::lround(1.0 / (setup.spec.rate_hz * dt_rec))));
+    const double nyquist = 0.5 / (block * dt_rec);
+    const double fmax = setup.spec.max_frequency > 0 ? setup.spec.max_frequency : std::min(40.0, setup.spec.rate_hz / 4);
+    if (fmax >= nyquist) {
+      const std::string what = "the spectral prior's highest line (" + FormatNumber(fmax) +
+                               " Hz) is not below the Nyquist frequency of the identification rate (" +
+                               FormatNumber(nyquist) + " Hz, from the record's step and rate_hz)";
+      if (setup.spec.max_frequency > 0)
+        id.map("regularization", kRegularizationKeys).fail("max_frequency", what);
+      id.fail("rate_hz", what + "; give regularization.max_frequency or a record sampled faster");
+    }
+  }
   if (id.has("estimate")) {
     const YAML::Node list = id.get("estimate");
     if (!list.IsSequence()) id.fail("estimate", "expected a list of speed, spacing, entry_time");

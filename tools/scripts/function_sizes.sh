@@ -10,16 +10,19 @@ cd "$(dirname "$0")/../.."
 limit=${1:-120}
 build=${2:-build}
 [ -f "$build/compile_commands.json" ] || { echo "function_sizes: no $build/compile_commands.json" >&2; exit 2; }
-files=$(git ls-files 'forward/*.cpp' 'inverse/*.cpp')
-found=$(for f in $files; do
+command -v clang-tidy >/dev/null || { echo "function_sizes: clang-tidy not found (Debian package clang-tidy)" >&2; exit 2; }
+check() {  # one file: "lines  file:line  name" per function over the limit
   clang-tidy -p "$build" --quiet --checks='-*,readability-function-size' \
-    --config="{CheckOptions: [{key: readability-function-size.LineThreshold, value: $limit}]}" "$f" 2>/dev/null |
-    awk -v file="$f" '
+    --config="{CheckOptions: [{key: readability-function-size.LineThreshold, value: $limit}]}" "$1" 2>/dev/null |
+    awk -v file="$1" '
       /exceeds recommended size/ { match($0, /\x27[^\x27]+\x27/); name = substr($0, RSTART + 1, RLENGTH - 2);
                                    split($0, loc, ":"); line = loc[2] }
       /lines including whitespace/ { match($0, /[0-9]+ lines/); n = substr($0, RSTART, RLENGTH - 6);
                                      printf "%5d  %s:%s  %s\n", n, file, line, name }'
-done | sort -rn)
+}
+export -f check
+export build limit
+found=$(git ls-files 'forward/*.cpp' 'inverse/*.cpp' | xargs -P "$(nproc)" -I{} bash -c 'check {}' | sort -rn)
 if [ -n "$found" ]; then
   echo "functions over $limit lines:"
   echo "$found"
