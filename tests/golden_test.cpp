@@ -39,7 +39,7 @@ std::string Slurp(const fs::path& p) {
 
 // Keys of YAML outputs that are not results: timings, paths, Ceres' wording.
 const std::vector<std::string> kSkip = {"wall_time_s", "setup_time_s", "time_loop_s", "time_s",   "record",
-                                        "config",      "threads",      "file",        "termination"};
+                                        "config",      "threads",      "file",        "termination", "source"};
 
 struct Case {
   std::string name;
