@@ -7,7 +7,6 @@ add_library(brvean_inverse
   src/force_identification.cpp
   src/kinematics.cpp
   src/moving_force_operator.cpp
-  src/profile_fit.cpp
   src/record.cpp
   src/smooth_prior.cpp
   src/spectral_prior.cpp
@@ -15,4 +14,9 @@ add_library(brvean_inverse
   src/synthetic_record.cpp
 )
 target_include_directories(brvean_inverse PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Debian's Ceres is a static archive whose Eigen instantiations are built
+# without the sanitizers: under AddressSanitizer Eigen allocates differently
+# (handmade alignment), so brvean's own archives must come first on a link
+# line (they do while brvean_config does not link this library; .ci/run's
+# ASan step would catch a change: mismatched frees).
 target_link_libraries(brvean_inverse PUBLIC brvean_forward PRIVATE Ceres::ceres Threads::Threads)

@@ -8,8 +8,12 @@ include(config/sources.cmake)
 add_library(brvean_config ${BRVEAN_CONFIG_SOURCES})
 target_include_directories(brvean_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The config layer maps YAML onto the forward and inverse layers' plain
-# structs (and asks the inverse layer for the profile-fit parametrisation).
-target_link_libraries(brvean_config PUBLIC brvean_inverse brvean_forward brvean_io yaml-cpp)
+# structs; it knows the inverse layer from its headers only (spec types, the
+# inline profile-fit parametrisation), so that code without calibration or
+# identification does not link Ceres. Code that runs them links
+# brvean_inverse itself.
+target_include_directories(brvean_config PUBLIC ${PROJECT_SOURCE_DIR}/inverse/include)
+target_link_libraries(brvean_config PUBLIC brvean_forward brvean_io yaml-cpp)
 
 add_executable(brvean main.cpp commands.cpp simulate_command.cpp spectrum_command.cpp calibrate_command.cpp identify_command.cpp sweep_command.cpp)
 target_link_libraries(brvean PRIVATE brvean_config brvean_inverse brvean_io CLI11::CLI11)

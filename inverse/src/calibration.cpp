@@ -226,7 +226,7 @@ CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& 
   res.final_run = ev.base_run();
   res.fit_simulated = SampleChannels(res.final_run, record, res.time_shift);
   calibration::ChannelFits(record, &res);
-  res.evaluations = ev.evaluations();
+  res.evaluations += ev.evaluations();  // (+ the refinement run of the discretisation check)
   res.tangent_runs = ev.tangent_runs();
   res.jacobian_seconds = ev.jacobian_seconds();
   res.profile_jacobian = ev.profile_jacobian();

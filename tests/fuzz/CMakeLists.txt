@@ -5,7 +5,6 @@
 include(${PROJECT_SOURCE_DIR}/tools/config/sources.cmake)
 add_library(brvean_fuzz_config STATIC
   ${BRVEAN_CONFIG_SOURCES}
-  ${PROJECT_SOURCE_DIR}/inverse/src/profile_fit.cpp
   ${PROJECT_SOURCE_DIR}/tools/csv_table.cpp
   ${PROJECT_SOURCE_DIR}/tools/output_set.cpp)
 target_include_directories(brvean_fuzz_config PUBLIC ${PROJECT_SOURCE_DIR}/tools ${PROJECT_SOURCE_DIR}/inverse/include)

@@ -2,6 +2,8 @@
 // validation. See vehicle.h.
 #include <cmath>
 #include <sstream>
+#include <type_traits>
+#include <variant>
 
 #include "brvean/errors.h"
 #include "brvean/rigid_truck.h"
@@ -17,9 +19,17 @@ std::string Got(double v) {
   s << v;
   return " (got " + s.str() + ")";
 }
+// The index of alternative P in VehicleParameters (at compile time, no value made).
+template <class P, class... Ts>
+constexpr size_t IndexIn(const std::variant<Ts...>*) {
+  constexpr bool match[] = {std::is_same_v<P, Ts>...};
+  for (size_t i = 0; i < sizeof...(Ts); ++i)
+    if (match[i]) return i;
+  return sizeof...(Ts);
+}
 template <class P>
 constexpr size_t IndexOf() {
-  return VehicleParameters(P{}).index();
+  return IndexIn<P>(static_cast<const VehicleParameters*>(nullptr));
 }
 void ValidateTwoAxle(const VehicleConfig& c, Problems* problems) { ValidateRigidTruck(c, 2, problems); }
 }  // namespace
