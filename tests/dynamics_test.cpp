@@ -333,3 +333,139 @@ TEST(RoadSensitivity, TangentLinearMatchesFiniteDifferences) {
 
 }  // namespace
 }  // namespace brvean
+
+namespace brvean {
+namespace {
+
+// A damped sprung mass (issue 15, item 1: 5750 kg, 1.595e6 N/m, 4e5 N s/m)
+// at 25 m/s over a 25 m beam on a measured-style profile with two kinks:
+// flat to x = 8.333 m, a ramp to 10 mm at 12.5 m, level after.
+Config KinkedRoadRun(double damping, double flexural_rigidity, SolverMethod method, double dt,
+                     double bridge_damping = 0.0) {
+  Config c = ParseConfig(ConfigDocumentFromString(R"(bridge:
+  type: beam
+  span: 25.0
+  flexural_rigidity: 2.87e9
+  mass_per_length: 2303
+  mesh: {longitudinal: 60}
+  damping: {ratio: 0.0, modes: [1, 2]}
+vehicles:
+  - {model: sprung_mass, speed: 25.0, mass: 5750, stiffness: 1.595e6, damping: 4.0e5}
+road: {approach: 0.0}
+analysis: {time_step: 0.001, method: full, modes: 20, free_vibration: 0.2}
+outputs:
+  deflections: [{name: mid, x: 12.5}]
+)", "kinked"));
+  c.vehicles[0].get<SprungMassParameters>()->damping = damping;
+  c.bridge.flexural_rigidity = flexural_rigidity;
+  c.bridge.damping.ratio = bridge_damping;
+  c.analysis.method = method;
+  c.analysis.time_step = dt;
+  RoughnessConfig& r = c.road.roughness;
+  r.model = RoughnessModel::kProfile;
+  r.profile_x = {-1, 25.0 / 3, 12.5, 40};
+  r.profile_elevation = {0, 0, 0.01, 0.01};
+  return c;
+}
+
+// The contact force of the same sprung mass on a rigid road of exactly that
+// profile (u' the profile's slope times the speed), by RK4 at 10 us: the
+// independent reference. m z'' = -k (z - u) - c (z' - u'), P = m g + k (z - u)
+// + c (z' - u'), z and u downward.
+std::vector<double> RigidRoadForce(double damping, const std::vector<double>& times) {
+  const double m = 5750, k = 1.595e6, v = 25.0, h = 1e-5;
+  auto u = [&](double t) {  // downward road under the wheel
+    const double x = v * t;
+    return x <= 25.0 / 3 ? 0.0 : x >= 12.5 ? -0.01 : -0.01 * (x - 25.0 / 3) / (12.5 - 25.0 / 3);
+  };
+  auto ud = [&](double t) {
+    const double x = v * t;
+    return x <= 25.0 / 3 || x >= 12.5 ? 0.0 : -0.01 * v / (12.5 - 25.0 / 3);
+  };
+  auto accel = [&](double t, double z, double zd) { return (-k * (z - u(t)) - damping * (zd - ud(t))) / m; };
+  std::vector<double> force;
+  double t = 0, z = 0, zd = 0;
+  for (double target : times) {
+    while (t < target - 1e-12) {
+      const double step = std::min(h, target - t);
+      const double k1z = zd, k1v = accel(t, z, zd);
+      const double k2z = zd + 0.5 * step * k1v, k2v = accel(t + 0.5 * step, z + 0.5 * step * k1z, k2z);
+      const double k3z = zd + 0.5 * step * k2v, k3v = accel(t + 0.5 * step, z + 0.5 * step * k2z, k3z);
+      const double k4z = zd + step * k3v, k4v = accel(t + step, z + step * k3z, k4z);
+      z += step / 6 * (k1z + 2 * k2z + 2 * k3z + k4z);
+      zd += step / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+      t += step;
+    }
+    force.push_back(m * kGravity + k * (z - u(t)) + damping * (zd - ud(t)));
+  }
+  return force;
+}
+
+// Whether t is within 1.5 steps of the wheel crossing a kink (x = 8.333 m,
+// 12.5 m at 25 m/s): there the damper's force jumps within a step, and a
+// sample's value depends on where in the step the kink falls (and, at 1 cm,
+// on the tabulated profile's rounding of the corner).
+bool NearKink(double t, double dt) {
+  return std::abs(t - 1.0 / 3) < 1.5 * dt || std::abs(t - 0.5) < 1.5 * dt;
+}
+
+// Largest |P - reference| over the run away from the kinks, relative to the
+// static force.
+double WorstForceError(const SimulationResult& r, const std::vector<double>& reference) {
+  double worst = 0;
+  const double dt = r.time[1] - r.time[0];
+  for (size_t k = 0; k < reference.size(); ++k)
+    if (!NearKink(r.time[k], dt))
+      worst = std::max(worst, std::abs(r.wheel_forces(static_cast<Eigen::Index>(k), 0) - reference[k]));
+  return worst / (5750 * kGravity);
+}
+
+// On a rigid road (EI x 1e6: the bridge moves nanometres) the run's contact
+// force follows the independent RK4 reference within 1% of the static force
+// (56.4 kN) at every step but the one or two where the wheel crosses a kink,
+// with and without the damper, full and modal. The damper's force jumps at a
+// kink (c x the change of the road's rate, 4e5 x 0.06 = 24 kN); Newmark
+// resolves the jump within the step it falls in (measured: 0.73% of static
+// one step after the first kink, decaying within 10 steps). Before the fix
+// the rate came from the trapezoidal rule and rang for ever: +-10 kN after
+// the first kink, +-34 kN after the second (18% and 60% of static).
+TEST(RoadRate, DamperOnAKinkedRoadFollowsAnIndependentReference) {
+  for (const double damping : {4.0e5, 0.0})
+    for (const SolverMethod method : {SolverMethod::kFull, SolverMethod::kModal}) {
+      const SimulationResult r = Simulate(KinkedRoadRun(damping, 2.87e15, method, 0.001));
+      const double worst = WorstForceError(r, RigidRoadForce(damping, r.time));
+      std::printf("kinked road, rigid bridge, damping %.0f, %s: worst force error %.3f%% of static\n", damping,
+                  method == SolverMethod::kFull ? "full" : "modal", 100 * worst);
+      EXPECT_LT(worst, 0.01) << damping << " " << static_cast<int>(method);
+    }
+}
+
+// On the flexible 25 m beam (2% Rayleigh damping: undamped, the 0.1 ms run
+// carries bridge modes above 500 Hz that the 1 ms run cannot resolve, +-500 N
+// of contact force, a difference of time steps, not of the formulation) the
+// 1 ms run agrees with a 0.1 ms run of the same model (sampled at 1 ms)
+// within 1% of the static force away from the kink steps (measured 0.84%
+// full, 0.86% modal, two steps after the first kink; 0.1% elsewhere). The
+// old formulation rang whatever the step: +-10 to 34 kN from the kinks, and
+// +-420 N after the wheel left the bridge (the bridge's part of the contact
+// rate jumps there from v dw/dx to 0).
+TEST(RoadRate, DamperOnAKinkedRoadConvergesOnAFlexibleBridge) {
+  for (const SolverMethod method : {SolverMethod::kFull, SolverMethod::kModal}) {
+    const SimulationResult coarse = Simulate(KinkedRoadRun(4.0e5, 2.87e9, method, 0.001, 0.02));
+    const SimulationResult fine = Simulate(KinkedRoadRun(4.0e5, 2.87e9, method, 0.0001, 0.02));
+    double worst = 0;
+    for (size_t k = 0; k < coarse.time.size(); ++k) {
+      const size_t kf = 10 * k;
+      if (kf >= fine.time.size()) break;
+      if (!NearKink(coarse.time[k], 0.001))
+        worst = std::max(worst, std::abs(coarse.wheel_forces(k, 0) - fine.wheel_forces(kf, 0)));
+    }
+    worst /= 5750 * kGravity;
+    std::printf("kinked road, 25 m beam, %s: 1 ms vs 0.1 ms worst force difference %.3f%% of static\n",
+                method == SolverMethod::kFull ? "full" : "modal", 100 * worst);
+    EXPECT_LT(worst, 0.01) << static_cast<int>(method);
+  }
+}
+
+}  // namespace
+}  // namespace brvean

@@ -88,6 +88,7 @@ RoadInputs::RoadInputs(const Config& config, const VehicleSet& vs, const std::ve
   }
   const int steps = static_cast<int>(time.size()) - 1;
   road_u_.resize(static_cast<size_t>(steps + 1) * wheels_);
+  road_rate_.resize(road_u_.size());
   // d road_u / d z_c for every (step, wheel), sparse: the knots whose
   // Catmull-Rom support (two intervals each side, and the 1 cm reading grid)
   // covers the wheel.
@@ -98,6 +99,8 @@ RoadInputs::RoadInputs(const Config& config, const VehicleSet& vs, const std::ve
       for (int j = 0; j < vs.vehicles[v]->wheel_count(); ++j) {
         const double x = front - vs.vehicles[v]->wheels()[j].offset;
         road_u_[static_cast<size_t>(k) * wheels_ + vs.first_wheel[v] + j] = -road.elevation(x);  // downward
+        road_rate_[static_cast<size_t>(k) * wheels_ + vs.first_wheel[v] + j] =
+            -road.slope(x) * vs.trajectories[v].rate(time[k]);
         if (!sensitivity) continue;
         const int in = static_cast<int>(std::upper_bound(px.begin(), px.end(), x) - px.begin()) - 1;
         sens_start_.push_back(static_cast<int>(sens_col_.size()));

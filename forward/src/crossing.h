@@ -59,6 +59,10 @@ class RoadInputs {
   Eigen::Map<const Vector> at(int step) const {
     return Eigen::Map<const Vector>(&road_u_[static_cast<size_t>(step) * wheels_], wheels_);
   }
+  // Its rate (m/s, downward): -slope(x) dx/dt, from the profile's own slope.
+  Eigen::Map<const Vector> rate_at(int step) const {
+    return Eigen::Map<const Vector>(&road_rate_[static_cast<size_t>(step) * wheels_], wheels_);
+  }
   // d road_u / d knot column, sparse per (step, wheel): entries
   // [begin, end) of columns() / values().
   int begin(int step, int wheel) const { return sens_start_[static_cast<size_t>(step) * wheels_ + wheel]; }
@@ -68,7 +72,7 @@ class RoadInputs {
 
  private:
   int wheels_ = 0;
-  std::vector<double> road_u_;
+  std::vector<double> road_u_, road_rate_;
   std::vector<int> sens_start_, sens_col_;
   std::vector<double> sens_val_;
 };

@@ -117,7 +117,11 @@ void RunSteps(const Config& config, VehicleSet& vs, BridgeDynamics& bridge, cons
   recorder.record(0, bridge, p);
   for (int k = 1; k <= steps; ++k) {
     sites.step_sites(k, &step_sites);
-    for (auto& veh : vs.vehicles) veh->predict();
+    for (size_t v = 0; v < vs.vehicles.size(); ++v) {
+      const int n = vs.vehicles[v]->wheel_count(), o = vs.first_wheel[v];
+      vs.vehicles[v]->set_road(road.at(k).segment(o, n), road.rate_at(k).segment(o, n));
+      vs.vehicles[v]->predict();
+    }
     bridge.predict(step_sites, b_hist, g);
     const CouplingStatus status = coupling.solve(vs, road.at(k), b_hist, g, p, u);
     if (!status.converged) CouplingFailed(status, k, res->time[k], config.analysis.coupling_tolerance);

@@ -56,6 +56,8 @@ class Trajectory {
   Trajectory(double speed, double entry_time, double approach)
       : approach_(approach), speed_(speed), entry_time_(entry_time) {}
   double front(double t) const { return -approach_ + speed_ * (t > entry_time_ ? t - entry_time_ : 0.0); }
+  // dx/dt of the front (and of every axle) at t.
+  double rate(double t) const { return t > entry_time_ ? speed_ : 0.0; }
   // An axle `offset` behind the front axle.
   double axle(double t, double offset) const { return front(t) - offset; }
   // When the front axle reaches x (the entry time if it starts there or beyond).

@@ -46,6 +46,14 @@ class Vehicle {
   int wheel_count() const { return static_cast<int>(wheels_.size()); }
   virtual bool has_rotation() const { return false; }
 
+  // The road under each wheel at the end of the coming step (downward, m)
+  // and its rate (m/s: the profile's slope times the speed, exact where a
+  // measured profile has kinks), before predict(). Models whose forces
+  // depend on the contact rate (dampers) take the road's part from here and
+  // only the bridge's part from the Newmark recursion (a kinked road's rate
+  // through the trapezoidal rule rings for ever: issue 15, item 1).
+  virtual void set_road(const Eigen::Ref<const Eigen::VectorXd>& /*road*/,
+                        const Eigen::Ref<const Eigen::VectorXd>& /*rate*/) {}
   // Begins a step from the committed state.
   virtual void predict() = 0;
   // Contact forces for trial contact displacements u; dp_du is wheels x wheels.

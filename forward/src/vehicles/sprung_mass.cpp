@@ -7,9 +7,20 @@
 namespace brvean::vehicles {
 namespace {
 
-// z downward from static equilibrium; the contact point's displacement u is
-// tracked as a Newmark variable so that its velocity (including the
-// convective part of a moving contact) is consistent with the scheme.
+// z downward from static equilibrium. The contact point moves with the road
+// and the bridge, u = r + w, and the damper acts on its rate: the road's part
+// r' comes from the profile (set_road: the profile's slope times the speed,
+// exact at a kink of a measured profile), the bridge's part w' (including the
+// convective part of a moving contact) by the second-order backward
+// difference (3 w1 - 4 w0 + w-1) / 2 dt (BDF2; backward Euler in the first
+// step). Both matter: the rate used to come from the Newmark recursion of all
+// of u (the trapezoidal rule), which carries any kink of u as a two-step
+// oscillation that never decays - +-10 to 34 kN of damper force after the
+// kinks of a ramp (issue 15, item 1), and +-420 N after the wheel leaves the
+// bridge (where w' jumps from v dw/dx to 0). BDF2 is dissipative (a kink
+// gives a two-step transient) and second-order (error dt^2 / 3 times the
+// third derivative of w: 0.06% of the static force for 10 Hz bridge motion of
+// 1 mm at 1 ms).
 class SprungMassVehicle : public Vehicle {
  public:
   SprungMassVehicle(const VehicleConfig& c, const BridgeConfig& b, const NewmarkParameters& nm)
@@ -21,6 +32,10 @@ class SprungMassVehicle : public Vehicle {
     wheels_ = StaticWheelLoads(c, b);
     p_st_ = m_ * kGravity;
   }
+  void set_road(const Eigen::Ref<const Eigen::VectorXd>& road, const Eigen::Ref<const Eigen::VectorXd>& rate) override {
+    r_ = road(0);
+    rd_ = rate(0);
+  }
   void predict() override {
     z_pred_ = z_ + nm_.dt * zd_ + c_.predict_d * zdd_;
     zd_pred_ = zd_ + c_.a6 * zdd_;
@@ -28,24 +43,22 @@ class SprungMassVehicle : public Vehicle {
   void forces(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> p,
               Eigen::Ref<Eigen::MatrixXd> dp_du) override {
     const double dt = nm_.dt, b = nm_.beta, g = nm_.gamma;
-    const double ud = contact_velocity(u(0));
+    const double ud = rd_ + bridge_velocity(u(0) - r_);
     const double denom = 1 + k_ * b * dt * dt / m_ + d_ * g * dt / m_;
     const double force = (p_st_ + k_ * (z_pred_ + b * dt * dt * p_st_ / m_ - u(0)) +
                           d_ * (zd_pred_ + g * dt * p_st_ / m_ - ud)) / denom;
     p(0) = std::max(0.0, force);
-    dp_du(0, 0) = force > 0 ? -(k_ + d_ * g / (b * dt)) / denom : 0.0;
+    dp_du(0, 0) = force > 0 ? -(k_ + d_ * velocity_slope()) / denom : 0.0;
     force_ = p(0);
   }
   void commit(const Eigen::Ref<const Eigen::VectorXd>& u) override {
     zdd_ = (p_st_ - force_) / m_;
     z_ = z_pred_ + c_.correct_d * zdd_;
     zd_ = zd_pred_ + c_.a7 * zdd_;
-    const double ud = contact_velocity(u(0));
-    const double dt = nm_.dt, b = nm_.beta;
-    const double udd = (u(0) - u_) / (b * dt * dt) - ud_ / (b * dt) - (0.5 / b - 1) * udd_;
+    w_previous_ = w_;
+    w_ = u(0) - r_;
+    ++steps_;
     u_ = u(0);
-    ud_ = ud;
-    udd_ = udd;
     airborne_ = force_ <= 0;
   }
   VehicleResponse response() const override { return {z_, zdd_, 0.0, 0.0}; }
@@ -53,15 +66,20 @@ class SprungMassVehicle : public Vehicle {
   int airborne() const override { return airborne_ ? 1 : 0; }
 
  private:
-  double contact_velocity(double u_new) const {
-    const double dt = nm_.dt, b = nm_.beta, g = nm_.gamma;
-    return g / (b * dt) * (u_new - u_) + (1 - g / b) * ud_ + dt * (1 - g / (2 * b)) * udd_;
+  // The bridge's part's rate at the end of the step (BDF2), and its
+  // derivative by the contact displacement.
+  double bridge_velocity(double w_new) const {
+    return steps_ == 0 ? (w_new - w_) / nm_.dt : (3 * w_new - 4 * w_ + w_previous_) / (2 * nm_.dt);
   }
+  double velocity_slope() const { return steps_ == 0 ? 1 / nm_.dt : 3 / (2 * nm_.dt); }
   NewmarkParameters nm_;
   NewmarkConstants c_;
   double m_ = 0, k_ = 0, d_ = 0, p_st_ = 0.0;
   double z_ = 0, zd_ = 0, zdd_ = 0, z_pred_ = 0, zd_pred_ = 0;
-  double u_ = 0, ud_ = 0, udd_ = 0, force_ = 0;
+  double r_ = 0, rd_ = 0;            // the road under the wheel this step, and its rate
+  double w_ = 0, w_previous_ = 0;  // the bridge's part of the contact displacement, now and a step ago
+  long steps_ = 0;
+  double u_ = 0, force_ = 0;
   bool airborne_ = false;
 };
 
