@@ -32,6 +32,7 @@ brvean_test_executable(brvean_unit_tests unit
   dynamics_test.cpp
   road_profile_test.cpp
   validation_test.cpp
+  csv_table_test.cpp
 )
 
 brvean_test_executable(brvean_e2e_tests e2e
@@ -40,6 +41,7 @@ brvean_test_executable(brvean_e2e_tests e2e
   golden_digest.cpp
   golden_test.cpp
   golden_library_test.cpp
+  output_set_test.cpp
 )
 
 brvean_test_executable(brvean_slow_tests slow

@@ -13,6 +13,7 @@
 // units), road profile files, calibration parameters and bounds,
 // identification timing, spectrum inputs and sweep specifications.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -24,18 +25,14 @@
 #include <tuple>
 
 #include "small_deck.h"
+#include "test_files.h"
 #include <sstream>
 
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using brvean_test::Slurp;
 
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
   const size_t pos = s.find(from);
@@ -62,6 +59,13 @@ const std::string kIdentification = R"(identification:
   regularization: {order: 1, weight: gcv}
   rate_hz: 100
 )";
+
+// `n` output sections 5 mm apart from x = 5 mm (YAML flow list).
+std::string ManySections(int n) {
+  std::string s = "sections: [";
+  for (int k = 0; k < n; ++k) s += (k ? ", " : "") + std::string("{name: s") + std::to_string(k) + ", x: " + std::to_string(0.005 * (k + 1)) + "}";
+  return s + "]";
+}
 
 // A record of 2 s at 100 Hz with the channels the configs above name.
 std::string Record(const std::string& header = "time,moment:mid,g1") {
@@ -119,6 +123,13 @@ std::vector<Case> Catalogue() {
       Config("mesh_too_large",
              Replace(Replace(c, "longitudinal: 12", "longitudinal: 90000"), "transverse: 6", "transverse: 9000"),
              "GB for its factorization", "bridge.mesh"),
+      // Issue 15, item 6: lines that outputs add count. 200 x 100 alone is about
+      // 201 x 104 nodes x 42 kB = 0.9 GB; 2000 sections add 2000 x lines:
+      // 2201 x 104 x 42 kB = 9.7 GB, over the 8 GB limit.
+      Config("mesh_too_large_with_output_lines",
+             Replace(Replace(Replace(c, "longitudinal: 12", "longitudinal: 200"), "transverse: 6", "transverse: 100"),
+                     "sections: [{name: mid, x: 6.0}]", ManySections(2000)),
+             "(with the outputs' and girders' lines) would need about 10 GB", "bridge.mesh"),
       Config("vehicle_off_deck", Replace(c, "centreline_y: 3.0", "centreline_y: 0.5"), "off the deck"),
       Config("vehicle_wider_than_deck", Replace(c, "track_width: 2.0", "track_width: 6.5"), "vehicles[0]"),
       Config("unknown_vehicle_model", Replace(c, "model: two_axle_3d", "model: three_axle"), "is not one of"),
@@ -145,7 +156,7 @@ std::vector<Case> Catalogue() {
       Config("set_bad_index", c, "vehicles[3]", "vehicles[3]", "--set vehicles[3].speed=5"),
       Config("set_huge_index", c, "index must be a whole number", "--set", "--set vehicles[99999999999].speed=5"),
       Config("unknown_cli_option", c, "frobnicate", "--frobnicate", "--frobnicate"),
-      {"missing_config_file", "influence", {}, "", "cannot open config file", "nope.yaml", "nope.yaml"},
+      {"missing_config_file", "influence", {}, "", "config file not found", "nope.yaml", "nope.yaml"},
       {"config_is_directory", "influence", {{"d/x", ""}}, "", "is a directory", "d", "d"},
       // ---- road profile files (simulate)
       {"profile_missing", "simulate", {{"c.yaml", c + "road: {roughness: {model: profile, file: p.csv}}\n"}}, "",
@@ -213,6 +224,16 @@ std::vector<Case> Catalogue() {
   std::string nonuniform = rec;
   nonuniform.insert(nonuniform.find('\n', nonuniform.find('\n', nonuniform.find('\n') + 1) + 1) + 1,
                     "0.0150,1,1\n");
+  // Issue 15, item 3: a dense system of the whole record (a 1000 s record at
+  // 1 kHz reached 15.7 GB and was killed). Here 40 s at 1 kHz and a truck at
+  // 1 m/s: each axle is 12 s on the 12 m span, so about 2 x 12000 unknowns
+  // and 2 x 40000 equations: 8 B x (2 x 80000 x 24000 + 5 x 24000^2) = 54 GB,
+  // over the 8 GB limit.
+  std::string long_record = "time,moment:mid,g1\n";
+  for (int k = 0; k <= 40000; ++k) long_record += std::to_string(0.001 * k) + ",1,2\n";
+  k.push_back({"identify_system_too_large", "identify", {{"c.yaml", id}, {"rec.csv", long_record}},
+               "--set vehicles[0].speed=1 --set identification.rate_hz=1000", "would hold a dense system",
+               "rec.csv"});
   k.push_back({"identify_time_not_uniform", "identify", {{"c.yaml", id}, {"rec.csv", nonuniform}}, "", "not uniform",
                "rec.csv"});
   k.push_back({"identify_channel_ambiguous", "identify",
@@ -275,6 +296,52 @@ std::vector<Case> Catalogue() {
       Spec("history_empty_header_cell", "time,,a\n0,1,2\n", "empty column name", "h.csv:1"),
   };
   k.insert(k.end(), spectrum.begin(), spectrum.end());
+  // ---- issue 15: hostile files, numerical extremes, options
+  const std::string long_name(300, 'n');
+  std::string milliseconds = "time,g1\n", late_gap = "time,a\n";  // time in ms; a gap at row 40 (line 42)
+  for (int k = 0; k <= 200; ++k) milliseconds += std::to_string(10 * k) + "," + std::to_string(1.0 + 0.01 * k) + "\n";
+  for (int k = 0; k < 60; ++k) late_gap += std::to_string(0.1 * k + (k >= 40 ? 0.1 : 0.0)) + ",1\n";
+  const std::vector<Case> hostile = {
+      {"config_fifo", "influence", {{"c.yaml", "<fifo>"}}, "", "not a regular file", "c.yaml"},
+      {"config_symlink_loop", "influence", {{"c.yaml", "<symlink:c.yaml>"}}, "", "symbolic links", "c.yaml"},
+      {"config_name_too_long", "influence", {}, "", "too long", long_name, long_name + ".yaml"},
+      {"config_too_large", "influence", {{"c.yaml", "<bytes:17000000>"}}, "", "more than 16 MB", "c.yaml"},
+      Config("config_second_document", c + "---\ntitle: another\n", "a second YAML document", "c.yaml:"),
+      Config("config_latin1_title", Replace(c, "title: small deck", "title: pont \xe9troit"), "not UTF-8 text (byte 0xE9)",
+             "c.yaml:1:"),
+      Config("config_null_optional", Replace(c, "free_vibration: 0.2", "free_vibration: null"),
+             "has no value (null)", "analysis.free_vibration"),
+      Config("influence_step_overflow", c, "load positions (more than 1e7)", "--step", "--step 1e-10"),
+      {"simulate_crawl_speed", "simulate", {{"c.yaml", c}}, "--set vehicles[0].speed=1e-6",
+       "the run would take", "analysis.time_step"},
+      {"simulate_tiny_time_step", "simulate", {{"c.yaml", kConfig}}, "--set analysis.time_step=1e-9",
+       "the run would take", "analysis.time_step"},
+      {"simulate_histories_too_large", "simulate", {{"c.yaml", kConfig}}, "--set vehicles[0].speed=0.002",
+       "GB of histories", "analysis.time_step"},
+      {"profile_symlink_loop", "simulate",
+       {{"c.yaml", c + "road: {roughness: {model: profile, file: p.csv}}\n"}, {"p.csv", "<symlink:p.csv>"}}, "",
+       "symbolic links", "road.roughness.file"},
+      {"profile_fifo", "simulate",
+       {{"c.yaml", c + "road: {roughness: {model: profile, file: p.csv}}\n"}, {"p.csv", "<fifo>"}}, "",
+       "not a regular file", "road.roughness.file"},
+      Cal("record_cr_line_ends", cal, "time,g1\r0,1\r0.01,2\r", "CR alone", "rec.csv"),
+      Cal("record_comment_line", cal, "time,g1\n# from the logger\n0,1\n0.01,2\n", "starting with '#'",
+          "rec.csv:2"),
+      Cal("record_nul_in_number", cal, std::string("time,g1\n0,1\n0.01,2\0" "5\n", 22), "not a number", "rec.csv:3"),
+      Cal("record_unclosed_quote", cal, "time,g1\n0,\"1\n0.01,2\n", "quoted field is not closed", "rec.csv:2"),
+      Cal("record_overflow_cell", cal, "time,g1\n0,1\n0.01,1e400\n", "out of the range", "rec.csv:3"),
+      Cal("record_in_milliseconds", cal, milliseconds, "samples fall inside", "rec.csv"),
+      Cal("record_one_sample", cal, "time,g1\n0.5,1\n", "too short a record", "rec.csv"),
+      {"spectrum_fmin_nan", "spectrum", {{"h.csv", h}}, "--fmin nan", "--fmin", "--fmin", "h.csv"},
+      {"spectrum_fmax_negative", "spectrum", {{"h.csv", h}}, "--fmax -1", "--fmax", "--fmax", "h.csv"},
+      {"spectrum_fmin_above_fmax", "spectrum", {{"h.csv", h}}, "--fmin 5 --fmax 1", "below --fmax", "--fmin", "h.csv"},
+      {"spectrum_column_twice", "spectrum", {{"h.csv", h}}, "--column a --column a", "given twice", "--column a",
+       "h.csv"},
+      {"spectrum_gap_named_at_its_line", "spectrum", {{"h.csv", late_gap}}, "", "not uniform", "h.csv:42", "h.csv"},
+      {"output_not_writable", "simulate", {{"c.yaml", c}}, "-o /proc/self", "cannot write into the output directory",
+       "/proc/self"},
+  };
+  k.insert(k.end(), hostile.begin(), hostile.end());
   // ---- sweep specifications
   for (const auto& [name, vary, expect] : std::vector<std::tuple<std::string, std::string, std::string>>{
            {"vary_two_fields", "vehicles[0].speed=8:12", "vehicles[0].speed"},
@@ -308,13 +375,24 @@ TEST_F(BadInputCatalogue, EveryCaseExitsTwoWithOneLineAndLeavesOutputAlone) {
     fs::create_directories(here);
     for (const auto& [name, text] : bad.files) {
       fs::create_directories((here / name).parent_path());
-      if (fs::path(name).filename() != "x") std::ofstream(here / name, std::ios::binary) << text;
+      if (text == "<fifo>") {
+        mkfifo((here / name).c_str(), 0644);  // no writer: opening it for reading would block
+      } else if (text.rfind("<symlink:", 0) == 0) {
+        fs::create_symlink(text.substr(9, text.size() - 10), here / name);
+      } else if (text.rfind("<bytes:", 0) == 0) {
+        std::ofstream big(here / name, std::ios::binary);
+        const std::string line = "# " + std::string(98, 'x') + "\n";
+        for (long n = std::stol(text.substr(7)); n > 0; n -= static_cast<long>(line.size())) big << line;
+      } else if (fs::path(name).filename() != "x") {
+        std::ofstream(here / name, std::ios::binary) << text;
+      }
     }
     const fs::path out = here / "out";
     fs::create_directories(out);
     std::ofstream(out / "keep.txt") << "an earlier result\n";
+    const std::string output = bad.args.rfind("-o ", 0) == 0 ? " " : " -o out ";
     const std::string cmd = "cd " + here.string() + " && " + BRVEAN_EXE + " " + bad.command + " " + bad.input +
-                            " -o out " + bad.args + " >stdout 2>stderr </dev/null";
+                            output + bad.args + " >stdout 2>stderr </dev/null";
     const int raw = std::system(cmd.c_str());
     const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
     const std::string err = Slurp(here / "stderr");

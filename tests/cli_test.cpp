@@ -11,22 +11,18 @@
 #include <sstream>
 
 #include "small_deck.h"
+#include "test_files.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
+using brvean_test::Slurp;
+
 struct Result {
   int status = -1;
   std::string out, err;
 };
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 class CliTest : public ::testing::Test {
  protected:
@@ -286,6 +282,32 @@ TEST_F(CliTest, SweepRowsAndStatistics) {
   const std::string y = Slurp(dir_ / "a" / "sweep.yaml");
   EXPECT_NE(y.find("statistics_over: road.roughness.seed"), std::string::npos);
   EXPECT_NE(y.find("p95:"), std::string::npos);
+}
+
+// More jobs than the machine has threads: the pool takes what the system
+// gives (at most 4 per hardware thread) and the sweep completes (issue 15,
+// item 10: -j 100000 aborted after the work, exit 134, nothing written).
+TEST_F(CliTest, SweepWithAbsurdJobCountCompletes) {
+  const std::string cfg = Write("c.yaml", kConfig + "analysis: {time_step: 0.002, free_vibration: 0.1, method: modal}\n");
+  const Result r = Run("sweep " + cfg + " -q -j 100000 -o " + (dir_ / "out").string() + " --vary vehicles[0].speed=8:12:3");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(Slurp(dir_ / "out" / "sweep.csv").find("vehicles[0].speed"), std::string::npos);
+}
+
+// A run with its wheels off the road much of the time warns in summary.yaml
+// (and on stderr): a light sprung mass at 40 m/s on an ISO 8608 class F road.
+TEST_F(CliTest, MostlyAirborneRunIsWarned) {
+  const std::string beam = R"(bridge: {type: beam, span: 20, flexural_rigidity: 1.0e10, mass_per_length: 5000}
+vehicles:
+  - {model: sprung_mass, speed: 40, mass: 300, stiffness: 5.0e6, damping: 1.0e3}
+road: {approach: 20, roughness: {model: iso8608, class: F, seed: 2}}
+analysis: {time_step: 0.0005, method: modal, modes: 10, free_vibration: 0.1}
+outputs: {sections: [{name: mid, x: 10}]}
+)";
+  const Result r = Run("simulate " + Write("c.yaml", beam) + " -o " + (dir_ / "out").string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("off the road"), std::string::npos) << r.err;
+  EXPECT_NE(Slurp(dir_ / "out" / "summary.yaml").find("had a wheel off the road"), std::string::npos);
 }
 
 }  // namespace

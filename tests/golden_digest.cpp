@@ -1,5 +1,6 @@
 // Golden digests. See golden_digest.h.
 #include "golden_digest.h"
+#include "test_files.h"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -64,11 +65,22 @@ std::vector<int> SampleRows(int rows, int samples) {
   return r;
 }
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+// Values that round-off is amplified into, with the relative tolerance they
+// are determined to (of the value, or of the list's scale for a list). The
+// smooth prior's GCV and L-curve points at weights far below the chosen one
+// solve a system of condition number ~1e12: between two machines (other
+// CPUs, same build and libraries) lcurve_solution at the smallest weight
+// moved by 0.66%, gcv by 2.5e-5, lcurve_residual by 5.5e-6 relative, the
+// effective parameter count by 6.1e-8 and the smooth prior's log evidence by
+// 5.7e-9, while forces, weights and the chosen weight stayed within 1e-9.
+// The tolerances are 3x (1e-6: 16x) those measured differences.
+double RoundOffAmplifiedTolerance(const std::string& path) {
+  const std::vector<std::pair<std::string, double>> loose = {
+      {".curves.lcurve_solution[", 2e-2}, {".curves.gcv[", 1e-4}, {".curves.lcurve_residual[", 2e-5},
+      {".effective_parameters", 1e-6},    {".log_evidence", 1e-6}};
+  for (const auto& [key, tolerance] : loose)
+    if (path.find(key) != std::string::npos) return tolerance;
+  return kYamlTolerance;
 }
 
 void WalkYaml(const YAML::Node& node, const std::string& path, const std::vector<std::string>& skip,
@@ -99,7 +111,7 @@ void WalkYaml(const YAML::Node& node, const std::string& path, const std::vector
         DigestEntry e;
         e.key = p;
         ParseNumber(node[i].Scalar(), &e.value);
-        e.tolerance = kYamlTolerance * scale;
+        e.tolerance = RoundOffAmplifiedTolerance(p) * scale;
         out->push_back(e);
       } else {
         WalkYaml(node[i], p, skip, out);
@@ -109,7 +121,7 @@ void WalkYaml(const YAML::Node& node, const std::string& path, const std::vector
     DigestEntry e;
     e.key = path;
     if (ParseNumber(node.Scalar(), &e.value)) {
-      e.tolerance = std::isfinite(e.value) ? kYamlTolerance * std::abs(e.value) : 0.0;
+      e.tolerance = std::isfinite(e.value) ? RoundOffAmplifiedTolerance(path) * std::abs(e.value) : 0.0;
     } else {
       e.numeric = false;
       e.text = node.Scalar();

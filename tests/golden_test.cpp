@@ -22,6 +22,7 @@
 #include <sstream>
 
 #include "golden_digest.h"
+#include "test_files.h"
 
 namespace fs = std::filesystem;
 
@@ -30,16 +31,9 @@ namespace {
 
 const std::string kSource = BRVEAN_SOURCE_DIR;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Keys of YAML outputs that are not results: timings, paths, Ceres' wording.
 const std::vector<std::string> kSkip = {"wall_time_s", "setup_time_s", "time_loop_s", "time_s",   "record",
-                                        "config",      "threads",      "file",        "termination", "source"};
+                                        "config",      "threads",      "file",        "termination", "source", "runs_resumed"};
 
 struct Case {
   std::string name;

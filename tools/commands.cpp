@@ -133,8 +133,14 @@ int RunInfluence(const CommonOptions& common, const InfluenceOptions& options) {
     for (const auto& w : loads) last = std::max(last, w.offset);
     length += last;
   }
-  const int steps = static_cast<int>(std::ceil(length / options.step - 1e-9));
-  if (steps > 10000000) throw InputError("--step: too many load positions; use a larger step");
+  // Counted in double first: a tiny step must not overflow an int (issue 15, item 4).
+  const double count = std::ceil(length / options.step - 1e-9);
+  if (!(count <= 1e7)) {
+    char what[120];
+    std::snprintf(what, sizeof what, "--step: %.3g load positions (more than 1e7); use a larger step", count);
+    throw InputError(what);
+  }
+  const int steps = static_cast<int>(count);
   std::vector<double> positions;
   for (int k = 0; k <= steps; ++k) positions.push_back(std::min(length, k * options.step));
 

@@ -3,6 +3,11 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <system_error>
+
+#include <unistd.h>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -18,13 +23,60 @@ std::string Trim(const std::string& s) {
   const size_t b = s.find_last_not_of(" \t\r");
   return s.substr(a, b - a + 1);
 }
-std::vector<std::string> Split(const std::string& line) {
+
+// One CSV line into cells: comma-separated, RFC 4180 quoting ("a,b" is one
+// cell, "" inside quotes is a quote). InputError for an unterminated quote.
+std::vector<std::string> Split(const std::string& line, const std::string& where) {
   std::vector<std::string> out;
   std::string cell;
-  std::stringstream ss(line);
-  while (std::getline(ss, cell, ',')) out.push_back(Trim(cell));
-  if (!line.empty() && line.back() == ',') out.push_back("");
+  bool quoted = false, was_quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (quoted) {
+      if (ch == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (ch == '"') {
+        quoted = false;
+      } else {
+        cell += ch;
+      }
+    } else if (ch == '"' && Trim(cell).empty()) {
+      quoted = was_quoted = true;
+      cell.clear();
+    } else if (ch == ',') {
+      out.push_back(was_quoted ? cell : Trim(cell));
+      cell.clear();
+      was_quoted = false;
+    } else {
+      cell += ch;
+    }
+  }
+  if (quoted) throw InputError(where + ": a quoted field is not closed (fields spanning lines are not supported)");
+  out.push_back(was_quoted ? cell : Trim(cell));
   return out;
+}
+
+// A cell as a number: the whole cell (a NUL byte or trailing text is not a
+// number), finite, underflow to a subnormal or zero accepted.
+bool ParseCell(const std::string& cell, double* v, bool* out_of_range) {
+  *out_of_range = false;
+  if (cell.empty() || cell.find('\0') != std::string::npos) return false;
+  const char* s = cell.c_str();
+  char* end = nullptr;
+  errno = 0;
+  *v = std::strtod(s, &end);
+  if (end != s + cell.size()) return false;
+  if (errno == ERANGE && std::abs(*v) > 1.0) *out_of_range = true;  // overflow (underflow is fine)
+  return true;
+}
+
+// What is wrong with a file's line structure, or "".
+std::string LineEndProblem(const std::string& text) {
+  for (size_t i = 0; i < text.size(); ++i)
+    if (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n'))
+      return "lines end with CR alone (classic Mac line ends); save the file with LF or CRLF line ends";
+  return "";
 }
 }  // namespace
 
@@ -42,46 +94,77 @@ int CsvTable::require_column(const std::string& name) const {
   throw InputError(file + ":1: no column '" + name + "' (columns: " + have + ")");
 }
 
+std::string InputFileProblem(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) return "cannot read it: " + ec.message();
+  if (!std::filesystem::exists(st)) return "not found";
+  if (std::filesystem::is_directory(st)) return "is a directory";
+  if (!std::filesystem::is_regular_file(st)) return "is not a regular file (a FIFO, device or socket)";
+  if (access(path.c_str(), R_OK) != 0) return std::string("cannot read it: ") + std::strerror(errno);
+  return "";
+}
+
 CsvTable ReadCsv(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file + ": cannot open CSV file");
+  const std::string problem = InputFileProblem(file);
+  if (!problem.empty()) throw InputError(file + ": " + problem);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file + ": cannot open CSV file: " + std::strerror(errno));
   return ParseCsv(in, file);
 }
 
 CsvTable ParseCsv(std::istream& in, const std::string& file) {
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::string text = buffer.str();
+  // A UTF-8 byte order mark (Excel's "CSV UTF-8") is not part of the header.
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+  const std::string line_ends = LineEndProblem(text);
+  if (!line_ends.empty()) throw InputError(file + ": " + line_ends);
+  std::istringstream lines(text);
   CsvTable t;
   t.file = file;
   std::string line;
   int line_no = 0;
-  while (std::getline(in, line)) {
+  auto where = [&] { return file + ":" + std::to_string(line_no); };
+  // CRLF line ends (validated above): the CR belongs to the line end, not to
+  // the last cell (a quoted last cell would otherwise keep it).
+  auto next_line = [&] {
+    if (!std::getline(lines, line)) return false;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    return true;
+  };
+  auto comment = [&] {
+    if (Trim(line).rfind('#', 0) == 0)
+      throw InputError(where() + ": a line starting with '#': CSV has no comments; remove the line (or the '#')");
+  };
+  while (next_line()) {
     ++line_no;
     if (!Trim(line).empty()) break;
   }
   if (Trim(line).empty()) throw InputError(file + ": CSV file is empty");
-  t.header = Split(line);
+  comment();
+  t.header = Split(line, where());
   for (size_t c = 0; c < t.header.size(); ++c)
-    if (t.header[c].empty())
-      throw InputError(file + ":" + std::to_string(line_no) + ": empty column name in header");
+    if (t.header[c].empty()) throw InputError(where() + ": empty column name in header");
   std::vector<double> data;
   int rows = 0;
-  while (std::getline(in, line)) {
+  while (next_line()) {
     ++line_no;
     if (Trim(line).empty()) continue;
-    const auto cells = Split(line);
+    comment();
+    const auto cells = Split(line, where());
     if (cells.size() != t.header.size())
-      throw InputError(file + ":" + std::to_string(line_no) + ": row has " + std::to_string(cells.size()) +
-                       " values, header has " + std::to_string(t.header.size()));
+      throw InputError(where() + ": row has " + std::to_string(cells.size()) + " values, header has " +
+                       std::to_string(t.header.size()));
     for (size_t c = 0; c < cells.size(); ++c) {
-      const char* s = cells[c].c_str();
-      char* end = nullptr;
-      errno = 0;
-      const double v = std::strtod(s, &end);
-      if (cells[c].empty() || *end != '\0' || errno == ERANGE)
-        throw InputError(file + ":" + std::to_string(line_no) + ": column '" + t.header[c] +
-                         "': not a number: '" + cells[c] + "'");
-      if (!std::isfinite(v))
-        throw InputError(file + ":" + std::to_string(line_no) + ": column '" + t.header[c] +
-                         "': value is not finite");
+      double v = 0;
+      bool out_of_range = false;
+      if (!ParseCell(cells[c], &v, &out_of_range))
+        throw InputError(where() + ": column '" + t.header[c] + "': not a number: '" + cells[c] + "'");
+      if (out_of_range || !std::isfinite(v))
+        throw InputError(where() + ": column '" + t.header[c] + "': value is not finite" +
+                         (out_of_range ? " (out of the range of a double)" : ""));
       data.push_back(v);
     }
     t.lines.push_back(line_no);

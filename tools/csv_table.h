@@ -25,6 +25,12 @@ CsvTable ReadCsv(const std::string& file);
 // The same from a stream; `file` names it in messages.
 CsvTable ParseCsv(std::istream& in, const std::string& file);
 
+// What keeps `path` from being read as an input file ("" if nothing): not
+// found, a directory, not a regular file (a FIFO or device, which would block
+// or never end), or the system's reason (a symlink loop, a name too long,
+// permissions).
+std::string InputFileProblem(const std::string& path);
+
 // Checks that column `c` increases strictly (time, x); InputError otherwise.
 void RequireIncreasing(const CsvTable& t, int c);
 

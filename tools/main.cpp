@@ -12,6 +12,7 @@
 #include "brvean/calibration.h"
 #include "brvean/errors.h"
 #include "commands.h"
+#include "output_set.h"
 
 namespace {
 
@@ -44,10 +45,11 @@ int main(int argc, char** argv) {
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 #endif
   brvean::QuietCeresLogging();  // brvean reports rank deficiency and failures itself
+  brvean::InstallOutputSignalHandlers();
   CLI::App app{"brvean: bridge-vehicle interaction analysis (forward simulation, calibration, "
                "axle-force identification)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "brvean 0.1.0");
+  app.set_version_flag("--version", "brvean " BRVEAN_VERSION);
 
   brvean::CommonOptions common;
   brvean::ModesOptions modes_opt;

@@ -1,12 +1,22 @@
-// Atomic output files. See output_set.h.
+// Atomic output sets. See output_set.h.
 #include "output_set.h"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <regex>
+#include <sstream>
 #include <system_error>
 
 #include "brvean/errors.h"
@@ -24,6 +34,131 @@ std::string FormatDouble(double v) {
   return buf;
 }
 
+namespace {
+
+constexpr const char* kJournal = ".brvean-commit";
+constexpr const char* kStagingPrefix = ".brvean-staging-";
+
+// What a signal handler removes: the staging directories of the live sets,
+// their files, and output directories this process made. Changed only with
+// the handled signals blocked; read (never allocated) by the handler.
+struct Cleanup {
+  std::string staging, created;
+  std::vector<std::string> files;
+};
+constexpr int kMaxSets = 16;
+Cleanup* g_cleanup[kMaxSets] = {};
+std::mutex g_cleanup_mutex;
+
+// Blocks SIGINT, SIGTERM and SIGHUP in this thread for its lifetime.
+class SignalsHeld {
+ public:
+  SignalsHeld() {
+    sigset_t set;
+    sigemptyset(&set);
+    for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, s);
+    pthread_sigmask(SIG_BLOCK, &set, &old_);
+  }
+  ~SignalsHeld() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+
+ private:
+  sigset_t old_;
+};
+
+void OnSignal(int sig) {
+  for (Cleanup* c : g_cleanup) {
+    if (!c) continue;
+    for (const std::string& f : c->files) unlink(f.c_str());
+    rmdir(c->staging.c_str());
+    if (!c->created.empty()) rmdir(c->created.c_str());
+  }
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+Cleanup* Register(const std::string& staging, const std::string& created) {
+  SignalsHeld held;
+  std::lock_guard<std::mutex> lock(g_cleanup_mutex);
+  for (Cleanup*& slot : g_cleanup)
+    if (!slot) return slot = new Cleanup{staging, created, {}};
+  return nullptr;  // more live sets than tracked: cleaned up by the destructor only
+}
+
+Cleanup* Find(const std::string& staging) {
+  for (Cleanup* c : g_cleanup)
+    if (c && c->staging == staging) return c;
+  return nullptr;
+}
+
+void Unregister(const std::string& staging) {
+  SignalsHeld held;
+  std::lock_guard<std::mutex> lock(g_cleanup_mutex);
+  for (Cleanup*& slot : g_cleanup)
+    if (slot && slot->staging == staging) {
+      delete slot;
+      slot = nullptr;
+    }
+}
+
+// An exclusive flock on a directory, released when it goes.
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const std::string& dir) : fd_(open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+    if (fd_ < 0) throw RunError(dir + ": cannot open the output directory: " + std::strerror(errno));
+    while (flock(fd_, LOCK_EX) != 0)
+      if (errno != EINTR) throw RunError(dir + ": cannot lock the output directory: " + std::strerror(errno));
+  }
+  ~DirectoryLock() { close(fd_); }
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  int fd_;
+};
+
+bool ProcessAlive(long pid) { return pid > 0 && (kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM); }
+
+// Finishes a commit that a killed run left (its journal), under the lock.
+void FinishInterruptedCommit(const fs::path& dir) {
+  const fs::path journal = dir / kJournal;
+  std::ifstream in(journal);
+  if (!in) return;
+  std::string staging, name;
+  std::getline(in, staging);
+  while (std::getline(in, name)) {
+    std::error_code ec;
+    const fs::path from = dir / staging / name;
+    if (fs::exists(from, ec)) fs::rename(from, dir / name, ec);
+  }
+  std::error_code ec;
+  fs::remove_all(dir / staging, ec);
+  fs::remove(journal, ec);
+}
+
+// Removes staging directories and temporary files of processes that no
+// longer exist (a run that was killed), under the lock.
+void RemoveStale(const fs::path& dir) {
+  static const std::regex staging(R"(\.brvean-staging-(\d+)-\d+)"), temp(R"(\..+\.tmp(\d+))");
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    std::smatch m;
+    if ((std::regex_match(name, m, staging) || std::regex_match(name, m, temp)) && !ProcessAlive(std::stol(m[1])))
+      fs::remove_all(e.path(), ec);
+  }
+}
+
+}  // namespace
+
+void InstallOutputSignalHandlers() {
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = OnSignal;
+  sigemptyset(&sa.sa_mask);
+  for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaction(s, &sa, nullptr);
+  signal(SIGXFSZ, SIG_IGN);  // a file-size limit is then a write error
+}
+
 OutputSet::OutputSet(std::string directory) : directory_(std::move(directory)) {
   std::error_code ec;
   if (!fs::exists(directory_, ec)) {
@@ -33,33 +168,49 @@ OutputSet::OutputSet(std::string directory) : directory_(std::move(directory)) {
   } else if (!fs::is_directory(directory_, ec)) {
     throw InputError(directory_ + ": output path exists and is not a directory");
   }
+  {
+    DirectoryLock lock(directory_);
+    FinishInterruptedCommit(directory_);
+    RemoveStale(directory_);
+  }
+  static std::atomic<int> counter{0};
+  staging_ = (fs::path(directory_) / (kStagingPrefix + std::to_string(getpid()) + "-" + std::to_string(counter++))).string();
+  if (mkdir(staging_.c_str(), 0755) != 0) {
+    const std::string why = std::strerror(errno);
+    if (created_directory_) fs::remove(directory_, ec);
+    throw InputError(directory_ + ": cannot write into the output directory: " + why);
+  }
+  Register(staging_, created_directory_ ? directory_ : "");
 }
 
 OutputSet::~OutputSet() {
-  if (committed_) return;
   std::error_code ec;
-  for (const auto& [temp, final_path] : staged_) fs::remove(temp, ec);
-  if (created_directory_ && fs::is_empty(directory_, ec)) fs::remove(directory_, ec);
+  if (!committed_) {
+    fs::remove_all(staging_, ec);
+    if (created_directory_ && fs::is_empty(directory_, ec)) fs::remove(directory_, ec);
+  }
+  Unregister(staging_);
 }
 
 void OutputSet::write_text(const std::string& name, const std::string& content) {
-  const std::string final_path = (fs::path(directory_) / name).string();
-  const std::string temp = (fs::path(directory_) / ("." + name + ".tmp" + std::to_string(getpid()))).string();
+  const std::string path = (fs::path(staging_) / name).string();
   {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out << content;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(temp, ec);
-      throw RunError(final_path + ": cannot write output file");
-    }
+    SignalsHeld held;
+    std::lock_guard<std::mutex> lock(g_cleanup_mutex);
+    if (Cleanup* c = Find(staging_)) c->files.push_back(path);
   }
-  staged_.emplace_back(temp, final_path);
+  names_.push_back(name);
+  FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw RunError((fs::path(directory_) / name).string() + ": cannot write output file: " + std::strerror(errno));
+  const bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
+  const int write_errno = errno;
+  const bool closed = std::fclose(f) == 0;
+  if (!ok || !closed)
+    throw RunError((fs::path(directory_) / name).string() + ": cannot write output file: " +
+                   std::strerror(ok ? errno : write_errno));
 }
 
-void OutputSet::write_csv(const std::string& name, const std::vector<std::string>& header,
-                          const Matrix& rows) {
+void OutputSet::write_csv(const std::string& name, const std::vector<std::string>& header, const Matrix& rows) {
   std::string text;
   text.reserve(static_cast<size_t>(rows.size()) * 24 + 256);
   for (size_t c = 0; c < header.size(); ++c) text += (c ? "," : "") + header[c];
@@ -75,12 +226,36 @@ void OutputSet::write_csv(const std::string& name, const std::vector<std::string
 }
 
 void OutputSet::commit() {
-  for (const auto& [temp, final_path] : staged_) {
-    std::error_code ec;
-    fs::rename(temp, final_path, ec);
-    if (ec) throw RunError(final_path + ": cannot move output into place: " + ec.message());
+  const fs::path dir(directory_);
+  DirectoryLock lock(directory_);
+  std::error_code ec;
+  for (const std::string& name : names_)
+    if (fs::is_directory(dir / name, ec))
+      throw RunError((dir / name).string() + ": cannot move output into place: a directory of that name is in the way");
+  {
+    // The journal: what to finish should this process die during the renames.
+    const fs::path journal_temp = dir / (std::string(kJournal) + ".tmp" + std::to_string(getpid()));
+    FILE* j = std::fopen(journal_temp.c_str(), "wb");
+    if (!j) throw RunError(directory_ + ": cannot write the commit journal: " + std::strerror(errno));
+    std::string text = fs::path(staging_).filename().string() + "\n";
+    for (const std::string& name : names_) text += name + "\n";
+    const bool ok = std::fwrite(text.data(), 1, text.size(), j) == text.size() && std::fflush(j) == 0 &&
+                    fsync(fileno(j)) == 0;
+    std::fclose(j);
+    if (!ok) throw RunError(directory_ + ": cannot write the commit journal: " + std::strerror(errno));
+    fs::rename(journal_temp, dir / kJournal, ec);
+    if (ec) throw RunError(directory_ + ": cannot write the commit journal: " + ec.message());
   }
-  committed_ = true;
+  {
+    SignalsHeld held;  // the renames run to the end
+    for (const std::string& name : names_) {
+      fs::rename(fs::path(staging_) / name, dir / name, ec);
+      if (ec) throw RunError((dir / name).string() + ": cannot move output into place: " + ec.message());
+    }
+    fs::remove(dir / kJournal, ec);
+    committed_ = true;
+    fs::remove_all(staging_, ec);
+  }
 }
 
 }  // namespace brvean

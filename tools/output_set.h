@@ -1,8 +1,25 @@
-// Writes a command's output files atomically: each file goes to a temporary
-// name in the output directory, and only when every file of the set has been
-// written are they renamed into place. A run that fails part-way leaves the
-// directory as it was (apart from a directory it had to create, removed again
-// if it stayed empty).
+// A command's output files as one set: a reader of the output directory sees
+// either the set of one run or the set of another, never a mix, and a run
+// that fails or is stopped leaves the directory as it was.
+//
+//  - Before any work: the directory is created if missing and its
+//    writability is proven by making a private staging directory in it
+//    (`.brvean-staging-<pid>-<n>`): a read-only or missing directory is bad
+//    input (exit 2) before the computation, with the system's reason.
+//  - Files are written into the staging directory.
+//  - commit() takes an exclusive lock on the output directory (flock on the
+//    directory itself: concurrent runs into one directory commit one after
+//    the other), checks that no final name is a directory, writes a journal
+//    (`.brvean-commit`: the staging directory and the names), renames the
+//    files into place with SIGINT/SIGTERM/SIGHUP held back, and removes the
+//    journal. A run killed mid-commit (SIGKILL, power) leaves the journal: the
+//    next OutputSet in that directory finishes the interrupted commit first,
+//    so the set becomes the complete new one.
+//  - A run that fails, throws or is stopped by SIGINT/SIGTERM/SIGHUP removes
+//    its staging directory (and the output directory if it made it and it
+//    stayed empty); staging directories of processes that no longer exist are
+//    removed by the next run. SIGXFSZ is ignored so that a file-size limit is
+//    a write error (exit 1), not a kill.
 #pragma once
 
 #include <string>
@@ -21,18 +38,23 @@ class OutputSet {
 
   void write_text(const std::string& name, const std::string& content);
   // CSV with one header line and full-precision numbers (%.17g).
-  void write_csv(const std::string& name, const std::vector<std::string>& header,
-                 const Matrix& rows);
-  // Renames every staged file into place. Throws RunError on IO failure.
+  void write_csv(const std::string& name, const std::vector<std::string>& header, const Matrix& rows);
+  // Moves every staged file into place (see above). Throws RunError on IO failure.
   void commit();
   const std::string& directory() const { return directory_; }
+  // The staging directory (files written there are committed with the set).
+  const std::string& staging() const { return staging_; }
 
  private:
-  std::string directory_;
+  std::string directory_, staging_;
   bool created_directory_ = false;
-  std::vector<std::pair<std::string, std::string>> staged_;  // temp path, final path
+  std::vector<std::string> names_;  // staged files, in the order written
   bool committed_ = false;
 };
+
+// Installs the handlers that clean up staging directories on SIGINT, SIGTERM
+// and SIGHUP and ignores SIGXFSZ (the command line calls it once).
+void InstallOutputSignalHandlers();
 
 // Shortest text that round-trips a double ("%.17g" family).
 std::string FormatDouble(double v);

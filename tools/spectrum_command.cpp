@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "brvean/errors.h"
+#include "brvean/record.h"
 #include "brvean/spectrum.h"
 #include "commands.h"
 #include "csv_table.h"
@@ -12,17 +13,29 @@
 
 namespace brvean {
 
+namespace {
+// --fmin / --fmax: not negative and finite (0: the default), fmin below fmax;
+// each --column once.
+void CheckOptions(const SpectrumCommandOptions& o) {
+  if (!(std::isfinite(o.f_min) && o.f_min >= 0)) throw InputError("--fmin: must be a frequency >= 0 Hz");
+  if (!(std::isfinite(o.f_max) && o.f_max >= 0)) throw InputError("--fmax: must be a frequency > 0 Hz");
+  if (o.f_max > 0 && o.f_min >= o.f_max) throw InputError("--fmin: must be below --fmax");
+  for (size_t a = 0; a < o.columns.size(); ++a)
+    for (size_t b = 0; b < a; ++b)
+      if (o.columns[a] == o.columns[b]) throw InputError("--column " + o.columns[a] + ": given twice");
+}
+}  // namespace
+
 int RunSpectrum(const CommonOptions& common, const SpectrumCommandOptions& o) {
+  CheckOptions(o);
   const CsvTable t = ReadCsv(common.config);
   const int ct = t.require_column("time");
   RequireIncreasing(t, ct);
   const Eigen::Index n = t.values.rows();
   if (n < 8) throw InputError(t.file + ": a spectrum needs at least 8 samples");
+  const std::vector<double> time(t.values.col(ct).data(), t.values.col(ct).data() + n);
+  UniformTimeStep(time, t.lines, t.file, "time step is not uniform (the FFT needs uniform sampling)");
   const double dt = (t.values(n - 1, ct) - t.values(0, ct)) / (n - 1);
-  for (Eigen::Index r = 1; r < n; ++r)
-    if (std::abs(t.values(r, ct) - t.values(r - 1, ct) - dt) > 1e-3 * dt)
-      throw InputError(t.file + ":" + std::to_string(t.lines[r]) +
-                       ": time step is not uniform (the FFT needs uniform sampling)");
   std::vector<int> cols;
   if (o.columns.empty()) {
     for (size_t c = 0; c < t.header.size(); ++c)

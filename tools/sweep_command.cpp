@@ -1,4 +1,7 @@
-// brvean sweep: cartesian parameter studies in parallel threads (SPEC.md).
+// brvean sweep: cartesian parameter studies in parallel threads (SPEC.md),
+// streamed and resumable: each run's configuration is built as the run
+// starts, its row goes to a journal as it finishes (sweep_journal.h), and a
+// stopped sweep started again runs only what is missing.
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
@@ -8,6 +11,7 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "brvean/errors.h"
@@ -16,6 +20,7 @@
 #include "commands.h"
 #include "config/config_loader.h"
 #include "output_set.h"
+#include "sweep_journal.h"
 
 namespace brvean {
 namespace {
@@ -55,6 +60,117 @@ double Percentile(std::vector<double> v, double p) {
   return i + 1 < v.size() ? v[i] + (pos - i) * (v[i + 1] - v[i]) : v.back();
 }
 
+
+// The runs of a sweep: the cartesian product of the axes, last axis fastest.
+struct SweepPlan {
+  std::vector<Axis> axes;
+  size_t total = 1;
+  std::vector<double> values(size_t r) const {
+    std::vector<double> v(axes.size());
+    for (size_t i = axes.size(); i-- > 0;) {
+      v[i] = axes[i].values[r % axes[i].values.size()];
+      r /= axes[i].values.size();
+    }
+    return v;
+  }
+  size_t index(const std::vector<size_t>& k) const {
+    size_t r = 0;
+    for (size_t i = 0; i < axes.size(); ++i) r = r * axes[i].values.size() + k[i];
+    return r;
+  }
+  std::string describe(size_t r) const {
+    const std::vector<double> v = values(r);
+    std::string what;
+    for (size_t a = 0; a < axes.size(); ++a) what += (a ? ", " : "") + axes[a].path + "=" + Number17(v[a]);
+    return what;
+  }
+};
+
+// Builds run r's config from the document (serialised: yaml-cpp nodes are
+// not safe to read from two threads).
+class RunConfigs {
+ public:
+  RunConfigs(const ConfigDocument& doc, const SweepPlan& plan) : doc_(doc), plan_(plan) {}
+  Config build(size_t r) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::vector<double> v = plan_.values(r);
+    ConfigDocument d = doc_;
+    d.root.reset(YAML::Clone(doc_.root));  // reset: operator= would make doc_.root alias the clone
+    for (size_t i = 0; i < plan_.axes.size(); ++i)
+      ApplyOverride(&d, plan_.axes[i].path + "=" + Number17(v[i]), "--vary");
+    return ParseConfig(d);
+  }
+
+ private:
+  const ConfigDocument& doc_;
+  const SweepPlan& plan_;
+  std::mutex mutex_;
+};
+
+// Runs whose configs are checked before anything runs (bad input -> exit 2
+// at once): every value of each axis (up to 256 spread over it, ends
+// included) with the other axes at their first value, and the corners of the
+// grid (all of them up to ten axes). The other configs are built as their
+// runs start; one that is refused there stops the sweep with exit 2 naming
+// its values, the finished runs kept in the journal.
+std::vector<size_t> RunsCheckedFirst(const SweepPlan& plan) {
+  std::set<size_t> runs{0};
+  const size_t n_axes = plan.axes.size();
+  for (size_t a = 0; a < n_axes; ++a) {
+    const size_t n = plan.axes[a].values.size(), samples = std::min<size_t>(n, 256);
+    for (size_t s = 0; s < samples; ++s) {
+      std::vector<size_t> k(n_axes, 0);
+      k[a] = samples == 1 ? 0 : s * (n - 1) / (samples - 1);
+      runs.insert(plan.index(k));
+    }
+  }
+  const size_t corners = n_axes <= 10 ? size_t{1} << n_axes : 0;
+  for (size_t c = 0; c < corners; ++c) {
+    std::vector<size_t> k(n_axes);
+    for (size_t a = 0; a < n_axes; ++a) k[a] = (c >> a & 1) ? plan.axes[a].values.size() - 1 : 0;
+    runs.insert(plan.index(k));
+  }
+  runs.insert(plan.total - 1);
+  return {runs.begin(), runs.end()};
+}
+
+// Progress on stderr: on a terminal one line redrawn (at most 5 times a
+// second), elsewhere a line every 10 s or each 10% of the runs.
+class SweepProgress {
+ public:
+  SweepProgress(size_t total, size_t already, bool quiet)
+      : total_(total), already_(already), done_(already), quiet_(quiet), tty_(isatty(fileno(stderr))) {}
+  void finished_one() {
+    const size_t d = ++done_;
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    const size_t tenth = std::max<size_t>(1, total_ / 10);
+    const bool due = d == total_ || (tty_ ? since >= 0.2 : (since >= 10.0 || d % tenth == 0));
+    if (quiet_ || !due) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double rate = (d - already_) / std::max(elapsed, 1e-9);
+    const int width = 30, filled = static_cast<int>(width * d / total_);
+    std::fprintf(stderr, "%ssweep: [%s%s] %zu/%zu  %.2f runs/s  %.0f s left%s", tty_ ? "\r" : "",
+                 std::string(filled, '#').c_str(), std::string(width - filled, ' ').c_str(), d, total_, rate,
+                 rate > 0 ? (total_ - d) / rate : 0.0, (tty_ && d != total_) ? "" : "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  size_t total_, already_, done_;
+  bool quiet_, tty_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_ = start_;
+};
+
+// What makes two sweeps the same sweep (the journal's fingerprint): the
+// brvean version, the config after overrides, its directory, the axes.
+uint64_t SweepFingerprint(const ConfigDocument& doc, const std::vector<std::string>& vary) {
+  std::string text = std::string("brvean ") + BRVEAN_VERSION + "\n" + doc.directory + "\n" + YAML::Dump(doc.root) + "\n";
+  for (const auto& v : vary) text += "--vary " + v + "\n";
+  return Fingerprint(text);
+}
+
 }  // namespace
 
 int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, int jobs) {
@@ -62,70 +178,69 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
   if (vary.empty()) throw InputError("sweep: give at least one --vary PATH=LO:HI:N");
   ConfigDocument doc = LoadConfigDocument(common.config);
   for (const auto& o : common.overrides) ApplyOverride(&doc, o);
-  std::vector<Axis> axes;
-  for (const auto& v : vary) axes.push_back(ParseVary(v));
-  size_t total = 1;
-  for (const auto& a : axes) total *= a.values.size();
-  if (total > 1000000) throw InputError("sweep: more than a million runs");
-
-  // Every run's config, validated before anything runs (bad input -> exit 2).
-  std::vector<Config> configs;
-  std::vector<std::vector<double>> values;
-  for (size_t r = 0; r < total; ++r) {
-    size_t rest = r;
-    std::vector<double> v(axes.size());
-    ConfigDocument d = doc;
-    d.root.reset(YAML::Clone(doc.root));  // reset: operator= would make doc.root alias the clone
-    for (size_t i = axes.size(); i-- > 0;) {  // last axis fastest
-      v[i] = axes[i].values[rest % axes[i].values.size()];
-      rest /= axes[i].values.size();
-    }
-    for (size_t i = 0; i < axes.size(); ++i) ApplyOverride(&d, axes[i].path + "=" + Number17(v[i]), "--vary");
-    configs.push_back(ParseConfig(d));
-    values.push_back(v);
+  SweepPlan plan;
+  for (const auto& v : vary) plan.axes.push_back(ParseVary(v));
+  for (const auto& a : plan.axes) {
+    if (plan.total > 1000000 / a.values.size()) throw InputError("sweep: more than a million runs");
+    plan.total *= a.values.size();
   }
-  // Runs with one bridge preparation (PreparationKey: nothing varied of the
-  // bridge, its outputs or the modes) share it.
-  bool share = true;
-  const std::string key = PreparationKey(configs[0]);
-  for (size_t r = 1; r < total && share; ++r) share = PreparationKey(configs[r]) == key;
-  std::shared_ptr<const PreparedBridge> prepared = share ? PrepareBridge(configs[0]) : nullptr;
+  const size_t total = plan.total;
+  RunConfigs configs(doc, plan);
+  for (size_t r : RunsCheckedFirst(plan)) configs.build(r);
+
+  // Runs with run 0's bridge preparation (PreparationKey: nothing varied of
+  // the bridge, its outputs or the modes) share it; the others prepare their own.
+  const Config first = configs.build(0);
+  const std::shared_ptr<const PreparedBridge> prepared = PrepareBridge(first);
+  std::vector<std::string> cols;
+  for (const auto& c : prepared->outputs) cols.push_back(c.column);
 
   OutputSet files(common.output_dir);
-  const int threads = jobs > 0 ? jobs : HardwareThreads();
   // Per run only what the tables need (peak and static peak per output), so
-  // that memory stays flat however many runs there are.
-  std::vector<std::vector<OutputPeaks>> results(total);
-  std::vector<std::string> cols;
-  size_t done = 0;
+  // that memory stays flat however many runs there are; each row goes to the
+  // journal as its run finishes.
+  SweepJournal journal(common.output_dir, SweepFingerprint(doc, vary), total, 2 * cols.size());
+  if (!journal.discarded().empty() && !common.quiet)
+    std::fprintf(stderr, "sweep: %s: replaced a journal %s\n", journal.path().c_str(), journal.discarded().c_str());
+  std::vector<std::vector<double>> results(total);
+  std::vector<size_t> pending;
+  for (size_t r = 0; r < total; ++r) {
+    const auto it = journal.done().find(r);
+    if (it != journal.done().end()) results[r] = it->second;
+    else pending.push_back(r);
+  }
+  if (pending.size() < total && !common.quiet)
+    std::fprintf(stderr, "sweep: resuming: %zu of %zu runs done (%s)\n", total - pending.size(), total,
+                 journal.path().c_str());
+  const int threads = std::max(1, std::min({jobs > 0 ? jobs : HardwareThreads(), HardwareThreads() * 4,
+                                            static_cast<int>(std::max<size_t>(1, pending.size()))}));
+  SweepProgress progress(total, total - pending.size(), common.quiet);
   std::mutex mutex;
-  const bool tty = isatty(fileno(stderr));
-  auto progress = [&](bool final_line) {
-    if (common.quiet) return;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const size_t d = done;
-    const double rate = d / std::max(elapsed, 1e-9);
-    const int width = 30, filled = static_cast<int>(width * d / total);
-    std::fprintf(stderr, "%ssweep: [%s%s] %zu/%zu  %.2f runs/s  %.0f s left%s", tty ? "\r" : "",
-                 std::string(filled, '#').c_str(), std::string(width - filled, ' ').c_str(), d, total, rate,
-                 rate > 0 ? (total - d) / rate : 0.0, (tty && !final_line) ? "" : "\n");
-    std::fflush(stderr);
-  };
-  ParallelFor(total, threads, [&](size_t i) {
+  ParallelFor(pending.size(), threads, [&](size_t p) {
+    const size_t i = pending[p];
+    std::vector<double> row;
     try {
-      const SimulationResult run = Simulate(configs[i], prepared.get());
-      for (Eigen::Index o = 0; o < run.outputs.cols(); ++o) results[i].push_back(PeaksOf(run, static_cast<int>(o)));
-      if (i == 0) cols = run.output_columns;
+      const Config config = configs.build(i);
+      const bool shared = PreparationKey(config) == prepared->key;
+      const SimulationResult run = Simulate(config, shared ? prepared.get() : nullptr);
+      if (run.output_columns != cols) throw RunError("its outputs differ from the first run's");
+      for (Eigen::Index o = 0; o < run.outputs.cols(); ++o) {
+        const OutputPeaks peaks = PeaksOf(run, static_cast<int>(o));
+        row.push_back(peaks.peak);
+        row.push_back(peaks.static_peak);
+      }
+    } catch (const InputError& e) {
+      throw InputError("sweep run " + std::to_string(i) + " (" + plan.describe(i) + "): " + e.what());
     } catch (const std::exception& e) {
-      std::string what;
-      for (size_t a = 0; a < axes.size(); ++a) what += (a ? ", " : "") + axes[a].path + "=" + Number17(values[i][a]);
-      throw RunError("sweep run (" + what + ") failed: " + e.what());
+      throw RunError("sweep run " + std::to_string(i) + " (" + plan.describe(i) + ") failed: " + e.what());
     }
     std::lock_guard<std::mutex> lock(mutex);
-    const size_t d = ++done;
-    if (tty || d == total || d % std::max<size_t>(1, total / 10) == 0) progress(d == total);
+    journal.append(i, row);
+    results[i] = std::move(row);
+    progress.finished_one();
   });
 
+  const std::vector<Axis>& axes = plan.axes;
   // sweep.csv: one row a run, cartesian order.
   std::vector<std::string> header;
   for (const auto& a : axes) header.push_back(a.path);
@@ -138,9 +253,9 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
   std::vector<std::vector<double>> daf(total, std::vector<double>(cols.size()));
   for (size_t r = 0; r < total; ++r) {
     int k = 0;
-    for (double v : values[r]) table(r, k++) = v;
+    for (double v : plan.values(r)) table(r, k++) = v;
     for (size_t o = 0; o < cols.size(); ++o) {
-      const OutputPeaks& p = results[r][o];
+      const OutputPeaks p{results[r][2 * o], results[r][2 * o + 1]};
       table(r, k++) = p.peak;
       table(r, k++) = p.static_peak;
       table(r, k++) = daf[r][o] = p.amplification();
@@ -155,9 +270,10 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
     if (axes[a].path.size() >= 4 && axes[a].path.compare(axes[a].path.size() - 4, 4, "seed") == 0) seed_axis = static_cast<int>(a);
   std::map<std::vector<double>, std::vector<size_t>> groups;
   for (size_t r = 0; r < total; ++r) {
+    const std::vector<double> v = plan.values(r);
     std::vector<double> key;
     for (size_t a = 0; a < axes.size(); ++a)
-      if (static_cast<int>(a) != seed_axis) key.push_back(values[r][a]);
+      if (static_cast<int>(a) != seed_axis) key.push_back(v[a]);
     groups[key].push_back(r);
   }
   YAML::Emitter y;
@@ -166,6 +282,7 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
   y << YAML::Key << "config" << YAML::Value << common.config;
   y << YAML::Key << "runs" << YAML::Value << static_cast<long long>(total);
   y << YAML::Key << "threads" << YAML::Value << threads;
+  y << YAML::Key << "runs_resumed" << YAML::Value << static_cast<long long>(total - pending.size());
   y << YAML::Key << "varied" << YAML::Value << YAML::BeginSeq;
   for (const auto& a : axes)
     y << YAML::Flow << YAML::BeginMap << YAML::Key << "path" << YAML::Value << a.path << YAML::Key << "values"
@@ -197,6 +314,7 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
   y << YAML::EndMap;
   files.write_text("sweep.yaml", std::string(y.c_str()) + "\n");
   files.commit();
+  journal.remove();  // the set is in place: nothing left to resume
   if (!common.quiet)
     std::printf("sweep: %zu runs on %d threads in %.2f s -> %s/sweep.csv, sweep.yaml\n", total, threads, wall,
                 common.output_dir.c_str());

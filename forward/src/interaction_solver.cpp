@@ -136,6 +136,17 @@ void RunSteps(const Config& config, VehicleSet& vs, BridgeDynamics& bridge, cons
     recorder.record(k, bridge, p);
   }
   res->mean_iterations = steps > 0 ? static_cast<double>(iteration_total) / steps : 0.0;
+  // Wheels off the road more than now and then: the run is at the edge of
+  // what a point contact without tire separation dynamics describes.
+  const double airborne = steps > 0 ? static_cast<double>(res->airborne_wheel_steps) / (static_cast<double>(steps) * wheels) : 0.0;
+  if (airborne > 0.01) {
+    char w[240];
+    std::snprintf(w, sizeof w,
+                  "%.1f%% of the wheel-steps had a wheel off the road (contact force 0): the road is very rough for this "
+                  "speed and vehicle, and the point contact's results (lift-off, impact on landing) are rough too",
+                  100 * airborne);
+    res->warnings.push_back(w);
+  }
 }
 
 }  // namespace

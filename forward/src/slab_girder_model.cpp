@@ -60,9 +60,18 @@ SlabGirderModel::SlabGirderModel(const SlabGirderSpec& spec) : spec_(spec) {
   for (int k = 0; k < 6 * nnodes; ++k)
     if (!fixed[k]) free_index_[k] = n++;
 
+  // Triplets only for the non-zero entries of the element matrices (a flat
+  // shell's membrane and bending do not couple, its mass is translational:
+  // about half of K's and most of M's entries are exact zeros; sums of the
+  // others are the same): the assembly, the peak of a large model's memory,
+  // takes a third of what all 2 x 576 entries an element took.
   std::vector<Triplet> kt, mt;
-  kt.reserve(static_cast<size_t>(nx()) * ny() * 576 + spec.girders.size() * nx() * 144);
-  mt.reserve(kt.capacity());
+  {
+    const QuadCoords xy = element_coords(0, 0);
+    const size_t elements = static_cast<size_t>(nx()) * ny();
+    kt.reserve(elements * (ShellStiffness(xy, spec.deck).array() != 0.0).count() + spec.girders.size() * nx() * 144);
+    mt.reserve(elements * (ShellConsistentMass(xy, spec.deck).array() != 0.0).count() + spec.girders.size() * nx() * 144);
+  }
   Vector reaction = Vector::Zero(n);
   auto scatter = [&](const auto& ke, const auto& me, const std::vector<int>& full) {
     const int m = static_cast<int>(full.size());
@@ -73,8 +82,8 @@ SlabGirderModel::SlabGirderModel(const SlabGirderSpec& spec) : spec_(spec) {
         const int cb = free_index_[full[b]];
         if (cb < 0) continue;
         if (ra >= 0) {
-          kt.emplace_back(ra, cb, ke(a, b));
-          mt.emplace_back(ra, cb, me(a, b));
+          if (ke(a, b) != 0.0) kt.emplace_back(ra, cb, ke(a, b));
+          if (me(a, b) != 0.0) mt.emplace_back(ra, cb, me(a, b));
         } else if (vertical_support) {
           reaction(cb) += ke(a, b);  // w is upward: reaction = (K d) at the support dof
         }
@@ -108,8 +117,10 @@ SlabGirderModel::SlabGirderModel(const SlabGirderSpec& spec) : spec_(spec) {
   }
   stiffness_.resize(n, n);
   stiffness_.setFromTriplets(kt.begin(), kt.end());
+  std::vector<Triplet>().swap(kt);
   mass_.resize(n, n);
   mass_.setFromTriplets(mt.begin(), mt.end());
+  std::vector<Triplet>().swap(mt);
   // Element blocks couple fields that do not interact (membrane/bending, mass
   // of different fields): drop the exact zeros, so products in the time loop
   // touch only real entries.

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "brvean/bridge_model.h"
 #include "brvean/errors.h"
 #include "brvean/trajectory.h"
 #include "brvean/vehicle.h"
@@ -97,17 +98,25 @@ void CheckBridge(const BridgeConfig& b, Checker& c) {
   if (!(b.deck.poisson_ratio > -1 && b.deck.poisson_ratio < 0.5)) c.fail("bridge.deck.poisson_ratio", "must be in (-1, 0.5)");
   c.not_negative(b.added_mass, "bridge.added_mass");
   CheckGirders(b, c);
-  // Meshes that would not fit in memory, with an estimate: 6 dofs a node;
-  // with a nested-dissection ordering the Cholesky factor of a grid holds
-  // about 6 (transverse + 1) * 6 entries per dof at worst (banded bound), 8
-  // bytes each, plus the element matrices.
-  const double across = b.mesh_transverse + b.girders.count() + 1.0;
-  const double nodes = (b.mesh_longitudinal + 1.0) * across;
-  const double bytes = 6 * nodes * 6 * across * 8 * 2 + nodes * 6 * 400;
+}
+
+// Meshes that would not fit in memory, refused with an estimate. The lines
+// are the model's own (output sections, gauges and deflection points add
+// x lines; girders add y lines). Measured peak memory of assembly plus
+// factorisation on Ma Tau Wai meshes (2000 x 10, 4000 x 10, 2000 x 20):
+// 12.9, 13.0 and 15.8 kB per node, i.e. about 8.3 kB + 0.29 kB per node
+// across; the estimate is 1.1 x that.
+void CheckMeshMemory(const BridgeConfig& b, const OutputsConfig& outputs, Checker& c) {
+  if (b.type != BridgeType::kSlabOnGirder || !(b.span > 0) || !(b.width > 0)) return;
+  const double along = b.mesh_longitudinal + 1.0 + RequiredMeshLinesX(outputs).size();
+  const double across = b.mesh_transverse + 1.0 + b.girders.count();
+  const double nodes = along * across;
+  const double bytes = nodes * (9.1e3 + 320 * across);
   if (bytes > kMaxFactorBytes) {
-    char what[200];
+    char what[220];
     std::snprintf(what, sizeof what,
-                  "a %d x %d mesh would need about %.0f GB for its factorization (limit %.0f GB); use fewer elements",
+                  "a %d x %d mesh (with the outputs' and girders' lines) would need about %.0f GB for its "
+                  "factorization (limit %.0f GB); use fewer elements",
                   b.mesh_longitudinal, b.mesh_transverse, bytes / 1e9, kMaxFactorBytes / 1e9);
     c.fail("bridge.mesh_longitudinal", what);
   }
@@ -241,6 +250,7 @@ std::vector<ConfigProblem> BridgeConfigProblems(const Config& config) {
   Checker c(&problems);
   CheckBridge(config.bridge, c);
   if (c.ok()) CheckOutputs(config.bridge, config.outputs, c);
+  if (c.ok()) CheckMeshMemory(config.bridge, config.outputs, c);
   CheckAnalysis(config.analysis, c);
   return problems;
 }
@@ -254,12 +264,30 @@ std::vector<ConfigProblem> ConfigProblems(const Config& config) {
   CheckRoad(config.road, c);
   if (c.ok() && !config.vehicles.empty()) {
     const double steps = RunSteps(config);
+    // The run's histories in memory: per step and wheel its load site
+    // (~300 B), per step the outputs (dynamic and static), wheel and axle
+    // forces, vehicle responses and their CSV text (~40 B a value). Measured
+    // on Ma Tau Wai modal, 4 wheels, 9 outputs: 1.5 kB a step (this
+    // estimate: 2.4 kB).
+    double wheels = 0;
+    for (const VehicleConfig& v : config.vehicles)
+      wheels += v.get<RigidTruckParameters>() ? 2.0 * v.get<RigidTruckParameters>()->axle_mass.size()
+                                              : static_cast<double>(StaticWheelLoads(v, config.bridge).size());
+    const double outputs = config.outputs.sections.size() + config.outputs.deflections.size() + config.outputs.gauges.size();
+    const double bytes = steps * (300 * wheels + 40 * (2 * outputs + 2 * wheels + 4.0 * config.vehicles.size()));
     if (!(steps <= kMaxSteps)) {
       char what[220];
       std::snprintf(what, sizeof what,
                     "the run would take %.3g steps of %.3g s (limit %.0e): a vehicle this slow or a step this short "
                     "is not a crossing; use a larger time_step, a higher speed or a shorter free_vibration",
                     steps, config.analysis.time_step, kMaxSteps);
+      c.fail("analysis.time_step", what);
+    } else if (bytes > kMaxRunBytes) {
+      char what[260];
+      std::snprintf(what, sizeof what,
+                    "the run's %.3g steps would hold about %.1f GB of histories (limit %.0f GB): use a larger "
+                    "time_step, a higher speed or a shorter free_vibration",
+                    steps, bytes / 1e9, kMaxRunBytes / 1e9);
       c.fail("analysis.time_step", what);
     }
   }

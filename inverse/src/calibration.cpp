@@ -112,8 +112,31 @@ void ValidateSpec(const CalibrationSpec& spec, const MeasuredRecord& record) {
   if (spec.max_iterations < 1) bad("max_iterations must be at least 1");
   if (!(spec.relative_step > 0)) bad("relative_step must be positive");
   if (record.values.rows() != static_cast<Eigen::Index>(record.time.size()) ||
-      record.values.cols() != static_cast<Eigen::Index>(record.channels.size()) || record.time.size() < 2)
-    bad(record.file + ": a record needs at least two samples, one value per channel each");
+      record.values.cols() != static_cast<Eigen::Index>(record.channels.size()))
+    bad(record.file + ": one value per channel and sample");
+  if (record.time.size() < 4 || static_cast<int>(record.values.size()) <= nx)
+    throw InputError(record.file + ": too short a record (" + std::to_string(record.time.size()) + " samples of " +
+                     std::to_string(record.channels.size()) + " channels for " + std::to_string(nx) +
+                     " unknowns): calibration needs more samples than unknowns, and at least 4");
+}
+
+// The record must be a record of this crossing: most of its samples inside
+// the simulated time (a record in milliseconds or epoch seconds, or of another
+// run, would be compared with the model's held first or last value: a
+// "converged" fit with a zero gradient). And enough samples for the unknowns.
+void CheckOverlap(const MeasuredRecord& record, const SimulationResult& run, double shift) {
+  const double t0 = run.time.front(), t1 = run.time.back();
+  size_t inside = 0;
+  for (double t : record.time) inside += t + shift >= t0 && t + shift <= t1;
+  if (2 * inside < record.time.size()) {
+    char what[300];
+    std::snprintf(what, sizeof what,
+                  ": the record runs from %.6g to %.6g s, the simulated crossing from %.6g to %.6g s: %zu of %zu samples "
+                  "fall inside (times in seconds from the run's start are expected; analysis.free_vibration "
+                  "lengthens the run)",
+                  record.time.front(), record.time.back(), t0, t1, inside, record.time.size());
+    throw InputError(record.file + what);
+  }
 }
 
 ceres::Solver::Options SolverOptions(const CalibrationSpec& spec, int nx) {
@@ -177,6 +200,7 @@ CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& 
   CalibrationResult res;
   for (const auto& p : spec.parameters) res.initial.push_back(p.initial);
   ev.ensure(x.data(), false);  // fails loudly (RunError) if the initial model cannot run; checks the channels
+  CheckOverlap(record, ev.base_run(), spec.time_shift_initial);
 
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::TAKE_OWNERSHIP;

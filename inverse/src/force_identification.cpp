@@ -130,6 +130,26 @@ void StoreForces(const std::vector<AxleWindow>& axles, const Vector& f, int nt, 
   }
 }
 
+// The dense system in memory: A and W A (equations x unknowns), the normal
+// matrix and the generalised eigen decomposition's (about five of unknowns^2),
+// 8 bytes each. Refused above 8 GB with the estimate (a 1000 s record at
+// 1 kHz reached 15.7 GB and was killed by the system: issue 15, item 3).
+void CheckSystemSize(const MeasuredRecord& record, const ResampledRecord& r, int channels, int unknowns,
+                     double rate_hz) {
+  constexpr double kMaxSystemBytes = 8e9;
+  const double equations = static_cast<double>(r.time.size()) * channels;
+  const double bytes = 8 * (2 * equations * unknowns + 5.0 * unknowns * unknowns);
+  if (bytes > kMaxSystemBytes) {
+    char what[320];
+    std::snprintf(what, sizeof what,
+                  ": identification at %.4g Hz would hold a dense system of %.3g equations x %d unknowns, about %.1f "
+                  "GB (limit %.0f GB): cut the record to the crossing (the axles on the bridge and a few seconds "
+                  "after) or lower rate_hz",
+                  rate_hz, equations, unknowns, bytes / 1e9, kMaxSystemBytes / 1e9);
+    throw InputError(record.file + what);
+  }
+}
+
 }  // namespace
 
 double RelativePercentageError(const Vector& identified, const Vector& truth) {
@@ -161,6 +181,7 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   if (nc < static_cast<int>(axles.size()))
     res.warning = "fewer channels (" + std::to_string(nc) + ") than axles (" + std::to_string(axles.size()) +
                   "): the problem is ill-posed and the forces rest on the regularisation";
+  CheckSystemSize(record, r, nc, unknowns, spec.rate_hz);
   const Matrix a_mat = MovingForceOperator(*prepared, config, rows, axles, r.time, r.dt, unknowns);
   // Moses' fit of the same record: the axles' prior scales, and the check on the gross weight.
   const IdentificationResult moses = StaticWeights(config, record, nullptr, prepared.get());

@@ -13,12 +13,8 @@ namespace brvean::identification {
 ResampledRecord Resample(const MeasuredRecord& record, double rate_hz) {
   const int nr = static_cast<int>(record.time.size()), nc = static_cast<int>(record.channels.size());
   if (nr < 4) throw InputError(record.file + ": too few samples");
+  UniformTimeStep(record.time, record.lines, record.file);
   const double dt_rec = (record.time.back() - record.time.front()) / (nr - 1);
-  for (int k = 1; k < nr; ++k)
-    if (std::abs(record.time[k] - record.time[k - 1] - dt_rec) > 1e-3 * dt_rec)
-      throw InputError(record.file + ":" +
-                       std::to_string(static_cast<size_t>(k) < record.lines.size() ? record.lines[k] : k + 2) +
-                       ": time step is not uniform");
   ResampledRecord r;
   r.block = std::max(1, static_cast<int>(std::lround(1.0 / (rate_hz * dt_rec))));
   const int nt = nr / r.block;

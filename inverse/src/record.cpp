@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "brvean/errors.h"
 
@@ -17,6 +18,26 @@ std::vector<double> ChannelNoise(const MeasuredRecord& record, int block) {
     if (!(sigma[c] > 0)) throw InputError(record.file + ": channel '" + record.channels[c] + "' is all zeros");
   }
   return sigma;
+}
+
+double UniformTimeStep(const std::vector<double>& time, const std::vector<int>& lines, const std::string& file,
+                       const std::string& why) {
+  const size_t n = time.size();
+  if (n < 2) throw InputError(file + ": needs at least two samples");
+  std::vector<double> steps(n - 1);
+  for (size_t k = 1; k < n; ++k) steps[k - 1] = time[k] - time[k - 1];
+  std::vector<double> sorted = steps;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double dt = sorted[sorted.size() / 2];
+  for (size_t k = 1; k < n; ++k)
+    if (!(std::abs(steps[k - 1] - dt) <= 1e-3 * dt)) {
+      char what[160];
+      std::snprintf(what, sizeof what, " (a step of %.6g s after %.6g s; the record's step is %.6g s)", steps[k - 1],
+                    time[k - 1], dt);
+      throw InputError(file + ":" + std::to_string(k < lines.size() ? lines[k] : static_cast<int>(k) + 2) + ": " + why +
+                       what);
+    }
+  return dt;
 }
 
 RecordSampling SamplingOf(const SimulationResult& run, const MeasuredRecord& record, double shift) {

@@ -3,6 +3,8 @@
 #include "config/config_loader.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -10,6 +12,7 @@
 #include "brvean/errors.h"
 #include "brvean/validation.h"
 #include "config/sections.h"
+#include "csv_table.h"
 
 namespace brvean {
 namespace {
@@ -24,9 +27,42 @@ void CheckKeysOnly(const MapReader& top) {
                                "influence_line_intervals"});
 }
 
+// YAML is UTF-8 text: the line and byte of the first invalid sequence (a
+// Latin-1 accent, say), or 0 if the text is valid.
+int InvalidUtf8Line(const std::string& text, unsigned char* byte) {
+  int line = 1;
+  for (size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') ++line;
+    const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
+    bool ok = extra >= 0 && i + extra < text.size() && !(c == 0xC0 || c == 0xC1 || c > 0xF4);
+    for (int k = 1; ok && k <= extra; ++k) ok = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    if (!ok) {
+      *byte = c;
+      return line;
+    }
+    i += extra + 1;
+  }
+  return 0;
+}
+
 YAML::Node Parse(const std::string& text, const std::string& name) {
+  unsigned char byte = 0;
+  if (const int line = InvalidUtf8Line(text, &byte)) {
+    char what[160];
+    std::snprintf(what, sizeof what, ":%d: not UTF-8 text (byte 0x%02X); a config is UTF-8 (save it as UTF-8)", line,
+                  byte);
+    throw InputError(name + what);
+  }
   try {
-    return YAML::Load(text);
+    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    if (documents.size() > 1) {
+      std::ostringstream s;
+      s << name << ":" << documents[1].Mark().line + 1
+        << ": a second YAML document (after '---'): a config is one document";
+      throw InputError(s.str());
+    }
+    return documents.empty() ? YAML::Node() : documents[0];
   } catch (const YAML::ParserException& e) {
     std::ostringstream s;
     s << name << ":" << e.mark.line + 1 << ": YAML syntax error: " << e.msg;
@@ -129,12 +165,20 @@ ConfigDocument ConfigDocumentFromString(const std::string& text, const std::stri
 }
 
 ConfigDocument LoadConfigDocument(const std::string& file) {
-  if (std::filesystem::is_directory(file)) throw InputError(file + ": is a directory, not a config file");
+  const std::string problem = InputFileProblem(file);
+  if (!problem.empty()) throw InputError(file + ": config file " + problem);
+  // A config is a few kB; a cap keeps a wrong file (a record, an image, a
+  // generated list of millions of values) from exhausting memory in the parser.
+  constexpr std::uintmax_t kMaxConfigBytes = 16u << 20;
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (!ec && size > kMaxConfigBytes)
+    throw InputError(file + ": config file of " + std::to_string(size >> 20) + " MB (more than 16 MB): not a config");
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file + ": cannot open config file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  if (!in) throw InputError(file + ": cannot open config file: " + std::strerror(errno));
+  std::string text(static_cast<size_t>(std::min<std::uintmax_t>(size, kMaxConfigBytes)), '\0');
+  in.read(&text[0], static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<size_t>(in.gcount()));
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(file + ": config file is empty");
   return ConfigDocumentFromString(text, file);
 }

@@ -116,7 +116,7 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
       std::filesystem::path file(il);
       if (file.is_relative()) file = std::filesystem::path(doc.directory) / file;
       if (!doc.read_files) id.fail("influence_lines", "reading files is disabled for this document");
-      if (!std::filesystem::is_regular_file(file))
+      if (!InputFileProblem(file.string()).empty())
         id.fail("influence_lines", "'" + il + "' is not model, calibrate or an existing influence_lines.csv");
       const CsvTable t = ReadCsv(file.string());
       const int cx = t.require_column("x");

@@ -67,7 +67,8 @@ MeasuredRecord ParseMeasured(const Context& ctx, const MapReader& meas, const Co
     channels.push_back(ch);
   }
   if (!doc.read_files) meas.fail("file", "reading files is disabled for this document");
-  if (!std::filesystem::is_regular_file(file)) meas.fail("file", "measured record '" + file.string() + "' not found");
+  const std::string problem = InputFileProblem(file.string());
+  if (!problem.empty()) meas.fail("file", "measured record '" + file.string() + "': " + problem);
   MeasuredRecord record = ReadMeasuredRecord(file.string(), channels, units);
   if (meas.has("noise")) {
     const double factor = units == "microstrain" ? 1e-6 : 1.0;

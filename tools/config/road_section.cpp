@@ -69,7 +69,8 @@ void ParseRoad(const MapReader& top, const std::string& config_dir, bool read_fi
     std::filesystem::path p(file);
     if (p.is_relative()) p = std::filesystem::path(config_dir) / p;
     if (!read_files) q.fail("file", "reading files is disabled for this document");
-    if (!std::filesystem::is_regular_file(p)) q.fail("file", "profile file '" + p.string() + "' not found");
+    const std::string problem = InputFileProblem(p.string());
+    if (!problem.empty()) q.fail("file", "profile file '" + p.string() + "': " + problem);
     c.profile_file = p.string();
     const CsvTable t = ReadCsv(c.profile_file);
     const int cx = t.require_column("x"), cz = t.require_column("elevation");

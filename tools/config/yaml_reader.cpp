@@ -132,7 +132,8 @@ MapReader::MapReader(const Context& ctx, const YAML::Node& node, std::string pat
 
 YAML::Node MapReader::require(const std::string& key) const {
   const YAML::Node n = node_[key];
-  if (!n || n.IsNull()) Fail(ctx_, node_, path(key), "required key is missing");
+  if (!n) Fail(ctx_, node_, path(key), "required key is missing");
+  if (n.IsNull()) Fail(ctx_, n, path(key), "has no value (null): give a value, or leave the key out for its default");
   return n;
 }
 

@@ -33,7 +33,8 @@ void ValidateConfig(const Config& config);
 
 // Limits of a run (refused as bad input above them, with the estimate).
 constexpr double kMaxSteps = 2e7;            // time steps of one crossing
-constexpr double kMaxFactorBytes = 8e9;      // estimated factorization of the deck mesh
+constexpr double kMaxFactorBytes = 8e9;      // estimated assembly and factorization of the deck mesh
+constexpr double kMaxRunBytes = 8e9;         // estimated time histories of a crossing
 
 // The run's step count, ceil(end time / time step) (as a double: no overflow).
 double RunSteps(const Config& config);

@@ -45,6 +45,13 @@ struct RecordSampling {
 };
 RecordSampling SamplingOf(const SimulationResult& run, const MeasuredRecord& record, double shift);
 
+// The step of a uniformly sampled time column: the median step, and
+// InputError naming the file and line of the first sample whose step differs
+// from it by more than 0.1% (a gap, a repeated or missing sample). `lines`:
+// file line of each sample (may be empty: then sample k is line k + 2).
+double UniformTimeStep(const std::vector<double>& time, const std::vector<int>& lines, const std::string& file,
+                       const std::string& why = "time step is not uniform");
+
 // The model's response for the record's channels at the record's times.
 Matrix SampleChannels(const SimulationResult& run, const MeasuredRecord& record, double shift);
 
