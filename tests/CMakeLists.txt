@@ -30,6 +30,7 @@ brvean_test_executable(brvean_unit_tests unit
   hysteretic_spring_test.cpp
   vehicle_test.cpp
   dynamics_test.cpp
+  multispan_beam_test.cpp
   road_profile_test.cpp
   validation_test.cpp
   csv_table_test.cpp

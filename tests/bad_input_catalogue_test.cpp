@@ -67,6 +67,9 @@ std::string ManySections(int n) {
   return s + "]";
 }
 
+// A beam whose spans the cases add (bridge.spans, then more keys).
+const std::string kTwoSpanBeam = "bridge:\n  type: beam\n  flexural_rigidity: 1.0e10\n  mass_per_length: 5000\n";
+
 // A record of 2 s at 100 Hz with the channels the configs above name.
 std::string Record(const std::string& header = "time,moment:mid,g1") {
   std::string r = header + "\n";
@@ -146,6 +149,26 @@ std::vector<Case> Catalogue() {
       Config("beam_with_slab_key",
              "bridge: {type: beam, span: 10, flexural_rigidity: 1e9, mass_per_length: 1000, width: 3}\n",
              "not used by bridge type beam"),
+      // ---- spans, bearings, accelerations, reactions (issue 16)
+      Config("span_and_spans", Replace(c, "span: 12.0", "span: 12.0\n  spans: [6.0, 6.0]"),
+             "give span (one span) or spans (a list of span lengths), not both", "bridge.spans"),
+      Config("spans_on_a_deck", Replace(c, "span: 12.0", "spans: [6.0, 6.0]"),
+             "more than one span is not yet available for slab_on_girder", "bridge.spans"),
+      Config("spans_negative", kTwoSpanBeam + "  spans: [10.0, -5.0]\n", "SI units expected (m)", "bridge.spans[1]"),
+      Config("bearings_per_line_wrong_count", kTwoSpanBeam + "  spans: [10.0, 10.0]\n  bearings: {stiffness: [1.0e9, 1.0e9]}\n",
+             "one per support line (3)", "bridge.bearings.stiffness"),
+      Config("bearings_in_wrong_units", kTwoSpanBeam + "  spans: [10.0, 10.0]\n  bearings: {stiffness: 2.0}\n",
+             "SI units expected (N/m per bearing)", "bridge.bearings.stiffness"),
+      Config("continuity_unknown", kTwoSpanBeam + "  spans: [10.0, 10.0]\n  continuity: hinged\n", "is not one of",
+             "bridge.continuity"),
+      Config("reaction_on_missing_support",
+             kTwoSpanBeam + "  spans: [10.0, 10.0]\noutputs: {reactions: [{name: r, support: 3}]}\n", "outputs.reactions[0].support"),
+      Config("reaction_without_support", kTwoSpanBeam + "  spans: [10.0, 10.0]\noutputs: {reactions: [{name: r}]}\n",
+             "required key is missing", "outputs.reactions[0].support"),
+      Config("reaction_on_a_deck", Replace(c, "sections: [{name: mid, x: 6.0}]", "reactions: [{name: r, support: 0}]"),
+             "not yet available for slab_on_girder", "outputs.reactions[0].support"),
+      Config("acceleration_off_the_bridge", kTwoSpanBeam + "  spans: [10.0, 10.0]\noutputs: {accelerations: [{name: a, x: 25.0}]}\n",
+             "on the span", "outputs.accelerations[0].x"),
       Config("not_a_mapping", "- just\n- a list\n", "YAML mapping"),
       Config("empty_file", "", "empty"),
       Config("whitespace_file", "  \n\n", "empty"),
@@ -234,6 +257,11 @@ std::vector<Case> Catalogue() {
   k.push_back({"identify_system_too_large", "identify", {{"c.yaml", id}, {"rec.csv", long_record}},
                "--set vehicles[0].speed=1 --set identification.rate_hz=1000", "would hold a dense system",
                "rec.csv"});
+  k.push_back({"identify_acceleration_channel", "identify",
+               {{"c.yaml", Replace(Replace(id, "channels: [moment:mid, g1]", "channels: [moment:mid, acc]"),
+                                   "gauges:", "accelerations: [{name: acc, x: 6.0, y: 3.0}]\n  gauges:")},
+                {"rec.csv", Record("time,moment:mid,acc")}},
+               "", "is not yet usable by identify", "rec.csv"});
   k.push_back({"identify_time_not_uniform", "identify", {{"c.yaml", id}, {"rec.csv", nonuniform}}, "", "not uniform",
                "rec.csv"});
   k.push_back({"identify_channel_ambiguous", "identify",

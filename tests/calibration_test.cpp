@@ -11,6 +11,8 @@
 #include <fstream>
 #include <unistd.h>
 
+#include <random>
+
 #include "brvean/calibration.h"
 #include "brvean/interaction_solver.h"
 #include "brvean/road_profile.h"
@@ -349,6 +351,84 @@ TEST(Calibration, ProfileJacobianByTangentLinearEqualsFiniteDifferences) {
               tangent.converged, differences.converged, tangent.termination.c_str());
   EXPECT_LT(worst, 1e-2);
   EXPECT_LT(tangent.evaluations * 4, differences.evaluations);
+}
+
+// Bearings and bending stiffness of a two-span continuous beam from a pier
+// load cell and a deflection transducer at 10 m (issue 16): the record is made
+// by a different discretisation (full FE, 120 elements, 0.25 ms) of the
+// paper's two-axle hysteretic truck at 5 m/s on an ISO class A road, with 2%
+// noise (of each channel's RMS, seed 16); the fit is modal (20 modes), 40
+// elements, 0.5 ms. True bearing stiffness 1.2e9 N/m and EI 1.445e10 N m^2;
+// starting 50% and 30% off. Expected within 5% and covered by 3 reported sigma.
+// A crawl test, as stiffness calibrations are run: at 15 m/s on class B the
+// misfit of the pier reaction stays at 12-14 noise units over the whole
+// region and drops to 1 only at the truth (the beam bouncing on its
+// bearings, ~16 Hz, dominates it by its phase), and Levenberg-Marquardt
+// ended at a bound; adding a midspan accelerometer made it worse (its
+// misfit is far from convex in EI, and moves 12% between 1 and 0.5 ms).
+TEST(Calibration, BearingStiffnessFromPierReactionAndDeflection) {
+  double speed = 5.0;
+  auto make = [&speed](double bearing, double ei, bool fine) {
+    Config c;
+    c.bridge.type = BridgeType::kBeam;
+    c.bridge.spans = {20.0, 20.0};
+    c.bridge.span = 40.0;
+    c.bridge.bearing_stiffness = {bearing};
+    c.bridge.flexural_rigidity = ei;
+    c.bridge.mass_per_length = 8613.5;
+    c.bridge.mesh_longitudinal = fine ? 120 : 40;
+    VehicleConfig v;
+    v.model = "two_axle_3d";
+    v.speed = speed;
+    RigidTruckParameters t;
+    t.axle_offsets = {0.0, 4.6};
+    t.axle_mass = {6520, 8860};
+    t.unsprung_mass = {500, 500};
+    t.tire_stiffness = {3.25e6, 3.25e6};
+    t.suspension_stiffness = {4.67e5, 7.95e5};
+    t.interleaf_friction = 0.1;
+    t.track_width = 2.0;
+    v.parameters = t;
+    c.vehicles = {v};
+    c.road.approach = 10.0;
+    c.road.roughness.model = RoughnessModel::kIso8608;
+    c.road.roughness.iso_class = "A";
+    c.road.roughness.seed = 4;
+    c.analysis.time_step = fine ? 0.00025 : 0.0005;
+    c.analysis.method = fine ? SolverMethod::kFull : SolverMethod::kModal;
+    c.analysis.modes = 20;
+    c.analysis.free_vibration = 0.3;
+    c.outputs.deflections = {{"d1", 10.0, 0.0}};
+    c.outputs.reactions = {{"pier", 1}};
+    return c;
+  };
+  const double k_true = 1.2e9, ei_true = 1.445e10;
+  const SimulationResult truth = Simulate(make(k_true, ei_true, true));
+  MeasuredRecord record;
+  record.file = "two_span_record";
+  record.channels = {"d1", "pier"};
+  record.time = truth.time;
+  record.values = truth.outputs;
+  std::mt19937_64 gen(16);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  for (Eigen::Index c = 0; c < record.values.cols(); ++c) {
+    const double sigma = 0.02 * std::sqrt(record.values.col(c).squaredNorm() / record.values.rows());
+    record.noise.push_back(sigma);
+    for (Eigen::Index k = 0; k < record.values.rows(); ++k) record.values(k, c) += sigma * unit(gen);
+  }
+  CalibrationSpec spec;
+  spec.parameters = {{"bridge.bearings.stiffness", 0.6e9, 2e8, 5e9}, {"bridge.flexural_rigidity", 1.0e10, 5e9, 3e10}};
+  const ConfigFactory factory = [&](const std::vector<double>& x) { return make(x[0], x[1], false); };
+  const CalibrationResult r = Calibrate(factory, record, spec);
+  const double truths[2] = {k_true, ei_true};
+  for (int j = 0; j < 2; ++j) {
+    std::printf("two-span beam: %-28s estimate %.5g (true %.5g, error %+.2f%%), std_dev %.3g\n",
+                spec.parameters[j].path.c_str(), r.estimate[j], truths[j], 100 * (r.estimate[j] / truths[j] - 1),
+                r.std_dev[j]);
+    EXPECT_NEAR(r.estimate[j] / truths[j], 1.0, 0.05) << spec.parameters[j].path;
+    EXPECT_LT(std::abs(r.estimate[j] - truths[j]), 3 * r.std_dev[j]) << spec.parameters[j].path;
+  }
+  EXPECT_TRUE(r.converged) << r.termination;
 }
 
 }  // namespace

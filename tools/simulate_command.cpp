@@ -78,7 +78,9 @@ void WriteSimulation(const Config& config, const SimulationResult& r, double wal
     y << YAML::Key << "time_of_max" << YAML::Value << r.time[imax];
     y << YAML::Key << "time_of_min" << YAML::Value << r.time[imin];
     y << YAML::Key << "static_peak" << YAML::Value << peaks.static_peak;
-    y << YAML::Key << "dynamic_amplification" << YAML::Value << peaks.amplification();
+    // An acceleration has no static part: no amplification either.
+    if (peaks.static_peak != 0 || r.output_columns[o].rfind("acceleration:", 0) != 0)
+      y << YAML::Key << "dynamic_amplification" << YAML::Value << peaks.amplification();
     y << YAML::EndMap;
   }
   y << YAML::EndMap;
@@ -106,10 +108,15 @@ int RunSimulate(const CommonOptions& common) {
                 r.modes_used ? (", " + std::to_string(r.modes_used) + " modes").c_str() : "");
     std::printf("  coupling iterations mean %.2f max %d; airborne wheel-steps %ld\n",
                 r.mean_iterations, r.max_iterations, r.airborne_wheel_steps);
+    // The peak of the sign of the static peak (a hogging moment's is negative), as in summary.yaml.
     for (size_t o = 0; o < r.output_columns.size(); ++o) {
-      const double mx = r.outputs.col(o).maxCoeff(), st = r.static_outputs.col(o).maxCoeff();
-      std::printf("  %-24s max %.6g  static %.6g  DAF %.4f\n", r.output_columns[o].c_str(), mx, st,
-                  st != 0 ? mx / st : 0.0);
+      const OutputPeaks peaks = PeaksOf(r, static_cast<int>(o));
+      if (peaks.static_peak == 0)
+        std::printf("  %-24s max |value| %.6g\n", r.output_columns[o].c_str(),
+                    r.outputs.col(static_cast<int>(o)).cwiseAbs().maxCoeff());
+      else
+        std::printf("  %-24s peak %.6g  static %.6g  DAF %.4f\n", r.output_columns[o].c_str(), peaks.peak,
+                    peaks.static_peak, peaks.amplification());
     }
     std::printf("wrote %s/response.csv, wheel_forces.csv, vehicle_response.csv, summary.yaml (%.2f s)\n",
                 common.output_dir.c_str(), wall);

@@ -32,22 +32,51 @@ Eigen::Vector4d HermiteShape(double s, double h) {
 }  // namespace
 
 BeamModel::BeamModel(const BeamSpec& spec) : spec_(spec) {
-  extent_ = BridgeExtent(spec.span);
-  const int nodes = static_cast<int>(spec.x_lines.size());
-  BRVEAN_CHECK(nodes >= 2, "beam needs two nodes");
+  if (spec_.supports.empty()) spec_.supports = {0.0, spec.span};
+  {
+    std::vector<double> spans;
+    for (size_t k = 1; k < spec_.supports.size(); ++k) spans.push_back(spec_.supports[k] - spec_.supports[k - 1]);
+    extent_ = BridgeExtent(spans);
+  }
+  BRVEAN_CHECK(spec.x_lines.size() >= 2, "beam needs two nodes");
+  // Nodes: the mesh lines, a simple-span joint twice (the left span's end,
+  // then the right span's start); the support line of each.
+  const double tol = 1e-9 * extent_.length();
+  const int lines = static_cast<int>(spec_.supports.size());
+  for (double x : spec.x_lines) {
+    int line = -1;
+    for (int k = 0; k < lines; ++k)
+      if (std::abs(x - spec_.supports[k]) <= tol) line = k;
+    const bool joint = line > 0 && line + 1 < lines && !spec.continuous;
+    for (int copy = 0; copy < (joint ? 2 : 1); ++copy) {
+      node_x_.push_back(x);
+      node_support_.push_back(line);
+    }
+  }
+  const int nodes = static_cast<int>(node_x_.size());
+  for (int i = 0; i + 1 < nodes; ++i)
+    if (node_x_[i + 1] > node_x_[i]) {
+      element_node_.push_back(i);
+      element_x_.push_back(node_x_[i]);
+    }
+  auto bearing = [&](int node) {
+    const int line = node_support_[node];
+    return line < 0 || spec_.bearing_stiffness.empty() ? 0.0 : spec_.bearing_stiffness[line];
+  };
   free_index_.assign(2 * nodes, -1);
   int n = 0;
   for (int i = 0; i < nodes; ++i) {
-    if (i != 0 && i != nodes - 1) free_index_[2 * i] = n++;
+    if (node_support_[i] < 0 || bearing(i) > 0) free_index_[2 * i] = n++;
     free_index_[2 * i + 1] = n++;
   }
   std::vector<Triplet> kt, mt;
   Vector reaction = Vector::Zero(n);
-  for (int e = 0; e + 1 < nodes; ++e) {
-    const double h = spec.x_lines[e + 1] - spec.x_lines[e];
+  for (size_t e = 0; e < element_node_.size(); ++e) {
+    const double h = element_length(static_cast<int>(e));
     const Eigen::Matrix4d ke = HermiteStiffness(spec.flexural_rigidity, h);
     const Eigen::Matrix4d me = HermiteMass(spec.mass_per_length, h);
-    const int full[4] = {2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3};
+    int full[4];
+    element_dofs(static_cast<int>(e), full);
     for (int a = 0; a < 4; ++a) {
       const int ra = free_index_[full[a]];
       for (int b = 0; b < 4; ++b) {
@@ -61,6 +90,12 @@ BeamModel::BeamModel(const BeamSpec& spec) : spec_(spec) {
       }
     }
   }
+  // Bearings: a spring to the ground under the node, its force k w upward.
+  for (int i = 0; i < nodes; ++i)
+    if (const double k = bearing(i); k > 0) {
+      kt.emplace_back(free_index_[2 * i], free_index_[2 * i], k);
+      reaction(free_index_[2 * i]) += k;
+    }
   stiffness_.resize(n, n);
   stiffness_.setFromTriplets(kt.begin(), kt.end());
   mass_.resize(n, n);
@@ -73,31 +108,69 @@ BeamModel::BeamModel(const BeamSpec& spec) : spec_(spec) {
   for (int i = 0; i < n; ++i) reaction_.add(i, reaction(i));
 }
 
+ResponseFunctional BeamModel::support_reaction(int k, double alpha, double beta) const {
+  if (k < 0 || k >= static_cast<int>(spec_.supports.size()))
+    throw InputError("reaction: support " + std::to_string(k) + " does not exist (the bridge has " +
+                     std::to_string(spec_.supports.size()) + " support lines, 0 .. " +
+                     std::to_string(spec_.supports.size() - 1) + ")");
+  ResponseFunctional r;
+  for (int node = 0; node < static_cast<int>(node_x_.size()); ++node) {
+    if (node_support_[node] != k) continue;
+    const double kb = spec_.bearing_stiffness.empty() ? 0.0 : spec_.bearing_stiffness[k];
+    if (kb > 0) {  // the bearing's spring force, upward for w downward
+      r.row.add(free_dof(node, 0), kb);
+      continue;
+    }
+    // Rigid: the support dof's equation of the unconstrained system,
+    // R = f_s - (K d + C v + M a)_s with C = alpha M + beta K, over the
+    // elements that meet at the node (f_s: the loads' share through their
+    // shape functions, read by the cuts).
+    for (int e = 0; e < static_cast<int>(element_node_.size()); ++e) {
+      const int left = element_node_[e];
+      if (left != node && left + 1 != node) continue;
+      const int a = left == node ? 0 : 2;
+      const double h = element_length(e);
+      const Eigen::Matrix4d ke = HermiteStiffness(spec_.flexural_rigidity, h);
+      const Eigen::Matrix4d me = HermiteMass(spec_.mass_per_length, h);
+      int full[4];
+      element_dofs(e, full);
+      for (int b = 0; b < 4; ++b) {
+        r.row.add(free_index_[full[b]], -ke(a, b));
+        r.row_velocity.add(free_index_[full[b]], -(alpha * me(a, b) + beta * ke(a, b)));
+        r.row_acceleration.add(free_index_[full[b]], -me(a, b));
+      }
+      r.cuts.push_back({e, a, 1.0});
+    }
+  }
+  return r;
+}
+
 std::string BeamModel::description() const {
   std::ostringstream s;
-  s << "Euler-Bernoulli beam, " << spec_.x_lines.size() - 1 << " Hermite elements, "
+  s << "Euler-Bernoulli beam, ";
+  if (extent_.span_count() > 1)
+    s << extent_.span_count() << (spec_.continuous ? " continuous" : " simple") << " spans, ";
+  s << element_node_.size() << " Hermite elements, "
     << dof_count() << " dofs";
   return s.str();
 }
 
 int BeamModel::element_at(double x, double* s) const {
-  const auto& xs = spec_.x_lines;
-  int e = static_cast<int>(std::upper_bound(xs.begin(), xs.end(), x) - xs.begin()) - 1;
-  e = std::clamp(e, 0, static_cast<int>(xs.size()) - 2);
-  *s = std::clamp((x - xs[e]) / (xs[e + 1] - xs[e]), 0.0, 1.0);
+  int e = static_cast<int>(std::upper_bound(element_x_.begin(), element_x_.end(), x) - element_x_.begin()) - 1;
+  e = std::clamp(e, 0, static_cast<int>(element_x_.size()) - 1);
+  *s = std::clamp((x - element_x_[e]) / element_length(e), 0.0, 1.0);
   return e;
 }
 
-int BeamModel::node_at(double x) const {
-  const auto& xs = spec_.x_lines;
+int BeamModel::section_node(double x) const {
   const double tol = 1e-9 * extent_.length();
-  for (size_t i = 0; i < xs.size(); ++i)
-    if (std::abs(xs[i] - x) <= tol) return static_cast<int>(i);
+  for (size_t i = 0; i < node_x_.size(); ++i)
+    if (std::abs(node_x_[i] - x) <= tol) {
+      const int line = node_support_[i];
+      const bool end = line == 0 || line + 1 == static_cast<int>(spec_.supports.size());
+      return end || (line > 0 && !spec_.continuous) ? -1 : static_cast<int>(i);
+    }
   throw InternalError("x = " + std::to_string(x) + " is not a beam node");
-}
-
-Eigen::Matrix4d BeamModel::element_stiffness(int e) const {
-  return HermiteStiffness(spec_.flexural_rigidity, spec_.x_lines[e + 1] - spec_.x_lines[e]);
 }
 
 LoadSite BeamModel::vertical_load(double x, double) const {
@@ -105,12 +178,13 @@ LoadSite BeamModel::vertical_load(double x, double) const {
   if (!extent_.contains(x)) return site;
   double s = 0;
   const int e = element_at(x, &s);
-  const double h = spec_.x_lines[e + 1] - spec_.x_lines[e];
+  const double h = element_length(e);
   const Eigen::Vector4d n = HermiteShape(s, h);
   site.on_bridge = true;
   site.element = e;
   site.element_load.assign(n.data(), n.data() + 4);
-  const int full[4] = {2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3};
+  int full[4];
+  element_dofs(e, full);
   for (int a = 0; a < 4; ++a) site.load.add(free_index_[full[a]], n(a));
   return site;
 }
@@ -123,17 +197,18 @@ ResponseFunctional BeamModel::deflection(double x, double y) const {
 
 ResponseFunctional BeamModel::section_moment(double x) const {
   ResponseFunctional r;
-  const int c = node_at(x);
-  if (c == 0 || c + 1 == static_cast<int>(spec_.x_lines.size())) return r;  // support: M = 0
+  const int c = section_node(x);
+  if (c < 0) return r;  // a free end: M = 0
   // Left element's end moment at its right node: m2 = (K_e d_e - f_e)_3 =
-  // EI w''(x_c) = -M_sagging (w downward), so M = -(K_e d_e)_3 + f_e,3.
-  const int e = c - 1;
-  const Eigen::Matrix4d ke = element_stiffness(e);
-  const int full[4] = {2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3};
+  // EI w''(x_c) = -M_sagging (w downward), so M = -(K_e d_e)_3 + f_e,3. Over a
+  // continuous pier it is the hogging moment (negative).
+  int e = 0;
+  while (element_node_[e] + 1 != c) ++e;
+  const Eigen::Matrix4d ke = HermiteStiffness(spec_.flexural_rigidity, element_length(e));
+  int full[4];
+  element_dofs(e, full);
   for (int b = 0; b < 4; ++b) r.row.add(free_index_[full[b]], -ke(3, b));
-  r.cut_element = e;
-  r.cut_load_index = 3;
-  r.load_scale = 1.0;
+  r.cuts.push_back({e, 3, 1.0});
   return r;
 }
 
@@ -141,14 +216,14 @@ ResponseFunctional BeamModel::gauge_strain(double x, const std::vector<int>&) co
   ResponseFunctional r = section_moment(x);
   const double scale = spec_.bottom_fibre / spec_.flexural_rigidity;
   for (double& v : r.row.value) v *= scale;
-  r.load_scale *= scale;
+  for (auto& cut : r.cuts) cut.scale *= scale;
   return r;
 }
 
 BridgeModel::DeckField BeamModel::deck_deflection(const Vector& d) const {
   DeckField f;
-  for (size_t i = 0; i < spec_.x_lines.size(); ++i) {
-    f.x.push_back(spec_.x_lines[i]);
+  for (size_t i = 0; i < node_x_.size(); ++i) {
+    f.x.push_back(node_x_[i]);
     f.y.push_back(0.0);
     const int k = free_index_[2 * i];
     f.w.push_back(k >= 0 ? d(k) : 0.0);
@@ -158,11 +233,13 @@ BridgeModel::DeckField BeamModel::deck_deflection(const Vector& d) const {
 
 Vector BeamModel::uniform_load(double q) const {
   Vector f = Vector::Zero(dof_count());
-  for (size_t e = 0; e + 1 < spec_.x_lines.size(); ++e) {
-    const double h = spec_.x_lines[e + 1] - spec_.x_lines[e];
+  for (size_t e = 0; e < element_node_.size(); ++e) {
+    const double h = element_length(static_cast<int>(e));
     const double fe[4] = {q * h / 2, q * h * h / 12, q * h / 2, -q * h * h / 12};
+    int full[4];
+    element_dofs(static_cast<int>(e), full);
     for (int a = 0; a < 4; ++a) {
-      const int k = free_index_[2 * e + a];
+      const int k = free_index_[full[a]];
       if (k >= 0) f(k) += fe[a];
     }
   }
@@ -171,7 +248,7 @@ Vector BeamModel::uniform_load(double q) const {
 
 Vector BeamModel::downward_unit() const {
   Vector u = Vector::Zero(dof_count());
-  for (size_t i = 0; i < spec_.x_lines.size(); ++i)
+  for (size_t i = 0; i < node_x_.size(); ++i)
     if (free_index_[2 * i] >= 0) u(free_index_[2 * i]) = 1.0;  // w is downward
   return u;
 }

@@ -83,7 +83,11 @@ class FullDynamics : public BridgeDynamics {
   }
 
   void outputs(Eigen::Ref<Vector> values) const override {
-    for (size_t o = 0; o < outputs_->size(); ++o) values(o) = (*outputs_)[o].functional.row.dot(d_);
+    for (size_t o = 0; o < outputs_->size(); ++o) {
+      const ResponseFunctional& f = (*outputs_)[o].functional;
+      values(o) = f.row.dot(d_);
+      if (f.reads_motion()) values(o) += f.row_velocity.dot(v_) + f.row_acceleration.dot(a_);
+    }
   }
 
  private:
@@ -118,6 +122,20 @@ class ModalDynamics : public BridgeDynamics {
     for (int o = 0; o < nout; ++o)
       for (int k = 0; k < m; ++k)
         out_modal_(o, k) = (*s.outputs)[o].functional.row.dot(s.modes->shapes.col(k));
+    // Outputs that read the velocity and acceleration (accelerations, support
+    // reactions): from the retained modes (the truncated modes respond
+    // quasi-statically, their velocity and acceleration are neglected).
+    for (int o = 0; o < nout; ++o) motion_ = motion_ || (*s.outputs)[o].functional.reads_motion();
+    if (motion_) {
+      out_velocity_.resize(nout, m);
+      out_acceleration_.resize(nout, m);
+      for (int o = 0; o < nout; ++o)
+        for (int k = 0; k < m; ++k) {
+          const ResponseFunctional& f = (*s.outputs)[o].functional;
+          out_velocity_(o, k) = f.row_velocity.dot(s.modes->shapes.col(k));
+          out_acceleration_(o, k) = f.row_acceleration.dot(s.modes->shapes.col(k));
+        }
+    }
     // Quasi-static response of the truncated modes on W and at the outputs:
     // K^-1 - Phi W^-2 Phi^T restricted to W (mode-acceleration method).
     residual_w_ = Matrix::Zero(nw, nw);
@@ -181,6 +199,7 @@ class ModalDynamics : public BridgeDynamics {
 
   void outputs(Eigen::Ref<Vector> values) const override {
     values = out_modal_ * q_ + residual_out_ * load_w_;
+    if (motion_) values += out_velocity_ * qd_ + out_acceleration_ * qdd_;
   }
 
   bool supports_tangent() const override { return true; }
@@ -230,6 +249,10 @@ class ModalDynamics : public BridgeDynamics {
     qdd = hist;
     q = q_new;
     out.noalias() += out_modal_ * q;
+    if (motion_) {
+      out.noalias() += out_velocity_ * qd;
+      out.noalias() += out_acceleration_ * qdd;
+    }
   }
   void tangent_outputs(Eigen::Ref<Matrix> values) const override { values = t_out_.leftCols(values.cols()); }
 
@@ -238,6 +261,8 @@ class ModalDynamics : public BridgeDynamics {
   ModalNewmark oscillators_;
   Vector omega_, k_hat_, two_zeta_omega_;
   Matrix phi_w_, out_modal_, residual_w_, residual_out_, site_modal_, site_residual_;
+  Matrix out_velocity_, out_acceleration_;  // outputs x modes, when an output reads the motion
+  bool motion_ = false;
   Vector q_, qd_, qdd_, q_hist_, q_new_, qdd_new_, load_w_;
   Matrix tq_, tqd_, tqdd_, tq_hist_, tq_new_, t_out_;  // tangent-linear state (modes x columns)
   Vector site_out_, site_col_, inv_k_hat_;

@@ -40,6 +40,7 @@ std::vector<double> RequiredMeshLinesX(const OutputsConfig& outputs) {
   for (const auto& s : outputs.sections) x.push_back(s.x);
   for (const auto& g : outputs.gauges) x.push_back(g.x);
   for (const auto& d : outputs.deflections) x.push_back(d.x);
+  for (const auto& a : outputs.accelerations) x.push_back(a.x);
   return x;
 }
 
@@ -56,6 +57,10 @@ std::unique_ptr<BridgeModel> BuildBridgeModel(const BridgeConfig& c,
     spec.mass_per_length = c.mass_per_length;
     spec.bottom_fibre = c.bottom_fibre;
     spec.x_lines = MeshLines(0, extent.length(), c.mesh_longitudinal, required_x);
+    spec.supports = extent.supports();
+    spec.continuous = c.continuity == Continuity::kContinuous;
+    if (!c.bearing_stiffness.empty())
+      for (int k = 0; k <= extent.span_count(); ++k) spec.bearing_stiffness.push_back(c.bearing_at(k));
     return std::make_unique<BeamModel>(spec);
   }
   SlabGirderSpec spec;

@@ -175,7 +175,6 @@ std::shared_ptr<const PreparedBridge> PrepareBridge(const Config& config) {
   const AnalysisConfig& an = config.analysis;
   p->key = PreparationKey(config);
   p->model = BuildBridgeModel(config.bridge, RequiredMeshLinesX(config.outputs));
-  p->outputs = CompileOutputs(*p->model, config.outputs);
   const auto& dm = config.bridge.damping.modes;
   const int need = std::max({dm[0], dm[1], 5, an.method == SolverMethod::kModal ? an.modes : 0});
   if (need >= p->model->dof_count())
@@ -183,6 +182,7 @@ std::shared_ptr<const PreparedBridge> PrepareBridge(const Config& config) {
                      std::to_string(p->model->dof_count()) + " dofs");
   p->modes = SolveNaturalModes(*p->model, need, /*label=*/false);
   p->damping = RayleighDamping(config.bridge.damping.ratio, p->modes.omega(dm[0] - 1), p->modes.omega(dm[1] - 1));
+  p->outputs = CompileOutputs(*p->model, config.outputs, p->damping.alpha, p->damping.beta);
   if (!p->k_solver.factor(p->model->stiffness()))
     throw RunError("bridge stiffness is singular (a mechanism): check supports and sections");
   return p;

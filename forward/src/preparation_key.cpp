@@ -44,12 +44,15 @@ std::string PreparationKey(const Config& config) {
     << g.youngs_modulus << g.shear_modulus << g.density << g.bottom_fibre;
   k << b.added_mass << b.mesh_longitudinal << b.mesh_transverse << b.flexural_rigidity << b.mass_per_length
     << b.bottom_fibre << b.damping.ratio << b.damping.modes[0] << b.damping.modes[1];
+  k << b.spans << static_cast<int>(b.continuity) << b.bearing_stiffness;
   for (const auto& s : config.outputs.sections) k << std::string("section") << s.name << s.x;
   for (const auto& d : config.outputs.deflections) k << std::string("deflection") << d.name << d.x << d.y;
   for (const auto& gauge : config.outputs.gauges) {
     k << std::string("gauge") << gauge.name << gauge.x;
     for (int i : gauge.girders) k << i;
   }
+  for (const auto& a : config.outputs.accelerations) k << std::string("acceleration") << a.name << a.x << a.y;
+  for (const auto& r : config.outputs.reactions) k << std::string("reaction") << r.name << r.support;
   k << static_cast<int>(config.analysis.method) << config.analysis.modes;
   return k.str();
 }

@@ -289,4 +289,8 @@ Vector SlabGirderModel::downward_unit() const {
   return u;
 }
 
+ResponseFunctional SlabGirderModel::support_reaction(int, double, double) const {
+  throw InputError("outputs.reactions: support reactions are not yet available for slab_on_girder bridges (beam only)");
+}
+
 }  // namespace brvean

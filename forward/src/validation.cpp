@@ -78,8 +78,34 @@ void CheckGirders(const BridgeConfig& b, Checker& c) {
     c.per_girder(g.torsion_constant, n, "bridge.girders.torsion_constant", true);
 }
 
+// Spans, continuity and bearings (issue 16). The deck takes one span on
+// rigid supports in this version.
+void CheckSpansAndBearings(const BridgeConfig& b, Checker& c) {
+  double sum = 0;
+  for (size_t k = 0; k < b.spans.size(); ++k) {
+    c.positive(b.spans[k], "bridge.spans[" + std::to_string(k) + "]");
+    sum += b.spans[k];
+  }
+  if (!b.spans.empty() && std::isfinite(sum) && !(std::abs(sum - b.span) <= 1e-9 * sum))
+    c.fail("bridge.span", "must be the sum of bridge.spans (" + Num(sum) + "), got " + Num(b.span));
+  const size_t lines = b.spans.empty() ? 2 : b.spans.size() + 1;
+  if (!b.bearing_stiffness.empty() && b.bearing_stiffness.size() != 1 && b.bearing_stiffness.size() != lines)
+    c.fail("bridge.bearings.stiffness", "one value, or one per support line (" + std::to_string(lines) + "), got " +
+                                            std::to_string(b.bearing_stiffness.size()));
+  for (size_t k = 0; k < b.bearing_stiffness.size(); ++k)
+    if (!(b.bearing_stiffness[k] > 0 && std::isfinite(b.bearing_stiffness[k])))
+      c.fail("bridge.bearings.stiffness[" + std::to_string(k) + "]", "must be a positive stiffness (N/m)");
+  if (b.type == BridgeType::kSlabOnGirder) {
+    if (b.spans.size() > 1)
+      c.fail("bridge.spans", "more than one span is not yet available for slab_on_girder bridges (beam only)");
+    if (!b.bearing_stiffness.empty())
+      c.fail("bridge.bearings", "elastic bearings are not yet available for slab_on_girder bridges (beam only)");
+  }
+}
+
 void CheckBridge(const BridgeConfig& b, Checker& c) {
   c.positive(b.span, "bridge.span");
+  CheckSpansAndBearings(b, c);
   if (b.mesh_longitudinal < 1) c.fail("bridge.mesh_longitudinal", "must be at least 1");
   if (!(b.damping.ratio >= 0 && b.damping.ratio < 1)) c.fail("bridge.damping.ratio", "must be in [0, 1)");
   if (b.damping.modes[0] < 1 || b.damping.modes[1] < 1 || b.damping.modes[0] == b.damping.modes[1])
@@ -155,6 +181,22 @@ void CheckOutputs(const BridgeConfig& b, const OutputsConfig& o, Checker& c) {
     for (int gi : o.gauges[k].girders)
       if (gi < 0 || static_cast<size_t>(gi) >= b.girders.count())
         c.fail(p + ".girders", "girder index " + std::to_string(gi) + " is not a girder of the deck (0-based)");
+  }
+  for (size_t k = 0; k < o.accelerations.size(); ++k) {
+    const std::string p = "outputs.accelerations[" + std::to_string(k) + "]";
+    named(o.accelerations[k].name, p + ".name");
+    along(o.accelerations[k].x, p + ".x");
+    if (!beam && !(o.accelerations[k].y >= 0 && o.accelerations[k].y <= b.width))
+      c.fail(p + ".y", "on the deck: 0 <= y <= width");
+  }
+  const int lines = static_cast<int>(extent.supports().size());
+  for (size_t k = 0; k < o.reactions.size(); ++k) {
+    const std::string p = "outputs.reactions[" + std::to_string(k) + "]";
+    named(o.reactions[k].name, p + ".name");
+    if (!beam) c.fail(p, "support reactions are not yet available for slab_on_girder bridges (beam only)");
+    if (o.reactions[k].support < 0 || o.reactions[k].support >= lines)
+      c.fail(p + ".support", "the bridge has support lines 0 .. " + std::to_string(lines - 1) + " (0 at x = 0), got " +
+                                 std::to_string(o.reactions[k].support));
   }
 }
 
@@ -273,7 +315,9 @@ std::vector<ConfigProblem> ConfigProblems(const Config& config) {
     for (const VehicleConfig& v : config.vehicles)
       wheels += v.get<RigidTruckParameters>() ? 2.0 * v.get<RigidTruckParameters>()->axle_mass.size()
                                               : static_cast<double>(StaticWheelLoads(v, config.bridge).size());
-    const double outputs = config.outputs.sections.size() + config.outputs.deflections.size() + config.outputs.gauges.size();
+    const double outputs = config.outputs.sections.size() + config.outputs.deflections.size() +
+                           config.outputs.gauges.size() + config.outputs.accelerations.size() +
+                           config.outputs.reactions.size();
     const double bytes = steps * (300 * wheels + 40 * (2 * outputs + 2 * wheels + 4.0 * config.vehicles.size()));
     if (!(steps <= kMaxSteps)) {
       char what[220];

@@ -24,6 +24,12 @@ std::vector<const ResponseFunctional*> ChannelFunctionals(const PreparedBridge& 
     for (const auto& o : prepared.outputs)
       if (!found && OutputColumnMatches(o.column, ch)) found = &o;
     if (!found) throw InputError(record.file + ": channel '" + ch + "' is not an output of the config");
+    // The identification operators read displacement functionals (moments,
+    // strains, deflections); accelerations and dynamic reactions are not yet
+    // channels of identify (calibrate takes them).
+    if (found->functional.reads_motion())
+      throw InputError(record.file + ": channel '" + ch + "' (" + found->column +
+                       ") is not yet usable by identify: use moments, strains or deflections (calibrate takes it)");
     rows.push_back(&found->functional);
   }
   return rows;

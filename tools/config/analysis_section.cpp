@@ -43,7 +43,7 @@ std::string OutputName(const MapReader& r, std::set<std::string>* seen) {
 
 void ParseOutputs(const MapReader& top, const BridgeConfig& bridge, OutputsConfig* o) {
   if (!top.has("outputs")) return;
-  const MapReader r = top.map("outputs", {"sections", "deflections", "gauges"});
+  const MapReader r = top.map("outputs", {"sections", "deflections", "gauges", "accelerations", "reactions"});
   const bool beam = bridge.type == BridgeType::kBeam;
   const Range along = Between(0, bridge.extent().length(), "on the span: 0 <= x <= span");
   auto each = [&](const std::string& key, const std::function<void(const MapReader&)>& f,
@@ -54,7 +54,7 @@ void ParseOutputs(const MapReader& top, const BridgeConfig& bridge, OutputsConfi
     for (size_t k = 0; k < list.size(); ++k)
       f(MapReader(r.ctx(), list[k], r.path(key) + "[" + std::to_string(k) + "]", allowed));
   };
-  std::set<std::string> names_s, names_d, names_g;
+  std::set<std::string> names_s, names_d, names_g, names_a, names_r;
   each("sections", [&](const MapReader& m) {
     o->sections.push_back({OutputName(m, &names_s), m.number("x", along)});
   }, {"name", "x"});
@@ -83,6 +83,18 @@ void ParseOutputs(const MapReader& top, const BridgeConfig& bridge, OutputsConfi
     }
     o->gauges.push_back(g);
   }, beam ? std::vector<std::string>{"name", "x"} : std::vector<std::string>{"name", "x", "girders"});
+  each("accelerations", [&](const MapReader& m) {
+    AccelerationOutput a{OutputName(m, &names_a), m.number("x", along), 0.0};
+    if (!beam) a.y = m.number("y", Between(0, bridge.width, "on the deck: 0 <= y <= width"));
+    o->accelerations.push_back(a);
+  }, beam ? std::vector<std::string>{"name", "x"} : std::vector<std::string>{"name", "x", "y"});
+  const int lines = static_cast<int>(bridge.extent().supports().size());
+  each("reactions", [&](const MapReader& m) {
+    const std::string name = OutputName(m, &names_r);
+    if (!beam) m.fail("support", "support reactions are not yet available for slab_on_girder bridges (beam only)");
+    o->reactions.push_back({name, m.integer("support", 0, lines - 1, -1)});
+    if (o->reactions.back().support < 0) m.fail("support", "required key is missing (0 = the support line at x = 0)");
+  }, {"name", "support"});
 }
 
 }  // namespace brvean

@@ -42,28 +42,53 @@ void ParseGirders(const MapReader& r, double width, GirderConfig* g) {
   g->bottom_fibre = r.per_item("bottom_fibre", n, Between(0, 20, "SI units expected (m)"), "girder");
 }
 
+// span: L (one span) or spans: [L1, L2, ...] with continuity; bearings.
+void ParseSpans(const MapReader& r, BridgeConfig* b) {
+  if (r.has("span") && r.has("spans"))
+    r.fail("spans", "give span (one span) or spans (a list of span lengths), not both");
+  if (!r.has("spans")) {  // span, required
+    b->span = r.number("span", kSpan);
+  } else {
+    b->spans = r.list("spans", kSpan);
+    if (b->spans.empty()) r.fail("spans", "expected at least one span length");
+    b->span = 0;
+    for (double l : b->spans) b->span += l;
+  }
+  const std::string continuity = r.choice("continuity", {"continuous", "simple"}, "continuous");
+  b->continuity = continuity == "simple" ? Continuity::kSimple : Continuity::kContinuous;
+  if (r.has("bearings")) {
+    const MapReader m = r.map("bearings", {"stiffness"});
+    const size_t lines = b->spans.empty() ? 2 : b->spans.size() + 1;
+    const Range k = Between(1e3, 1e13, "SI units expected (N/m per bearing), e.g. 2.0e9");
+    b->bearing_stiffness = m.get("stiffness").IsSequence() ? m.list("stiffness", k)
+                                                           : std::vector<double>{m.number("stiffness", k)};
+    if (b->bearing_stiffness.size() != 1 && b->bearing_stiffness.size() != lines)
+      m.fail("stiffness", "one value, or one per support line (" + std::to_string(lines) + ")");
+  }
+}
+
 }  // namespace
 
 void ParseBridge(const MapReader& top, BridgeConfig* b) {
   const YAML::Node node = top.require("bridge");
   // Peek at the type to know which keys are allowed.
   const MapReader probe(top.ctx(), node, "bridge",
-                        {"type", "span", "width", "deck", "girders", "added_mass", "mesh",
-                         "flexural_rigidity", "youngs_modulus", "inertia", "mass_per_length",
-                         "bottom_fibre", "damping"});
+                        {"type", "span", "spans", "continuity", "bearings", "width", "deck", "girders",
+                         "added_mass", "mesh", "flexural_rigidity", "youngs_modulus", "inertia",
+                         "mass_per_length", "bottom_fibre", "damping"});
   const std::string type = probe.choice("type", {"slab_on_girder", "beam"});
   const bool beam = type == "beam";
   const std::vector<std::string> allowed =
-      beam ? std::vector<std::string>{"type", "span", "flexural_rigidity", "youngs_modulus",
-                                      "inertia", "mass_per_length", "bottom_fibre", "mesh",
+      beam ? std::vector<std::string>{"type", "span", "spans", "continuity", "bearings", "flexural_rigidity",
+                                      "youngs_modulus", "inertia", "mass_per_length", "bottom_fibre", "mesh",
                                       "damping"}
-           : std::vector<std::string>{"type", "span", "width", "deck", "girders", "added_mass",
-                                      "mesh", "damping"};
+           : std::vector<std::string>{"type", "span", "spans", "continuity", "bearings", "width", "deck",
+                                      "girders", "added_mass", "mesh", "damping"};
   RefuseKeysOutside(top.ctx(), node, "bridge", allowed, "not used by bridge type " + type + " (see SPEC.md, section bridge)",
                     false);
   const MapReader r(top.ctx(), node, "bridge", allowed);
   b->type = beam ? BridgeType::kBeam : BridgeType::kSlabOnGirder;
-  b->span = r.number("span", kSpan);
+  ParseSpans(r, b);
   if (beam) {
     if (r.has("flexural_rigidity") && (r.has("youngs_modulus") || r.has("inertia")))
       r.fail("flexural_rigidity", "give flexural_rigidity or youngs_modulus + inertia, not both");

@@ -1,5 +1,9 @@
-// Simply supported Euler-Bernoulli beam: Hermite cubic elements, consistent
-// mass, dofs (w downward, slope dw/dx) per node; w = 0 at both supports.
+// Euler-Bernoulli beam on one or more spans: Hermite cubic elements,
+// consistent mass, dofs (w downward, slope dw/dx) per node. Each support line
+// holds w = 0 (rigid) or carries a vertical bearing spring. Continuous spans
+// share the pier node (moment and rotation carried across); simple spans
+// each have their own end node at a joint (two nodes at one x, no moment
+// across). One span with rigid supports is the simply supported beam.
 #pragma once
 
 #include "brvean/bridge_model.h"
@@ -11,7 +15,10 @@ struct BeamSpec {
   double flexural_rigidity = 0.0;
   double mass_per_length = 0.0;
   double bottom_fibre = 0.0;
-  std::vector<double> x_lines;  // node positions, 0 ... span
+  std::vector<double> x_lines;  // mesh lines, 0 ... span, the support lines among them
+  std::vector<double> supports;  // support-line x, ascending, the ends included (empty: 0 and span)
+  bool continuous = true;
+  std::vector<double> bearing_stiffness;  // N/m per support line, 0 = rigid (empty: all rigid)
 };
 
 class BeamModel : public BridgeModel {
@@ -23,20 +30,32 @@ class BeamModel : public BridgeModel {
   ResponseFunctional deflection(double x, double y) const override;
   ResponseFunctional section_moment(double x) const override;
   ResponseFunctional gauge_strain(double x, const std::vector<int>& girders) const override;
+  ResponseFunctional support_reaction(int k, double alpha, double beta) const override;
   DeckField deck_deflection(const Vector& d) const override;
   double vertical_mass_fraction(const Vector&) const override { return 1.0; }
   double vertical_reaction_sum(const Vector& d) const override { return reaction_.dot(d); }
   Vector uniform_load(double q) const override;
   Vector downward_unit() const override;
-  const std::vector<double>& nodes() const { return spec_.x_lines; }
+  // Node positions (a simple-span joint appears twice).
+  const std::vector<double>& nodes() const { return node_x_; }
 
  private:
   int free_dof(int node, int field) const { return free_index_[2 * node + field]; }
   int element_at(double x, double* s) const;
-  int node_at(double x) const;  // throws InputError if x is not a node
-  Eigen::Matrix4d element_stiffness(int e) const;
+  // The node at x whose left element gives the section there (throws
+  // InternalError if x is not a node); -1 where the moment is 0 (a free
+  // end: the bridge's ends and the ends at a simple-span joint).
+  int section_node(double x) const;
+  double element_length(int e) const { return node_x_[element_node_[e] + 1] - node_x_[element_node_[e]]; }
+  void element_dofs(int e, int full[4]) const {
+    for (int a = 0; a < 4; ++a) full[a] = 2 * element_node_[e] + a;
+  }
 
   BeamSpec spec_;
+  std::vector<double> node_x_;
+  std::vector<int> node_support_;   // support line of each node, -1 if none
+  std::vector<int> element_node_;   // left node of each element
+  std::vector<double> element_x_;   // left x of each element (ascending)
   std::vector<int> free_index_;
   SparseRow reaction_;
 };

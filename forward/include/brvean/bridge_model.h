@@ -29,21 +29,33 @@ struct LoadSite {
   std::vector<double> element_load;  // element-local load components, unit force
 };
 
-// A response r = row . d + load_scale * sum_{loads P in cut_element} P * element_load[cut_load_index].
+// A response r = row . d + row_velocity . v + row_acceleration . a
+//              + sum over cuts (e, i, scale) of scale * sum_{loads P in element e} P * element_load[i]:
+// a displacement functional (deflection, moment, strain: rows on d only), an
+// acceleration (row_acceleration only), or a support reaction (all three: the
+// stiffness, damping and inertia forces of the supported dof, plus the part
+// of loads in the adjacent elements that goes straight into the support).
 struct ResponseFunctional {
+  struct Cut {
+    int element = -1;
+    int load_index = -1;
+    double scale = 0.0;
+  };
   SparseRow row;
-  int cut_element = -1;
-  int cut_load_index = -1;
-  double load_scale = 0.0;
+  SparseRow row_velocity, row_acceleration;
+  std::vector<Cut> cuts;
 
+  bool reads_motion() const { return !row_velocity.index.empty() || !row_acceleration.index.empty(); }
   template <typename Derived>
   double evaluate(const Eigen::MatrixBase<Derived>& d) const {
     return row.dot(d);
   }
   // Contribution of a force `force` (N, downward) acting at `site`.
   double load_term(const LoadSite& site, double force) const {
-    if (cut_element < 0 || site.element != cut_element) return 0.0;
-    return load_scale * force * site.element_load[cut_load_index];
+    double r = 0.0;
+    for (const Cut& c : cuts)
+      if (site.element == c.element) r += c.scale * force * site.element_load[c.load_index];
+    return r;
   }
 };
 
@@ -67,6 +79,16 @@ class BridgeModel {
   // Bottom-fibre strain at x averaged over the listed girders (0-based);
   // a beam ignores the list.
   virtual ResponseFunctional gauge_strain(double x, const std::vector<int>& girders) const = 0;
+  // Vertical acceleration (downward) at (x, y): the deflection's functional on a.
+  ResponseFunctional acceleration(double x, double y) const {
+    ResponseFunctional r;
+    r.row_acceleration = deflection(x, y).row;
+    return r;
+  }
+  // Total upward reaction of support line k, dynamic, with Rayleigh damping
+  // C = alpha M + beta K (the damping the run uses). InputError where the
+  // model cannot give it.
+  virtual ResponseFunctional support_reaction(int k, double alpha, double beta) const = 0;
 
   // Vertical deflection (downward) of every deck node for a dof vector, with
   // the node coordinates: used for mode shapes and labelling.

@@ -47,15 +47,20 @@ enum class BridgeType { kBeam, kSlabOnGirder };
 
 // The structure's extent along x and its support lines: the one source of
 // truth for "where is the bridge" (loads, outputs, trajectories, the road's
-// run-off, identification, the profile fit). Today one simply supported
-// span: supports at x = 0 and x = length.
+// run-off, identification, the profile fit). One span or several in a row
+// (bridge.spans): support line k at the sum of the first k spans.
 class BridgeExtent {
  public:
   BridgeExtent() = default;
   explicit BridgeExtent(double span) : supports_{0.0, span} {}
+  explicit BridgeExtent(const std::vector<double>& spans) : supports_{0.0} {
+    for (double s : spans) supports_.push_back(supports_.back() + s);
+    if (supports_.size() < 2) supports_.push_back(0.0);
+  }
   double length() const { return supports_.back(); }
   // x of each support line, ascending (the first at 0, the last at length()).
   const std::vector<double>& supports() const { return supports_; }
+  int span_count() const { return static_cast<int>(supports_.size()) - 1; }
   // Between the end supports (a load there acts on the structure; one at a
   // support line goes straight into the bearing).
   bool on_deck(double x) const { return x > 0.0 && x < length(); }
@@ -66,9 +71,22 @@ class BridgeExtent {
   std::vector<double> supports_{0.0, 0.0};
 };
 
+// How consecutive spans join (bridge.continuity): continuous over the piers
+// (moment and rotation carried across), or simple spans side by side, each
+// on its own bearings (no moment across the joint; the road runs on).
+enum class Continuity { kContinuous, kSimple };
+
 struct BridgeConfig {
   BridgeType type = BridgeType::kSlabOnGirder;
-  double span = 0.0;
+  double span = 0.0;  // the bridge's length: one span, or the sum of `spans`
+  // Lengths of consecutive spans (empty: one span of `span`); their sum is `span`.
+  std::vector<double> spans;
+  Continuity continuity = Continuity::kContinuous;
+  // Vertical stiffness of the bearings (N/m) per support line, from x = 0
+  // (empty: rigid supports; one value: every line). A beam has one bearing
+  // per span end at a line: a simple-span joint's two ends each get the
+  // line's value.
+  std::vector<double> bearing_stiffness;
   // slab_on_girder
   double width = 0.0;
   DeckConfig deck;
@@ -81,7 +99,12 @@ struct BridgeConfig {
   double mass_per_length = 0.0;
   double bottom_fibre = 0.0;  // neutral axis to gauge
   DampingConfig damping;
-  BridgeExtent extent() const { return BridgeExtent(span); }
+  BridgeExtent extent() const { return spans.empty() ? BridgeExtent(span) : BridgeExtent(spans); }
+  // Bearing stiffness of support line k (0: rigid).
+  double bearing_at(int k) const {
+    if (bearing_stiffness.empty()) return 0.0;
+    return bearing_stiffness.size() == 1 ? bearing_stiffness[0] : bearing_stiffness[static_cast<size_t>(k)];
+  }
 };
 
 // Vehicle models (SPEC.md vehicles[].model). Each model has its own
@@ -187,11 +210,29 @@ struct GaugeOutput {
   std::vector<int> girders;  // 0-based girder indices; the gauge is their mean
 };
 
+// Vertical acceleration (m/s^2, downward positive) at a deck point.
+struct AccelerationOutput {
+  std::string name;
+  double x = 0.0;
+  double y = 0.0;  // ignored on a beam
+};
+// Total vertical reaction (N, upward positive) of support line `support`
+// (0 = the line at x = 0), with the inertia and damping forces of the
+// supported dofs: the dynamic reaction a load cell under the bearings reads.
+struct ReactionOutput {
+  std::string name;
+  int support = 0;
+};
+
 struct OutputsConfig {
   std::vector<SectionOutput> sections;
   std::vector<DeflectionOutput> deflections;
   std::vector<GaugeOutput> gauges;
-  bool empty() const { return sections.empty() && deflections.empty() && gauges.empty(); }
+  std::vector<AccelerationOutput> accelerations;
+  std::vector<ReactionOutput> reactions;
+  bool empty() const {
+    return sections.empty() && deflections.empty() && gauges.empty() && accelerations.empty() && reactions.empty();
+  }
 };
 
 struct Config {

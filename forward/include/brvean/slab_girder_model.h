@@ -36,6 +36,8 @@ class SlabGirderModel : public BridgeModel {
   ResponseFunctional deflection(double x, double y) const override;
   ResponseFunctional section_moment(double x) const override;
   ResponseFunctional gauge_strain(double x, const std::vector<int>& girders) const override;
+  // Not yet for the deck (the beam has them): InputError.
+  ResponseFunctional support_reaction(int k, double alpha, double beta) const override;
   DeckField deck_deflection(const Vector& d) const override;
   double vertical_mass_fraction(const Vector& phi) const override;
   double vertical_reaction_sum(const Vector& d) const override { return reaction_.dot(d); }
