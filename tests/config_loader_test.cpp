@@ -103,3 +103,49 @@ TEST(ConfigLoader, HugeIndexInPathIsBadInput) {
 
 }  // namespace
 }  // namespace brvean
+
+namespace brvean {
+namespace {
+
+// A config is one YAML document (issue 15): a second one is refused naming
+// the line where it begins; a leading '---', a final '...', comments and a
+// %YAML directive are one document. Expectations by the YAML 1.2 grammar.
+TEST(ConfigLoader, SecondDocumentIsRefusedAtItsLine) {
+  auto problem = [](const std::string& text) -> std::string {
+    try {
+      ConfigDocumentFromString(text, "c.yaml");
+      return "";
+    } catch (const InputError& e) {
+      return e.what();
+    }
+  };
+  for (const std::string one : {"a: 1\n", "---\na: 1\n", "# note\n---\na: 1\n", "%YAML 1.2\n---\na: 1\n",
+                                "a: 1\n...\n", "a: 1\n...\n# trailing comment\n", "a: |\n  --- not a marker\n"})
+    EXPECT_EQ(problem(one), "") << one;
+  for (const auto& [text, line] : std::vector<std::pair<std::string, int>>{
+           {"a: 1\n---\nb: 2\n", 2}, {"---\na: 1\n---\n", 3}, {"a: 1\n...\nb: 2\n", 3}, {"a: |\n  text\n---\n", 3},
+           {"a: 1\r\n--- \r\nb: 2\r\n", 2}}) {
+    const std::string p = problem(text);
+    EXPECT_NE(p.find("c.yaml:" + std::to_string(line) + ": a second YAML document"), std::string::npos) << text << p;
+  }
+}
+
+// An input on which yaml-cpp 0.7's LoadAll never returns (found by
+// fuzz_config, tests/fuzz/corpus/config/yaml_cpp_loadall_hang.yaml): the
+// loader answers (here: not a config of brvean's shape) instead of hanging.
+TEST(ConfigLoader, FuzzedInputThatHungLoadAllIsAnswered) {
+  std::ifstream in(std::string(BRVEAN_SOURCE_DIR) + "/tests/fuzz/corpus/config/yaml_cpp_loadall_hang.yaml",
+                   std::ios::binary);
+  ASSERT_TRUE(in);
+  std::stringstream s;
+  s << in.rdbuf();
+  try {
+    ParseConfig(ConfigDocumentFromString(s.str(), "fuzzed.yaml"));
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("fuzzed.yaml"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace brvean

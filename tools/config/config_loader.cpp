@@ -46,6 +46,39 @@ int InvalidUtf8Line(const std::string& text, unsigned char* byte) {
   return 0;
 }
 
+// The line (1-based) where a second YAML document begins, or 0: a start
+// marker '---' after the first document has begun (content or its own
+// '---'), or content after an end marker '...'. Markers count at column 0
+// only, where YAML 1.2 reads them as markers even inside a block scalar.
+// A scan of the text rather than YAML::LoadAll, which in yaml-cpp 0.7 never
+// returns on some malformed inputs (found by fuzz_config: an endless stream
+// of empty documents) where YAML::Load does.
+int SecondDocumentLine(const std::string& text) {
+  bool begun = false, ended = false;
+  int line = 0;
+  for (size_t at = 0; at <= text.size();) {
+    size_t eol = text.find('\n', at);
+    if (eol == std::string::npos) eol = text.size();
+    std::string l = text.substr(at, eol - at);
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    ++line;
+    at = eol + 1;
+    auto marker = [&](const char* m) { return l.compare(0, 3, m) == 0 && (l.size() == 3 || l[3] == ' ' || l[3] == '\t'); };
+    const size_t first = l.find_first_not_of(" \t");
+    const bool content = first != std::string::npos && l[first] != '#' && !(first == 0 && l[0] == '%');
+    if (marker("---")) {
+      if (begun || ended) return line;
+      begun = true;
+    } else if (marker("...")) {
+      ended = true;
+    } else if (content) {
+      if (ended) return line;
+      begun = true;
+    }
+  }
+  return 0;
+}
+
 YAML::Node Parse(const std::string& text, const std::string& name) {
   unsigned char byte = 0;
   if (const int line = InvalidUtf8Line(text, &byte)) {
@@ -55,14 +88,13 @@ YAML::Node Parse(const std::string& text, const std::string& name) {
     throw InputError(name + what);
   }
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
-    if (documents.size() > 1) {
+    const YAML::Node root = YAML::Load(text);
+    if (const int line = SecondDocumentLine(text)) {
       std::ostringstream s;
-      s << name << ":" << documents[1].Mark().line + 1
-        << ": a second YAML document (after '---'): a config is one document";
+      s << name << ":" << line << ": a second YAML document (after '---' or '...'): a config is one document";
       throw InputError(s.str());
     }
-    return documents.empty() ? YAML::Node() : documents[0];
+    return root;
   } catch (const YAML::ParserException& e) {
     std::ostringstream s;
     s << name << ":" << e.mark.line + 1 << ": YAML syntax error: " << e.msg;
