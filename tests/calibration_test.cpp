@@ -431,5 +431,78 @@ TEST(Calibration, BearingStiffnessFromPierReactionAndDeflection) {
   EXPECT_TRUE(r.converged) << r.termination;
 }
 
+// Damage localisation by per-segment updating (issue 16): a 30 m simply
+// supported beam in five 6 m segments, the third with 30% of its EI lost
+// (factor 0.7), crossed at 5 m/s by the paper's hysteretic truck on an ISO
+// class A road; three strain gauges (7.5, 15, 22.5 m) and two deflections
+// (10, 20 m). Record: full FE, 150 elements, 0.25 ms, 2% noise (seed 17). Fit:
+// modal (20 modes), 45 elements, 0.5 ms, all five factors from 1.0. Expected:
+// each factor within 0.02 of the truth (measured: 0.003 at most, at the end
+// segments, which the gauges see least) and the damaged segment the lowest.
+TEST(Calibration, PerSegmentUpdatingLocatesAStiffnessLoss) {
+  const std::vector<double> truth = {1.0, 1.0, 0.7, 1.0, 1.0};
+  auto make = [](const std::vector<double>& f, bool fine) {
+    Config c;
+    c.bridge.type = BridgeType::kBeam;
+    c.bridge.span = 30.0;
+    c.bridge.flexural_rigidity = 3.0e10;
+    c.bridge.mass_per_length = 10000;
+    c.bridge.bottom_fibre = 0.9;
+    c.bridge.mesh_longitudinal = fine ? 150 : 45;
+    for (int k = 0; k < 5; ++k) c.bridge.segments.push_back({6.0 * k, 6.0 * (k + 1), f[k]});
+    VehicleConfig v;
+    v.model = "two_axle_3d";
+    v.speed = 5.0;
+    RigidTruckParameters t;
+    t.axle_offsets = {0.0, 4.6};
+    t.axle_mass = {6520, 8860};
+    t.unsprung_mass = {500, 500};
+    t.tire_stiffness = {3.25e6, 3.25e6};
+    t.suspension_stiffness = {4.67e5, 7.95e5};
+    t.interleaf_friction = 0.1;
+    t.track_width = 2.0;
+    v.parameters = t;
+    c.vehicles = {v};
+    c.road.approach = 10.0;
+    c.road.roughness.model = RoughnessModel::kIso8608;
+    c.road.roughness.iso_class = "A";
+    c.road.roughness.seed = 5;
+    c.analysis.time_step = fine ? 0.00025 : 0.0005;
+    c.analysis.method = fine ? SolverMethod::kFull : SolverMethod::kModal;
+    c.analysis.modes = 20;
+    c.analysis.free_vibration = 0.3;
+    c.outputs.gauges = {{"g1", 7.5, {}}, {"g2", 15.0, {}}, {"g3", 22.5, {}}};
+    c.outputs.deflections = {{"d1", 10.0, 0.0}, {"d2", 20.0, 0.0}};
+    return c;
+  };
+  const SimulationResult run = Simulate(make(truth, true));
+  MeasuredRecord record;
+  record.file = "segments_record";
+  record.channels = {"d1", "d2", "g1", "g2", "g3"};  // response.csv order: deflections, then gauges
+  record.time = run.time;
+  record.values = run.outputs;
+  std::mt19937_64 gen(17);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  for (Eigen::Index c = 0; c < record.values.cols(); ++c) {
+    const double sigma = 0.02 * std::sqrt(record.values.col(c).squaredNorm() / record.values.rows());
+    record.noise.push_back(sigma);
+    for (Eigen::Index k = 0; k < record.values.rows(); ++k) record.values(k, c) += sigma * unit(gen);
+  }
+  CalibrationSpec spec;
+  for (int k = 0; k < 5; ++k)
+    spec.parameters.push_back({"bridge.segments[" + std::to_string(k) + "].stiffness_factor", 1.0, 0.3, 1.5});
+  spec.discretization_check = false;
+  const CalibrationResult r =
+      Calibrate([&](const std::vector<double>& x) { return make(x, false); }, record, spec);
+  int lowest = 0;
+  for (int k = 0; k < 5; ++k) {
+    std::printf("segment %d: stiffness factor %.4f (true %.2f), std_dev %.4f\n", k, r.estimate[k], truth[k], r.std_dev[k]);
+    EXPECT_NEAR(r.estimate[k], truth[k], 0.02) << "segment " << k;
+    if (r.estimate[k] < r.estimate[lowest]) lowest = k;
+  }
+  EXPECT_EQ(lowest, 2);
+  EXPECT_TRUE(r.converged) << r.termination;
+}
+
 }  // namespace
 }  // namespace brvean

@@ -10,6 +10,7 @@
 #include <Eigen/LU>
 #include <Eigen/SparseCholesky>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -377,6 +378,61 @@ TEST(MultiSpanBeam, MovingForceOnTwoContinuousSpansMatchesExactModes) {
               peak_a, 100 * err_a / peak_a, 100 * err_modal / peak_a, 100 * err_reaction / p);
   EXPECT_LT(err_modal, 0.01 * peak_a);
   EXPECT_LT(err_reaction, 0.01 * p);
+}
+
+// Segments: EI x factor over [from, to]. Independent solution by the
+// unit-load method on the statically determinate simply supported beam of
+// length l, delta(x; a) = integral of M_a(s) m_x(s) / EI(s) ds (the moments of
+// a unit load at a and at x: piecewise linear, so the integrand is piecewise
+// quadratic and Simpson's rule between the breakpoints is exact).
+double UnitLoadDeflection(double l, double a, double x, const std::vector<BridgeConfig::Segment>& segs) {
+  auto moment = [l](double at, double s) { return s <= at ? s * (l - at) / l : at * (l - s) / l; };
+  auto ei = [&](double s) {
+    double e = kEI;
+    for (const auto& g : segs)
+      if (s > g.from && s < g.to) e *= g.stiffness_factor;
+    return e;
+  };
+  std::vector<double> breaks = {0.0, l, a, x};
+  for (const auto& g : segs) breaks.push_back(g.from), breaks.push_back(g.to);
+  std::sort(breaks.begin(), breaks.end());
+  double sum = 0;
+  for (size_t k = 1; k < breaks.size(); ++k) {
+    const double s0 = breaks[k - 1], s1 = breaks[k], sm = 0.5 * (s0 + s1);
+    if (s1 - s0 < 1e-12) continue;
+    auto f = [&](double s) { return moment(a, s) * moment(x, s) / ei(sm); };
+    sum += (s1 - s0) / 6 * (f(s0) + 4 * f(sm) + f(s1));
+  }
+  return sum;
+}
+
+// A simply supported beam with a softened segment [6, 10] (factor 0.5):
+// midspan deflection under P at 7 m by the unit-load method, to 1e-9; the
+// gauge strain inside the segment is M c / (0.5 EI) with the static moment
+// M = P a (l - x) / l. Two continuous spans with a segment over the pier
+// (the redundant pier reaction by compatibility, R_B = delta(B; a) / delta(B; B)
+// on the 2L simply supported beam): the FE pier reaction to 1e-9.
+TEST(MultiSpanBeam, SegmentsChangeTheStiffnessWhereTheyAre) {
+  const double l = 20.0, p = 1.0e5, a = 7.0;
+  const std::vector<BridgeConfig::Segment> segs = {{6.0, 10.0, 0.5}};
+  BridgeConfig b = Beam({l}, Continuity::kContinuous, 40);
+  b.segments = segs;
+  b.bottom_fibre = 0.8;
+  const Static s = SolveStatic(b, a, p, {8.0});
+  const double w = p * UnitLoadDeflection(l, a, l / 2, segs);
+  EXPECT_NEAR(s.read(s.model->deflection(l / 2, 0)), w, 1e-9 * w);
+  EXPECT_GT(w, p * UnitLoadDeflection(l, a, l / 2, {}) * 1.05);  // the segment matters
+  const double strain = p * a * (l - 8.0) / l * 0.8 / (0.5 * kEI);
+  EXPECT_NEAR(s.read(s.model->gauge_strain(8.0, {})), strain, 1e-9 * strain);
+
+  const std::vector<BridgeConfig::Segment> pier = {{17.0, 23.0, 0.6}};
+  BridgeConfig two = Beam({l, l}, Continuity::kContinuous, 40);
+  two.segments = pier;
+  const Static t = SolveStatic(two, a, p, {});
+  const double rb = p * UnitLoadDeflection(2 * l, a, l, pier) / UnitLoadDeflection(2 * l, l, l, pier);
+  EXPECT_NEAR(t.read(t.model->support_reaction(1, 0, 0)), rb, 1e-9 * p);
+  const double rb_uniform = p * UnitLoadDeflection(2 * l, a, l, {}) / UnitLoadDeflection(2 * l, l, l, {});
+  EXPECT_GT(std::abs(rb - rb_uniform), 1e-3 * p);  // and here too
 }
 
 }  // namespace

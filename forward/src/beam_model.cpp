@@ -58,6 +58,12 @@ BeamModel::BeamModel(const BeamSpec& spec) : spec_(spec) {
     if (node_x_[i + 1] > node_x_[i]) {
       element_node_.push_back(i);
       element_x_.push_back(node_x_[i]);
+      // Segment ends are mesh lines: an element is inside a segment or not.
+      const double mid = 0.5 * (node_x_[i] + node_x_[i + 1]);
+      double ei = spec.flexural_rigidity;
+      for (const auto& seg : spec.segments)
+        if (mid > seg.from && mid < seg.to) ei *= seg.stiffness_factor;
+      element_ei_.push_back(ei);
     }
   auto bearing = [&](int node) {
     const int line = node_support_[node];
@@ -73,7 +79,7 @@ BeamModel::BeamModel(const BeamSpec& spec) : spec_(spec) {
   Vector reaction = Vector::Zero(n);
   for (size_t e = 0; e < element_node_.size(); ++e) {
     const double h = element_length(static_cast<int>(e));
-    const Eigen::Matrix4d ke = HermiteStiffness(spec.flexural_rigidity, h);
+    const Eigen::Matrix4d ke = HermiteStiffness(element_ei(static_cast<int>(e)), h);
     const Eigen::Matrix4d me = HermiteMass(spec.mass_per_length, h);
     int full[4];
     element_dofs(static_cast<int>(e), full);
@@ -130,7 +136,7 @@ ResponseFunctional BeamModel::support_reaction(int k, double alpha, double beta)
       if (left != node && left + 1 != node) continue;
       const int a = left == node ? 0 : 2;
       const double h = element_length(e);
-      const Eigen::Matrix4d ke = HermiteStiffness(spec_.flexural_rigidity, h);
+      const Eigen::Matrix4d ke = HermiteStiffness(element_ei(e), h);
       const Eigen::Matrix4d me = HermiteMass(spec_.mass_per_length, h);
       int full[4];
       element_dofs(e, full);
@@ -204,7 +210,7 @@ ResponseFunctional BeamModel::section_moment(double x) const {
   // continuous pier it is the hogging moment (negative).
   int e = 0;
   while (element_node_[e] + 1 != c) ++e;
-  const Eigen::Matrix4d ke = HermiteStiffness(spec_.flexural_rigidity, element_length(e));
+  const Eigen::Matrix4d ke = HermiteStiffness(element_ei(e), element_length(e));
   int full[4];
   element_dofs(e, full);
   for (int b = 0; b < 4; ++b) r.row.add(free_index_[full[b]], -ke(3, b));
@@ -214,7 +220,10 @@ ResponseFunctional BeamModel::section_moment(double x) const {
 
 ResponseFunctional BeamModel::gauge_strain(double x, const std::vector<int>&) const {
   ResponseFunctional r = section_moment(x);
-  const double scale = spec_.bottom_fibre / spec_.flexural_rigidity;
+  // strain = M c / EI with the EI of the element the moment is read from (the
+  // left one; at a segment end, the segment left of x).
+  const double ei = r.cuts.empty() ? spec_.flexural_rigidity : element_ei(r.cuts.front().element);
+  const double scale = spec_.bottom_fibre / ei;
   for (double& v : r.row.value) v *= scale;
   for (auto& cut : r.cuts) cut.scale *= scale;
   return r;

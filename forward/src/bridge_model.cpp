@@ -50,6 +50,10 @@ std::unique_ptr<BridgeModel> BuildBridgeModel(const BridgeConfig& c,
   const BridgeExtent extent = c.extent();
   std::vector<double> required_x = outputs_x;
   required_x.insert(required_x.end(), extent.supports().begin(), extent.supports().end());
+  for (const auto& seg : c.segments) {
+    required_x.push_back(seg.from);
+    required_x.push_back(seg.to);
+  }
   if (c.type == BridgeType::kBeam) {
     BeamSpec spec;
     spec.span = c.span;
@@ -59,6 +63,7 @@ std::unique_ptr<BridgeModel> BuildBridgeModel(const BridgeConfig& c,
     spec.x_lines = MeshLines(0, extent.length(), c.mesh_longitudinal, required_x);
     spec.supports = extent.supports();
     spec.continuous = c.continuity == Continuity::kContinuous;
+    spec.segments = c.segments;
     if (!c.bearing_stiffness.empty())
       for (int k = 0; k <= extent.span_count(); ++k) spec.bearing_stiffness.push_back(c.bearing_at(k));
     return std::make_unique<BeamModel>(spec);

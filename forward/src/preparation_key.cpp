@@ -45,6 +45,7 @@ std::string PreparationKey(const Config& config) {
   k << b.added_mass << b.mesh_longitudinal << b.mesh_transverse << b.flexural_rigidity << b.mass_per_length
     << b.bottom_fibre << b.damping.ratio << b.damping.modes[0] << b.damping.modes[1];
   k << b.spans << static_cast<int>(b.continuity) << b.bearing_stiffness;
+  for (const auto& seg : b.segments) k << std::string("segment") << seg.from << seg.to << seg.stiffness_factor;
   for (const auto& s : config.outputs.sections) k << std::string("section") << s.name << s.x;
   for (const auto& d : config.outputs.deflections) k << std::string("deflection") << d.name << d.x << d.y;
   for (const auto& gauge : config.outputs.gauges) {

@@ -95,7 +95,18 @@ void CheckSpansAndBearings(const BridgeConfig& b, Checker& c) {
   for (size_t k = 0; k < b.bearing_stiffness.size(); ++k)
     if (!(b.bearing_stiffness[k] > 0 && std::isfinite(b.bearing_stiffness[k])))
       c.fail("bridge.bearings.stiffness[" + std::to_string(k) + "]", "must be a positive stiffness (N/m)");
+  const double length = b.extent().length();
+  for (size_t k = 0; k < b.segments.size(); ++k) {
+    const auto& seg = b.segments[k];
+    const std::string p = "bridge.segments[" + std::to_string(k) + "]";
+    if (!(seg.from >= 0 && seg.from < seg.to && seg.to <= length))
+      c.fail(p, "needs 0 <= from < to <= " + Num(length) + " (got from " + Num(seg.from) + ", to " + Num(seg.to) + ")");
+    if (!(seg.stiffness_factor > 0 && seg.stiffness_factor <= 10))
+      c.fail(p + ".stiffness_factor", "must be in (0, 10] (a multiplier of EI, e.g. 0.8 for a 20% loss)");
+  }
   if (b.type == BridgeType::kSlabOnGirder) {
+    if (!b.segments.empty())
+      c.fail("bridge.segments", "segments are not yet available for slab_on_girder bridges (beam only)");
     if (b.spans.size() > 1)
       c.fail("bridge.spans", "more than one span is not yet available for slab_on_girder bridges (beam only)");
     if (!b.bearing_stiffness.empty())

@@ -56,6 +56,21 @@ void ParseSpans(const MapReader& r, BridgeConfig* b) {
   }
   const std::string continuity = r.choice("continuity", {"continuous", "simple"}, "continuous");
   b->continuity = continuity == "simple" ? Continuity::kSimple : Continuity::kContinuous;
+  if (r.has("segments")) {
+    const YAML::Node list = r.get("segments");
+    if (!list.IsSequence()) r.fail("segments", "expected a list of {from, to, stiffness_factor}");
+    const Range along = Between(0, b->span, "on the bridge: 0 <= x <= its length");
+    for (size_t k = 0; k < list.size(); ++k) {
+      const MapReader m(r.ctx(), list[k], r.path("segments") + "[" + std::to_string(k) + "]",
+                        {"from", "to", "stiffness_factor"});
+      BridgeConfig::Segment seg;
+      seg.from = m.number("from", along);
+      seg.to = m.number("to", along);
+      if (!(seg.to > seg.from)) m.fail("to", "must be greater than from");
+      seg.stiffness_factor = m.number("stiffness_factor", {0.0, 10.0, true, false, "a multiplier of EI, e.g. 0.8"});
+      b->segments.push_back(seg);
+    }
+  }
   if (r.has("bearings")) {
     const MapReader m = r.map("bearings", {"stiffness"});
     const size_t lines = b->spans.empty() ? 2 : b->spans.size() + 1;
@@ -73,16 +88,16 @@ void ParseBridge(const MapReader& top, BridgeConfig* b) {
   const YAML::Node node = top.require("bridge");
   // Peek at the type to know which keys are allowed.
   const MapReader probe(top.ctx(), node, "bridge",
-                        {"type", "span", "spans", "continuity", "bearings", "width", "deck", "girders",
+                        {"type", "span", "spans", "continuity", "bearings", "segments", "width", "deck", "girders",
                          "added_mass", "mesh", "flexural_rigidity", "youngs_modulus", "inertia",
                          "mass_per_length", "bottom_fibre", "damping"});
   const std::string type = probe.choice("type", {"slab_on_girder", "beam"});
   const bool beam = type == "beam";
   const std::vector<std::string> allowed =
-      beam ? std::vector<std::string>{"type", "span", "spans", "continuity", "bearings", "flexural_rigidity",
+      beam ? std::vector<std::string>{"type", "span", "spans", "continuity", "bearings", "segments", "flexural_rigidity",
                                       "youngs_modulus", "inertia", "mass_per_length", "bottom_fibre", "mesh",
                                       "damping"}
-           : std::vector<std::string>{"type", "span", "spans", "continuity", "bearings", "width", "deck",
+           : std::vector<std::string>{"type", "span", "spans", "continuity", "bearings", "segments", "width", "deck",
                                       "girders", "added_mass", "mesh", "damping"};
   RefuseKeysOutside(top.ctx(), node, "bridge", allowed, "not used by bridge type " + type + " (see SPEC.md, section bridge)",
                     false);

@@ -19,6 +19,7 @@ struct BeamSpec {
   std::vector<double> supports;  // support-line x, ascending, the ends included (empty: 0 and span)
   bool continuous = true;
   std::vector<double> bearing_stiffness;  // N/m per support line, 0 = rigid (empty: all rigid)
+  std::vector<BridgeConfig::Segment> segments;  // EI x factor over [from, to] (segment ends are mesh lines)
 };
 
 class BeamModel : public BridgeModel {
@@ -47,6 +48,7 @@ class BeamModel : public BridgeModel {
   // end: the bridge's ends and the ends at a simple-span joint).
   int section_node(double x) const;
   double element_length(int e) const { return node_x_[element_node_[e] + 1] - node_x_[element_node_[e]]; }
+  double element_ei(int e) const { return element_ei_[e]; }
   void element_dofs(int e, int full[4]) const {
     for (int a = 0; a < 4; ++a) full[a] = 2 * element_node_[e] + a;
   }
@@ -56,6 +58,7 @@ class BeamModel : public BridgeModel {
   std::vector<int> node_support_;   // support line of each node, -1 if none
   std::vector<int> element_node_;   // left node of each element
   std::vector<double> element_x_;   // left x of each element (ascending)
+  std::vector<double> element_ei_;  // bending stiffness of each element (segments applied)
   std::vector<int> free_index_;
   SparseRow reaction_;
 };

@@ -87,6 +87,14 @@ struct BridgeConfig {
   // per span end at a line: a simple-span joint's two ends each get the
   // line's value.
   std::vector<double> bearing_stiffness;
+  // Parts of the bridge whose bending stiffness is the rest's times a factor
+  // (a stiffness loss: damage scenarios, per-segment model updating). Where
+  // segments overlap their factors multiply. Beam only in this version.
+  struct Segment {
+    double from = 0.0, to = 0.0;  // x range, m
+    double stiffness_factor = 1.0;
+  };
+  std::vector<Segment> segments;
   // slab_on_girder
   double width = 0.0;
   DeckConfig deck;
