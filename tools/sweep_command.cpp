@@ -188,6 +188,8 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
   RunConfigs configs(doc, plan);
   for (size_t r : RunsCheckedFirst(plan)) configs.build(r);
 
+  // The output directory is proven writable before any preparation or run (issue 15, item 11).
+  OutputSet files(common.output_dir);
   // Runs with run 0's bridge preparation (PreparationKey: nothing varied of
   // the bridge, its outputs or the modes) share it; the others prepare their own.
   const Config first = configs.build(0);
@@ -195,7 +197,6 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
   std::vector<std::string> cols;
   for (const auto& c : prepared->outputs) cols.push_back(c.column);
 
-  OutputSet files(common.output_dir);
   // Per run only what the tables need (peak and static peak per output), so
   // that memory stays flat however many runs there are; each row goes to the
   // journal as its run finishes.
