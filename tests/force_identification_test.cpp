@@ -37,7 +37,12 @@ double F2(double t) { return 20e3 * (1 - 0.1 * std::sin(10 * M_PI * t) + 0.05 * 
 // on modes 1-2; sampled every 5 ms.
 MeasuredRecord BenchmarkRecord(const std::function<double(double)>& front = F1,
                                const std::function<double(double)>& rear = F2) {
-  BeamSpec spec{kL, kEI, kRhoA, 0.5, MeshLines(0, kL, 80, {10, 20, 30})};
+  BeamSpec spec;
+  spec.span = kL;
+  spec.flexural_rigidity = kEI;
+  spec.mass_per_length = kRhoA;
+  spec.bottom_fibre = 0.5;
+  spec.x_lines = MeshLines(0, kL, 80, {10, 20, 30});
   const BeamModel beam(spec);
   const NaturalModes modes = SolveNaturalModes(beam, 2);
   const RayleighCoefficients ray = RayleighDamping(0.02, modes.omega(0), modes.omega(1));

@@ -123,7 +123,9 @@ TEST(MultiSpanBeam, ContinuousFrequenciesMatchExactSolution) {
       double worst = 0;
       for (int k = 0; k < 4; ++k) worst = std::max(worst, std::abs(modes.omega(k) / exact[k] - 1));
       std::printf("%zu spans, %2d elements a span: worst frequency error %.2e\n", spans.size(), per_span, worst);
-      if (per_span == 32) EXPECT_LT(worst, 2e-6);
+      if (per_span == 32) {
+        EXPECT_LT(worst, 2e-6);
+      }
       if (previous > 0) {
         EXPECT_GT(previous / worst, 11.0);  // order 4: 16
         EXPECT_LT(previous / worst, 20.0);
