@@ -353,6 +353,42 @@ TEST(Calibration, ProfileJacobianByTangentLinearEqualsFiniteDifferences) {
   EXPECT_LT(tangent.evaluations * 4, differences.evaluations);
 }
 
+// The seed paper's control truck (6.2) as in configs/ma_tau_wai.yaml.
+VehicleConfig ControlTruck(double speed) {
+  VehicleConfig v;
+  v.model = "two_axle_3d";
+  v.speed = speed;
+  RigidTruckParameters t;
+  t.axle_offsets = {0.0, 4.6};
+  t.axle_mass = {6520, 8860};
+  t.unsprung_mass = {500, 500};
+  t.tire_stiffness = {3.25e6, 3.25e6};
+  t.suspension_stiffness = {4.67e5, 7.95e5};
+  t.interleaf_friction = 0.1;
+  t.track_width = 2.0;
+  v.parameters = t;
+  return v;
+}
+
+// A record of every output of `run` (its channels in the run's column order)
+// with white noise of 2% of each channel's RMS, stated as the record's noise.
+MeasuredRecord NoisyRecord(const SimulationResult& run, const std::vector<std::string>& channels,
+                           const std::string& file, unsigned seed) {
+  MeasuredRecord record;
+  record.file = file;
+  record.channels = channels;
+  record.time = run.time;
+  record.values = run.outputs;
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  for (Eigen::Index c = 0; c < record.values.cols(); ++c) {
+    const double sigma = 0.02 * std::sqrt(record.values.col(c).squaredNorm() / record.values.rows());
+    record.noise.push_back(sigma);
+    for (Eigen::Index k = 0; k < record.values.rows(); ++k) record.values(k, c) += sigma * unit(gen);
+  }
+  return record;
+}
+
 // Bearings and bending stiffness of a two-span continuous beam from a pier
 // load cell and a deflection transducer at 10 m (issue 16): the record is made
 // by a different discretisation (full FE, 120 elements, 0.25 ms) of the
@@ -367,8 +403,7 @@ TEST(Calibration, ProfileJacobianByTangentLinearEqualsFiniteDifferences) {
 // ended at a bound; adding a midspan accelerometer made it worse (its
 // misfit is far from convex in EI, and moves 12% between 1 and 0.5 ms).
 TEST(Calibration, BearingStiffnessFromPierReactionAndDeflection) {
-  double speed = 5.0;
-  auto make = [&speed](double bearing, double ei, bool fine) {
+  auto make = [](double bearing, double ei, bool fine) {
     Config c;
     c.bridge.type = BridgeType::kBeam;
     c.bridge.spans = {20.0, 20.0};
@@ -377,19 +412,7 @@ TEST(Calibration, BearingStiffnessFromPierReactionAndDeflection) {
     c.bridge.flexural_rigidity = ei;
     c.bridge.mass_per_length = 8613.5;
     c.bridge.mesh_longitudinal = fine ? 120 : 40;
-    VehicleConfig v;
-    v.model = "two_axle_3d";
-    v.speed = speed;
-    RigidTruckParameters t;
-    t.axle_offsets = {0.0, 4.6};
-    t.axle_mass = {6520, 8860};
-    t.unsprung_mass = {500, 500};
-    t.tire_stiffness = {3.25e6, 3.25e6};
-    t.suspension_stiffness = {4.67e5, 7.95e5};
-    t.interleaf_friction = 0.1;
-    t.track_width = 2.0;
-    v.parameters = t;
-    c.vehicles = {v};
+    c.vehicles = {ControlTruck(5.0)};
     c.road.approach = 10.0;
     c.road.roughness.model = RoughnessModel::kIso8608;
     c.road.roughness.iso_class = "A";
@@ -404,18 +427,7 @@ TEST(Calibration, BearingStiffnessFromPierReactionAndDeflection) {
   };
   const double k_true = 1.2e9, ei_true = 1.445e10;
   const SimulationResult truth = Simulate(make(k_true, ei_true, true));
-  MeasuredRecord record;
-  record.file = "two_span_record";
-  record.channels = {"d1", "pier"};
-  record.time = truth.time;
-  record.values = truth.outputs;
-  std::mt19937_64 gen(16);
-  std::normal_distribution<double> unit(0.0, 1.0);
-  for (Eigen::Index c = 0; c < record.values.cols(); ++c) {
-    const double sigma = 0.02 * std::sqrt(record.values.col(c).squaredNorm() / record.values.rows());
-    record.noise.push_back(sigma);
-    for (Eigen::Index k = 0; k < record.values.rows(); ++k) record.values(k, c) += sigma * unit(gen);
-  }
+  const MeasuredRecord record = NoisyRecord(truth, {"d1", "pier"}, "two_span_record", 16);
   CalibrationSpec spec;
   spec.parameters = {{"bridge.bearings.stiffness", 0.6e9, 2e8, 5e9}, {"bridge.flexural_rigidity", 1.0e10, 5e9, 3e10}};
   const ConfigFactory factory = [&](const std::vector<double>& x) { return make(x[0], x[1], false); };
@@ -450,19 +462,7 @@ TEST(Calibration, PerSegmentUpdatingLocatesAStiffnessLoss) {
     c.bridge.bottom_fibre = 0.9;
     c.bridge.mesh_longitudinal = fine ? 150 : 45;
     for (int k = 0; k < 5; ++k) c.bridge.segments.push_back({6.0 * k, 6.0 * (k + 1), f[k]});
-    VehicleConfig v;
-    v.model = "two_axle_3d";
-    v.speed = 5.0;
-    RigidTruckParameters t;
-    t.axle_offsets = {0.0, 4.6};
-    t.axle_mass = {6520, 8860};
-    t.unsprung_mass = {500, 500};
-    t.tire_stiffness = {3.25e6, 3.25e6};
-    t.suspension_stiffness = {4.67e5, 7.95e5};
-    t.interleaf_friction = 0.1;
-    t.track_width = 2.0;
-    v.parameters = t;
-    c.vehicles = {v};
+    c.vehicles = {ControlTruck(5.0)};
     c.road.approach = 10.0;
     c.road.roughness.model = RoughnessModel::kIso8608;
     c.road.roughness.iso_class = "A";
@@ -476,18 +476,8 @@ TEST(Calibration, PerSegmentUpdatingLocatesAStiffnessLoss) {
     return c;
   };
   const SimulationResult run = Simulate(make(truth, true));
-  MeasuredRecord record;
-  record.file = "segments_record";
-  record.channels = {"d1", "d2", "g1", "g2", "g3"};  // response.csv order: deflections, then gauges
-  record.time = run.time;
-  record.values = run.outputs;
-  std::mt19937_64 gen(17);
-  std::normal_distribution<double> unit(0.0, 1.0);
-  for (Eigen::Index c = 0; c < record.values.cols(); ++c) {
-    const double sigma = 0.02 * std::sqrt(record.values.col(c).squaredNorm() / record.values.rows());
-    record.noise.push_back(sigma);
-    for (Eigen::Index k = 0; k < record.values.rows(); ++k) record.values(k, c) += sigma * unit(gen);
-  }
+  // response.csv order: deflections, then gauges
+  const MeasuredRecord record = NoisyRecord(run, {"d1", "d2", "g1", "g2", "g3"}, "segments_record", 17);
   CalibrationSpec spec;
   for (int k = 0; k < 5; ++k)
     spec.parameters.push_back({"bridge.segments[" + std::to_string(k) + "].stiffness_factor", 1.0, 0.3, 1.5});

@@ -108,13 +108,13 @@ class RunConfigs {
 };
 
 // Runs whose configs are checked before anything runs (bad input -> exit 2
-// at once): every value of each axis (up to 256 spread over it, ends
+// at once), besides run 0: every value of each axis (up to 256 spread over it, ends
 // included) with the other axes at their first value, and the corners of the
 // grid (all of them up to ten axes). The other configs are built as their
 // runs start; one that is refused there stops the sweep with exit 2 naming
 // its values, the finished runs kept in the journal.
 std::vector<size_t> RunsCheckedFirst(const SweepPlan& plan) {
-  std::set<size_t> runs{0};
+  std::set<size_t> runs;  // run 0 is built by the caller, before these
   const size_t n_axes = plan.axes.size();
   for (size_t a = 0; a < n_axes; ++a) {
     const size_t n = plan.axes[a].values.size(), samples = std::min<size_t>(n, 256);
@@ -186,13 +186,13 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
   }
   const size_t total = plan.total;
   RunConfigs configs(doc, plan);
+  const Config first = configs.build(0);
   for (size_t r : RunsCheckedFirst(plan)) configs.build(r);
 
   // The output directory is proven writable before any preparation or run (issue 15, item 11).
   OutputSet files(common.output_dir);
   // Runs with run 0's bridge preparation (PreparationKey: nothing varied of
   // the bridge, its outputs or the modes) share it; the others prepare their own.
-  const Config first = configs.build(0);
   const std::shared_ptr<const PreparedBridge> prepared = PrepareBridge(first);
   std::vector<std::string> cols;
   for (const auto& c : prepared->outputs) cols.push_back(c.column);
@@ -213,8 +213,7 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
   if (pending.size() < total && !common.quiet)
     std::fprintf(stderr, "sweep: resuming: %zu of %zu runs done (%s)\n", total - pending.size(), total,
                  journal.path().c_str());
-  const int threads = std::max(1, std::min({jobs > 0 ? jobs : HardwareThreads(), HardwareThreads() * 4,
-                                            static_cast<int>(std::max<size_t>(1, pending.size()))}));
+  const int threads = PoolThreads(pending.size(), jobs > 0 ? jobs : HardwareThreads());
   SweepProgress progress(total, total - pending.size(), common.quiet);
   std::mutex mutex;
   ParallelFor(pending.size(), threads, [&](size_t p) {

@@ -65,14 +65,10 @@ BeamModel::BeamModel(const BeamSpec& spec) : spec_(spec) {
         if (mid > seg.from && mid < seg.to) ei *= seg.stiffness_factor;
       element_ei_.push_back(ei);
     }
-  auto bearing = [&](int node) {
-    const int line = node_support_[node];
-    return line < 0 || spec_.bearing_stiffness.empty() ? 0.0 : spec_.bearing_stiffness[line];
-  };
   free_index_.assign(2 * nodes, -1);
   int n = 0;
   for (int i = 0; i < nodes; ++i) {
-    if (node_support_[i] < 0 || bearing(i) > 0) free_index_[2 * i] = n++;
+    if (node_support_[i] < 0 || node_bearing(i) > 0) free_index_[2 * i] = n++;
     free_index_[2 * i + 1] = n++;
   }
   std::vector<Triplet> kt, mt;
@@ -98,7 +94,7 @@ BeamModel::BeamModel(const BeamSpec& spec) : spec_(spec) {
   }
   // Bearings: a spring to the ground under the node, its force k w upward.
   for (int i = 0; i < nodes; ++i)
-    if (const double k = bearing(i); k > 0) {
+    if (const double k = node_bearing(i); k > 0) {
       kt.emplace_back(free_index_[2 * i], free_index_[2 * i], k);
       reaction(free_index_[2 * i]) += k;
     }
@@ -122,8 +118,7 @@ ResponseFunctional BeamModel::support_reaction(int k, double alpha, double beta)
   ResponseFunctional r;
   for (int node = 0; node < static_cast<int>(node_x_.size()); ++node) {
     if (node_support_[node] != k) continue;
-    const double kb = spec_.bearing_stiffness.empty() ? 0.0 : spec_.bearing_stiffness[k];
-    if (kb > 0) {  // the bearing's spring force, upward for w downward
+    if (const double kb = node_bearing(node); kb > 0) {  // the bearing's spring force, upward for w downward
       r.row.add(free_dof(node, 0), kb);
       continue;
     }

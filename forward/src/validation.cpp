@@ -88,14 +88,15 @@ void CheckSpansAndBearings(const BridgeConfig& b, Checker& c) {
   }
   if (!b.spans.empty() && std::isfinite(sum) && !(std::abs(sum - b.span) <= 1e-9 * sum))
     c.fail("bridge.span", "must be the sum of bridge.spans (" + Num(sum) + "), got " + Num(b.span));
-  const size_t lines = b.spans.empty() ? 2 : b.spans.size() + 1;
+  const BridgeExtent extent = b.extent();
+  const size_t lines = extent.supports().size();
   if (!b.bearing_stiffness.empty() && b.bearing_stiffness.size() != 1 && b.bearing_stiffness.size() != lines)
     c.fail("bridge.bearings.stiffness", "one value, or one per support line (" + std::to_string(lines) + "), got " +
                                             std::to_string(b.bearing_stiffness.size()));
   for (size_t k = 0; k < b.bearing_stiffness.size(); ++k)
     if (!(b.bearing_stiffness[k] > 0 && std::isfinite(b.bearing_stiffness[k])))
       c.fail("bridge.bearings.stiffness[" + std::to_string(k) + "]", "must be a positive stiffness (N/m)");
-  const double length = b.extent().length();
+  const double length = extent.length();
   for (size_t k = 0; k < b.segments.size(); ++k) {
     const auto& seg = b.segments[k];
     const std::string p = "bridge.segments[" + std::to_string(k) + "]";

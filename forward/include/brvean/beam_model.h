@@ -49,6 +49,11 @@ class BeamModel : public BridgeModel {
   int section_node(double x) const;
   double element_length(int e) const { return node_x_[element_node_[e] + 1] - node_x_[element_node_[e]]; }
   double element_ei(int e) const { return element_ei_[e]; }
+  // The bearing stiffness under a node (0: rigid support, or no support).
+  double node_bearing(int node) const {
+    const int line = node_support_[node];
+    return line < 0 || spec_.bearing_stiffness.empty() ? 0.0 : spec_.bearing_stiffness[line];
+  }
   void element_dofs(int e, int full[4]) const {
     for (int a = 0; a < 4; ++a) full[a] = 2 * element_node_[e] + a;
   }

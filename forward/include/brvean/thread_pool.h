@@ -22,6 +22,12 @@ namespace brvean {
 // The machine's hardware threads (at least 1).
 inline int HardwareThreads() { return std::max(1u, std::thread::hardware_concurrency()); }
 
+// The threads ParallelFor(n, threads, ...) runs on: at most `threads`, at
+// most 4 per hardware thread, at most one per job, at least 1.
+inline int PoolThreads(size_t n, int threads) {
+  return std::max(1, std::min<int>(std::min(threads, HardwareThreads() * 4), static_cast<int>(std::min<size_t>(n, 1u << 30))));
+}
+
 inline void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& job) {
   std::atomic<size_t> next{0};
   std::atomic<bool> failed{false};
@@ -38,7 +44,7 @@ inline void ParallelFor(size_t n, int threads, const std::function<void(size_t)>
       }
     }
   };
-  const int count = std::max(1, std::min<int>(std::min(threads, HardwareThreads() * 4), static_cast<int>(n)));
+  const int count = PoolThreads(n, threads);
   std::vector<std::thread> pool;
   pool.reserve(count - 1);
   try {
