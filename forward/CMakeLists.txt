@@ -24,8 +24,10 @@ add_library(brvean_forward
   src/validation.cpp
   src/vehicles/moving_force.cpp
   src/vehicles/registry.cpp
+  src/vehicles/rigid_body.cpp
   src/vehicles/rigid_truck.cpp
   src/vehicles/sprung_mass.cpp
+  src/vehicles/tractor_semitrailer.cpp
 )
 target_include_directories(brvean_forward PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -34,6 +34,7 @@ brvean_test_executable(brvean_unit_tests unit
   multispan_deck_test.cpp
   skew_deck_test.cpp
   traffic_test.cpp
+  articulated_test.cpp
   road_profile_test.cpp
   validation_test.cpp
   csv_table_test.cpp

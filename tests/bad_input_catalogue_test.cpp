@@ -78,6 +78,22 @@ std::string Record(const std::string& header = "time,moment:mid,g1") {
   return r;
 }
 
+// The small deck's truck replaced by a 3S2 tractor-semitrailer (and one
+// mutation of it).
+std::string Semitrailer(const std::string& c, const std::string& from, const std::string& to) {
+  const size_t begin = c.find("  - model: two_axle_3d"), end = c.find("outputs:");
+  const std::string truck = R"(  - model: tractor_semitrailer_3d
+    speed: 10.0
+    centreline_y: 3.0
+    kingpin: 4.25
+    tractor: {axle_offsets: [0.0, 3.6, 4.9], axle_mass: [5500, 8500, 8500], unsprung_mass: [600, 1000, 1000],
+              tire_stiffness: 1.8e6, suspension_stiffness: 6.0e5, track_width: 2.0}
+    trailer: {axle_offsets: [11.6, 12.9], axle_mass: 8500, unsprung_mass: 800, tire_stiffness: 3.5e6,
+              suspension_stiffness: 1.0e6, track_width: 2.0}
+)";
+  return c.substr(0, begin) + Replace(truck, from, to) + c.substr(end);
+}
+
 struct Case {
   std::string name;
   std::string command;                        // brvean subcommand
@@ -149,6 +165,27 @@ std::vector<Case> Catalogue() {
              "expected 3 values (one per axle)", "vehicles[0].axle_mass"),
       Config("acceleration_out_of_range", Replace(c, "    speed: 10.0", "    speed: 10.0\n    acceleration: -25"),
              "m/s^2 along the direction of travel", "vehicles[0].acceleration"),
+      // ---- articulated and damped vehicles, road filters (issue 17)
+      Config("semitrailer_kingpin_behind_trailer_axles", Semitrailer(c, "kingpin: 4.25", "kingpin: 12.0"),
+             "ahead of the trailer's first axle", "vehicles[0].kingpin"),
+      Config("semitrailer_trailer_body_mass", Semitrailer(c, "trailer: {", "trailer: {body_mass: 9000, "),
+             "unknown key", "vehicles[0].trailer.body_mass"),
+      Config("semitrailer_tractor_too_heavy", Semitrailer(c, "tractor: {", "tractor: {body_mass: 30000, "),
+             "so that the kingpin carries a load", "vehicles[0].tractor.body_mass"),
+      Config("semitrailer_one_tractor_axle",
+             Semitrailer(c, "tractor: {axle_offsets: [0.0, 3.6, 4.9]", "tractor: {axle_offsets: [0.0]"),
+             "expected 2 to 8 axles", "vehicles[0].tractor.axle_offsets"),
+      Config("negative_damping", Replace(c, "    interleaf_friction: 0.1", "    suspension_damping: -5"),
+             "vehicles[0].suspension_damping"),
+      Config("tyre_patch_too_long",
+             Replace(c, "vehicles:", "road: {roughness: {model: iso8608, class: B, tyre_patch: 3.0}}\nvehicles:"),
+             "the tyre's contact length", "road.roughness.tyre_patch"),
+      Config("random_level_with_gd0",
+             Replace(c, "vehicles:",
+                     "road: {roughness: {model: iso8608, class: B, gd0: 1.0e-5, random_level: true}}\nvehicles:"),
+             "not with gd0 given", "road.roughness.random_level"),
+      Config("vehicle_include_missing", Replace(c, "  - model: two_axle_3d\n", "  - include: nowhere.yaml\n"),
+             "vehicle file not found", "vehicles[0].include"),
       Config("rigid_truck_with_axle_spacing", Replace(c, "model: two_axle_3d", "model: rigid_truck_3d"),
              "not used by vehicle model rigid_truck_3d", "vehicles[0].axle_spacing"),
       Config("unsprung_too_heavy", Replace(c, "unsprung_mass: [400, 600]", "unsprung_mass: [6000, 600]"),

@@ -54,11 +54,16 @@ int main(int argc, char** argv) {
     const RoadProfile road(c.road.roughness, x0, x1 + 10, std::min(5.0, c.road.approach / 2));
     RoughnessConfig& r = c.road.roughness;
     r.model = RoughnessModel::kKnots;
+    r.tyre_patch = 0.0;  // knots are the profile the tyres feel
     RoadSensitivity sens;
     for (int k = 0; k < knots; ++k) {
       r.profile_x.push_back(x0 + k * (x1 - x0) / (knots - 1));
       r.profile_elevation.push_back(road.elevation(r.profile_x.back()));
       sens.knots.push_back(k);
+    }
+    if (!RoadSensitivitySupported(c)) {
+      std::printf("  skipped: a vehicle without a tangent-linear model (dampers, sprung_mass)\n");
+      break;
     }
     const auto prepared = PrepareBridge(c);
     double plain = 1e30, tangent = 1e30;

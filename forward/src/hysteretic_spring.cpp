@@ -79,4 +79,47 @@ void TireSuspensionUnit::commit(double f) {
   p_ = 0.0;
 }
 
+DampedTireSuspensionUnit::DampedTireSuspensionUnit(double kt, double ks, double mu, double p_st, double ct,
+                                                   double cs, double dt)
+    : k_t_(kt), k_s_(ks), friction_(mu * p_st), p_st_(p_st), c_t_(ct), c_s_(cs), lambda_(2 / dt), p_(p_st) {
+  BRVEAN_CHECK(kt > 0 && ks > 0 && p_st >= 0 && mu >= 0 && ct >= 0 && cs >= 0 && dt > 0,
+               "bad damped tire-suspension parameters");
+}
+
+// g = k_t f + c_t f' drives the tire. Stick: d_s, d_s' = committed, 0, so
+// P = P_st + g - k_t d_s0. Slip with the friction at s F: d_s' = lambda
+// (d_s - d_s0) - d_s0' (trapezoidal) in the tire and suspension laws gives
+// d_s = (g - (c_t + c_s) b - s F) / (k_t + k_s + (c_t + c_s) lambda),
+// b = -lambda d_s0 - d_s0', and P from the suspension law.
+DampedTireSuspensionUnit::State DampedTireSuspensionUnit::evaluate(double f, double rate) const {
+  const double g = k_t_ * f + c_t_ * rate;
+  State st{p_st_ + g - k_t_ * ds_, 1.0, ds_, 0.0, false};
+  const double held = st.force - p_st_ - k_s_ * ds_;  // what the friction device must carry
+  if (!(friction_ > 0 && std::abs(held) <= friction_)) {
+    const double s = held >= 0 ? 1.0 : -1.0, b = -lambda_ * ds_ - ds_rate_;
+    const double den = k_t_ + k_s_ + (c_t_ + c_s_) * lambda_;
+    const double ds = (g - (c_t_ + c_s_) * b - s * friction_) / den;
+    const double ds_rate = lambda_ * ds + b;
+    // A slip against its friction force is no slip (the device holds).
+    if (friction_ == 0 || s * ds_rate >= 0) {
+      st = {p_st_ + k_s_ * ds + s * friction_ + c_s_ * ds_rate, (k_s_ + c_s_ * lambda_) / den, ds, ds_rate, false};
+    }
+  }
+  if (st.force < 0) st = {0.0, 0.0, ds_, 0.0, true};
+  return st;
+}
+
+DampedTireSuspensionUnit::Trial DampedTireSuspensionUnit::trial(double z, double u) const {
+  const State st = evaluate(z - u, alpha_ + kappa_z_ * z - kappa_u_ * u);
+  return {st.force, st.dp_dg * (k_t_ + c_t_ * kappa_z_), -st.dp_dg * (k_t_ + c_t_ * kappa_u_), st.airborne};
+}
+
+void DampedTireSuspensionUnit::commit(double z, double u) {
+  const State st = evaluate(z - u, alpha_ + kappa_z_ * z - kappa_u_ * u);
+  f_ = z - u;
+  p_ = st.force;
+  ds_ = st.ds;
+  ds_rate_ = st.ds_rate;
+}
+
 }  // namespace brvean

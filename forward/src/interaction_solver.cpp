@@ -194,7 +194,7 @@ bool RoadSensitivitySupported(const Config& config) {
     return false;
   for (const auto& v : config.vehicles) {
     const VehicleModelInfo* m = FindVehicleModel(v.model);
-    if (!m || !m->road_tangent) return false;
+    if (!m || !m->road_tangent(v)) return false;
   }
   return true;
 }

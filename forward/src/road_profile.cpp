@@ -17,6 +17,21 @@ double Uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11)
 
 }  // namespace
 
+std::vector<double> TyrePatchAverage(const std::vector<double>& raw, double dx, double length) {
+  // The trapezoidal rule on the window [x - h dx, x + h dx], h = round(L / 2 dx)
+  // (>= 1): the exact mean of the piecewise-linear profile; flat beyond the ends.
+  const long h = std::max(1L, std::lround(length / (2 * dx)));
+  const long n = static_cast<long>(raw.size());
+  auto at = [&](long i) { return raw[std::clamp(i, 0L, n - 1)]; };
+  std::vector<double> out(raw.size());
+  for (long i = 0; i < n; ++i) {
+    double sum = 0.5 * (at(i - h) + at(i + h));
+    for (long j = i - h + 1; j < i + h; ++j) sum += at(j);
+    out[i] = sum / (2 * h);
+  }
+  return out;
+}
+
 double RoadProfile::Iso8608Gd0(const std::string& c) {
   static const char* kClasses = "ABCDEFGH";
   for (int k = 0; k < 8; ++k)
@@ -66,9 +81,14 @@ RoadProfile::RoadProfile(const RoughnessConfig& c, double start, double end, dou
     raw.assign(n, 0.0);
     const int terms = c.terms;
     const double d_omega = (hi - lo) / terms;
-    const double gd0 = c.model == RoughnessModel::kIso8608
-                           ? (c.gd0 ? *c.gd0 : Iso8608Gd0(c.iso_class))
-                           : 0.0;
+    double gd0 = c.model == RoughnessModel::kIso8608 ? (c.gd0 ? *c.gd0 : Iso8608Gd0(c.iso_class)) : 0.0;
+    if (c.model == RoughnessModel::kIso8608 && c.random_level) {
+      // Log-uniform within the class, [G/2, 2 G] about its geometric mean G
+      // (class A's lower bound taken as 8e-6 m^3, the standard's being 0),
+      // from its own stream so the phases stay those of the seed.
+      std::mt19937_64 level(static_cast<std::mt19937_64::result_type>(c.seed) ^ 0x9E3779B97F4A7C15ULL);
+      gd0 *= std::pow(4.0, Uniform01(level) - 0.5);
+    }
     std::mt19937_64 rng(static_cast<std::mt19937_64::result_type>(c.seed));
     const double sided = c.two_sided ? 4.0 : 2.0;
     for (int t = 0; t < terms; ++t) {
@@ -99,6 +119,7 @@ RoadProfile::RoadProfile(const RoughnessConfig& c, double start, double end, dou
     raw[i] *= 0.5 * (1 - std::cos(M_PI * (i * dx_) / taper));
   for (size_t i = 0; end_taper > 0 && i < raw.size() && i * dx_ < end_taper; ++i)
     raw[raw.size() - 1 - i] *= 0.5 * (1 - std::cos(M_PI * (i * dx_) / end_taper));
+  if (c.tyre_patch > 0) raw = TyrePatchAverage(raw, dx_, c.tyre_patch);
   values_ = raw;
   // Slopes for the cubic Hermite reading: central differences.
   const size_t n = values_.size();

@@ -9,16 +9,15 @@
 namespace brvean {
 
 std::vector<WheelLoad> StaticWheelLoads(const VehicleConfig& v, const BridgeConfig& bridge) {
-  std::vector<double> offsets, forces;
-  double track_width = 0.0;
-  VehicleModelOf(v).static_axles(v, &offsets, &forces, &track_width);
+  std::vector<double> offsets, forces, track_widths;
+  VehicleModelOf(v).static_axles(v, &offsets, &forces, &track_widths);
   const bool beam = bridge.type == BridgeType::kBeam;
   const double cy = v.centreline_y.value_or(beam ? 0.0 : bridge.width / 2);
   std::vector<WheelLoad> loads;
   for (size_t a = 0; a < offsets.size(); ++a) {
     const int axle = static_cast<int>(a) + 1;
     // Backward: the offsets point to +x and the driver's left is at +y.
-    const double s = v.sign();
+    const double s = v.sign(), track_width = track_widths[a];
     if (beam || track_width == 0.0) {
       loads.push_back({axle, "centre", s * offsets[a], cy, forces[a]});
     } else {

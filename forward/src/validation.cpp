@@ -306,6 +306,18 @@ void CheckRoad(const RoadConfig& r, Checker& c) {
   switch (q.model) {
     case RoughnessModel::kNone:
       return;
+    default:
+      break;
+  }
+  if (!(std::isfinite(q.tyre_patch) && q.tyre_patch >= 0 && q.tyre_patch <= 2))
+    c.fail("road.roughness.tyre_patch", "must be in [0, 2] m (got " + Num(q.tyre_patch) + ")");
+  if (q.tyre_patch > 0 && q.model == RoughnessModel::kKnots)
+    c.fail("road.roughness.tyre_patch", "not with calibration knots (the fitted profile is what the tyres feel)");
+  if (q.random_level && (q.model != RoughnessModel::kIso8608 || q.gd0))
+    c.fail("road.roughness.random_level", "applies to an ISO 8608 class without gd0");
+  switch (q.model) {
+    case RoughnessModel::kNone:
+      return;
     case RoughnessModel::kPsd:
       c.positive(q.coefficient, "road.roughness.coefficient");
       c.positive(q.exponent, "road.roughness.exponent");
@@ -372,8 +384,9 @@ std::vector<ConfigProblem> ConfigProblems(const Config& config) {
     // estimate: 2.4 kB).
     double wheels = 0;
     for (const VehicleConfig& v : config.vehicles)
-      wheels += v.get<RigidTruckParameters>() ? 2.0 * v.get<RigidTruckParameters>()->axle_mass.size()
-                                              : static_cast<double>(StaticWheelLoads(v, config.bridge).size());
+      wheels += v.get<RigidTruckParameters>() || v.get<TractorSemitrailerParameters>()
+                    ? 2.0 * AxleLayoutOf(v, config.bridge).axles.size()
+                    : static_cast<double>(StaticWheelLoads(v, config.bridge).size());
     const double outputs = config.outputs.sections.size() + config.outputs.deflections.size() +
                            config.outputs.gauges.size() + config.outputs.accelerations.size() +
                            config.outputs.reactions.size();

@@ -264,6 +264,11 @@ KinematicsResult EstimateAxleKinematics(const Config& config, const MeasuredReco
     u.entry_time = res.entry_time;
     if (auto* t = u.get<RigidTruckParameters>()) t->axle_offsets = k.offsets;
     if (auto* m = u.get<MovingForceParameters>()) m->axle_offsets = k.offsets;
+    if (auto* ts = u.get<TractorSemitrailerParameters>()) {  // the kingpin stays where it was
+      const auto nt = static_cast<std::ptrdiff_t>(ts->tractor.axle_offsets.size());
+      ts->tractor.axle_offsets.assign(k.offsets.begin(), k.offsets.begin() + nt);
+      ts->trailer.axle_offsets.assign(k.offsets.begin() + nt, k.offsets.end());
+    }
   }
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;

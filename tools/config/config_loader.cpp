@@ -196,23 +196,64 @@ ConfigDocument ConfigDocumentFromString(const std::string& text, const std::stri
   return doc;
 }
 
-ConfigDocument LoadConfigDocument(const std::string& file) {
+namespace {
+// A config file's text (size-capped, not empty).
+std::string ReadConfigText(const std::string& file, const std::string& what) {
   const std::string problem = InputFileProblem(file);
-  if (!problem.empty()) throw InputError(file + ": config file " + problem);
+  if (!problem.empty()) throw InputError(file + ": " + what + " " + problem);
   // A config is a few kB; a cap keeps a wrong file (a record, an image, a
   // generated list of millions of values) from exhausting memory in the parser.
   constexpr std::uintmax_t kMaxConfigBytes = 16u << 20;
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(file, ec);
   if (!ec && size > kMaxConfigBytes)
-    throw InputError(file + ": config file of " + std::to_string(size >> 20) + " MB (more than 16 MB): not a config");
+    throw InputError(file + ": " + what + " of " + std::to_string(size >> 20) + " MB (more than 16 MB): not a config");
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file + ": cannot open config file: " + std::strerror(errno));
+  if (!in) throw InputError(file + ": cannot open " + what + ": " + std::strerror(errno));
   std::string text(static_cast<size_t>(std::min<std::uintmax_t>(size, kMaxConfigBytes)), '\0');
   in.read(&text[0], static_cast<std::streamsize>(text.size()));
   text.resize(static_cast<size_t>(in.gcount()));
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(file + ": config file is empty");
-  return ConfigDocumentFromString(text, file);
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(file + ": " + what + " is empty");
+  return text;
+}
+
+// `vehicles[i].include: FILE` (e.g. one of configs/vehicles/): the file's
+// keys, then the entry's own on top (speed, lane, ...: the entry wins). The
+// path is relative to the config; an included file includes nothing.
+void ExpandVehicleIncludes(ConfigDocument* doc) {
+  YAML::Node vehicles = doc->root["vehicles"];
+  if (!vehicles || !vehicles.IsSequence()) return;
+  for (size_t i = 0; i < vehicles.size(); ++i) {
+    YAML::Node entry = vehicles[i];
+    if (!entry.IsMap() || !entry["include"]) continue;
+    const std::string where = doc->file + ": vehicles[" + std::to_string(i) + "].include";
+    const YAML::Node name = entry["include"];
+    if (!name.IsScalar()) throw InputError(where + ": expected a file name");
+    std::filesystem::path p(name.as<std::string>());
+    if (p.is_relative()) p = std::filesystem::path(doc->directory) / p;
+    if (!doc->read_files) throw InputError(where + ": reading files is disabled for this document");
+    std::string text;
+    try {
+      text = ReadConfigText(p.string(), "vehicle file");
+    } catch (const InputError& e) {
+      throw InputError(where + ": " + e.what());
+    }
+    const YAML::Node included = Parse(text, p.string());
+    if (!included.IsMap()) throw InputError(p.string() + ": a vehicle file must be a YAML mapping (key: value)");
+    if (included["include"]) throw InputError(p.string() + ": include: a vehicle file cannot include another");
+    YAML::Node merged(YAML::NodeType::Map);
+    for (const auto& kv : included) merged[kv.first.as<std::string>()] = YAML::Clone(kv.second);
+    for (const auto& kv : entry)
+      if (kv.first.as<std::string>() != "include") merged[kv.first.as<std::string>()] = YAML::Clone(kv.second);
+    vehicles[i] = merged;
+  }
+}
+}  // namespace
+
+ConfigDocument LoadConfigDocument(const std::string& file) {
+  ConfigDocument doc = ConfigDocumentFromString(ReadConfigText(file, "config file"), file);
+  ExpandVehicleIncludes(&doc);
+  return doc;
 }
 
 std::vector<PathSegment> ParseConfigPath(const std::string& path) {

@@ -15,19 +15,20 @@ void ParseRoad(const MapReader& top, const std::string& config_dir, bool read_fi
   const YAML::Node node = r.require("roughness");
   const MapReader probe(r.ctx(), node, "road.roughness",
                         {"model", "coefficient", "exponent", "band", "terms", "seed", "class",
-                         "gd0", "file", "convention", "x", "elevation"});
+                         "gd0", "file", "convention", "x", "elevation", "random_level", "tyre_patch"});
   const std::string model = probe.choice("model", {"none", "psd", "iso8608", "profile", "knots"});
   std::vector<std::string> allowed = {"model"};
   // `none` tolerates the other models' keys, so `--set road.roughness.model=none`
   // switches a configured roughness off.
   if (model == "none")
-    allowed = {"model", "coefficient", "exponent", "band", "terms", "seed", "class", "gd0", "file", "convention",
-               "x", "elevation"};
+    allowed = {"model", "coefficient", "exponent", "band",       "terms",     "seed",       "class",
+               "gd0",   "file",        "convention", "x", "elevation", "random_level", "tyre_patch"};
   if (model == "psd")
-    allowed.insert(allowed.end(), {"coefficient", "exponent", "band", "terms", "seed", "convention"});
+    allowed.insert(allowed.end(), {"coefficient", "exponent", "band", "terms", "seed", "convention", "tyre_patch"});
   if (model == "iso8608")
-    allowed.insert(allowed.end(), {"class", "gd0", "band", "terms", "seed", "convention"});
-  if (model == "profile") allowed.insert(allowed.end(), {"file"});
+    allowed.insert(allowed.end(),
+                   {"class", "gd0", "band", "terms", "seed", "convention", "random_level", "tyre_patch"});
+  if (model == "profile") allowed.insert(allowed.end(), {"file", "tyre_patch"});
   if (model == "knots") allowed.insert(allowed.end(), {"x", "elevation", "coefficient"});
   const MapReader q(r.ctx(), node, "road.roughness", allowed);
   RoughnessConfig& c = road->roughness;
@@ -41,7 +42,11 @@ void ParseRoad(const MapReader& top, const std::string& config_dir, bool read_fi
     c.model = RoughnessModel::kIso8608;
     c.iso_class = q.choice("class", {"A", "B", "C", "D", "E", "F", "G", "H"});
     c.gd0 = q.optional_number("gd0", Between(1e-9, 1, "m^3, G_d(n0) at n0 = 0.1 cycles/m"));
+    c.random_level = q.boolean("random_level", false);
+    if (c.random_level && c.gd0) q.fail("random_level", "draws G_d(n0) within the class; not with gd0 given");
   }
+  if (model != "none" && model != "knots")
+    c.tyre_patch = q.number("tyre_patch", Between(0, 2, "m, the tyre's contact length (e.g. 0.24)"), 0.0);
   if (model == "psd" || model == "iso8608") {
     if (q.has("band")) {
       const std::vector<double> band = q.list("band", Positive("cycles/m"));

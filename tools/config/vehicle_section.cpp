@@ -33,17 +33,28 @@ void ReadTwoAxle(const MapReader& r, VehicleConfig* v) {
     t.radius_of_gyration_roll = g.optional_number("roll", Between(1e-3, 50, "m"));
   }
   t.cg_height = r.number("cg_height", Between(0.1, 5, "m above the road"), 1.5);
+  const Range damping = Between(0, 1e7, "N s/m per axle");
+  if (r.has("tire_damping")) t.tire_damping = r.per_item("tire_damping", 2, damping, "axle");
+  if (r.has("suspension_damping")) t.suspension_damping = r.per_item("suspension_damping", 2, damping, "axle");
   v->parameters = t;
 }
 
-// rigid_truck_3d: N axles (2..8) at axle_offsets; per-axle lists (one value
-// applies to every axle); interleaf_friction one value or one per axle.
-void ReadRigidTruck(const MapReader& r, VehicleConfig* v) {
+const std::vector<std::string> kBodyKeys = {"track_width",        "axle_offsets",         "axle_mass",
+                                            "unsprung_mass",      "tire_stiffness",       "suspension_stiffness",
+                                            "interleaf_friction", "radius_of_gyration",   "cg_height",
+                                            "tire_damping",       "suspension_damping"};
+
+// One rigid body on N axles at axle_offsets (front_at_zero: the first is 0);
+// per-axle lists (one value applies to every axle); interleaf_friction and
+// the dampers one value or one per axle.
+RigidTruckParameters ReadRigidBody(const MapReader& r, bool front_at_zero, double cg_height) {
   RigidTruckParameters t;
   t.axle_offsets = r.list("axle_offsets", Between(0, 50, "m behind the front axle"));
   const size_t n = t.axle_offsets.size();
-  if (n < 2 || n > 8) r.fail("axle_offsets", "a rigid truck has 2 to 8 axles, got " + std::to_string(n));
-  if (t.axle_offsets.front() != 0.0) r.fail("axle_offsets", "the first offset (front axle) must be 0");
+  if (n < (front_at_zero ? 2u : 1u) || n > 8)
+    r.fail("axle_offsets", std::string("expected ") + (front_at_zero ? "2" : "1") + " to 8 axles, got " +
+                               std::to_string(n));
+  if (front_at_zero && t.axle_offsets.front() != 0.0) r.fail("axle_offsets", "the first offset (front axle) must be 0");
   for (size_t k = 1; k < n; ++k)
     if (!(t.axle_offsets[k] > t.axle_offsets[k - 1]))
       r.fail("axle_offsets", "offsets must increase strictly (front axle first)");
@@ -62,13 +73,40 @@ void ReadRigidTruck(const MapReader& r, VehicleConfig* v) {
   } else {
     t.interleaf_friction = r.number("interleaf_friction", mu, 0.0);
   }
+  const Range damping = Between(0, 1e7, "N s/m per axle");
+  if (r.has("tire_damping")) t.tire_damping = r.per_item("tire_damping", n, damping, "axle");
+  if (r.has("suspension_damping")) t.suspension_damping = r.per_item("suspension_damping", n, damping, "axle");
   if (r.has("radius_of_gyration")) {
     const MapReader g = r.map("radius_of_gyration", {"pitch", "roll"});
     t.radius_of_gyration_pitch = g.optional_number("pitch", Between(1e-3, 50, "m"));
     t.radius_of_gyration_roll = g.optional_number("roll", Between(1e-3, 50, "m"));
   }
-  t.cg_height = r.number("cg_height", Between(0.1, 5, "m above the road"), 1.5);
-  v->parameters = t;
+  t.cg_height = r.number("cg_height", Between(0.1, 5, "m above the road"), cg_height);
+  return t;
+}
+
+// rigid_truck_3d: N axles (2..8).
+void ReadRigidTruck(const MapReader& r, VehicleConfig* v) { v->parameters = ReadRigidBody(r, true, 1.5); }
+
+// tractor_semitrailer_3d: the tractor's and the trailer's bodies (offsets
+// behind the tractor's front axle), the kingpin. Default heights of the
+// centres of gravity: tractor 1.1 m, laden trailer 1.9 m (assumptions:
+// typical of a laden 3S2 with a 1.2 m fifth wheel).
+void ReadTractorSemitrailer(const MapReader& r, VehicleConfig* v) {
+  TractorSemitrailerParameters ts;
+  std::vector<std::string> tractor_keys = kBodyKeys;
+  tractor_keys.push_back("body_mass");
+  ts.tractor = ReadRigidBody(r.map("tractor", tractor_keys), true, 1.1);
+  ts.tractor.body_mass = r.map("tractor", tractor_keys).optional_number("body_mass", kMass);
+  ts.trailer = ReadRigidBody(r.map("trailer", kBodyKeys), false, 1.9);
+  ts.kingpin = r.number("kingpin", Between(0, 50, "m behind the tractor's front axle"));
+  if (!(ts.kingpin > 0 && ts.kingpin < ts.trailer.axle_offsets.front()))
+    r.fail("kingpin", "must lie behind the tractor's front axle and ahead of the trailer's first axle (at " +
+                          FormatNumber(ts.trailer.axle_offsets.front()) + " m)");
+  if (ts.tractor.axle_offsets.size() + ts.trailer.axle_offsets.size() > 8)
+    r.fail("trailer", "tractor and trailer have more than 8 axles together");
+  ts.kingpin_height = r.number("kingpin_height", Between(0.1, 5, "m above the road"), 1.2);
+  v->parameters = ts;
 }
 
 void ReadMovingForce(const MapReader& r, VehicleConfig* v) {
@@ -97,6 +135,8 @@ struct ModelReader {
   double track_width(const VehicleConfig& v) const {
     if (const auto* t = v.get<RigidTruckParameters>()) return t->track_width;
     if (const auto* m = v.get<MovingForceParameters>()) return m->track_width;
+    if (const auto* ts = v.get<TractorSemitrailerParameters>())
+      return std::max(ts->tractor.track_width, ts->trailer.track_width);
     return 0.0;
   }
 };
@@ -105,12 +145,10 @@ const std::vector<ModelReader>& Readers() {
   static const std::vector<ModelReader> kReaders = {
       {"two_axle_3d",
        {"track_width", "axle_spacing", "axle_mass", "unsprung_mass", "tire_stiffness", "suspension_stiffness",
-        "interleaf_friction", "radius_of_gyration", "cg_height"},
+        "interleaf_friction", "radius_of_gyration", "cg_height", "tire_damping", "suspension_damping"},
        &ReadTwoAxle},
-      {"rigid_truck_3d",
-       {"track_width", "axle_offsets", "axle_mass", "unsprung_mass", "tire_stiffness", "suspension_stiffness",
-        "interleaf_friction", "radius_of_gyration", "cg_height"},
-       &ReadRigidTruck},
+      {"rigid_truck_3d", kBodyKeys, &ReadRigidTruck},
+      {"tractor_semitrailer_3d", {"tractor", "trailer", "kingpin", "kingpin_height"}, &ReadTractorSemitrailer},
       {"moving_force", {"track_width", "axle_offsets", "axle_load"}, &ReadMovingForce},
       {"sprung_mass", {"mass", "stiffness", "damping"}, &ReadSprungMass},
   };

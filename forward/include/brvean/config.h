@@ -189,8 +189,32 @@ struct RigidTruckParameters {
   // lever arm of its longitudinal inertia (pitch moment when braking or
   // accelerating). Default 1.5 m (an assumption: a loaded rigid truck).
   double cg_height = 1.5;
+  // Viscous dampers per axle (both wheels together, N s/m), beside the tire
+  // spring and beside the suspension spring (SPEC.md tire_damping,
+  // suspension_damping); empty: none. With either, the junction between tire
+  // and suspension is a massless node with its own state (hysteretic_spring.h).
+  std::vector<double> tire_damping, suspension_damping;
+  double tire_damper(size_t axle) const { return tire_damping.empty() ? 0.0 : tire_damping[axle]; }
+  double suspension_damper(size_t axle) const {
+    return suspension_damping.empty() ? 0.0 : suspension_damping[axle];
+  }
+  // Sprung (body) mass (kg). Unset: the axle loads minus the unsprung masses
+  // (a rigid truck). A tractor's body mass is what splits its axles' loads
+  // between its own body and the kingpin (tractor_semitrailer_3d).
+  std::optional<double> body_mass;
 };
-using VehicleParameters = std::variant<RigidTruckParameters, MovingForceParameters, SprungMassParameters>;
+// tractor_semitrailer_3d: two rigid bodies (tractor, semitrailer) joined at a
+// kingpin; every offset is behind the tractor's front axle. The trailer's
+// `axle_offsets` are its axles' (the first need not be 0), its track_width,
+// radii of gyration and cg_height its own; its body_mass is derived (the
+// trailer's axle loads plus the kingpin load) and may not be given.
+struct TractorSemitrailerParameters {
+  RigidTruckParameters tractor, trailer;
+  double kingpin = 0.0;         // m behind the tractor's front axle
+  double kingpin_height = 1.2;  // m above the road (an assumption: a fifth wheel's usual height)
+};
+using VehicleParameters =
+    std::variant<RigidTruckParameters, MovingForceParameters, SprungMassParameters, TractorSemitrailerParameters>;
 
 // Which way a vehicle travels: +x from before the first support, or -x
 // from beyond the last one (SPEC.md vehicles[].direction).
@@ -225,6 +249,12 @@ struct RoughnessConfig {
   long seed = 1;
   std::string iso_class;        // A..H
   std::optional<double> gd0;    // G_d(n0), m^3
+  // ISO 8608: draw G_d(n0) log-uniformly within the class (from `seed`)
+  // instead of the class's geometric mean.
+  bool random_level = false;
+  // Tyre patch (m): the profile the wheels feel is its moving average over
+  // this contact length (0: point contact).
+  double tyre_patch = 0.0;
   std::string profile_file;     // resolved relative to the config file
   // PSD convention of `coefficient` (and of ISO 8608's G_d): one-sided, the
   // ISO convention (variance = integral of S over the band; A_r = G_d(n0) n0^2,

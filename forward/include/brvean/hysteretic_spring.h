@@ -64,4 +64,54 @@ class TireSuspensionUnit {
   double f_ = 0.0, p_ = 0.0;  // committed state
 };
 
+// The unit with viscous dampers beside the tire spring (c_t) and beside the
+// suspension (c_s; in parallel with the spring and its friction device):
+//   tire        P = P_st + k_t d_t + c_t d_t'
+//   suspension  P = P_st + k_s d_s + F + c_s d_s',  |F| <= mu P_st, d_s' = 0 while F holds
+// with f = d_t + d_s the compression from static equilibrium: the junction
+// between tire and suspension is massless, so the suspension deformation d_s
+// is a state of its own (docs/vehicle.md). In a step the caller gives the
+// unit's rate as an affine function of the trial node and contact
+// displacements, f' = alpha + kappa_z z - kappa_u u (begin_step), from the
+// vehicle's Newmark rates and the road's exact rate; d_s' follows the
+// trapezoidal rule while the suspension slips and is 0 while it sticks (so a
+// stick phase never rings). With c_t = c_s = 0 this is TireSuspensionUnit's
+// law (apart from the lift-off rule; the vehicles use that unit then). Off the road (P would be < 0) the force is 0 and the
+// suspension's state is held (d_s' = 0) until contact resumes.
+class DampedTireSuspensionUnit {
+ public:
+  DampedTireSuspensionUnit() = default;
+  DampedTireSuspensionUnit(double tire_stiffness, double suspension_stiffness, double friction, double static_force,
+                           double tire_damping, double suspension_damping, double dt);
+  // The compression rate's dependence on this step's trial values.
+  void begin_step(double alpha, double kappa_z, double kappa_u) {
+    alpha_ = alpha;
+    kappa_z_ = kappa_z;
+    kappa_u_ = kappa_u;
+  }
+  struct Trial {
+    double force = 0.0;    // N, >= 0
+    double d_node = 0.0;   // dP/dz
+    double d_contact = 0.0;  // dP/du
+    bool airborne = false;
+  };
+  Trial trial(double node, double contact) const;
+  void commit(double node, double contact);
+  double force() const { return p_; }
+  double deformation() const { return f_; }
+  double suspension_deformation() const { return ds_; }
+  // Elastic energy of the two springs about static equilibrium.
+  double energy() const { return 0.5 * k_t_ * (f_ - ds_) * (f_ - ds_) + 0.5 * k_s_ * ds_ * ds_; }
+
+ private:
+  struct State {
+    double force, dp_dg, ds, ds_rate;
+    bool airborne;
+  };
+  State evaluate(double f, double rate) const;
+  double k_t_ = 0, k_s_ = 0, friction_ = 0, p_st_ = 0, c_t_ = 0, c_s_ = 0, lambda_ = 0;
+  double alpha_ = 0, kappa_z_ = 0, kappa_u_ = 0;
+  double f_ = 0, p_ = 0, ds_ = 0, ds_rate_ = 0;  // committed
+};
+
 }  // namespace brvean

@@ -13,7 +13,9 @@
 // The profile is tabulated at a spacing of 1/(16 Omega_max) (at most 2 cm)
 // and read by cubic Hermite interpolation. A half-cosine taper over the first
 // `taper` metres after `start` brings vehicles that start at rest smoothly onto
-// the rough road.
+// the rough road. With `tyre_patch` L the tabulated profile is replaced by its
+// moving average over L (the tyre's contact length: a wavelength lambda is
+// scaled by sinc(pi L / lambda)), TyrePatchAverage.
 #pragma once
 
 #include <vector>
@@ -21,6 +23,10 @@
 #include "brvean/config.h"
 
 namespace brvean {
+
+// The moving average of a profile tabulated at spacing dx over a window of
+// `length` (rounded to an even number of intervals, at least 2).
+std::vector<double> TyrePatchAverage(const std::vector<double>& raw, double dx, double length);
 
 class RoadProfile {
  public:

@@ -7,9 +7,11 @@
 //
 // - moving_force: constant axle loads (no dynamics).
 // - sprung_mass: one mass on a spring-dashpot, P = m g + k (z - u) + c (z' - u').
-// - two_axle_3d (BRVEAN, seed paper 2.1-2.3): a rigid body with bounce, pitch
-//   and roll on its axles' bilinear hysteretic tire-suspension units
-//   (rigid_truck.h, docs/vehicle.md).
+// - two_axle_3d (BRVEAN, seed paper 2.1-2.3), rigid_truck_3d (N axles): a
+//   rigid body with bounce, pitch and roll on its axles' bilinear hysteretic
+//   tire-suspension units, with viscous dampers if given (rigid_truck.h,
+//   docs/vehicle.md).
+// - tractor_semitrailer_3d: two such bodies joined at a kingpin.
 // All use Newmark with the bridge's beta and gamma, about static equilibrium.
 //
 // Adding a model: a parameter struct in config.h (an alternative of
@@ -94,14 +96,14 @@ struct VehicleModelInfo {
   const char* name;
   // Which alternative of VehicleParameters the model reads.
   size_t parameters_index;
-  // Whether its runs have a tangent-linear model (RoadSensitivity).
-  bool road_tangent;
+  // Whether this vehicle's runs have a tangent-linear model (RoadSensitivity).
+  bool (*road_tangent)(const VehicleConfig&);
   std::unique_ptr<Vehicle> (*make)(const VehicleConfig&, const BridgeConfig&, const NewmarkParameters&);
-  // Static axle loads: offsets behind the front axle, forces (N), and the
-  // track width the two wheels of an axle are apart (0: one load on the
+  // Static axle loads: offsets behind the front axle, forces (N), and per
+  // axle the track width its two wheels are apart (0: one load on the
   // centreline).
   void (*static_axles)(const VehicleConfig&, std::vector<double>* offsets, std::vector<double>* forces,
-                       double* track_width);
+                       std::vector<double>* track_widths);
   // Problems with the parameters, as "field: what is wrong" (field relative to
   // the vehicle, e.g. "axle_mass[1]"), appended to `problems`.
   void (*validate)(const VehicleConfig&, std::vector<std::pair<std::string, std::string>>* problems);

@@ -33,11 +33,11 @@ std::unique_ptr<Vehicle> MakeMovingForce(const VehicleConfig& c, const BridgeCon
 }
 
 void MovingForceAxles(const VehicleConfig& c, std::vector<double>* offsets, std::vector<double>* forces,
-                      double* track_width) {
+                      std::vector<double>* track_widths) {
   const MovingForceParameters& m = *c.get<MovingForceParameters>();
   *offsets = m.axle_offsets;
   *forces = m.axle_load;
-  *track_width = m.track_width;
+  track_widths->assign(m.axle_offsets.size(), m.track_width);
 }
 
 void ValidateMovingForce(const VehicleConfig& c, Problems* problems) {

@@ -90,10 +90,10 @@ std::unique_ptr<Vehicle> MakeSprungMass(const VehicleConfig& c, const BridgeConf
 }
 
 void SprungMassAxles(const VehicleConfig& c, std::vector<double>* offsets, std::vector<double>* forces,
-                     double* track_width) {
+                     std::vector<double>* track_widths) {
   *offsets = {0.0};
   *forces = {c.get<SprungMassParameters>()->mass * kGravity};
-  *track_width = 0.0;
+  *track_widths = {0.0};
 }
 
 void ValidateSprungMass(const VehicleConfig& c, Problems* problems) {

@@ -59,8 +59,13 @@ inline ProfileFit MakeProfileFit(const Config& base, int knots, int first) {
     fit.road.profile_elevation.push_back(0.0);
   }
   bool friction = false;
-  for (const auto& v : base.vehicles)
-    if (const auto* t = v.get<RigidTruckParameters>()) friction = friction || t->interleaf_friction > 0;
+  for (const auto& v : base.vehicles) {
+    std::vector<const RigidTruckParameters*> bodies = {v.get<RigidTruckParameters>()};
+    if (const auto* ts = v.get<TractorSemitrailerParameters>()) bodies = {&ts->tractor, &ts->trailer};
+    for (const RigidTruckParameters* t : bodies)
+      if (t)
+        for (size_t k = 0; k < t->axle_mass.size(); ++k) friction = friction || t->friction(k) > 0;
+  }
   if (friction && fit.spacing > 0.2) {
     fit.coarse_for_friction = true;
     fit.knots_for_friction = static_cast<int>(std::ceil((x1 - x0) / 0.1)) + 1;
