@@ -25,6 +25,7 @@
 #include "brvean/rigid_truck.h"
 #include "brvean/road_profile.h"
 #include "config/config_loader.h"
+#include "small_deck.h"
 
 namespace brvean {
 namespace {
@@ -514,6 +515,179 @@ TEST(VehicleLibrary, IncludedVehiclesTakeTheEntrysKeys) {
     std::fclose(f);
     EXPECT_NO_THROW(LoadConfig(file, {})) << name;
   }
+}
+
+}  // namespace
+}  // namespace brvean
+
+namespace brvean {
+namespace {
+
+// The tangent-linear road sensitivities of an undamped, frictionless
+// tractor-semitrailer (RigidBodyVehicle<4>'s tangent) against central
+// differences of the forward run (h = 1e-5 m on one knot elevation): the
+// run is linear in the road, so they agree to the differencing error
+// (measured 2e-9 on the approach and span knots, 2e-8 at the far end, 5e-7
+// on a knot behind the bridge that only the trailer's response reaches, 500x
+// smaller: the same absolute round-off; required 1e-6, as for the two-axle
+// truck in dynamics_test.cpp). The small deck, knots every 0.5 m, modal.
+TEST(TractorSemitrailer, RoadTangentMatchesFiniteDifferences) {
+  Config c = ParseConfig(ConfigDocumentFromString(
+      brvean_test::kSmallDeck + "road: {approach: 8.0}\n"
+                                "analysis: {time_step: 0.001, free_vibration: 0.2, method: modal, modes: 12}\n",
+      "semitrailer_knots"));
+  VehicleConfig v = Semitrailer();
+  v.centreline_y = 3.0;
+  c.vehicles = {v};
+  c.analysis.coupling_tolerance = 1e-12;
+  c.analysis.coupling_max_iterations = 200;
+  RoughnessConfig& r = c.road.roughness;
+  r.model = RoughnessModel::kKnots;
+  const double x0 = -c.road.approach, x1 = c.bridge.span + 12.9 + 1.0;
+  const int n = static_cast<int>(std::round((x1 - x0) / 0.5)) + 1;
+  for (int i = 0; i < n; ++i) {
+    r.profile_x.push_back(x0 + i * (x1 - x0) / (n - 1));
+    r.profile_elevation.push_back(0.005 * std::sin(1.7 * i) * std::cos(0.37 * i));
+  }
+  ASSERT_TRUE(RoadSensitivitySupported(c));
+  RoadSensitivity s;
+  for (int j = 0; j < n; ++j) s.knots.push_back(j);
+  const auto prepared = PrepareBridge(c);
+  const SimulationResult tl = Simulate(c, prepared.get(), &s);
+  double worst = 0;
+  for (int j : {10, 25, 40, 55}) {  // the approach, the span, the span, behind the bridge for the trailer
+    const double h = 1e-5;
+    Config cp = c, cm = c;
+    cp.road.roughness.profile_elevation[j] += h;
+    cm.road.roughness.profile_elevation[j] -= h;
+    const SimulationResult rp = Simulate(cp, prepared.get()), rm = Simulate(cm, prepared.get());
+    for (size_t o = 0; o < tl.output_columns.size(); ++o) {
+      const Eigen::VectorXd fd = (rp.outputs.col(o) - rm.outputs.col(o)) / (2 * h);
+      const Eigen::VectorXd t = tl.output_sensitivity[o].row(j).transpose();
+      ASSERT_GT(fd.norm(), 0.0);
+      worst = std::max(worst, (fd - t).norm() / fd.norm());
+    }
+  }
+  std::printf("semitrailer road sensitivity: worst relative difference tangent vs finite difference %.3g\n", worst);
+  EXPECT_LT(worst, 1e-6);
+  // With dampers there is no tangent: the calibration falls back to differences.
+  c.vehicles = {Semitrailer(2e3, 2e4)};
+  c.vehicles[0].centreline_y = 3.0;
+  EXPECT_FALSE(RoadSensitivitySupported(c));
+}
+
+// Free vibration in one mode of the linearised body: started with the
+// mode's shape as velocity, the motion stays in it, at the eigenfrequency of
+// (A' K A, M_q) (K the units' series stiffnesses; the matrices derived
+// independently for the semitrailer above). Measured: the period from the
+// zero crossings over 10 s against 1/f, with Newmark's period elongation
+// (w dt)^2 / 12 at dt = 1 ms (1e-4 at 1.6 Hz) well inside 2e-4.
+template <class V>
+void CheckModalPeriods(V& make_model, int coordinates) {
+  auto model = make_model();
+  const Eigen::MatrixXd a = model.node_map();
+  Eigen::VectorXd k(a.rows());
+  for (int i = 0; i < k.size(); ++i) k(i) = model.unit(i).series_stiffness();
+  const Eigen::MatrixXd kq = a.transpose() * k.asDiagonal() * a, mq = model.mass_matrix();
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(kq, mq);
+  for (int mode = 0; mode < coordinates; ++mode) {
+    auto m = make_model();
+    m.set_velocity(0.01 * es.eigenvectors().col(mode));
+    const double f = std::sqrt(es.eigenvalues()(mode)) / (2 * M_PI);
+    // Project the motion on the mode (M-orthogonal): its coordinate's zero crossings.
+    double previous = 0, first = -1, last = -1;
+    int crossings = 0;
+    for (int step = 1; step <= 10000; ++step) {
+      RunOnFlatRoad(&m, 1);
+      const Eigen::VectorXd q = m.coordinates();
+      const double c = es.eigenvectors().col(mode).dot(mq * q);
+      if (step > 1 && (c > 0) != (previous > 0)) {
+        const double t = 0.001 * (step - 1 + previous / (previous - c));
+        if (first < 0) first = t;
+        last = t;
+        ++crossings;
+      }
+      previous = c;
+    }
+    const double period = 2 * (last - first) / (crossings - 1);
+    std::printf("  mode %d: eigen %.5f Hz, simulated %.5f Hz\n", mode + 1, f, 1 / period);
+    EXPECT_NEAR(1 / period, f, 2e-4 * f) << mode;
+  }
+}
+
+TEST(RigidBodyModes, SimulatedPeriodsAreTheEigenfrequencies) {
+  std::printf("three-axle rigid truck:\n");
+  auto truck = [] {
+    VehicleConfig v;
+    v.model = "rigid_truck_3d";
+    v.speed = 10;
+    RigidTruckParameters t = Body({0.0, 4.2, 5.55}, {6000, 9000, 9000}, {600, 800, 800}, 3.5e6, 1.0e6, 2.0, 2.0, 0.9);
+    t.tire_stiffness[0] = 1.8e6;
+    t.suspension_stiffness[0] = 3.0e5;
+    v.parameters = t;
+    return RigidTruckVehicle(v, Deck(), {0.001, 0.25, 0.5});
+  };
+  CheckModalPeriods(truck, 3);
+  std::printf("tractor-semitrailer:\n");
+  auto semi = [] { return TractorSemitrailerVehicle(Semitrailer(), Deck(), {0.001, 0.25, 0.5}); };
+  CheckModalPeriods(semi, 4);
+}
+
+// The three-axle truck's matrices derived here from its description: body
+// mass m_b = sum (axle - unsprung) at x_cg = sum share d / m_b; node rows
+// (1, x_cg - d, s); M = diag(m_b, m_b R_p^2, m_b R_r^2) + sum m_u/2 row' row.
+TEST(RigidBodyModes, RigidTruckMassMatrixFromItsDescription) {
+  VehicleConfig v;
+  v.model = "rigid_truck_3d";
+  v.speed = 10;
+  v.parameters = Body({0.0, 4.2, 5.55}, {6000, 9000, 9000}, {600, 800, 800}, 3.5e6, 1.0e6, 2.0, 2.0, 0.9);
+  const RigidTruckVehicle model(v, Deck(), {0.001, 0.25, 0.5});
+  const double mb = 5400 + 8200 + 8200, xcg = (8200 * 4.2 + 8200 * 5.55) / mb;
+  Eigen::Matrix3d m = Eigen::Vector3d(mb, mb * 4.0, mb * 0.81).asDiagonal();
+  const double d[3] = {0.0, 4.2, 5.55}, mu[3] = {600, 800, 800};
+  for (int i = 0; i < 6; ++i) {
+    const Eigen::Vector3d row(1.0, xcg - d[i / 2], i % 2 == 0 ? -1.0 : 1.0);
+    m += mu[i / 2] / 2 * row * row.transpose();
+  }
+  EXPECT_LT((m - model.mass_matrix()).norm(), 1e-9 * m.norm());
+}
+
+}  // namespace
+}  // namespace brvean
+
+#include "brvean/force_identification.h"
+
+namespace brvean {
+namespace {
+
+// Axle groups: the 3S2's steer axle alone, its drive and trailer tandems
+// (1.3 m < 2.0 m); a second vehicle's axles numbered from 1 again; the
+// vehicles' sums are the gross weights.
+TEST(AxleGroups, TandemsAndVehicles) {
+  Config c;
+  c.bridge.type = BridgeType::kBeam;
+  c.vehicles = {Semitrailer()};
+  VehicleConfig m;
+  m.model = "moving_force";
+  MovingForceParameters p;
+  p.axle_offsets = {0.0, 4.2, 5.55};
+  p.axle_load = {1, 2, 3};
+  m.parameters = p;
+  c.vehicles.push_back(m);
+  const std::vector<double> w = {10, 20, 30, 40, 50, 1, 2, 3};
+  const std::vector<GroupWeight> g = AxleGroupWeights(c, w);
+  ASSERT_EQ(g.size(), 5u);
+  const std::vector<std::string> names = {"group:0:1", "group:0:2-3", "group:0:4-5", "group:1:1", "group:1:2-3"};
+  const std::vector<double> sums = {10, 50, 90, 1, 5};
+  for (size_t k = 0; k < g.size(); ++k) {
+    EXPECT_EQ(g[k].name, names[k]);
+    EXPECT_EQ(g[k].weight, sums[k]);
+  }
+  const std::vector<GroupWeight> v = VehicleWeights(c, w);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_EQ(v[0].name, "vehicle:0");
+  EXPECT_EQ(v[0].weight, 150);
+  EXPECT_EQ(v[1].weight, 6);
 }
 
 }  // namespace

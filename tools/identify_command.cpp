@@ -97,6 +97,19 @@ int RunIdentify(const CommonOptions& common) {
   y << YAML::Key << "static_axle_weights_note" << YAML::Value
     << "mean of each identified force while the axle is on the span (N); forces.csv is nan off the span";
   y << YAML::Key << "gross_weight" << YAML::Value << r.gross_weight;
+  const Config& weighed = setup.config;  // with the estimated offsets, if estimated
+  y << YAML::Key << "axle_group_weights" << YAML::Value << YAML::BeginMap;
+  for (const GroupWeight& g : AxleGroupWeights(weighed, r.static_weights))
+    y << YAML::Key << g.name << YAML::Value << g.weight;
+  y << YAML::EndMap;
+  y << YAML::Key << "axle_group_weights_note" << YAML::Value
+    << "sums over axles less than 2.0 m apart (tandems, tridems; EU Directive 96/53/EC) and single axles (N)";
+  if (weighed.vehicles.size() > 1) {
+    y << YAML::Key << "vehicle_gross_weights" << YAML::Value << YAML::BeginMap;
+    for (const GroupWeight& g : VehicleWeights(weighed, r.static_weights))
+      y << YAML::Key << g.name << YAML::Value << g.weight;
+    y << YAML::EndMap;
+  }
   if (estimating) {
     y << YAML::Key << "estimated" << YAML::Value << YAML::BeginMap;
     if (est.speed) y << YAML::Key << "speed" << YAML::Value << kin.speed;
@@ -200,6 +213,9 @@ int RunIdentify(const CommonOptions& common) {
     for (size_t a = 0; a < r.axle_columns.size(); ++a)
       std::printf("  %-12s static weight %.1f N (%.1f kg)\n", r.axle_columns[a].c_str(), r.static_weights[a],
                   r.static_weights[a] / 9.81);
+    for (const GroupWeight& g : AxleGroupWeights(setup.config, r.static_weights))
+      if (g.last_axle > g.first_axle)
+        std::printf("  %-12s group weight %.1f N (%.1f kg)\n", g.name.c_str(), g.weight, g.weight / 9.81);
     std::printf("  gross weight %.1f N (%.1f kg)\nwrote %s/forces.csv, identification.yaml, fit.csv%s\n",
                 r.gross_weight, r.gross_weight / 9.81, common.output_dir.c_str(),
                 calibrate_il ? ", influence_lines.csv" : "");

@@ -14,6 +14,37 @@
 #include "identification.h"
 
 namespace brvean {
+
+std::vector<GroupWeight> AxleGroupWeights(const Config& config, const std::vector<double>& static_weights,
+                                          double group_spacing) {
+  std::vector<GroupWeight> groups;
+  size_t index = 0;
+  for (size_t v = 0; v < config.vehicles.size(); ++v) {
+    const std::vector<AxleLine> axles = AxleLayoutOf(config.vehicles[v], config.bridge).axles;
+    for (size_t a = 0; a < axles.size(); ++a, ++index) {
+      BRVEAN_CHECK(index < static_weights.size(), "one static weight per axle");
+      const bool joins = a > 0 && std::abs(axles[a].offset - axles[a - 1].offset) < group_spacing;
+      if (!joins) groups.push_back({"", static_cast<int>(v), axles[a].number, axles[a].number, 0.0});
+      groups.back().last_axle = axles[a].number;
+      groups.back().weight += static_weights[index];
+    }
+  }
+  BRVEAN_CHECK(index == static_weights.size(), "one static weight per axle");
+  for (GroupWeight& g : groups)
+    g.name = "group:" + std::to_string(g.vehicle) + ":" + std::to_string(g.first_axle) +
+             (g.last_axle > g.first_axle ? "-" + std::to_string(g.last_axle) : "");
+  return groups;
+}
+
+std::vector<GroupWeight> VehicleWeights(const Config& config, const std::vector<double>& static_weights) {
+  std::vector<GroupWeight> vehicles;
+  for (const GroupWeight& g : AxleGroupWeights(config, static_weights, 1e9)) {
+    GroupWeight v = g;
+    v.name = "vehicle:" + std::to_string(g.vehicle);
+    vehicles.push_back(v);
+  }
+  return vehicles;
+}
 namespace identification {
 
 std::vector<const ResponseFunctional*> ChannelFunctionals(const PreparedBridge& prepared, const MeasuredRecord& record,

@@ -126,6 +126,24 @@ struct IdentificationResult {
 IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& record,
                                     const IdentificationSpec& spec);
 
+// Axle groups and vehicles from per-axle static weights (in the order of
+// IdentificationResult::axle_columns: vehicle by vehicle, front axle
+// first): consecutive axles of a vehicle less than `group_spacing` apart
+// form a group (tandem, tridem: 2.0 m, the spacing under which EU Directive
+// 96/53/EC counts axles as a tandem or tridem; an assumption for other
+// rules); single axles are groups of one. Names "group:<v>:<first>-<last>"
+// and "vehicle:<v>", weights the sums (N). Groups are what Moses' method
+// weighs reliably: the axles of a tandem 1.3 m apart are nearly collinear in
+// the influence-line fit, their sum is not.
+struct GroupWeight {
+  std::string name;
+  int vehicle = 0, first_axle = 0, last_axle = 0;  // axles 1-based
+  double weight = 0.0;
+};
+std::vector<GroupWeight> AxleGroupWeights(const Config& config, const std::vector<double>& static_weights,
+                                          double group_spacing = 2.0);
+std::vector<GroupWeight> VehicleWeights(const Config& config, const std::vector<double>& static_weights);
+
 // Static axle weights by influence-line least squares (Moses 1979; bridge
 // weigh-in-motion): the weights A_i minimise
 //   sum_c sum_k w_c^2 (y_c(t_k) - sum_i A_i IL_c(x_i(t_k)))^2,
