@@ -58,3 +58,51 @@ TEST(CsvTable, WhatIsNotCsvIsNamed) {
 
 }  // namespace
 }  // namespace brvean
+
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+
+#include "output_set.h"
+
+namespace brvean {
+namespace {
+
+// FormatDouble (to_chars, no trial) against the trial loop it replaced,
+// written out here: "%.Pg" for P = 15, 16, 17, the first that strtod reads
+// back exactly. Byte-identical on 4e5 values (2e6 when written): uniform in (-1, 1), scaled by
+// 10^-20 .. 10^19, multiples of 0.0005 (times), values with three decimals,
+// and edge cases (signed zero, subnormals, the largest double, integers
+// beyond 2^53, powers of ten at %g's switch to exponents).
+TEST(FormatDouble, SameBytesAsTheTrialLoop) {
+  auto trial = [](double v) {
+    char buf[40];
+    for (int precision = 15; precision <= 17; ++precision) {
+      std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+      if (std::strtod(buf, nullptr) == v) break;
+    }
+    return std::string(buf);
+  };
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> values = {0.0, -0.0, 1e-300, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308, 0.1, 0.3,
+                                1.0 / 3, 1e14, 1e15, 1e16, 1e17, 123456789012345678.0, 9007199254740993.0, 0.0001,
+                                1e-5, 100.0, 1200.0, -2.5e-5, 0.30000000000000004, NAN, INFINITY, -INFINITY};
+  for (int i = 0; i < 100000; ++i) values.push_back(u(rng));
+  for (int i = 0; i < 100000; ++i) values.push_back(u(rng) * std::pow(10.0, static_cast<int>(rng() % 40) - 20));
+  for (int i = 0; i < 100000; ++i) values.push_back(0.0005 * i);
+  for (int i = 0; i < 100000; ++i) values.push_back(std::round(u(rng) * 1e6) / 1e3);
+  long mismatches = 0;
+  for (double v : values) {
+    const std::string a = trial(v), b = FormatDouble(v);
+    if (a != b && ++mismatches <= 5) ADD_FAILURE() << a << " vs " << b;
+  }
+  EXPECT_EQ(mismatches, 0);
+  std::string text;
+  AppendDouble(&text, 0.25);
+  AppendDouble(&text, -1e-7);
+  EXPECT_EQ(text, "0.25-1e-07");
+}
+
+}  // namespace
+}  // namespace brvean

@@ -12,6 +12,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -25,13 +28,39 @@ namespace brvean {
 
 namespace fs = std::filesystem;
 
+// The text of "%.Pg" with the least P in 15..17 that round-trips (the
+// format every output has used), without trying: the shortest round-trip
+// significand (std::to_chars, scientific) has k digits; P = max(15, k) (a
+// double whose shortest form has k <= 15 digits prints them, zero-padded
+// and trimmed, at 15; with k = 16 the closest 16-digit decimal round-trips),
+// then to_chars(general, P), which is printf's %.Pg without the locale.
+// Checked against the trial loop (tests/csv_table_test.cpp).
+size_t FormatDoubleTo(double v, char* out) {
+  if (!std::isfinite(v)) return static_cast<size_t>(std::snprintf(out, 40, "%.15g", v));
+  char buf[40];
+  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::scientific);
+  int first = -1, last = -1, pos = 0;
+  for (const char* p = buf; p < r.ptr && *p != 'e'; ++p) {
+    if (*p < '0' || *p > '9') continue;
+    if (*p != '0') {
+      if (first < 0) first = pos;
+      last = pos;
+    }
+    ++pos;
+  }
+  const int digits = first < 0 ? 1 : last - first + 1;
+  const std::to_chars_result g = std::to_chars(out, out + 40, v, std::chars_format::general, std::max(15, digits));
+  return static_cast<size_t>(g.ptr - out);
+}
+
 std::string FormatDouble(double v) {
   char buf[40];
-  for (int precision = 15; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
+  return std::string(buf, FormatDoubleTo(v, buf));
+}
+
+void AppendDouble(std::string* text, double v) {
+  char buf[40];
+  text->append(buf, FormatDoubleTo(v, buf));
 }
 
 namespace {
@@ -218,7 +247,7 @@ void OutputSet::write_csv(const std::string& name, const std::vector<std::string
   for (Eigen::Index r = 0; r < rows.rows(); ++r) {
     for (Eigen::Index c = 0; c < rows.cols(); ++c) {
       if (c) text += ',';
-      text += FormatDouble(rows(r, c));
+      AppendDouble(&text, rows(r, c));
     }
     text += '\n';
   }

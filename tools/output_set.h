@@ -56,7 +56,11 @@ class OutputSet {
 // and SIGHUP and ignores SIGXFSZ (the command line calls it once).
 void InstallOutputSignalHandlers();
 
-// Shortest text that round-trips a double ("%.17g" family).
+// The text of a double that round-trips: "%.Pg" with the least P in 15..17
+// that does. FormatDoubleTo writes it into out (40 chars) and returns its
+// length; AppendDouble appends it.
 std::string FormatDouble(double v);
+size_t FormatDoubleTo(double v, char* out);
+void AppendDouble(std::string* text, double v);
 
 }  // namespace brvean
