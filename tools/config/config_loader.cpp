@@ -217,6 +217,8 @@ std::string ReadConfigText(const std::string& file, const std::string& what) {
   return text;
 }
 
+}  // namespace
+
 // `vehicles[i].include: FILE` (e.g. one of configs/vehicles/): the file's
 // keys, then the entry's own on top (speed, lane, ...: the entry wins). The
 // path is relative to the config; an included file includes nothing.
@@ -248,8 +250,6 @@ void ExpandVehicleIncludes(ConfigDocument* doc) {
     vehicles[i] = merged;
   }
 }
-}  // namespace
-
 ConfigDocument LoadConfigDocument(const std::string& file) {
   ConfigDocument doc = ConfigDocumentFromString(ReadConfigText(file, "config file"), file);
   ExpandVehicleIncludes(&doc);

@@ -29,6 +29,10 @@ struct ConfigDocument {
 };
 
 ConfigDocument LoadConfigDocument(const std::string& file);
+// `vehicles[i].include: FILE` entries replaced by the file's keys with the
+// entry's own on top (LoadConfigDocument does it; for documents made from
+// strings, with `directory` set for relative paths).
+void ExpandVehicleIncludes(ConfigDocument* doc);
 ConfigDocument ConfigDocumentFromString(const std::string& text, const std::string& name);
 
 // Applies one "PATH=VALUE" override, e.g. "vehicles[0].speed=20" or

@@ -1,0 +1,35 @@
+// How well an identification recovered the axle forces of a run whose truth
+// is known (benchmarks and tests of issue 18): per axle, on the samples
+// where the identification has the axle on the bridge,
+//  - static_error: identified static weight / stated static load - 1;
+//  - rpe: ||f_id - f|| / ||f|| (relative percentage error of the whole
+//    force, Law, Chan & Zeng 1997, as a fraction);
+//  - dynamic_error: ||d_id - d|| / ||d||, d = f - mean(f) (the dynamic part:
+//    each force minus its own mean over those samples);
+//  - dynamic_correlation: corr(d_id, d).
+// The truth f is the run's axle force averaged over each identification
+// sample's block (the record is block-averaged the same way), so a perfect
+// identification scores 0 / 0 / 0 / 1.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "brvean/force_identification.h"
+#include "brvean/interaction_solver.h"
+
+namespace brvean {
+
+struct AxleScore {
+  std::string axle;  // axle:<v>:<axle>
+  double static_error = 0, rpe = 0, dynamic_error = 0, dynamic_correlation = 0;
+  double dynamic_rms = 0;  // RMS of the true dynamic part (N)
+  int samples = 0;
+};
+
+// `truth` the run that made the record (its axle_forces), `static_loads` the
+// stated axle loads (N) in the identification's axle order.
+std::vector<AxleScore> ScoreIdentification(const SimulationResult& truth, const IdentificationResult& id,
+                                           const std::vector<double>& static_loads);
+
+}  // namespace brvean

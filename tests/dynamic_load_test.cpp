@@ -1,0 +1,113 @@
+// Identification of the dynamic part of real axle loads (issue 18): the
+// baseline of tools/bench_dynamic_loads on two of its cases, so that a change
+// to identify that loses what it has is seen. The record: a library vehicle
+// with leaf-spring hysteresis on an ISO 8608 class B road (tyre patch
+// 0.24 m) at 15 m/s over the seed's Table 1 20 m beam, from full FE on 80
+// elements at 0.5 ms; identified on 20 elements (its modes' impulse
+// responses), 3 moment channels at 1 kHz, 2% noise, the default spec. The
+// truth: the run's axle forces averaged over each identification sample.
+// These are measurements of the current method, not the issue's targets
+// (dynamic part within 30%, correlation 0.95): the two-axle truck meets
+// them here, the three-axle truck (a tandem 1.35 m apart) does not
+// (docs/identification.md has the whole table).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "brvean/force_identification.h"
+#include "brvean/identification_score.h"
+#include "brvean/interaction_solver.h"
+#include "brvean/synthetic_record.h"
+#include "config/config_loader.h"
+
+namespace brvean {
+namespace {
+
+Config Beam(const std::string& vehicle, bool truth) {
+  const std::string text =
+      std::string("bridge: {type: beam, span: 20.0, flexural_rigidity: 14.45e9, mass_per_length: 8613.5, ") +
+      "mesh: {longitudinal: " + (truth ? "80" : "20") + "}, damping: {ratio: 0.02, modes: [1, 2]}}\n" +
+      "outputs: {sections: [{name: q1, x: 5.0}, {name: mid, x: 10.0}, {name: q3, x: 15.0}]}\n" +
+      "vehicles: [{include: vehicles/" + vehicle + ".yaml, speed: 15.0}]\n" +
+      "road: {approach: 20.0, roughness: {model: iso8608, class: B, seed: 7, tyre_patch: 0.24}}\n" +
+      "analysis: {time_step: " + (truth ? "0.0005, method: full" : "0.001, method: modal") +
+      ", modes: 30, free_vibration: 0.3}\n";
+  ConfigDocument doc = ConfigDocumentFromString(text, std::string(BRVEAN_SOURCE_DIR) + "/configs/dynamic_load.yaml");
+  ExpandVehicleIncludes(&doc);
+  return ParseConfig(doc);
+}
+
+struct Mean {
+  double static_error = 0, dynamic_error = 0, correlation = 0;
+};
+
+Mean Score(const std::string& vehicle) {
+  const Config truth = Beam(vehicle, true), model = Beam(vehicle, false);
+  const SimulationResult run = Simulate(truth);
+  const MeasuredRecord rec = MakeSyntheticRecord(run, {"moment:q1", "moment:mid", "moment:q3"}, 1000, 0.02, 1);
+  const IdentificationResult id = IdentifyForces(model, rec, IdentificationSpec{});
+  std::vector<double> loads;
+  for (const auto& a : AxleLayoutOf(model.vehicles[0], model.bridge).axles) loads.push_back(a.load);
+  Mean m;
+  const std::vector<AxleScore> scores = ScoreIdentification(run, id, loads);
+  for (const AxleScore& s : scores) {
+    std::printf("%s %s: static %+.2f%%, RPE %.2f%%, dynamic part error %.3f, correlation %.3f (RMS %.0f N)\n",
+                vehicle.c_str(), s.axle.c_str(), 100 * s.static_error, 100 * s.rpe, s.dynamic_error,
+                s.dynamic_correlation, s.dynamic_rms);
+    m.static_error = std::max(m.static_error, std::abs(s.static_error));
+    m.dynamic_error += s.dynamic_error / scores.size();
+    m.correlation += s.dynamic_correlation / scores.size();
+  }
+  return m;
+}
+
+// Measured (mean over axles): control truck static errors <= 0.44%, dynamic
+// error 0.251, correlation 0.967; three-axle truck static <= 1.8%, dynamic
+// error 0.849, correlation 0.702.
+TEST(DynamicLoads, BaselineOnTheBeam) {
+  const Mean two = Score("control_truck");
+  EXPECT_LT(two.static_error, 0.01);
+  EXPECT_LT(two.dynamic_error, 0.30);
+  EXPECT_GT(two.correlation, 0.95);
+  const Mean three = Score("rigid_3axle");
+  EXPECT_LT(three.static_error, 0.03);
+  EXPECT_LT(three.dynamic_error, 1.0);  // measured 0.849: the tandem's split is not identified
+  EXPECT_GT(three.correlation, 0.6);    // measured 0.702
+}
+
+// A perfect identification scores 0 / 0 / 1: the truth itself, averaged
+// the same way, scored against the run.
+TEST(DynamicLoads, ScoreOfTheTruthIsPerfect) {
+  const Config truth = Beam("control_truck", true);
+  const SimulationResult run = Simulate(truth);
+  IdentificationResult id;
+  id.axle_columns = run.axle_columns;
+  const double dt = 0.005;
+  for (double t = dt / 2; t < run.time.back() - dt; t += dt) id.time.push_back(t);
+  id.forces = Matrix::Constant(static_cast<Eigen::Index>(id.time.size()), 2, NAN);
+  std::vector<double> loads;
+  for (const auto& a : AxleLayoutOf(truth.vehicles[0], truth.bridge).axles) loads.push_back(a.load);
+  for (size_t k = 0; k < id.time.size(); ++k)
+    for (int a = 0; a < 2; ++a) {
+      if (id.time[k] < 2.0 || id.time[k] > 3.0) continue;  // "on the span" for 1 s
+      double sum = 0;
+      int n = 0;
+      for (size_t i = 0; i < run.time.size(); ++i)
+        if (run.time[i] >= id.time[k] - dt / 2 && run.time[i] < id.time[k] + dt / 2) {
+          sum += run.axle_forces(static_cast<Eigen::Index>(i), a);
+          ++n;
+        }
+      id.forces(static_cast<Eigen::Index>(k), a) = sum / n;
+    }
+  id.static_weights = loads;
+  for (const AxleScore& s : ScoreIdentification(run, id, loads)) {
+    EXPECT_NEAR(s.rpe, 0.0, 1e-12);
+    EXPECT_NEAR(s.dynamic_error, 0.0, 1e-9);
+    EXPECT_NEAR(s.dynamic_correlation, 1.0, 1e-12);
+    EXPECT_GT(s.dynamic_rms, 100.0);  // there is a dynamic part to find
+    EXPECT_EQ(s.samples, 200);
+  }
+}
+
+}  // namespace
+}  // namespace brvean

@@ -1,0 +1,227 @@
+// Benchmark (prints numbers; not a pass/fail test) of issue 18: how well
+// `identify` recovers the dynamic part of real axle loads. Per case: a
+// library vehicle with hysteretic leaf-spring suspensions (the seed's control
+// truck, the three-axle rigid truck) crosses a bridge on an ISO 8608 road; the
+// record comes from a *different* discretisation (full FE on a mesh 4x finer,
+// dt 0.5 ms) than the one identifying (the config's mesh, impulse responses
+// of its modes), sampled at 1 kHz with Gaussian noise of a fraction of each
+// channel's mean |response| (synthetic_record.h); identify with the default
+// spec (prior auto, 200 Hz). Scores per axle (identification_score.h):
+// static weight error, RPE, error and correlation of the dynamic part.
+// Usage: bench_dynamic_loads [--quick] [--deck] [--known] [--seeds N] [--noise F] [--prior P]
+//   --known: the vehicle is known and the road is not: calibrate the road
+//   profile (knots every 0.25 m, vehicle held) and score the calibrated
+//   model's axle forces instead of identify's.
+//   default: beam 20 m, 3 moment channels; 2 vehicles x ISO A, B, C x 10, 15,
+//   20, 25 m/s; --deck adds the Ma Tau Wai deck with its 7 gauges (slow:
+//   ~10 s a case); --quick one case per vehicle (class B, 15 m/s).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "brvean/calibration.h"
+#include "brvean/force_identification.h"
+#include "brvean/identification_score.h"
+#include "brvean/interaction_solver.h"
+#include "brvean/synthetic_record.h"
+#include "config/calibration_config.h"
+#include "config/config_loader.h"
+
+using namespace brvean;
+
+namespace {
+
+const std::string kSource = BRVEAN_SOURCE_DIR;
+
+// The 20 m beam of the seed's Table 1 (configs/table1_20m_beam.yaml: EI,
+// mass), 2% damping; moments at the quarter points and midspan.
+std::string Beam(int elements) {
+  return "bridge: {type: beam, span: 20.0, flexural_rigidity: 14.45e9, mass_per_length: 8613.5, mesh: "
+         "{longitudinal: " + std::to_string(elements) + "}, damping: {ratio: 0.02, modes: [1, 2]}}\n"
+         "outputs: {sections: [{name: q1, x: 5.0}, {name: mid, x: 10.0}, {name: q3, x: 15.0}]}\n";
+}
+
+struct Case {
+  std::string bridge, vehicle, road;
+  double speed;
+};
+
+ConfigDocument MakeDocument(const Case& c, bool truth, double dt, const std::string& extra = "") {
+  std::string text;
+  std::vector<std::string> set;
+  if (c.bridge == "beam") {
+    text = Beam(truth ? 80 : 20);
+  } else {
+    const ConfigDocument mtw = LoadConfigDocument(kSource + "/configs/ma_tau_wai.yaml");
+    YAML::Emitter e;
+    e << YAML::BeginMap << YAML::Key << "bridge" << YAML::Value << mtw.root["bridge"] << YAML::Key << "outputs"
+      << YAML::Value << mtw.root["outputs"] << YAML::EndMap;
+    text = std::string(e.c_str()) + "\n";
+    if (truth) {
+      const int nx = mtw.root["bridge"]["mesh"]["longitudinal"].as<int>();
+      const int ny = mtw.root["bridge"]["mesh"]["transverse"].as<int>();
+      set = {"bridge.mesh.longitudinal=" + std::to_string(2 * nx), "bridge.mesh.transverse=" + std::to_string(2 * ny)};
+    }
+  }
+  const std::string lane = c.bridge == "beam" ? "" : ", centreline_y: 2.648";
+  text += "vehicles: [{include: vehicles/" + c.vehicle + ".yaml, speed: " + std::to_string(c.speed) + lane + "}]\n";
+  text += "road: {approach: 20.0, roughness: {model: iso8608, class: " + c.road + ", seed: 7, tyre_patch: 0.24}}\n";
+  text += "analysis: {time_step: " + std::to_string(dt) + ", method: " + (truth ? "full" : "modal") +
+          ", modes: 30, free_vibration: 0.3}\n";
+  ConfigDocument doc = ConfigDocumentFromString(text + extra, kSource + "/configs/bench_dynamic_loads.yaml");
+  ExpandVehicleIncludes(&doc);
+  for (const auto& s : set) ApplyOverride(&doc, s);
+  return doc;
+}
+
+Config Make(const Case& c, bool truth, double dt) { return ParseConfig(MakeDocument(c, truth, dt)); }
+
+// The known vehicle (issue 18, "known vehicle, unknown road"): the road
+// profile calibrated from the record with the vehicle held (knots every
+// `spacing` m, the PSD prior), then the calibrated model's axle forces
+// scored like an identification's (block means at `rate` while each axle is
+// on the span).
+IdentificationResult KnownVehicle(const Case& c, const MeasuredRecord& rec, const std::vector<std::string>& channels,
+                                  double spacing, double* seconds) {
+  namespace fs = std::filesystem;
+  const fs::path file = fs::temp_directory_path() / "bench_dynamic_loads_record.csv";
+  {
+    std::ofstream csv(file);
+    csv << "time";
+    for (const auto& ch : channels) csv << "," << ch;
+    csv << "\n";
+    csv.precision(17);
+    for (size_t k = 0; k < rec.time.size(); ++k) {
+      csv << rec.time[k];
+      for (size_t j = 0; j < channels.size(); ++j) csv << "," << rec.values(static_cast<Eigen::Index>(k), j);
+      csv << "\n";
+    }
+  }
+  const Config base = Make(c, false, 0.001);
+  double length = 0;
+  for (const auto& a : AxleLayoutOf(base.vehicles[0], base.bridge).axles) length = std::max(length, a.offset);
+  const int knots = static_cast<int>((base.road.approach + base.bridge.extent().length() + length + 1) / spacing) + 1;
+  std::string list;
+  for (const auto& ch : channels) list += (list.empty() ? "" : ", ") + ch;
+  const std::string cal = "calibration:\n  measured: {file: " + file.string() + ", units: si, channels: [" + list +
+                          "]}\n  parameters:\n    - {path: road.roughness, fit: profile, knots: " +
+                          std::to_string(knots) + "}\n  max_iterations: 10\n";
+  const CalibrationSetup setup = LoadCalibration(MakeDocument(c, false, 0.001, cal));
+  const auto t0 = std::chrono::steady_clock::now();
+  const CalibrationResult r = Calibrate(setup.factory, setup.record, setup.spec);
+  const SimulationResult sim = Simulate(setup.factory(r.estimate));
+  *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  fs::remove(file);
+  // The fitted model's forces on a 200 Hz grid while each axle is on the span.
+  IdentificationResult id;
+  id.axle_columns = sim.axle_columns;
+  const std::vector<AxleLine> axles = AxleLayoutOf(base.vehicles[0], base.bridge).axles;
+  const double dt = 0.005, span = base.bridge.extent().length();
+  for (double t = dt / 2; t < sim.time.back() - dt; t += dt) id.time.push_back(t);
+  id.forces = Matrix::Constant(static_cast<Eigen::Index>(id.time.size()), static_cast<Eigen::Index>(axles.size()), NAN);
+  std::vector<double> sum(axles.size(), 0.0);
+  std::vector<int> count(axles.size(), 0);
+  size_t i = 0;
+  for (size_t k = 0; k < id.time.size(); ++k) {
+    double total = 0;
+    int n = 0;
+    std::vector<double> block(axles.size(), 0.0);
+    double x_front = 0;
+    while (i < sim.time.size() && sim.time[i] < id.time[k] - dt / 2) ++i;
+    for (size_t j = i; j < sim.time.size() && sim.time[j] < id.time[k] + dt / 2; ++j, ++n) {
+      for (size_t a = 0; a < axles.size(); ++a) block[a] += sim.axle_forces(static_cast<Eigen::Index>(j), a);
+      x_front += sim.front_x(static_cast<Eigen::Index>(j), 0);
+      total += 1;
+    }
+    if (n == 0) continue;
+    x_front /= total;
+    for (size_t a = 0; a < axles.size(); ++a) {
+      const double x = x_front - axles[a].offset;
+      if (x < 0 || x > span) continue;
+      id.forces(static_cast<Eigen::Index>(k), a) = block[a] / n;
+      sum[a] += block[a] / n;
+      ++count[a];
+    }
+  }
+  for (size_t a = 0; a < axles.size(); ++a) id.static_weights.push_back(count[a] ? sum[a] / count[a] : 0.0);
+  return id;
+}
+
+std::vector<std::string> Channels(const Config& c) {
+  std::vector<std::string> ch;
+  for (const auto& s : c.outputs.sections) ch.push_back("moment:" + s.name);
+  for (const auto& g : c.outputs.gauges) ch.push_back("strain:" + g.name);
+  for (const auto& d : c.outputs.deflections) ch.push_back("deflection:" + d.name);
+  return ch;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false, deck = false, known = false;
+  int seeds = 1;
+  double noise = 0.02;
+  IdentificationSpec spec;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--quick")) quick = true;
+    else if (!std::strcmp(argv[i], "--deck")) deck = true;
+    else if (!std::strcmp(argv[i], "--known")) known = true;
+    else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc) seeds = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--noise") && i + 1 < argc) noise = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--prior") && i + 1 < argc) {
+      const std::string p = argv[++i];
+      spec.prior = p == "smooth" ? ForcePrior::kSmooth : p == "spectral" ? ForcePrior::kSpectral : ForcePrior::kAuto;
+    }
+    else {
+      std::fprintf(stderr, "usage: bench_dynamic_loads [--quick] [--deck] [--known] [--seeds N] [--noise F] "
+                   "[--prior auto|smooth|spectral]\n");
+      return 2;
+    }
+  }
+  std::vector<Case> cases;
+  std::vector<std::string> bridges = {"beam"};
+  if (deck) bridges.push_back("ma_tau_wai");
+  for (const auto& b : bridges)
+    for (const char* v : {"control_truck", "rigid_3axle"})
+      for (const char* road : {"A", "B", "C"})
+        for (double speed : {10.0, 15.0, 20.0, 25.0})
+          if (!quick || (std::string(road) == "B" && speed == 15.0)) cases.push_back({b, v, road, speed});
+  std::printf("bench_dynamic_loads: noise %.3g, %d seed(s); per case the means over axles and seeds\n", noise, seeds);
+  std::printf("%-11s %-14s %-4s %-6s %-9s %-8s %-8s %-8s %-7s %-10s %-6s %s\n", "bridge", "vehicle", "road",
+              "speed", "channels", "static%", "RPE%", "dyn_err", "corr", "dyn_rms_kN", "id_s", "prior (spectral/all)");
+  for (const Case& c : cases) {
+    const Config truth = Make(c, true, 0.0005), model = Make(c, false, 0.001);
+    const SimulationResult run = Simulate(truth);
+    std::vector<double> loads;
+    for (const auto& a : AxleLayoutOf(model.vehicles[0], model.bridge).axles) loads.push_back(a.load);
+    double st = 0, rpe = 0, de = 0, corr = 0, rms = 0, secs = 0;
+    int n = 0, spectral = 0;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      const MeasuredRecord rec = MakeSyntheticRecord(run, Channels(model), 1000, noise, seed);
+      const auto t0 = std::chrono::steady_clock::now();
+      double known_s = 0;
+      const IdentificationResult id =
+          known ? KnownVehicle(c, rec, Channels(model), 0.25, &known_s) : IdentifyForces(model, rec, spec);
+      spectral += id.prior == ForcePrior::kSpectral;
+      secs += (known ? known_s : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) / seeds;
+      for (const AxleScore& s : ScoreIdentification(run, id, loads)) {
+        st += std::abs(s.static_error);
+        rpe += s.rpe;
+        de += s.dynamic_error;
+        corr += s.dynamic_correlation;
+        rms += s.dynamic_rms;
+        ++n;
+      }
+    }
+    std::printf("%-11s %-14s %-4s %-6.0f %-9zu %-8.2f %-8.2f %-8.3f %-7.3f %-10.2f %-6.2f %d/%d\n", c.bridge.c_str(),
+                c.vehicle.c_str(), c.road.c_str(), c.speed, Channels(model).size(), 100 * st / n, 100 * rpe / n,
+                de / n, corr / n, rms / n / 1e3, secs, spectral, seeds);
+    std::fflush(stdout);
+  }
+  return 0;
+}
