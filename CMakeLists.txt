@@ -48,8 +48,32 @@ find_package(spectra REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(Threads REQUIRED)
 
+# The Python module (python/) when pybind11 and Python's headers are found
+# (Debian: python3-pybind11, python3-dev); every library is then built
+# position-independent so that the module can link them.
+option(BRVEAN_PYTHON "Build the Python module when pybind11 is found" ON)
+if(BRVEAN_PYTHON)
+  # The system interpreter, whose packages (numpy, pytest, pybind11) Debian
+  # installs, unless the caller names another (a pyenv one earlier on PATH
+  # would have none of them).
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development QUIET)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(BRVEAN_PYTHON AND Python3_FOUND AND pybind11_FOUND)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 enable_testing()
 add_subdirectory(forward)
 add_subdirectory(inverse)
 add_subdirectory(tools)
 add_subdirectory(tests)
+if(BRVEAN_PYTHON AND Python3_FOUND AND pybind11_FOUND)
+  add_subdirectory(python)
+  message(STATUS "brvean: Python module enabled (PYTHONPATH=${CMAKE_BINARY_DIR}/python)")
+else()
+  message(STATUS "brvean: Python module off (pybind11 or Python headers not found)")
+endif()

@@ -113,56 +113,23 @@ int RunModes(const CommonOptions& common, const ModesOptions& options) {
 int RunInfluence(const CommonOptions& common, const InfluenceOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const Config config = LoadConfig(common.config, common.overrides);
-  if (!(options.step > 0) || !std::isfinite(options.step))
-    throw InputError("--step: must be a positive length in m");
-  if (config.outputs.empty())
-    throw InputError(config.source_file + ": outputs: influence needs at least one output "
-                     "(sections, deflections or gauges)");
-  std::vector<WheelLoad> loads;
-  double length = config.bridge.extent().length();
-  if (options.unit) {
-    double y = config.bridge.width / 2;
-    if (!config.vehicles.empty() && config.vehicles[0].centreline_y)
-      y = *config.vehicles[0].centreline_y;
-    loads.push_back({1, "centre", 0.0, y, 1.0});
-  } else {
-    if (config.vehicles.empty())
-      throw InputError(config.source_file + ": vehicles: influence needs a vehicle (or --unit)");
-    loads = StaticWheelLoads(config.vehicles[0], config.bridge);
-    double last = 0;
-    for (const auto& w : loads) last = std::max(last, w.offset);
-    length += last;
-  }
-  // Counted in double first: a tiny step must not overflow an int (issue 15, item 4).
-  const double count = std::ceil(length / options.step - 1e-9);
-  if (!(count <= 1e7)) {
-    char what[120];
-    std::snprintf(what, sizeof what, "--step: %.3g load positions (more than 1e7); use a larger step", count);
-    throw InputError(what);
-  }
-  const int steps = static_cast<int>(count);
-  std::vector<double> positions;
-  for (int k = 0; k <= steps; ++k) positions.push_back(std::min(length, k * options.step));
-
   OutputSet files(common.output_dir);
-  const auto model = BuildBridgeModel(config.bridge, RequiredMeshLinesX(config.outputs));
-  const auto compiled = CompileOutputs(*model, config.outputs);
-  const InfluenceTable table = StaticInfluence(*model, compiled, loads, positions);
-
+  std::vector<std::string> columns;
+  std::string description;
+  const InfluenceTable table = ConfigInfluence(config, options.unit, options.step, &columns, &description);
   std::vector<std::string> header = {"position"};
-  for (const auto& c : compiled) header.push_back(c.column);
+  header.insert(header.end(), columns.begin(), columns.end());
   Matrix rows(table.values.rows(), table.values.cols() + 1);
   rows.col(0) = Eigen::Map<const Vector>(table.position.data(), table.position.size());
   rows.rightCols(table.values.cols()) = table.values;
   files.write_csv("influence.csv", header, rows);
   files.commit();
   if (!common.quiet) {
-    std::printf("influence: %s, %zu positions, %s\n", model->description().c_str(),
-                positions.size(), options.unit ? "unit load" : "static axle loads of vehicle 0");
-    for (size_t o = 0; o < compiled.size(); ++o) {
+    std::printf("influence: %s, %zu positions, %s\n", description.c_str(), table.position.size(),
+                options.unit ? "unit load" : "static axle loads of vehicle 0");
+    for (size_t o = 0; o < columns.size(); ++o) {
       const auto col = table.values.col(static_cast<int>(o));
-      std::printf("  %-24s max %.6g  min %.6g\n", compiled[o].column.c_str(), col.maxCoeff(),
-                  col.minCoeff());
+      std::printf("  %-24s max %.6g  min %.6g\n", columns[o].c_str(), col.maxCoeff(), col.minCoeff());
     }
     std::printf("wrote %s/influence.csv (%.2f s)\n", common.output_dir.c_str(), Seconds(start));
   }

@@ -2,8 +2,11 @@
 #include "brvean/influence.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 #include "brvean/errors.h"
+#include "brvean/outputs.h"
 #include "brvean/sparse_solver.h"
 
 namespace brvean {
@@ -46,6 +49,52 @@ InfluenceTable StaticInfluence(const BridgeModel& model, const std::vector<Compi
       }
     }
   }
+  return table;
+}
+
+
+InfluenceTable ConfigInfluence(const Config& config, bool unit, double step, std::vector<std::string>* columns,
+                               std::string* description) {
+  if (!(step > 0) || !std::isfinite(step))
+    throw InputError("--step: must be a positive length in m");
+  if (config.outputs.empty())
+    throw InputError(config.source_file + ": outputs: influence needs at least one output "
+                     "(sections, deflections or gauges)");
+  std::vector<WheelLoad> loads;
+  double length = config.bridge.extent().length();
+  if (unit) {
+    double y = config.bridge.width / 2;
+    if (!config.vehicles.empty() && config.vehicles[0].centreline_y)
+      y = *config.vehicles[0].centreline_y;
+    loads.push_back({1, "centre", 0.0, y, 1.0});
+  } else {
+    if (config.vehicles.empty())
+      throw InputError(config.source_file + ": vehicles: influence needs a vehicle (or --unit)");
+    loads = StaticWheelLoads(config.vehicles[0], config.bridge);
+    double last = 0;
+    for (const auto& w : loads) last = std::max(last, w.offset);
+    length += last;
+  }
+  // Counted in double first: a tiny step must not overflow an int (issue 15, item 4).
+  const double count = std::ceil(length / step - 1e-9);
+  if (!(count <= 1e7)) {
+    char what[120];
+    std::snprintf(what, sizeof what, "--step: %.3g load positions (more than 1e7); use a larger step", count);
+    throw InputError(what);
+  }
+  const int steps = static_cast<int>(count);
+  std::vector<double> positions;
+  for (int k = 0; k <= steps; ++k) positions.push_back(std::min(length, k * step));
+
+  const auto model = BuildBridgeModel(config.bridge, RequiredMeshLinesX(config.outputs));
+  const auto compiled = CompileOutputs(*model, config.outputs);
+  const InfluenceTable table = StaticInfluence(*model, compiled, loads, positions);
+
+  if (columns) {
+    columns->clear();
+    for (const auto& c : compiled) columns->push_back(c.column);
+  }
+  if (description) *description = model->description();
   return table;
 }
 

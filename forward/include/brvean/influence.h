@@ -22,4 +22,13 @@ InfluenceTable StaticInfluence(const BridgeModel& model, const std::vector<Compi
                                const std::vector<WheelLoad>& loads,
                                const std::vector<double>& positions);
 
+// `brvean influence` of a config: vehicle 0's static wheel loads (or, with
+// `unit`, one unit load on vehicle 0's centreline or the deck's) at front
+// positions every `step` m until the last axle has left; `columns` the
+// outputs' column names, `description` the mesh's. InputError for a step
+// that is not positive or gives more than 1e7 positions, no outputs, no
+// vehicle without `unit`.
+InfluenceTable ConfigInfluence(const Config& config, bool unit, double step, std::vector<std::string>* columns,
+                               std::string* description = nullptr);
+
 }  // namespace brvean

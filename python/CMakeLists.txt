@@ -1,0 +1,18 @@
+# The Python module `brvean` (pybind11): python/brvean/ (pure Python) and the
+# compiled _brvean, both put in ${CMAKE_BINARY_DIR}/python/brvean so that
+# PYTHONPATH=build/python imports it from the build tree; installed by
+# cmake --install under the interpreter's site-packages.
+pybind11_add_module(_brvean brvean_module.cpp)
+target_link_libraries(_brvean PRIVATE brvean_config brvean_inverse brvean_io)
+set_target_properties(_brvean PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/brvean)
+configure_file(brvean/__init__.py ${CMAKE_BINARY_DIR}/python/brvean/__init__.py COPYONLY)
+
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib', vars={'base': '', 'platbase': ''}).lstrip('/'))"
+                OUTPUT_VARIABLE BRVEAN_PYTHON_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
+install(TARGETS _brvean LIBRARY DESTINATION ${BRVEAN_PYTHON_SITE}/brvean)
+install(FILES brvean/__init__.py DESTINATION ${BRVEAN_PYTHON_SITE}/brvean)
+
+add_test(NAME python_module
+         COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+set_tests_properties(python_module PROPERTIES LABELS python
+                     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;BRVEAN_EXE=$<TARGET_FILE:brvean>;BRVEAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,226 @@
+// The Python module: brvean's library behind the CLI's names. Configs come
+// from a YAML file or a Python dict of the same structure (converted to the
+// YAML tree the config layer reads, so the validation and its one-line
+// messages are the CLI's); results are dicts of numpy arrays named as the
+// CLI's CSV columns. Every run releases the GIL.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "brvean/errors.h"
+#include "brvean/influence.h"
+#include "brvean/interaction_solver.h"
+#include "brvean/natural_modes.h"
+#include "config/config_loader.h"
+#include "output_set.h"
+
+namespace py = pybind11;
+
+namespace brvean {
+namespace {
+
+// A loaded, validated config (and the document it came from).
+struct ConfigHandle {
+  Config config;
+  ConfigDocument doc;
+};
+
+std::string TypeName(py::handle o) { return py::str(py::type::handle_of(o).attr("__name__")); }
+
+// Python value -> YAML node; InputError naming the path for what YAML has no
+// place for.
+YAML::Node ToYaml(py::handle o, const std::string& path) {
+  if (o.is_none()) return YAML::Node(YAML::NodeType::Null);
+  if (py::isinstance<py::bool_>(o)) return YAML::Node(o.cast<bool>() ? "true" : "false");
+  if (py::isinstance<py::int_>(o)) return YAML::Node(std::string(py::str(o)));
+  if (py::isinstance<py::float_>(o)) {
+    const double v = o.cast<double>();
+    if (std::isnan(v)) return YAML::Node(".nan");
+    if (std::isinf(v)) return YAML::Node(v > 0 ? ".inf" : "-.inf");
+    return YAML::Node(FormatDouble(v));
+  }
+  if (py::isinstance<py::str>(o)) return YAML::Node(o.cast<std::string>());
+  if (py::isinstance<py::dict>(o)) {
+    YAML::Node map(YAML::NodeType::Map);
+    for (auto item : o.cast<py::dict>()) {
+      if (!py::isinstance<py::str>(item.first))
+        throw InputError(path + ": keys must be strings (got " + TypeName(item.first) + ")");
+      const std::string key = item.first.cast<std::string>();
+      map[key] = ToYaml(item.second, path.empty() ? key : path + "." + key);
+    }
+    return map;
+  }
+  if (py::isinstance<py::list>(o) || py::isinstance<py::tuple>(o) || py::isinstance<py::array>(o)) {
+    YAML::Node seq(YAML::NodeType::Sequence);
+    size_t k = 0;
+    for (auto item : o) seq.push_back(ToYaml(item, path + "[" + std::to_string(k++) + "]"));
+    return seq;
+  }
+  // numpy scalars and other numbers
+  if (py::hasattr(o, "__float__") && !py::isinstance<py::str>(o)) return ToYaml(py::float_(py::reinterpret_borrow<py::object>(o)), path);
+  throw InputError((path.empty() ? std::string("config") : path) + ": a " + TypeName(o) +
+                   " is not a config value (numbers, strings, lists, dicts)");
+}
+
+std::string OverrideText(py::handle value) {
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  YAML::Emitter e;
+  e << YAML::Flow << ToYaml(value, "overrides");
+  return e.c_str();
+}
+
+ConfigHandle LoadConfigPy(py::object source, py::object overrides) {
+  ConfigHandle c;
+  if (py::isinstance<py::dict>(source)) {
+    c.doc.file = "<dict>";
+    c.doc.directory = std::filesystem::current_path().string();
+    c.doc.root = ToYaml(source, "");
+    ExpandVehicleIncludes(&c.doc);
+  } else if (py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__")) {
+    c.doc = LoadConfigDocument(py::module_::import("os").attr("fspath")(source).cast<std::string>());
+  } else {
+    throw InputError("load_config: expected a file path or a dict (got " + TypeName(source) + ")");
+  }
+  if (!overrides.is_none()) {
+    if (py::isinstance<py::dict>(overrides)) {
+      for (auto item : overrides.cast<py::dict>())
+        ApplyOverride(&c.doc, py::str(item.first).cast<std::string>() + "=" + OverrideText(item.second),
+                      "overrides");
+    } else {
+      for (auto item : overrides) ApplyOverride(&c.doc, py::str(item).cast<std::string>(), "overrides");
+    }
+  }
+  ExpandVehicleIncludes(&c.doc);  // vehicles given (or replaced) by the overrides
+  c.config = ParseConfig(c.doc);
+  return c;
+}
+
+py::array_t<double> Column(const Matrix& m, Eigen::Index c) {
+  py::array_t<double> a(m.rows());
+  auto v = a.mutable_unchecked<1>();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) v(r) = m(r, c);
+  return a;
+}
+
+py::array_t<double> Array(const std::vector<double>& x) { return py::array_t<double>(x.size(), x.data()); }
+
+// name -> column, "time" first (as the CSV files).
+py::dict Table(const std::vector<double>& time, const std::vector<std::string>& names, const Matrix& m) {
+  py::dict d;
+  d["time"] = Array(time);
+  for (size_t c = 0; c < names.size(); ++c) d[py::str(names[c])] = Column(m, static_cast<Eigen::Index>(c));
+  return d;
+}
+
+py::dict SimulatePy(const ConfigHandle& c) {
+  SimulationResult r;
+  {
+    py::gil_scoped_release release;
+    r = Simulate(c.config);
+  }
+  py::dict response;
+  response["time"] = Array(r.time);
+  for (size_t v = 0; v < c.config.vehicles.size(); ++v)
+    response[py::str("front_x:" + std::to_string(v))] = Column(r.front_x, static_cast<Eigen::Index>(v));
+  for (size_t o = 0; o < r.output_columns.size(); ++o)
+    response[py::str(r.output_columns[o])] = Column(r.outputs, static_cast<Eigen::Index>(o));
+  py::dict forces = Table(r.time, r.wheel_columns, r.wheel_forces);
+  for (size_t a = 0; a < r.axle_columns.size(); ++a)
+    forces[py::str(r.axle_columns[a])] = Column(r.axle_forces, static_cast<Eigen::Index>(a));
+  py::dict summary;
+  summary["dofs"] = r.dofs;
+  summary["steps"] = static_cast<int>(r.time.size()) - 1;
+  std::vector<double> f(r.natural_frequencies_hz.data(), r.natural_frequencies_hz.data() + r.natural_frequencies_hz.size());
+  summary["natural_frequencies_hz"] = Array(f);
+  summary["warnings"] = r.warnings;
+  py::dict statics;
+  for (size_t o = 0; o < r.output_columns.size(); ++o)
+    statics[py::str(r.output_columns[o])] = Column(r.static_outputs, static_cast<Eigen::Index>(o));
+  py::dict out;
+  out["response"] = response;
+  out["static_response"] = statics;
+  out["wheel_forces"] = forces;
+  out["vehicle_response"] = Table(r.time, r.vehicle_columns, r.vehicle_response);
+  out["summary"] = summary;
+  return out;
+}
+
+py::dict ModesPy(const ConfigHandle& c, int count) {
+  if (count < 1) throw InputError("count: must be at least 1");
+  NaturalModes modes;
+  {
+    py::gil_scoped_release release;
+    const auto model = BuildBridgeModel(c.config.bridge, RequiredMeshLinesX(c.config.outputs));
+    modes = SolveNaturalModes(*model, count);
+  }
+  const Vector f = modes.frequencies_hz();
+  std::vector<double> freq(f.data(), f.data() + f.size());
+  std::vector<std::string> kinds;
+  std::vector<int> half_waves;
+  for (size_t k = 0; k < freq.size(); ++k) {
+    kinds.push_back(modes.labels[k].kind);
+    half_waves.push_back(modes.labels[k].half_waves);
+  }
+  py::dict d;
+  d["frequencies_hz"] = Array(freq);
+  d["kinds"] = kinds;
+  d["half_waves"] = half_waves;
+  return d;
+}
+
+py::dict InfluencePy(const ConfigHandle& c, bool unit, double step) {
+  InfluenceTable t;
+  std::vector<std::string> columns;
+  {
+    py::gil_scoped_release release;
+    t = ConfigInfluence(c.config, unit, step, &columns);
+  }
+  py::dict d;
+  d["position"] = Array(t.position);
+  for (size_t o = 0; o < columns.size(); ++o) d[py::str(columns[o])] = Column(t.values, static_cast<Eigen::Index>(o));
+  return d;
+}
+
+}  // namespace
+}  // namespace brvean
+
+PYBIND11_MODULE(_brvean, m) {
+  using namespace brvean;
+  m.doc() = "brvean: bridge-vehicle interaction (the compiled part; see the package's docstring)";
+  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  static py::exception<RunError> run_error(m, "RunError", PyExc_RuntimeError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      input_error(e.what());
+    } catch (const RunError& e) {
+      run_error(e.what());
+    }
+  });
+  py::class_<ConfigHandle>(m, "Config", "A loaded, validated config (load_config)")
+      .def_property_readonly("source", [](const ConfigHandle& c) { return c.doc.file; })
+      .def_property_readonly("title", [](const ConfigHandle& c) { return c.config.title; })
+      .def("yaml", [](const ConfigHandle& c) {
+        YAML::Emitter e;
+        e << c.doc.root;
+        return std::string(e.c_str());
+      }, "The config as YAML (with overrides and included vehicles)");
+  m.def("load_config", &LoadConfigPy, py::arg("source"), py::arg("overrides") = py::none(),
+        "Loads a config: a YAML file's path or a dict of the same structure; `overrides` a dict "
+        "{path: value} or a list of 'path=value' (the CLI's --set). Raises InputError.");
+  m.def("simulate", &SimulatePy, py::arg("config"),
+        "The coupled crossing: dict of 'response', 'static_response', 'wheel_forces', "
+        "'vehicle_response' (column name -> numpy array, as the CLI's CSV files) and 'summary'.");
+  m.def("modes", &ModesPy, py::arg("config"), py::arg("count") = 10,
+        "Natural frequencies (Hz), kinds and half-wave counts of the bridge's first `count` modes.");
+  m.def("influence", &InfluencePy, py::arg("config"), py::arg("unit") = false, py::arg("step") = 0.05,
+        "Static influence lines: 'position' and one array per output (as influence.csv).");
+  m.def("version", [] { return std::string("0.1.0"); });
+}

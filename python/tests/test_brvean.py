@@ -1,0 +1,164 @@
+"""The Python module against the CLI (run by ctest, label `python`).
+
+- Results equal the CLI's files for shipped configs, bit for bit (the CSV
+  numbers round-trip, so numpy reads back exactly the doubles the CLI had).
+- Bad input raises brvean.InputError with the CLI's one-line message.
+- Two threads simulate at once with the same results as one after another
+  (the GIL is released during runs); the wall times are printed.
+"""
+import os
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import brvean
+
+SOURCE = os.environ["BRVEAN_SOURCE_DIR"]
+EXE = os.environ["BRVEAN_EXE"]
+MTW = os.path.join(SOURCE, "configs", "ma_tau_wai.yaml")
+
+
+def read_csv(path):
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return {name: data[:, k] for k, name in enumerate(header)}
+
+
+def cli(*args):
+    return subprocess.run([EXE, *args], capture_output=True, text=True)
+
+
+@pytest.mark.parametrize("name,overrides", [
+    ("ma_tau_wai.yaml", ["analysis.method=modal"]),
+    ("traffic_continuous_deck.yaml", []),
+    ("table1_20m_beam.yaml", []),
+])
+def test_simulate_equals_the_cli_files(name, overrides):
+    path = os.path.join(SOURCE, "configs", name)
+    with tempfile.TemporaryDirectory() as out:
+        args = ["simulate", path, "-q", "-o", out]
+        for o in overrides:
+            args += ["--set", o]
+        assert cli(*args).returncode == 0
+        run = brvean.simulate(brvean.load_config(path, overrides=overrides))
+        for table, file in [("response", "response.csv"), ("wheel_forces", "wheel_forces.csv"),
+                            ("vehicle_response", "vehicle_response.csv")]:
+            expected = read_csv(os.path.join(out, file))
+            assert list(run[table].keys()) == list(expected.keys())
+            for column, values in expected.items():
+                assert np.array_equal(run[table][column], values), (table, column)
+
+
+def test_config_from_a_dict_and_overrides_as_a_dict():
+    beam = {
+        "bridge": {"type": "beam", "span": 20.0, "flexural_rigidity": 14.45e9, "mass_per_length": 8613.5,
+                   "mesh": {"longitudinal": 20}},
+        "vehicles": [{"model": "moving_force", "speed": 10.0, "axle_offsets": [0.0, 4.0],
+                      "axle_load": [5.0e4, 9.0e4]}],
+        "road": {"approach": 0.0},
+        "analysis": {"time_step": 0.002, "method": "modal", "modes": 10, "free_vibration": 0.2},
+        "outputs": {"sections": [{"name": "mid", "x": 10.0}]},
+    }
+    a = brvean.simulate(brvean.load_config(beam))
+    b = brvean.simulate(brvean.load_config(beam, overrides={"vehicles[0].speed": 20.0}))
+    # Twice the speed: half the crossing time.
+    assert a["response"]["time"][-1] > 1.8 * b["response"]["time"][-1]
+    # At crawl-like speeds the peak moment is the static one's order: P L / 4 for the heavier axle
+    # alone is 4.5e5 N m; both axles on the span give more.
+    assert 4.5e5 < a["response"]["moment:mid"].max() < 8e5
+    m = brvean.modes(brvean.load_config(beam), count=3)
+    # Simply supported beam: f_n = n^2 pi / (2 L^2) sqrt(EI / m) = 5.09 Hz for n = 1 (to the mesh's error).
+    f1 = np.pi / (2 * 20.0 ** 2) * np.sqrt(14.45e9 / 8613.5)
+    assert abs(m["frequencies_hz"][0] / f1 - 1) < 1e-3
+    il = brvean.influence(brvean.load_config(beam), unit=True, step=0.5)
+    # Unit load at midspan: M = L / 4 = 5 N m per N.
+    k = int(np.argmin(abs(il["position"] - 10.0)))
+    assert abs(il["moment:mid"][k] - 5.0) < 1e-9
+
+
+def bad_file_message(text):
+    """The CLI's error line for a config file, without its 'brvean: error: ' prefix, and the file."""
+    f = tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False)
+    f.write(text)
+    f.close()
+    r = cli("modes", f.name, "-q", "-o", tempfile.mkdtemp())
+    assert r.returncode == 2
+    line = r.stderr.strip().splitlines()[-1]
+    assert line.startswith("brvean: error: ")
+    return line[len("brvean: error: "):], f.name
+
+
+def test_bad_input_raises_the_clis_message():
+    good = open(MTW).read()
+    for bad in [good.replace("span: 28.0", "span: -28.0"), good.replace("span: 28.0", "span: twenty"),
+                good.replace("span: 28.0", "spna: 28.0"), good.replace("span: 28.0", "span: .nan")]:
+        assert bad != good
+        message, path = bad_file_message(bad)
+        with pytest.raises(brvean.InputError) as e:
+            brvean.load_config(path)
+        assert str(e.value) == message
+        assert "\n" not in str(e.value)
+        os.unlink(path)
+
+
+def test_bad_dicts_and_overrides():
+    cfg = {"bridge": {"type": "beam", "span": 20.0, "flexural_rigidity": 1e10, "mass_per_length": 5000}}
+    with pytest.raises(brvean.InputError, match="unknown key"):
+        brvean.load_config({**cfg, "colour": "red"})
+    with pytest.raises(brvean.InputError, match="finite"):
+        brvean.load_config({"bridge": {**cfg["bridge"], "span": float("nan")}})
+    with pytest.raises(brvean.InputError, match="expected a number"):
+        brvean.load_config({"bridge": {**cfg["bridge"], "span": "long"}})
+    with pytest.raises(brvean.InputError, match="not a config value"):
+        brvean.load_config({"bridge": {**cfg["bridge"], "span": object()}})
+    with pytest.raises(brvean.InputError):
+        brvean.load_config(cfg, overrides={"bridge.spna": 3})
+    with pytest.raises(brvean.InputError, match="file path or a dict"):
+        brvean.load_config(42)
+    with pytest.raises(brvean.InputError, match="not found"):
+        brvean.load_config("/nowhere/config.yaml")
+    # A config without vehicles: simulate refuses it with the CLI's message.
+    with pytest.raises(brvean.InputError, match="at least one vehicle"):
+        brvean.simulate(brvean.load_config(cfg))
+    assert issubclass(brvean.InputError, ValueError)
+
+
+def test_two_threads_give_the_sequential_results():
+    cfg = brvean.load_config(MTW, overrides=["analysis.method=full", "analysis.time_step=0.002"])
+    t0 = time.perf_counter()
+    sequential = [brvean.simulate(cfg)["response"]["moment:mid"] for _ in range(2)]
+    t1 = time.perf_counter()
+    results = [None, None]
+
+    def run(k):
+        results[k] = brvean.simulate(cfg)["response"]["moment:mid"]
+
+    threads = [threading.Thread(target=run, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    t2 = time.perf_counter()
+    print(f"two simulations: sequential {t1 - t0:.2f} s, two threads {t2 - t1:.2f} s "
+          f"(ratio {(t2 - t1) / (t1 - t0):.2f})")
+    for r in results:
+        assert np.array_equal(r, sequential[0])
+
+
+def test_example_speed_sweep_runs_headless():
+    with tempfile.TemporaryDirectory() as out:
+        png = os.path.join(out, "sweep.png")
+        r = subprocess.run([sys.executable, os.path.join(SOURCE, "examples", "speed_sweep.py"), png],
+                           capture_output=True, text=True, env={**os.environ, "MPLBACKEND": "Agg"})
+        assert r.returncode == 0, r.stderr
+        assert os.path.getsize(png) > 10000
+        # One line per speed, each DAF a plausible amplification (0.9 .. 1.6).
+        dafs = [float(line.split("DAF")[1]) for line in r.stdout.splitlines() if "DAF" in line]
+        assert len(dafs) == 11
+        assert all(0.9 < d < 1.6 for d in dafs)
