@@ -29,7 +29,9 @@ add_library(brvean_forward
   src/vehicles/sprung_mass.cpp
   src/vehicles/tractor_semitrailer.cpp
 )
-target_include_directories(brvean_forward PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(brvean_forward PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                 $<INSTALL_INTERFACE:include>
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+set_target_properties(brvean_forward PROPERTIES EXPORT_NAME forward)
 target_link_libraries(brvean_forward PUBLIC Eigen3::Eigen PRIVATE CHOLMOD::CHOLMOD Spectra::Spectra
                       PkgConfig::FFTW3)

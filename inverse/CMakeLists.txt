@@ -14,7 +14,9 @@ add_library(brvean_inverse
   src/static_weighing.cpp
   src/synthetic_record.cpp
 )
-target_include_directories(brvean_inverse PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(brvean_inverse PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                 $<INSTALL_INTERFACE:include>)
+set_target_properties(brvean_inverse PROPERTIES EXPORT_NAME inverse)
 # Debian's Ceres is a static archive whose Eigen instantiations are built
 # without the sanitizers: under AddressSanitizer Eigen allocates differently
 # (handmade alignment), so brvean's own archives must come first on a link

@@ -7,7 +7,10 @@ target_link_libraries(_brvean PRIVATE brvean_config brvean_inverse brvean_io)
 set_target_properties(_brvean PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/brvean)
 configure_file(brvean/__init__.py ${CMAKE_BINARY_DIR}/python/brvean/__init__.py COPYONLY)
 
-execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib', vars={'base': '', 'platbase': ''}).lstrip('/'))"
+# site-packages relative to the install prefix (Debian: lib/python3.11/dist-packages,
+# which its python3 reads under /usr/local).
+execute_process(COMMAND ${Python3_EXECUTABLE} -c
+                "import os, sysconfig; p = sysconfig.get_paths(); print(os.path.relpath(p['platlib'], p['data']))"
                 OUTPUT_VARIABLE BRVEAN_PYTHON_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
 install(TARGETS _brvean LIBRARY DESTINATION ${BRVEAN_PYTHON_SITE}/brvean)
 install(FILES brvean/__init__.py DESTINATION ${BRVEAN_PYTHON_SITE}/brvean)
