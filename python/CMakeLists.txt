@@ -3,7 +3,7 @@
 # PYTHONPATH=build/python imports it from the build tree; installed by
 # cmake --install under the interpreter's site-packages.
 pybind11_add_module(_brvean brvean_module.cpp)
-target_link_libraries(_brvean PRIVATE brvean_config brvean_inverse brvean_io)
+target_link_libraries(_brvean PRIVATE brvean_commands brvean_config brvean_inverse brvean_io)
 set_target_properties(_brvean PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/brvean)
 configure_file(brvean/__init__.py ${CMAKE_BINARY_DIR}/python/brvean/__init__.py COPYONLY)
 

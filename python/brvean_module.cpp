@@ -17,7 +17,10 @@
 #include "brvean/influence.h"
 #include "brvean/interaction_solver.h"
 #include "brvean/natural_modes.h"
+#include "brvean/calibration.h"
+#include "config/calibration_config.h"
 #include "config/config_loader.h"
+#include "identify_run.h"
 #include "output_set.h"
 
 namespace py = pybind11;
@@ -187,6 +190,83 @@ py::dict InfluencePy(const ConfigHandle& c, bool unit, double step) {
   return d;
 }
 
+py::dict Weights(const std::vector<GroupWeight>& groups) {
+  py::dict d;
+  for (const GroupWeight& g : groups) d[py::str(g.name)] = g.weight;
+  return d;
+}
+
+// `identify` of a config with an `identification` section: forces.csv as a
+// dict, the static weights, groups and vehicles of identification.yaml.
+py::dict IdentifyPy(const ConfigHandle& c) {
+  IdentificationSetup setup = LoadIdentification(c.doc);
+  IdentifyRun run;
+  {
+    py::gil_scoped_release release;
+    run = RunIdentification(&setup);
+  }
+  const IdentificationResult& r = run.result;
+  py::dict out;
+  out["method"] = setup.method;
+  out["forces"] = Table(r.time, r.axle_columns, r.forces);
+  py::dict weights;
+  for (size_t a = 0; a < r.axle_columns.size(); ++a) weights[py::str(r.axle_columns[a])] = r.static_weights[a];
+  out["static_axle_weights"] = weights;
+  out["gross_weight"] = r.gross_weight;
+  out["axle_group_weights"] = Weights(AxleGroupWeights(setup.config, r.static_weights));
+  if (setup.config.vehicles.size() > 1) out["vehicle_gross_weights"] = Weights(VehicleWeights(setup.config, r.static_weights));
+  py::dict fit;
+  fit["time"] = Array(r.time);
+  for (size_t ch = 0; ch < r.channels.size(); ++ch) {
+    fit[py::str("measured:" + r.channels[ch])] = Column(r.measured, static_cast<Eigen::Index>(ch));
+    fit[py::str("simulated:" + r.channels[ch])] = Column(r.fit, static_cast<Eigen::Index>(ch));
+  }
+  out["fit"] = fit;
+  out["regularization_weight"] = r.lambda;
+  out["warning"] = r.warning;
+  if (run.estimated) {
+    py::dict k;
+    k["speed"] = run.kinematics.speed;
+    k["entry_time"] = run.kinematics.entry_time;
+    k["axle_offsets"] = run.kinematics.axle_offsets;
+    out["estimated"] = k;
+  }
+  return out;
+}
+
+// `calibrate` of a config with a `calibration` section: per parameter its
+// initial value, estimate, std dev and bounds; costs, iterations; the
+// calibrated config (load_config's input for predictions).
+py::dict CalibratePy(const ConfigHandle& c) {
+  const CalibrationSetup setup = LoadCalibration(c.doc);
+  CalibrationResult r;
+  {
+    py::gil_scoped_release release;
+    r = Calibrate(setup.factory, setup.record, setup.spec);
+  }
+  py::dict parameters;
+  for (size_t j = 0; j < setup.spec.parameters.size(); ++j) {
+    py::dict p;
+    p["initial"] = r.initial[j];
+    p["estimate"] = r.estimate[j];
+    p["std_dev"] = r.std_dev[j];
+    p["bounds"] = std::vector<double>{setup.spec.parameters[j].lower, setup.spec.parameters[j].upper};
+    parameters[py::str(setup.spec.parameters[j].path)] = p;
+  }
+  py::dict out;
+  out["parameters"] = parameters;
+  out["cost_initial"] = r.cost_initial;
+  out["cost_final"] = r.cost_final;
+  out["iterations"] = r.iterations;
+  out["time_shift"] = r.time_shift;
+  out["warnings"] = setup.warnings;
+  ConfigHandle calibrated;
+  calibrated.config = setup.factory(r.estimate);
+  calibrated.doc = c.doc;
+  out["calibrated"] = calibrated;
+  return out;
+}
+
 }  // namespace
 }  // namespace brvean
 
@@ -222,5 +302,11 @@ PYBIND11_MODULE(_brvean, m) {
         "Natural frequencies (Hz), kinds and half-wave counts of the bridge's first `count` modes.");
   m.def("influence", &InfluencePy, py::arg("config"), py::arg("unit") = false, py::arg("step") = 0.05,
         "Static influence lines: 'position' and one array per output (as influence.csv).");
+  m.def("identify", &IdentifyPy, py::arg("config"),
+        "Axle forces from the config's identification record: 'forces' (as forces.csv), "
+        "'static_axle_weights', 'gross_weight', 'axle_group_weights', 'fit', ...");
+  m.def("calibrate", &CalibratePy, py::arg("config"),
+        "Fits the config's calibration parameters to its record: 'parameters' (initial, estimate, std_dev, "
+        "bounds per path), costs, iterations and 'calibrated' (a Config for predictions).");
   m.def("version", [] { return std::string("0.1.0"); });
 }

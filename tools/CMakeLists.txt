@@ -15,9 +15,13 @@ target_include_directories(brvean_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(brvean_config PUBLIC ${PROJECT_SOURCE_DIR}/inverse/include)
 target_link_libraries(brvean_config PUBLIC brvean_forward brvean_io yaml-cpp)
 
+# The commands' work shared by the CLI and the Python module.
+add_library(brvean_commands identify_run.cpp)
+target_link_libraries(brvean_commands PUBLIC brvean_config brvean_inverse)
+
 add_executable(brvean main.cpp commands.cpp simulate_command.cpp spectrum_command.cpp calibrate_command.cpp identify_command.cpp sweep_command.cpp sweep_journal.cpp)
 target_compile_definitions(brvean PRIVATE BRVEAN_VERSION="${PROJECT_VERSION}")
-target_link_libraries(brvean PRIVATE brvean_config brvean_inverse brvean_io CLI11::CLI11)
+target_link_libraries(brvean PRIVATE brvean_commands brvean_config brvean_inverse brvean_io CLI11::CLI11)
 set_target_properties(brvean PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 add_executable(bench_bridge bench_bridge.cpp)

@@ -9,6 +9,7 @@
 #include "brvean/force_identification.h"
 #include "commands.h"
 #include "config/calibration_config.h"
+#include "identify_run.h"
 #include "output_set.h"
 
 namespace brvean {
@@ -31,25 +32,18 @@ int RunIdentify(const CommonOptions& common) {
   OutputSet files(common.output_dir);
   const bool moses = setup.method == "moses";
   const KinematicsEstimate& est = setup.estimate;
-  const bool estimating = est.speed || est.spacing || est.entry_time;
-  KinematicsResult kin;
-  if (estimating) {
-    Config updated;
-    kin = EstimateAxleKinematics(setup.config, setup.record, est, &updated);
-    setup.config = updated;
-    if (!common.quiet) {
-      std::printf("estimate: speed %.4g m/s, entry time %.4g s, axle offsets", kin.speed, kin.entry_time);
-      for (double o : kin.axle_offsets) std::printf(" %.4g", o);
-      std::printf(" m; influence-line residual %.4g -> %.4g (%d evaluations, %.2f s)\n", kin.residual_initial,
-                  kin.residual_final, kin.evaluations, kin.seconds);
-    }
+  const IdentifyRun run = RunIdentification(&setup);
+  const bool estimating = run.estimated;
+  const KinematicsResult& kin = run.kinematics;
+  if (estimating && !common.quiet) {
+    std::printf("estimate: speed %.4g m/s, entry time %.4g s, axle offsets", kin.speed, kin.entry_time);
+    for (double o : kin.axle_offsets) std::printf(" %.4g", o);
+    std::printf(" m; influence-line residual %.4g -> %.4g (%d evaluations, %.2f s)\n", kin.residual_initial,
+                kin.residual_final, kin.evaluations, kin.seconds);
   }
-  // Influence lines for Moses: the model's, calibrated now from this record of
-  // a known truck (and written for reuse), or read from a calibrated file.
-  const bool calibrate_il = moses && setup.influence_lines == "calibrate";
-  InfluenceLineTable calibrated;
+  const bool calibrate_il = run.calibrated_lines;
   if (calibrate_il) {
-    calibrated = CalibrateInfluenceLines(setup.config, setup.record, setup.influence_line_intervals);
+    const InfluenceLineTable& calibrated = run.lines;
     std::vector<std::string> ih = {"x"};
     ih.insert(ih.end(), calibrated.channels.begin(), calibrated.channels.end());
     Matrix il(static_cast<int>(calibrated.x.size()), static_cast<int>(ih.size()));
@@ -57,10 +51,7 @@ int RunIdentify(const CommonOptions& common) {
     il.rightCols(calibrated.values.cols()) = calibrated.values;
     files.write_csv("influence_lines.csv", ih, il);
   }
-  const InfluenceLineTable* table =
-      calibrate_il ? &calibrated : (moses && setup.influence_lines != "model" ? &setup.table : nullptr);
-  const IdentificationResult r = moses ? IdentifyStaticWeights(setup.config, setup.record, table)
-                                       : IdentifyForces(setup.config, setup.record, setup.spec);
+  const IdentificationResult& r = run.result;
   if (!r.warning.empty() && !common.quiet) std::fprintf(stderr, "brvean: warning: %s\n", r.warning.c_str());
 
   std::vector<std::string> header = {"time"};
@@ -169,7 +160,7 @@ int RunIdentify(const CommonOptions& common) {
   if (moses)
     y << YAML::Key << "influence_lines" << YAML::Value
       << (calibrate_il ? std::string("calibrated from this record with the configured axle loads (influence_lines.csv)")
-          : table    ? "calibrated, read from " + setup.influence_lines
+          : setup.influence_lines != "model" ? "calibrated, read from " + setup.influence_lines
                      : std::string("static, from the bridge model (Moses 1979)"));
   if (!moses && !std::isnan(r.criterion_smooth) && !std::isnan(r.criterion_spectral)) {
     y << YAML::Key << "prior_comparison" << YAML::Value << YAML::BeginMap;

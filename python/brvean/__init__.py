@@ -10,7 +10,7 @@ Configs are the CLI's YAML (a file path, or the same structure as a dict);
 bad input raises brvean.InputError with the CLI's one-line message. Runs
 release the GIL, so Python threads simulate in parallel.
 """
-from ._brvean import (Config, InputError, RunError, influence, load_config,  # noqa: F401
-                      modes, simulate, version)
+from ._brvean import (Config, InputError, RunError, calibrate, identify, influence,  # noqa: F401
+                      load_config, modes, simulate, version)
 
 __version__ = version()

@@ -162,3 +162,46 @@ def test_example_speed_sweep_runs_headless():
         dafs = [float(line.split("DAF")[1]) for line in r.stdout.splitlines() if "DAF" in line]
         assert len(dafs) == 11
         assert all(0.9 < d < 1.6 for d in dafs)
+
+
+@pytest.mark.parametrize("method", ["moses", "smooth"])
+def test_identify_equals_the_cli(method):
+    import yaml
+    path = os.path.join(SOURCE, "configs", "ma_tau_wai_identify.yaml")
+    overrides = (["identification.method=moses"] if method == "moses"
+                 else ["identification.regularization.prior=smooth"])
+    with tempfile.TemporaryDirectory() as out:
+        args = ["identify", path, "-q", "-o", out]
+        for o in overrides:
+            args += ["--set", o]
+        assert cli(*args).returncode == 0
+        r = brvean.identify(brvean.load_config(path, overrides=overrides))
+        expected = read_csv(os.path.join(out, "forces.csv"))
+        assert list(r["forces"].keys()) == list(expected.keys())
+        for column, values in expected.items():
+            assert np.array_equal(r["forces"][column], values, equal_nan=True), column
+        summary = yaml.safe_load(open(os.path.join(out, "identification.yaml")))
+        for axle, weight in summary["static_axle_weights"].items():
+            assert abs(r["static_axle_weights"][axle] / weight - 1) < 1e-9  # the YAML's 10 digits
+        assert abs(r["gross_weight"] / summary["gross_weight"] - 1) < 1e-9
+        assert r["axle_group_weights"].keys() == summary["axle_group_weights"].keys()
+
+
+def test_calibrate_equals_the_cli():
+    import yaml
+    path = os.path.join(SOURCE, "configs", "ma_tau_wai_calibrate.yaml")
+    overrides = ["calibration.max_iterations=2"]
+    with tempfile.TemporaryDirectory() as out:
+        # Two iterations do not converge: the CLI says so with status 1 and writes the results.
+        assert cli("calibrate", path, "-q", "-o", out, "--set", overrides[0]).returncode in (0, 1)
+        r = brvean.calibrate(brvean.load_config(path, overrides=overrides))
+        summary = yaml.safe_load(open(os.path.join(out, "calibration.yaml")))
+        assert set(r["parameters"].keys()) == {p["path"] for p in summary["parameters"]}
+        for p in summary["parameters"]:
+            name = p["path"]
+            for key in ("initial", "estimate", "std_dev"):  # the YAML's 12 digits
+                assert abs(r["parameters"][name][key] - p[key]) <= 1e-9 * abs(p[key]), (name, key)
+        assert abs(r["cost_final"] / summary["cost_final"] - 1) < 1e-9
+        # The calibrated config predicts: a simulation runs from it.
+        run = brvean.simulate(r["calibrated"])
+        assert run["response"]["time"][-1] > 1.0

@@ -1,0 +1,28 @@
+// The work of brvean identify. See identify_run.h.
+#include "identify_run.h"
+
+namespace brvean {
+
+IdentifyRun RunIdentification(IdentificationSetup* setup) {
+  IdentifyRun run;
+  const KinematicsEstimate& est = setup->estimate;
+  run.estimated = est.speed || est.spacing || est.entry_time;
+  if (run.estimated) {
+    Config updated;
+    run.kinematics = EstimateAxleKinematics(setup->config, setup->record, est, &updated);
+    setup->config = updated;
+  }
+  // Influence lines for Moses: the model's, calibrated now from this record of
+  // a known truck, or read from a calibrated file.
+  const bool moses = setup->method == "moses";
+  run.calibrated_lines = moses && setup->influence_lines == "calibrate";
+  if (run.calibrated_lines)
+    run.lines = CalibrateInfluenceLines(setup->config, setup->record, setup->influence_line_intervals);
+  const InfluenceLineTable* table =
+      run.calibrated_lines ? &run.lines : (moses && setup->influence_lines != "model" ? &setup->table : nullptr);
+  run.result = moses ? IdentifyStaticWeights(setup->config, setup->record, table)
+                     : IdentifyForces(setup->config, setup->record, setup->spec);
+  return run;
+}
+
+}  // namespace brvean
