@@ -6,6 +6,8 @@
 #include <thread>
 #include <chrono>
 
+#include <Eigen/SparseCholesky>
+
 #include "brvean/interaction_solver.h"
 #include "brvean/road_profile.h"
 #include "brvean/spectrum.h"
@@ -101,6 +103,105 @@ TEST(Dynamics, MovingForceOnBeamMatchesFryba) {
       EXPECT_LT(err_m, 0.01 * peak_m) << "alpha " << alpha << " " << name;
     }
   }
+}
+
+// Round-off of the full-FE step over 10^5 steps (issue 21): the run against
+// the same Newmark written here in long double (Eigen's LDL^T, total form
+// K_eff d_new = F + M (a0 d + a2 v + a) + C (2/dt d + v), C = alpha M +
+// beta K with beta != 0), a moving force on the Fryba beam and 50 s of
+// lightly damped (0.1%) free vibration. The reference's rounding is 2^-11 of
+// the run's, so the difference is the run's own error. The step solves for
+// the increment (bridge_dynamics.cpp): measured 1.2e-12 of the peak
+// deflection, 2.1e-12 moment, 8.8e-11 acceleration. Tried and measured here:
+// the total form in double (the previous step) 1.05e-9 / 1.4e-9 / 1.1e-9,
+// growing with the step count (its r ~ a0 M d, 10^4 x the wheel forces,
+// rounds into a force error every step); r carried from step to step with
+// K applied once (M d from K_eff d = r + F, M v by the velocity update)
+// 1.9e-12 deflection but 1.3e-3 acceleration (the carried M v alternates in
+// sign, which the acceleration update, root -1, accumulates). Bounds 1e-10
+// (deflection, moment) and 1e-9 (acceleration) fail on either.
+TEST(Dynamics, FullStepWithoutDrift) {
+  const FrybaBeam b;
+  Config c = FrybaConfig(b, 40.0, SolverMethod::kFull);
+  c.bridge.mesh_longitudinal = 20;
+  c.bridge.damping.ratio = 0.001;
+  c.analysis.time_step = 0.0005;
+  c.analysis.free_vibration = 49.5;  // 0.5 s on the span + 49.5 s: 10^5 steps
+  c.outputs.accelerations = {{"mid", b.length / 2, 0.0}};
+  const SimulationResult r = Simulate(c);
+  const int steps = static_cast<int>(r.time.size()) - 1;
+  ASSERT_GE(steps, 100000);
+  const auto prepared = PrepareBridge(c);
+  const BridgeModel& model = *prepared->model;
+  const double alpha = prepared->damping.alpha, beta = prepared->damping.beta;
+  ASSERT_GT(beta, 0.0);
+  const SparseMatrix& m = model.mass();
+  const SparseMatrix& k = model.stiffness();
+  const double dt = c.analysis.time_step;
+  // Average acceleration: a_{n+1} = 4/dt^2 (d_{n+1} - d_n) - 4/dt v_n - a_n,
+  // v_{n+1} = v_n + dt/2 (a_n + a_{n+1}).
+  using Real = long double;  // the reference's rounding 2^11 times finer than the run's
+  using SpX = Eigen::SparseMatrix<Real>;
+  using VecX = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
+  const Real a0 = 4 / (Real(dt) * dt), a2 = 4 / Real(dt);
+  const SpX mx = m.cast<Real>(), kx = k.cast<Real>();
+  const SpX c_mat = Real(alpha) * mx + Real(beta) * kx;
+  const SpX k_eff = kx + a0 * mx + (2 / Real(dt)) * c_mat;
+  Eigen::SimplicialLDLT<SpX> ldlt(k_eff);
+  ASSERT_EQ(ldlt.info(), Eigen::Success);
+  const int n = model.dof_count();
+  VecX d = VecX::Zero(n), v = VecX::Zero(n), a = VecX::Zero(n);
+  int cw = -1, cm = -1, ca = -1;
+  for (size_t o = 0; o < prepared->outputs.size(); ++o) {
+    if (r.output_columns[o] == "deflection:mid") cw = static_cast<int>(o);
+    if (r.output_columns[o] == "moment:mid") cm = static_cast<int>(o);
+    if (r.output_columns[o] == "acceleration:mid") ca = static_cast<int>(o);
+  }
+  ASSERT_GE(cw, 0);
+  ASSERT_GE(cm, 0);
+  ASSERT_GE(ca, 0);
+  auto dense = [n](const SparseRow& row) {
+    VecX x = VecX::Zero(n);
+    for (size_t i = 0; i < row.index.size(); ++i) x(row.index[i]) += row.value[i];
+    return x;
+  };
+  const VecX row_w = dense(prepared->outputs[cw].functional.row);
+  const VecX row_m = dense(prepared->outputs[cm].functional.row);
+  const VecX row_a = dense(prepared->outputs[ca].functional.row_acceleration);
+  double peak_w = 0, peak_m = 0, peak_a = 0, err_w = 0, err_m = 0, err_a = 0, err_w_end = 0;
+  for (int s = 1; s <= steps; ++s) {
+    VecX f = VecX::Zero(n);
+    const double x = 40.0 * r.time[s];
+    if (x <= b.length) {
+      const LoadSite site = model.vertical_load(x, 0.0);
+      if (site.on_bridge)
+        for (size_t i = 0; i < site.load.index.size(); ++i) f(site.load.index[i]) += Real(b.p) * site.load.value[i];
+    }
+    const VecX rhs = f + mx * (a0 * d + a2 * v + a) + c_mat * ((2 / Real(dt)) * d + v);
+    const VecX d_new = ldlt.solve(rhs);
+    const VecX a_new = a0 * (d_new - d) - a2 * v - a;
+    v += Real(dt) / 2 * (a + a_new);
+    a = a_new;
+    d = d_new;
+    const double w = static_cast<double>(row_w.dot(d));
+    const double acc = static_cast<double>(row_a.dot(a));
+    peak_w = std::max(peak_w, std::abs(w));
+    err_w = std::max(err_w, std::abs(r.outputs(s, cw) - w));
+    peak_a = std::max(peak_a, std::abs(acc));
+    err_a = std::max(err_a, std::abs(r.outputs(s, ca) - acc));
+    if (x > b.length) {  // the moment once the force has left (no element-load term)
+      const double mo = static_cast<double>(row_m.dot(d));
+      peak_m = std::max(peak_m, std::abs(mo));
+      err_m = std::max(err_m, std::abs(r.outputs(s, cm) - mo));
+    }
+    if (s == steps) err_w_end = std::abs(r.outputs(s, cw) - w);
+  }
+  std::printf("full step over %d steps against long-double Newmark: deflection %.2e, moment %.2e, "
+              "acceleration %.2e of peak (deflection at the last step %.2e)\n",
+              steps, err_w / peak_w, err_m / peak_m, err_a / peak_a, err_w_end / peak_w);
+  EXPECT_LT(err_w, 1e-10 * peak_w);
+  EXPECT_LT(err_m, 1e-10 * peak_m);
+  EXPECT_LT(err_a, 1e-9 * peak_a);
 }
 
 // The full and modal operators converge to each other as the mode count

@@ -17,6 +17,12 @@ namespace brvean_test {
 namespace {
 
 constexpr double kCsvTolerance = 1e-9;   // of the column's scale
+// A column whose every |value| is below kZeroColumn is zero but for
+// round-off (the roll of a symmetric vehicle on the centre line: ~1e-16 rad,
+// moving by its own size whenever the arithmetic is reordered): it is held
+// to kZeroColumnTolerance absolute, i.e. to staying zero. No quantity brvean
+// writes in SI units is physically this small.
+constexpr double kZeroColumn = 1e-12, kZeroColumnTolerance = 1e-12;
 constexpr double kYamlTolerance = 2e-9;  // of the value (1e-9 number + 1e-9 printing)
 
 // Shortest of %.15g .. %.17g that reads back as v.
@@ -175,7 +181,7 @@ void Digest::add_matrix(const std::string& label, const std::vector<std::string>
       e.key = label + "|" + (c < static_cast<int>(columns.size()) ? columns[c] : std::to_string(c)) + "|row " +
               std::to_string(r);
       e.value = m(r, c);
-      e.tolerance = kCsvTolerance * scale;
+      e.tolerance = scale < kZeroColumn ? kZeroColumnTolerance : kCsvTolerance * scale;
       entries_.push_back(e);
     }
   }

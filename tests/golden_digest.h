@@ -6,7 +6,8 @@
 // (timings and file paths left out). Each number carries its tolerance:
 //   CSV value:  1e-9 x the largest |value| of its column (the column's scale,
 //               so a sample near a zero crossing is held to the same absolute
-//               accuracy as the peak);
+//               accuracy as the peak); a column below 1e-12 throughout
+//               (zero but for round-off: a symmetric vehicle's roll) 1e-12;
 //   YAML value: 2e-9 x |value| (or x the largest |value| of its list): 1e-9
 //               for the number and 1e-9 for the 10- or 12-digit printing;
 //   a library call's numbers: 1e-9 x |value|, except the estimates of an

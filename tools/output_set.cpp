@@ -18,7 +18,6 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
-#include <regex>
 #include <sstream>
 #include <system_error>
 
@@ -164,16 +163,36 @@ void FinishInterruptedCommit(const fs::path& dir) {
   fs::remove(journal, ec);
 }
 
+// The process id in a name this code gives its staging directories
+// (".brvean-staging-PID-N") and temporary files (".NAME.tmpPID"), or -1.
+// Parsed by hand: two std::regex cost ~1 ms of every command's start.
+long OwnerOf(const std::string& name) {
+  auto digits = [&](size_t from, size_t to) {  // all of [from, to) digits, non-empty
+    if (from >= to) return false;
+    for (size_t i = from; i < to; ++i)
+      if (name[i] < '0' || name[i] > '9') return false;
+    return true;
+  };
+  const std::string prefix = kStagingPrefix;
+  if (name.compare(0, prefix.size(), prefix) == 0) {
+    const size_t dash = name.find('-', prefix.size());
+    if (dash == std::string::npos || !digits(prefix.size(), dash) || !digits(dash + 1, name.size())) return -1;
+    return std::stol(name.substr(prefix.size(), dash - prefix.size()));
+  }
+  const size_t tmp = name.rfind(".tmp");
+  if (name.size() < 2 || name[0] != '.' || tmp == std::string::npos || tmp < 2 ||
+      !digits(tmp + 4, name.size()) || name.size() - tmp - 4 > 18)
+    return -1;
+  return std::stol(name.substr(tmp + 4));
+}
+
 // Removes staging directories and temporary files of processes that no
 // longer exist (a run that was killed), under the lock.
 void RemoveStale(const fs::path& dir) {
-  static const std::regex staging(R"(\.brvean-staging-(\d+)-\d+)"), temp(R"(\..+\.tmp(\d+))");
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    std::smatch m;
-    if ((std::regex_match(name, m, staging) || std::regex_match(name, m, temp)) && !ProcessAlive(std::stol(m[1])))
-      fs::remove_all(e.path(), ec);
+    const long owner = OwnerOf(e.path().filename().string());
+    if (owner >= 0 && !ProcessAlive(owner)) fs::remove_all(e.path(), ec);
   }
 }
 

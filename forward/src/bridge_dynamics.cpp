@@ -1,12 +1,61 @@
 // Full-FE and modal Newmark operators for the bridge. See bridge_dynamics.h.
 #include "bridge_dynamics.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "brvean/errors.h"
 
 namespace brvean {
 namespace {
+
+// y = M x1 + K x2 for symmetric M and K in one pass over the union of their
+// patterns (one index read for two products; each row's sum gathered, no
+// scatter: column j of a symmetric matrix is its row j).
+class PairedSymmetricProduct {
+ public:
+  PairedSymmetricProduct() = default;
+  PairedSymmetricProduct(const SparseMatrix& m_in, const SparseMatrix& k_in) {
+    SparseMatrix m = m_in, k = k_in;
+    m.makeCompressed();
+    k.makeCompressed();
+    const int n = static_cast<int>(m.cols());
+    start_.assign(1, 0);
+    for (int j = 0; j < n; ++j) {
+      SparseMatrix::InnerIterator a(m, j), b(k, j);
+      while (a || b) {
+        const int ia = a ? static_cast<int>(a.row()) : n, ib = b ? static_cast<int>(b.row()) : n;
+        const int i = std::min(ia, ib);
+        index_.push_back(i);
+        m_.push_back(ia == i ? a.value() : 0.0);
+        k_.push_back(ib == i ? b.value() : 0.0);
+        if (ia == i) ++a;
+        if (ib == i) ++b;
+      }
+      start_.push_back(static_cast<int>(index_.size()));
+    }
+  }
+  void apply(const Vector& x1, const Vector& x2, Vector& y) const {
+    const int n = static_cast<int>(start_.size()) - 1;
+    // Four partial sums: one running sum is a chain of dependent additions
+    // (its latency, not the memory, set the pace: 60 us of the Ma Tau Wai
+    // step's 190).
+    for (int j = 0; j < n; ++j) {
+      double s[4] = {0, 0, 0, 0};
+      int p = start_[j];
+      const int end = start_[j + 1];
+      for (; p + 3 < end; p += 4)
+        for (int q = 0; q < 4; ++q) s[q] += m_[p + q] * x1(index_[p + q]) + k_[p + q] * x2(index_[p + q]);
+      for (; p < end; ++p) s[0] += m_[p] * x1(index_[p]) + k_[p] * x2(index_[p]);
+      y(j) = (s[0] + s[1]) + (s[2] + s[3]);
+    }
+  }
+
+ private:
+  std::vector<int> start_, index_;
+  std::vector<double> m_, k_;
+};
 
 // g_jl = sum over the two sites' W entries of val_j val_l flex(w_j, w_l).
 void SiteFlexibility(const std::vector<const WheelSite*>& sites, const Matrix& flex,
@@ -48,18 +97,26 @@ class FullDynamics : public BridgeDynamics {
     d_hist_ = Vector::Zero(n);
     work_ = Vector::Zero(n);
     rhs_ = Vector::Zero(n);
+    work2_ = Vector::Zero(n);
+    mk_ = PairedSymmetricProduct(m_, k_);
   }
 
   void predict(const std::vector<const WheelSite*>& sites, Eigen::Ref<Vector> b_hist,
                Eigen::Ref<Matrix> g) override {
-    // Eq. (19) without this step's wheel forces, C = alpha M + beta K.
-    work_ = (c_.a0 + alpha_ * c_.a1) * d_ + (c_.a2 + alpha_ * c_.a4) * v_ + (c_.a3 + alpha_ * c_.a5) * a_;
-    rhs_.noalias() = m_ * work_;
-    if (beta_r_ != 0.0) {
-      work_ = beta_r_ * (c_.a1 * d_ + c_.a4 * v_ + c_.a5 * a_);
-      rhs_.noalias() += k_ * work_;
-    }
+    // Eq. (19) without this step's wheel forces, C = alpha M + beta K, in
+    // increments: K_eff (d_new - d) = F + M w1 + K w2 with
+    // w1 = (a2 + alpha a4) v + (a3 + alpha a5) a, w2 = beta (a4 v + a5 a) - d
+    // (Eq. (19) minus K_eff d), M and K applied in one pass. The total
+    // form's r = M (a0 d + ...) is ~a0 / w1^2 (10^4) times the wheel forces
+    // and its rounding acts as a force error every step: 1.05e-9 of the peak
+    // deflection after 10^5 steps against a long-double reference, 1.2e-12
+    // in increments (test Dynamics.FullStepWithoutDrift, which also shows why
+    // r is not carried from step to step to save a product).
+    work_ = (c_.a2 + alpha_ * c_.a4) * v_ + (c_.a3 + alpha_ * c_.a5) * a_;
+    work2_ = beta_r_ * (c_.a4 * v_ + c_.a5 * a_) - d_;
+    mk_.apply(work_, work2_, rhs_);
     solver_.solve(rhs_.data(), d_hist_.data());
+    d_hist_ += d_;
     for (size_t j = 0; j < sites.size(); ++j) {
       double b = 0;
       if (sites[j]->on_bridge)
@@ -98,7 +155,8 @@ class FullDynamics : public BridgeDynamics {
   double alpha_ = 0, beta_r_ = 0;
   SparseSpdSolver solver_;
   Matrix h_, flex_;
-  Vector d_, v_, a_, d_hist_, work_, rhs_;
+  PairedSymmetricProduct mk_;
+  Vector d_, v_, a_, d_hist_, work_, work2_, rhs_;
 };
 
 class ModalDynamics : public BridgeDynamics {
