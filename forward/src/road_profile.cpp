@@ -91,6 +91,7 @@ RoadProfile::RoadProfile(const RoughnessConfig& c, double start, double end, dou
     }
     std::mt19937_64 rng(static_cast<std::mt19937_64::result_type>(c.seed));
     const double sided = c.two_sided ? 4.0 : 2.0;
+    std::vector<double> amplitude(terms), theta(terms), wavenumber(terms);
     for (int t = 0; t < terms; ++t) {
       // Mid-point frequencies Omega_n = Omega_min + dOmega (n - 1/2). (The seed's
       // Omega_min + dOmega (n - 1) over-weights the steep low end of Omega^-n:
@@ -99,17 +100,42 @@ RoadProfile::RoadProfile(const RoughnessConfig& c, double start, double end, dou
       const double omega = lo + d_omega * (t + 0.5);
       const double s = c.model == RoughnessModel::kIso8608 ? gd0 * std::pow(omega / 0.1, -2.0)
                                                            : c.coefficient * std::pow(omega, -c.exponent);
-      const double amplitude = std::sqrt(sided * s * d_omega);
-      const double theta = 2 * M_PI * Uniform01(rng);
-      // cos(2 pi Omega x - theta) on the grid by complex rotation, re-anchored
-      // every 256 points to keep round-off from accumulating.
-      const double k = 2 * M_PI * omega;
-      const std::complex<double> step = std::polar(1.0, k * dx_);
-      std::complex<double> z;
+      amplitude[t] = std::sqrt(sided * s * d_omega);
+      theta[t] = 2 * M_PI * Uniform01(rng);
+      wavenumber[t] = 2 * M_PI * omega;
+    }
+    // cos(2 pi Omega x - theta) on the grid by complex rotation, re-anchored
+    // every 256 points to keep round-off from accumulating. kLanes terms at a
+    // time, each added to the point in term order as one term at a time did
+    // (the same bits): the rotations of one term form a chain of dependent
+    // multiplications, several chains side by side keep the multiplier busy.
+    // (The product written out: std::complex's operator* keeps a NaN check
+    // that sends z through memory; the same two products and sum each.)
+    constexpr int kLanes = 4;
+    for (int t0 = 0; t0 < terms; t0 += kLanes) {
+      const int lanes = std::min(kLanes, terms - t0);
+      double sr[kLanes] = {}, si[kLanes] = {}, zr[kLanes] = {}, zi[kLanes] = {}, amp[kLanes] = {};
+      for (int l = 0; l < lanes; ++l) {
+        const std::complex<double> step = std::polar(1.0, wavenumber[t0 + l] * dx_);
+        sr[l] = step.real();
+        si[l] = step.imag();
+        amp[l] = amplitude[t0 + l];
+      }
       for (int i = 0; i < n; ++i) {
-        if (i % 256 == 0) z = std::polar(1.0, k * (start + i * dx_) - theta);
-        raw[i] += amplitude * z.real();
-        z *= step;
+        if (i % 256 == 0)
+          for (int l = 0; l < lanes; ++l) {
+            const std::complex<double> z = std::polar(1.0, wavenumber[t0 + l] * (start + i * dx_) - theta[t0 + l]);
+            zr[l] = z.real();
+            zi[l] = z.imag();
+          }
+        double sum = raw[i];
+        for (int l = 0; l < lanes; ++l) {
+          sum += amp[l] * zr[l];
+          const double r = zr[l] * sr[l] - zi[l] * si[l];
+          zi[l] = zr[l] * si[l] + zi[l] * sr[l];
+          zr[l] = r;
+        }
+        raw[i] = sum;
       }
     }
   }
