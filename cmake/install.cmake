@@ -8,6 +8,9 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS brvean RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET brvean_mpi)  # found by bin/brvean as ../lib/brvean/libbrvean_mpi.so (distributed.cpp)
+  install(TARGETS brvean_mpi LIBRARY DESTINATION lib/brvean)  # not LIBDIR: multiarch would move it
+endif()
 install(TARGETS brvean_forward brvean_inverse EXPORT brveanTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/forward/include/brvean ${PROJECT_SOURCE_DIR}/inverse/include/brvean

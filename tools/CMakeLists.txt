@@ -20,18 +20,23 @@ add_library(brvean_commands identify_run.cpp)
 target_link_libraries(brvean_commands PUBLIC brvean_config brvean_inverse)
 
 # Runs across processes (distributed.h): MPI when found (Debian:
-# libopenmpi-dev), else the same commands on one process.
+# libopenmpi-dev), else the same commands on one process. MPI lives in the
+# module libbrvean_mpi.so beside the executable (installed in lib/brvean/),
+# which brvean loads only under an MPI launcher: the executable itself does
+# not link MPI (its libraries were a third of every command's start-up).
 option(BRVEAN_MPI "build brvean with MPI when it is found" ON)
 add_library(brvean_distributed STATIC distributed.cpp)
-target_link_libraries(brvean_distributed PUBLIC brvean_forward yaml-cpp)
+target_link_libraries(brvean_distributed PUBLIC brvean_forward yaml-cpp PRIVATE ${CMAKE_DL_LIBS})
 if(BRVEAN_MPI)
   find_package(MPI COMPONENTS CXX QUIET)
 endif()
 if(BRVEAN_MPI AND MPI_CXX_FOUND)
-  target_compile_definitions(brvean_distributed PRIVATE BRVEAN_WITH_MPI)
-  target_link_libraries(brvean_distributed PRIVATE MPI::MPI_CXX)
+  add_library(brvean_mpi MODULE mpi_module.cpp)
+  target_link_libraries(brvean_mpi PRIVATE MPI::MPI_CXX)
+  set_target_properties(brvean_mpi PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+                                              CXX_VISIBILITY_PRESET hidden)
   set_property(GLOBAL PROPERTY BRVEAN_MPI_BUILT TRUE)
-  message(STATUS "brvean: MPI found (${MPI_CXX_LIBRARIES}): sweep and batch run across mpirun's ranks")
+  message(STATUS "brvean: MPI found (${MPI_CXX_LIBRARIES}): sweep, batch and wim run across mpirun's ranks")
 else()
   message(STATUS "brvean: built without MPI (sweep and batch use the local cores)")
 endif()
@@ -41,6 +46,9 @@ add_executable(brvean main.cpp commands.cpp simulate_command.cpp spectrum_comman
 target_compile_definitions(brvean PRIVATE BRVEAN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(brvean PRIVATE brvean_commands brvean_config brvean_inverse brvean_io brvean_distributed CLI11::CLI11)
 set_target_properties(brvean PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+if(TARGET brvean_mpi)
+  add_dependencies(brvean brvean_mpi)
+endif()
 
 add_executable(bench_bridge bench_bridge.cpp)
 target_link_libraries(bench_bridge PRIVATE brvean_config)

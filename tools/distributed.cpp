@@ -1,24 +1,26 @@
-// distributed.h: the MPI build (BRVEAN_WITH_MPI) and the one-process build.
+// distributed.h: MPI through the module libbrvean_mpi.so (mpi_module.h),
+// loaded when an MPI launcher started the process; one process otherwise.
 #include "distributed.h"
 
+#include <dlfcn.h>
+#include <unistd.h>
 #include <yaml-cpp/exceptions.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <string>
 #include <vector>
 
 #include "brvean/errors.h"
 #include "brvean/thread_pool.h"
-
-#ifdef BRVEAN_WITH_MPI
-#include <mpi.h>
-#endif
+#include "mpi_module.h"
 
 namespace brvean {
 namespace {
 
-bool g_mpi = false;
+const BrveanMpiApi* g_api = nullptr;  // set while MPI runs (RanksSession)
 int g_local_size = 1;
 
 int StatusOf(const std::exception_ptr& e) {
@@ -41,50 +43,73 @@ bool LaunchedByMpi() {
   return false;
 }
 
-}  // namespace
-
-bool BuiltWithMpi() {
-#ifdef BRVEAN_WITH_MPI
-  return true;
-#else
-  return false;
-#endif
+// The directory of the running executable ("" if unknown).
+std::string ExecutableDirectory() {
+  std::vector<char> path(4096);
+  const ssize_t n = readlink("/proc/self/exe", path.data(), path.size() - 1);
+  if (n <= 0) return "";
+  const std::string exe(path.data(), static_cast<size_t>(n));
+  const size_t slash = exe.rfind('/');
+  return slash == std::string::npos ? "" : exe.substr(0, slash);
 }
 
+// The MPI module: $BRVEAN_MPI_MODULE, else beside the executable (the build
+// tree), else <prefix>/lib/brvean/ for <prefix>/bin/brvean (installed).
+// Loaded once; nullptr if there is none (brvean built without MPI).
+const BrveanMpiApi* LoadMpiModule() {
+  static const BrveanMpiApi* api = [] {
+    std::vector<std::string> candidates;
+    if (const char* env = std::getenv("BRVEAN_MPI_MODULE")) candidates.push_back(env);
+    const std::string dir = ExecutableDirectory();
+    if (!dir.empty()) {
+      candidates.push_back(dir + "/libbrvean_mpi.so");
+      candidates.push_back(dir + "/../lib/brvean/libbrvean_mpi.so");
+    }
+    for (const std::string& c : candidates) {
+      void* handle = dlopen(c.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (!handle) continue;
+      using Entry = const BrveanMpiApi* (*)();
+      const auto entry = reinterpret_cast<Entry>(dlsym(handle, "brvean_mpi_api"));
+      const BrveanMpiApi* a = entry ? entry() : nullptr;
+      if (a && a->version == kBrveanMpiApiVersion) return a;
+      dlclose(handle);
+    }
+    return static_cast<const BrveanMpiApi*>(nullptr);
+  }();
+  return api;
+}
+
+}  // namespace
+
+bool BuiltWithMpi() { return LoadMpiModule() != nullptr; }
+
 RanksSession::RanksSession(int* argc, char*** argv) {
-#ifdef BRVEAN_WITH_MPI
-  if (LaunchedByMpi()) {
-    int provided = 0;
-    MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);  // threads within a rank never call MPI
-    g_mpi = true;
-    MPI_Comm local;
-    MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &local);
-    MPI_Comm_size(local, &g_local_size);
-    MPI_Comm_free(&local);
+  if (!LaunchedByMpi()) return;
+  const BrveanMpiApi* api = LoadMpiModule();
+  if (!api) {
+    std::fprintf(stderr,
+                 "brvean: warning: started by an MPI launcher, but brvean was built without MPI "
+                 "(no libbrvean_mpi.so): this process runs the whole job on its own\n");
+    return;
   }
-#else
-  (void)argc;
-  (void)argv;
-  (void)LaunchedByMpi;
-#endif
+  if (api->init(argc, argv, &g_local_size) != 0) {
+    std::fprintf(stderr, "brvean: warning: MPI did not start: this process runs the whole job on its own\n");
+    return;
+  }
+  g_api = api;
 }
 
 RanksSession::~RanksSession() {
-#ifdef BRVEAN_WITH_MPI
-  if (g_mpi) MPI_Finalize();
-  g_mpi = false;
-#endif
+  if (g_api) g_api->finalize();
+  g_api = nullptr;
 }
 
 Ranks CurrentRanks() {
   Ranks r;
-#ifdef BRVEAN_WITH_MPI
-  if (g_mpi) {
-    MPI_Comm_rank(MPI_COMM_WORLD, &r.rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &r.size);
+  if (g_api) {
+    g_api->rank_size(&r.rank, &r.size);
     r.local_size = g_local_size;
   }
-#endif
   return r;
 }
 
@@ -93,9 +118,7 @@ int Ranks::default_threads() const {
 }
 
 void Ranks::barrier() const {
-#ifdef BRVEAN_WITH_MPI
-  if (size > 1) MPI_Barrier(MPI_COMM_WORLD);
-#endif
+  if (size > 1 && g_api) g_api->barrier();
 }
 
 void Ranks::together(const std::function<void()>& f) const {
@@ -105,40 +128,34 @@ void Ranks::together(const std::function<void()>& f) const {
   } catch (...) {
     error = std::current_exception();
   }
-  if (size == 1) {
+  if (size == 1 || !g_api) {
     if (error) std::rethrow_exception(error);
     return;
   }
-#ifdef BRVEAN_WITH_MPI
   // MINLOC over (rank if failed else size, status): the lowest failing rank
   // and, as its "location", that rank's status.
   int mine[2] = {error ? rank : size, error ? StatusOf(error) : 0}, lowest[2] = {0, 0};
-  MPI_Allreduce(mine, lowest, 1, MPI_2INT, MPI_MINLOC, MPI_COMM_WORLD);
+  g_api->allreduce_minloc(mine, lowest);
   if (lowest[0] == size) return;
   if (lowest[0] == rank) std::rethrow_exception(error);
   throw PeerFailed(lowest[1]);
-#else
-  (void)StatusOf;
-#endif
 }
 
 std::map<size_t, std::string> Ranks::gather(const std::map<size_t, std::string>& mine) const {
-  if (size == 1) return mine;
-#ifdef BRVEAN_WITH_MPI
+  if (size == 1 || !g_api) return mine;
   // Packed as "<index> <length>\n<text>" per entry.
   std::string packed;
   for (const auto& [index, text] : mine) packed += std::to_string(index) + " " + std::to_string(text.size()) + "\n" + text;
   const int length = static_cast<int>(packed.size());
   std::vector<int> lengths(rank == 0 ? size : 0), offsets(rank == 0 ? size : 0);
-  MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  g_api->gather_int(length, lengths.data());
   std::string all;
   if (rank == 0) {
     size_t total = 0;
     for (int k = 0; k < size; ++k) offsets[k] = static_cast<int>(total), total += lengths[k];
     all.resize(total);
   }
-  MPI_Gatherv(packed.data(), length, MPI_CHAR, rank == 0 ? all.data() : nullptr, lengths.data(), offsets.data(),
-              MPI_CHAR, 0, MPI_COMM_WORLD);
+  g_api->gatherv_chars(packed.data(), length, rank == 0 ? all.data() : nullptr, lengths.data(), offsets.data());
   if (rank != 0) return mine;
   std::map<size_t, std::string> merged;
   for (size_t pos = 0; pos < all.size();) {
@@ -150,29 +167,20 @@ std::map<size_t, std::string> Ranks::gather(const std::map<size_t, std::string>&
     pos = eol + 1 + n;
   }
   return merged;
-#else
-  return mine;
-#endif
 }
 
 int Ranks::broadcast_status(int status) const {
-#ifdef BRVEAN_WITH_MPI
-  if (size > 1) MPI_Bcast(&status, 1, MPI_INT, 0, MPI_COMM_WORLD);
-#endif
+  if (size > 1 && g_api) g_api->bcast_int(&status);
   return status;
 }
 
 std::string Ranks::broadcast(const std::string& text) const {
-  if (size == 1) return text;
-#ifdef BRVEAN_WITH_MPI
+  if (size == 1 || !g_api) return text;
   int length = static_cast<int>(text.size());
-  MPI_Bcast(&length, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  g_api->bcast_int(&length);
   std::string out = rank == 0 ? text : std::string(length, '\0');
-  MPI_Bcast(out.data(), length, MPI_CHAR, 0, MPI_COMM_WORLD);
+  g_api->bcast_chars(out.data(), length);
   return out;
-#else
-  return text;
-#endif
 }
 
 }  // namespace brvean
