@@ -204,6 +204,29 @@ TEST(Dynamics, FullStepWithoutDrift) {
   EXPECT_LT(err_a, 1e-9 * peak_a);
 }
 
+// Mode shapes carry a sign that round-off cannot flip: the largest vertical
+// deflection positive, and of deflections equal in size to 1e-6 (a
+// symmetric deck's torsion modes peak at mirrored points) the first in node
+// order. Check: the Ma Tau Wai deck and the same deck with the girders'
+// modulus 1e-11 larger (other round-off everywhere, the same modes to ~1e-10)
+// give every one of 20 modes with the same sign: the modes' mass inner
+// product is +1 within 1e-6 (-1 for a flipped mode; a rotated pair of close
+// modes would show as well). With the previous rule (the single largest
+// deflection) modes 6, 7, 13 and 19 flip under this perturbation (and modes
+// 4 and 7 between two fill-reducing orderings of the factor).
+TEST(Dynamics, ModeSignsDoNotDependOnRoundOff) {
+  const Config a = ShippedConfig("ma_tau_wai.yaml");
+  Config b = a;
+  for (double& e : b.bridge.girders.youngs_modulus) e *= 1 + 1e-11;
+  const auto ma = BuildBridgeModel(a.bridge, RequiredMeshLinesX(a.outputs));
+  const auto mb = BuildBridgeModel(b.bridge, RequiredMeshLinesX(b.outputs));
+  const NaturalModes pa = SolveNaturalModes(*ma, 20, false), pb = SolveNaturalModes(*mb, 20, false);
+  for (int k = 0; k < 20; ++k) {
+    const double inner = pa.shapes.col(k).dot(ma->mass() * pb.shapes.col(k));
+    EXPECT_NEAR(inner, 1.0, 1e-6) << "mode " << k + 1;
+  }
+}
+
 // The full and modal operators converge to each other as the mode count
 // grows (both with Rayleigh damping; modal without and with the static
 // correction of the truncated modes).

@@ -129,11 +129,20 @@ NaturalModes SolveNaturalModes(const BridgeModel& model, int count, bool label) 
     modes.omega(k) = std::sqrt(std::max(lambda(s), 0.0));
     Vector phi = vectors.col(s);
     phi /= std::sqrt(phi.dot(model.mass() * phi));
-    // Deterministic sign: largest vertical deflection downward.
+    // Deterministic sign: the largest vertical deflection positive. Of
+    // deflections equal in size to 1e-6 (a symmetric deck's torsion modes
+    // peak at mirrored points, +a and -a to round-off) the first in the
+    // deck's node order decides, so that round-off cannot flip the sign
+    // (it did: Ma Tau Wai mode 4 with another fill-reducing ordering).
     const BridgeModel::DeckField f = model.deck_deflection(phi);
+    double largest = 0;
+    for (double w : f.w) largest = std::max(largest, std::abs(w));
     double peak = 0;
     for (double w : f.w)
-      if (std::abs(w) > std::abs(peak)) peak = w;
+      if (std::abs(w) >= (1 - 1e-6) * largest) {
+        peak = w;
+        break;
+      }
     if (peak < 0) phi = -phi;
     modes.shapes.col(k) = phi;
     modes.labels.push_back(label ? LabelMode(model, phi) : ModeLabel{});
