@@ -25,6 +25,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <vector>
 
 #include "brvean/vehicle.h"
@@ -105,6 +106,14 @@ class RigidBodyVehicle : public Vehicle {
   Coordinates q_, qdot_, qddot_, q_pred_, qdot_pred_;
   WheelVector z_pred_, p_trial_, slope_, slope_u_, f_, r_, step_;
   WheelMatrix jac_;
+  // jac_'s factorisation and the unit slopes it was formed at (solve_forces;
+  // forces() reuses it for dP/du when the slopes are still those).
+  Eigen::PartialPivLU<WheelMatrix> lu_;
+  WheelVector lu_slope_;
+  bool factored_at_slopes() const {
+    return lu_slope_.size() == slope_.size() && (lu_slope_.array() == slope_.array()).all();
+  }
+  void factor_jacobian();
   // Damped units: the road under each wheel this step and its rate, the
   // bridge's part of the contact displacement in the last two steps.
   WheelVector road_, road_rate_, w_, w_previous_;

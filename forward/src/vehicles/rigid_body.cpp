@@ -104,16 +104,29 @@ void RigidBodyVehicle<M>::unit_trials(const Eigen::Ref<const Eigen::VectorXd>& u
   }
 }
 
+template <int M>
+void RigidBodyVehicle<M>::factor_jacobian() {
+  jac_ = WheelMatrix::Identity(n_, n_) + slope_.asDiagonal() * h_;
+  lu_.compute(jac_);
+  lu_slope_ = slope_;
+}
+
 // Solves P = unit(z(P), u) for the wheels, z(P) = z_pred - H P, by Newton on
-// the piecewise-linear unit laws (exact once the branch is right).
+// the piecewise-linear unit laws (exact once the branch is right). Once the
+// residual is round-off on the branches the last factorisation was formed
+// at, the next step would be round-off too: stop there without forming and
+// factoring the Jacobian again (the confirming iteration was half the
+// vehicle's work).
 template <int M>
 void RigidBodyVehicle<M>::solve_forces(const Eigen::Ref<const Eigen::VectorXd>& u) {
+  const double tolerance = 1e-12 * p_static_.maxCoeff();
   for (int it = 0; it < 60; ++it) {
     unit_trials(u);
-    jac_ = WheelMatrix::Identity(n_, n_) + slope_.asDiagonal() * h_;
-    step_ = jac_.partialPivLu().solve(r_);
+    if (it > 0 && factored_at_slopes() && r_.cwiseAbs().maxCoeff() <= tolerance) break;
+    factor_jacobian();
+    step_ = lu_.solve(r_);
     p_trial_ -= step_;
-    if (step_.cwiseAbs().maxCoeff() <= 1e-12 * p_static_.maxCoeff()) break;
+    if (step_.cwiseAbs().maxCoeff() <= tolerance) break;
   }
   for (int i = 0; i < n_; ++i) p_trial_(i) = std::max(0.0, p_trial_(i));
 }
@@ -125,11 +138,11 @@ void RigidBodyVehicle<M>::forces(const Eigen::Ref<const Eigen::VectorXd>& u, Eig
   p = p_trial_;
   // From P - T(z_pred - H P, u) = 0: dP/du = (I + S_z H)^-1 S_u, S_u = -S_z
   // without dampers.
-  jac_ = WheelMatrix::Identity(n_, n_) + slope_.asDiagonal() * h_;
+  if (!factored_at_slopes()) factor_jacobian();
   if (damped_)
-    dp_du = jac_.partialPivLu().solve(WheelMatrix(slope_u_.asDiagonal()));
+    dp_du = lu_.solve(WheelMatrix(slope_u_.asDiagonal()));
   else
-    dp_du = -jac_.partialPivLu().solve(WheelMatrix(slope_.asDiagonal()));
+    dp_du = -lu_.solve(WheelMatrix(slope_.asDiagonal()));
 }
 
 template <int M>
