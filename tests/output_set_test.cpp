@@ -216,7 +216,8 @@ bool WaitForRows(const fs::path& out, int rows) {
 // of its journal (as a kill during a write leaves it): the sweep started again
 // says how many runs it resumes, runs only the others, and writes the table
 // an uninterrupted sweep writes, byte for byte (the journal holds %.17g
-// numbers, which round-trip); the journal goes with the commit. Stopped by
+// numbers, which round-trip); the journal goes with the commit (and one of a
+// rank the resume does not have, whose rows count as done). Stopped by
 // SIGINT, a sweep keeps its journal too (the directory it made is not empty).
 TEST_F(OutputSetTest, StoppedSweepResumesToTheSameTable) {
   const int runs = 24;
@@ -230,6 +231,18 @@ TEST_F(OutputSetTest, StoppedSweepResumesToTheSameTable) {
   const int done = JournalRows(out);
   ASSERT_GE(done, 3);
   ASSERT_LT(done, runs) << "the sweep finished before it was killed: make it slower";
+  // The last row moved into the journal of a rank 1 that this resume does
+  // not have (a sweep stopped under mpirun -n 2 and resumed on one process):
+  // its rows count as done and it goes with the commit.
+  {
+    std::istringstream lines(Slurp(out / "sweep.partial.csv"));
+    std::vector<std::string> l;
+    for (std::string line; std::getline(lines, line);) l.push_back(line);
+    ASSERT_EQ(static_cast<int>(l.size()), done + 1);
+    std::ofstream own(out / "sweep.partial.csv", std::ios::trunc), rank1(out / "sweep.partial.1.csv");
+    for (int k = 0; k < done; ++k) own << l[k] << "\n";
+    rank1 << l[0] << "\n" << l[done] << "\n";
+  }
   std::ofstream(out / "sweep.partial.csv", std::ios::app) << "7,1.25e-0";  // torn: no newline
   std::vector<std::string> resume = SlowSweep(dir_ / "c.yaml", out, runs);
   resume.erase(resume.begin() + 2);  // without -q: the resume message
@@ -240,6 +253,7 @@ TEST_F(OutputSetTest, StoppedSweepResumesToTheSameTable) {
   EXPECT_EQ(Slurp(out / "sweep.csv"), Slurp(whole / "sweep.csv"));
   EXPECT_NE(Slurp(out / "sweep.yaml").find("runs_resumed: " + std::to_string(done)), std::string::npos);
   EXPECT_FALSE(fs::exists(out / "sweep.partial.csv"));
+  EXPECT_FALSE(fs::exists(out / "sweep.partial.1.csv"));
 
   const fs::path stopped = dir_ / "stopped";
   const pid_t b = Start(dir_, SlowSweep(dir_ / "c.yaml", stopped, runs));

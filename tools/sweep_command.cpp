@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <map>
 #include <mutex>
@@ -27,6 +28,25 @@
 
 namespace brvean {
 namespace {
+
+// The ranks k >= size whose journals sweep.partial.<k>.csv lie in `dir`.
+std::vector<int> OrphanJournalRanks(const std::string& dir, int size) {
+  std::vector<int> found;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const std::string head = "sweep.partial.", tail = ".csv";
+    if (name.size() <= head.size() + tail.size() || name.compare(0, head.size(), head) != 0 ||
+        name.compare(name.size() - tail.size(), tail.size(), tail) != 0)
+      continue;
+    const std::string digits = name.substr(head.size(), name.size() - head.size() - tail.size());
+    if (digits.empty() || digits.size() > 6 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const int k = std::stoi(digits);
+    if (k >= size) found.push_back(k);
+  }
+  std::sort(found.begin(), found.end());
+  return found;
+}
 
 struct Axis {
   std::string path;
@@ -238,9 +258,23 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
   SweepJournal& journal = *made_journal;
   if (!journal.discarded().empty() && !common.quiet)
     std::fprintf(stderr, "sweep: %s: replaced a journal %s\n", journal.path().c_str(), journal.discarded().c_str());
+  // Journals of ranks this run does not have (a sweep stopped with more
+  // ranks than it resumes with): the first rank takes their rows and removes
+  // them with its own once the set is committed.
+  std::vector<std::unique_ptr<SweepJournal>> orphans;
+  if (ranks.rank == 0)
+    ranks.together([&] {
+      for (int k : OrphanJournalRanks(common.output_dir, ranks.size))
+        orphans.push_back(std::make_unique<SweepJournal>(common.output_dir, SweepFingerprint(doc, vary), total,
+                                                          2 * cols.size(), "sweep.partial." + std::to_string(k) + ".csv"));
+    });
+  else
+    ranks.together([] {});
   std::vector<std::vector<double>> results(total);
   std::map<size_t, std::string> held;
   for (const auto& [r, row] : journal.done()) held[r] = RowText(row);
+  for (const auto& o : orphans)
+    for (const auto& [r, row] : o->done()) held.emplace(r, RowText(row));
   std::string pending_text;
   const std::map<size_t, std::string> merged = ranks.gather(held);
   if (ranks.rank == 0) {
@@ -381,6 +415,7 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
   files.write_text("sweep.yaml", std::string(y.c_str()) + "\n");
   files.commit();
   journal.remove();  // the set is in place: nothing left to resume
+  for (const auto& o : orphans) o->remove();
   ranks.barrier();
   if (!common.quiet)
     std::printf("sweep: %zu runs on %d process(es) x %d threads in %.2f s -> %s/sweep.csv, sweep.yaml\n", total,
