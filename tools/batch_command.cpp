@@ -201,11 +201,6 @@ class Batch {
 
  private:
   static std::string Number(double v) { return std::isnan(v) ? "" : FormatDouble(v); }
-  static std::string OneLine(std::string s) {
-    for (char& c : s)
-      if (c == '\n' || c == '\r') c = ' ';
-    return s;
-  }
   static std::string Quoted(const std::string& s) {
     if (s.find_first_of(",\"\n") == std::string::npos) return s;
     std::string q = "\"";

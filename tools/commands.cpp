@@ -37,6 +37,13 @@ void EmitMeshInfo(YAML::Emitter& out, const BridgeModel& model) {
 
 }  // namespace
 
+std::string OneLine(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
 int RunModes(const CommonOptions& common, const ModesOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const Config config = LoadConfig(common.config, common.overrides);

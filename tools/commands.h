@@ -48,4 +48,8 @@ int RunSpectrum(const CommonOptions& common, const SpectrumCommandOptions& optio
 int RunModes(const CommonOptions& common, const ModesOptions& options);
 int RunInfluence(const CommonOptions& common, const InfluenceOptions& options);
 
+// A message as one line (line breaks as spaces, trailing spaces dropped): the
+// CLI's error line, a batch.csv cell.
+std::string OneLine(std::string s);
+
 }  // namespace brvean

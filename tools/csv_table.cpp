@@ -2,6 +2,7 @@
 #include "csv_table.h"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -55,6 +56,14 @@ std::vector<std::string> SplitCsvLine(const std::string& line, const std::string
   if (quoted) throw InputError(where + ": a quoted field is not closed (fields spanning lines are not supported)");
   out.push_back(was_quoted ? cell : Trim(cell));
   return out;
+}
+
+bool ParseFiniteNumber(const char* begin, const char* end, double* v) {
+  while (begin < end && *begin == ' ') ++begin;
+  while (end > begin && end[-1] == ' ') --end;
+  if (begin == end) return false;
+  const auto r = std::from_chars(begin, end, *v);
+  return r.ec == std::errc() && r.ptr == end && std::isfinite(*v);
 }
 
 namespace {

@@ -36,6 +36,10 @@ std::string InputFileProblem(const std::string& path);
 // (naming `where`) for an unterminated quote.
 std::vector<std::string> SplitCsvLine(const std::string& line, const std::string& where);
 
+// [begin, end) as a finite number, spaces around it allowed, nothing else
+// (std::from_chars: no locale, no allocation; the streaming readers' parse).
+bool ParseFiniteNumber(const char* begin, const char* end, double* v);
+
 // Checks that column `c` increases strictly (time, x); InputError otherwise.
 void RequireIncreasing(const CsvTable& t, int c);
 

@@ -17,13 +17,6 @@
 
 namespace {
 
-std::string OneLine(std::string s) {
-  for (char& c : s)
-    if (c == '\n' || c == '\r') c = ' ';
-  while (!s.empty() && s.back() == ' ') s.pop_back();
-  return s;
-}
-
 void AddCommon(CLI::App* cmd, brvean::CommonOptions* common, const std::string& positional) {
   cmd->add_option(positional, common->config, positional == "CSV" ? "time-history CSV file"
                                                                   : "YAML config file")
@@ -114,7 +107,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    if (first_rank) std::cerr << "brvean: error: " << OneLine(e.what()) << " (see brvean --help)\n";
+    if (first_rank) std::cerr << "brvean: error: " << brvean::OneLine(e.what()) << " (see brvean --help)\n";
     return 2;
   }
 
@@ -137,16 +130,16 @@ int main(int argc, char** argv) {
   } catch (const brvean::PeerFailed& e) {
     return e.status;  // the failing process printed the error
   } catch (const brvean::InputError& e) {
-    std::cerr << "brvean: error: " << OneLine(e.what()) << "\n";
+    std::cerr << "brvean: error: " << brvean::OneLine(e.what()) << "\n";
     return 2;
   } catch (const YAML::Exception& e) {
-    std::cerr << "brvean: error: " << common.config << ": " << OneLine(e.what()) << "\n";
+    std::cerr << "brvean: error: " << common.config << ": " << brvean::OneLine(e.what()) << "\n";
     return 2;
   } catch (const brvean::RunError& e) {
-    std::cerr << "brvean: error: " << OneLine(e.what()) << "\n";
+    std::cerr << "brvean: error: " << brvean::OneLine(e.what()) << "\n";
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "brvean: internal error: " << OneLine(e.what()) << "\n";
+    std::cerr << "brvean: internal error: " << brvean::OneLine(e.what()) << "\n";
     return 1;
   }
   return 2;

@@ -100,12 +100,8 @@ class RecordReader {
         }
         const char* comma = static_cast<const char*>(std::memchr(p, ',', end - p));
         const char* stop = comma ? comma : end;
-        while (p < stop && *p == ' ') ++p;
         double v = 0;
-        const auto r = std::from_chars(p, stop, v);
-        const char* q = r.ptr;
-        while (q < stop && *q == ' ') ++q;
-        if (r.ec != std::errc() || q != stop || !std::isfinite(v))
+        if (!ParseFiniteNumber(p, stop, &v))
           throw InputError(where() + ": column " + std::to_string(k + 1) + ": '" + std::string(p, stop) +
                            "' is not a finite number");
         row[k++] = v;
@@ -178,8 +174,7 @@ std::vector<WimVehicle> ReadReference(const std::string& file) {
     auto number_at = [&](int c, const std::string& name) {
       double v = 0;
       const std::string& cell = cells[c];
-      const auto r = std::from_chars(cell.data(), cell.data() + cell.size(), v);
-      if (cell.empty() || r.ec != std::errc() || r.ptr != cell.data() + cell.size() || !std::isfinite(v))
+      if (!ParseFiniteNumber(cell.data(), cell.data() + cell.size(), &v))
         throw InputError(where + ": " + name + ": '" + cell + "' is not a finite number");
       return v;
     };

@@ -109,15 +109,17 @@ void WeighCluster(const Matrix& y, double t0, double dt, const InfluenceLineTabl
   }
 }
 
-}  // namespace
+std::vector<double> NoiseLevels(const Matrix& y) {
+  std::vector<double> noise(static_cast<size_t>(y.cols()));
+  for (int c = 0; c < static_cast<int>(y.cols()); ++c) noise[c] = NoiseLevel(y, c);
+  return noise;
+}
 
-void WeighVehicles(const Matrix& y, double t0, double dt, const InfluenceLineTable& lines, const WimSettings& s,
-                   std::vector<WimVehicle>* vehicles) {
+// WeighVehicles with the channels' noise levels of y given.
+void WeighVehiclesWithNoise(const Matrix& y, double t0, double dt, const InfluenceLineTable& lines,
+                            const WimSettings& s, const std::vector<double>& noise, std::vector<WimVehicle>* vehicles) {
   std::vector<WimVehicle>& vs = *vehicles;
   if (vs.empty()) return;
-  const int channels = static_cast<int>(y.cols());
-  std::vector<double> noise(channels);
-  for (int c = 0; c < channels; ++c) noise[c] = NoiseLevel(y, c);
   const Eigen::Index n = y.rows();
   // Clusters: vehicles whose times on the span overlap.
   size_t a = 0;
@@ -136,6 +138,13 @@ void WeighVehicles(const Matrix& y, double t0, double dt, const InfluenceLineTab
     if (k1 - k0 > 4) WeighCluster(y, t0, dt, lines, noise, k0, k1, &vs[a], &vs[a] + (b - a));
     a = b;
   }
+}
+
+}  // namespace
+
+void WeighVehicles(const Matrix& y, double t0, double dt, const InfluenceLineTable& lines, const WimSettings& s,
+                   std::vector<WimVehicle>* vehicles) {
+  WeighVehiclesWithNoise(y, t0, dt, lines, s, NoiseLevels(y), vehicles);
 }
 
 WimStream::WimStream(WimSettings settings, InfluenceLineTable lines, double dt)
@@ -190,8 +199,7 @@ std::vector<WimVehicle> WimStream::analyse(Eigen::Index w0, Eigen::Index w1) con
   const std::vector<DetectedAxle> in = DetectAxleBoxes(entry, t0, dt_, s_.threshold);
   const std::vector<DetectedAxle> out = DetectAxleBoxes(exit, t0, dt_, s_.threshold);
   // A candidate vehicle's misfit: weighed alone on the window of its crossing.
-  std::vector<double> noise(y.cols());
-  for (int c = 0; c < static_cast<int>(y.cols()); ++c) noise[c] = NoiseLevel(y, c);
+  const std::vector<double> noise = NoiseLevels(y);
   auto misfit = [&](const WimVehicle& candidate) {
     WimVehicle v = candidate;
     const double from = v.time - 0.2, to = LeaveTime(v, s_.span) + 0.2;
@@ -207,7 +215,7 @@ std::vector<WimVehicle> WimStream::analyse(Eigen::Index w0, Eigen::Index w1) con
                       DetectAxleBoxes(exit, t0, dt_, 0.5 * s_.threshold), s_, &vehicles);
   auto single = [](const WimVehicle& v) { return v.spacing.empty(); };
   vehicles.erase(std::remove_if(vehicles.begin(), vehicles.end(), single), vehicles.end());
-  WeighVehicles(y, t0, dt_, lines_, s_, &vehicles);
+  WeighVehiclesWithNoise(y, t0, dt_, lines_, s_, noise, &vehicles);
   // A recovered leading axle that carries less than 10 kN or 5% of the
   // vehicle was a coincidence of the bridge's vibration: dropped (with its
   // vehicle if one axle is left), the block weighed again.
@@ -221,7 +229,7 @@ std::vector<WimVehicle> WimStream::analyse(Eigen::Index w0, Eigen::Index w1) con
     }
   if (dropped) {
     vehicles.erase(std::remove_if(vehicles.begin(), vehicles.end(), single), vehicles.end());
-    WeighVehicles(y, t0, dt_, lines_, s_, &vehicles);
+    WeighVehiclesWithNoise(y, t0, dt_, lines_, s_, noise, &vehicles);
   }
   return vehicles;
 }
