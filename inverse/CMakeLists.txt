@@ -6,6 +6,7 @@ add_library(brvean_inverse
   src/calibration_uncertainty.cpp
   src/force_identification.cpp
   src/identification_score.cpp
+  src/identification_bound.cpp
   src/kinematics.cpp
   src/moving_force_operator.cpp
   src/record.cpp

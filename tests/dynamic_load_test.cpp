@@ -12,6 +12,7 @@
 // (docs/identification.md has the whole table).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "brvean/force_identification.h"
@@ -73,6 +74,78 @@ TEST(DynamicLoads, BaselineOnTheBeam) {
   EXPECT_LT(three.static_error, 0.03);
   EXPECT_LT(three.dynamic_error, 1.0);  // measured 0.849: the tandem's split is not identified
   EXPECT_GT(three.correlation, 0.6);    // measured 0.702
+}
+
+// The Bayesian Cramer-Rao bound of the dynamic part (DynamicLoadBound) on the
+// control-truck case. With noise 10^3 x the signal the records say nothing
+// and the best estimate of the dynamic part d is zero: its expected error is
+// the prior's, E ||(I - 11^T/L) d||^2 = tr((I - J) T (I - J)) = L r(0) -
+// 1^T T 1 / L (T the Toeplitz matrix of the biased autocovariance r of the
+// truth's block-averaged force over the axle's window, the mean's prior
+// projected out), so the bound is sqrt(1 - 1^T T 1 / (L^2 r(0))): computed
+// here from the truth independently, within 2e-3 (what 10^-6 of the signal's
+// information changes). With 1e-7 of the signal the bound goes to zero
+// (< 0.02: the operator has full column rank), and at the record's 2% it lies
+// between. It is the expected error over loads with this spectrum, not a
+// bound for this one realisation: identify's error on the record is printed
+// beside it, not compared (measured: bound 0.238 / 0.214, identify 0.204 /
+// 0.298 for the front / rear axle).
+TEST(DynamicLoads, CramerRaoBoundLimits) {
+  const Config truth = Beam("control_truck", true), model = Beam("control_truck", false);
+  const SimulationResult run = Simulate(truth);
+  const std::vector<std::string> channels = {"moment:q1", "moment:mid", "moment:q3"};
+  const MeasuredRecord rec = MakeSyntheticRecord(run, channels, 1000, 0.02, 1);
+  const MeasuredRecord clean = MakeSyntheticRecord(run, channels, 1000, 0.0, 1);
+  auto with_noise = [&](double fraction) {
+    MeasuredRecord r = rec;
+    r.noise.clear();
+    for (Eigen::Index c = 0; c < clean.values.cols(); ++c)
+      r.noise.push_back(fraction * clean.values.col(c).cwiseAbs().mean());
+    return r;
+  };
+  const IdentificationSpec spec;
+  const std::vector<DynamicBound> none = DynamicLoadBound(model, with_noise(1e3), spec, run);
+  const std::vector<DynamicBound> two = DynamicLoadBound(model, with_noise(0.02), spec, run);
+  const std::vector<DynamicBound> exact = DynamicLoadBound(model, with_noise(1e-7), spec, run);
+  const IdentificationResult id = IdentifyForces(model, rec, spec);
+  std::vector<double> loads;
+  for (const auto& a : AxleLayoutOf(model.vehicles[0], model.bridge).axles) loads.push_back(a.load);
+  const std::vector<AxleScore> scores = ScoreIdentification(run, id, loads);
+  ASSERT_EQ(none.size(), scores.size());
+  const double dt = id.time[1] - id.time[0];
+  for (size_t a = 0; a < none.size(); ++a) {
+    // The truth over the axle's window (where identify has it on the span).
+    std::vector<double> d;
+    for (size_t k = 0; k < id.time.size(); ++k) {
+      if (!std::isfinite(id.forces(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(a)))) continue;
+      double sum = 0;
+      int n = 0;
+      for (size_t i = 0; i < run.time.size(); ++i)
+        if (run.time[i] >= id.time[k] - dt / 2 && run.time[i] < id.time[k] + dt / 2) {
+          sum += run.axle_forces(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a));
+          ++n;
+        }
+      d.push_back(sum / n);
+    }
+    const int len = static_cast<int>(d.size());
+    ASSERT_EQ(len, none[a].samples);
+    double mean = 0;
+    for (double v : d) mean += v / len;
+    for (double& v : d) v -= mean;
+    std::vector<double> r(len, 0.0);
+    for (int lag = 0; lag < len; ++lag)
+      for (int k = 0; k + lag < len; ++k) r[lag] += d[k] * d[k + lag] / len;
+    double ones = len * r[0];  // 1^T T 1
+    for (int lag = 1; lag < len; ++lag) ones += 2.0 * (len - lag) * r[lag];
+    const double prior_only = std::sqrt(1 - ones / (static_cast<double>(len) * len * r[0]));
+    std::printf("bound %s: noise 1e3 %.4f (prior alone %.4f), 2%% %.4f, 1e-7 %.5f; identify at 2%%: %.3f\n",
+                none[a].axle.c_str(), none[a].relative_error, prior_only, two[a].relative_error,
+                exact[a].relative_error, scores[a].dynamic_error);
+    EXPECT_NEAR(none[a].relative_error, prior_only, 2e-3);
+    EXPECT_LT(exact[a].relative_error, 0.02);
+    EXPECT_GT(two[a].relative_error, exact[a].relative_error);
+    EXPECT_LT(two[a].relative_error, none[a].relative_error);
+  }
 }
 
 // A perfect identification scores 0 / 0 / 1: the truth itself, averaged

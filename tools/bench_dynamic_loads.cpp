@@ -7,7 +7,11 @@
 // of its modes), sampled at 1 kHz with Gaussian noise of a fraction of each
 // channel's mean |response| (synthetic_record.h); identify with the default
 // spec (prior auto, 200 Hz). Scores per axle (identification_score.h):
-// static weight error, RPE, error and correlation of the dynamic part.
+// static weight error, RPE, error and correlation of the dynamic part, and
+// the Bayesian Cramer-Rao bound of the dynamic part's error for the case's
+// sensors and noise (DynamicLoadBound: the expected error of the best
+// estimator for loads with the truth's own autocovariance, Gaussian and
+// stationary - an assumption; model error not included).
 // Usage: bench_dynamic_loads [--quick] [--deck] [--known] [--seeds N] [--noise F] [--prior P]
 //   --known: the vehicle is known and the road is not: calibrate the road
 //   profile (knots every 0.25 m, vehicle held) and score the calibrated
@@ -192,17 +196,26 @@ int main(int argc, char** argv) {
         for (double speed : {10.0, 15.0, 20.0, 25.0})
           if (!quick || (std::string(road) == "B" && speed == 15.0)) cases.push_back({b, v, road, speed});
   std::printf("bench_dynamic_loads: noise %.3g, %d seed(s); per case the means over axles and seeds\n", noise, seeds);
-  std::printf("%-11s %-14s %-4s %-6s %-9s %-8s %-8s %-8s %-7s %-10s %-6s %s\n", "bridge", "vehicle", "road",
-              "speed", "channels", "static%", "RPE%", "dyn_err", "corr", "dyn_rms_kN", "id_s", "prior (spectral/all)");
+  std::printf("%-11s %-14s %-4s %-6s %-9s %-8s %-8s %-8s %-7s %-7s %-10s %-6s %s\n", "bridge", "vehicle", "road",
+              "speed", "channels", "static%", "RPE%", "dyn_err", "bound", "corr", "dyn_rms_kN", "id_s",
+              "prior (spectral/all)");
   for (const Case& c : cases) {
     const Config truth = Make(c, true, 0.0005), model = Make(c, false, 0.001);
     const SimulationResult run = Simulate(truth);
     std::vector<double> loads;
     for (const auto& a : AxleLayoutOf(model.vehicles[0], model.bridge).axles) loads.push_back(a.load);
-    double st = 0, rpe = 0, de = 0, corr = 0, rms = 0, secs = 0;
-    int n = 0, spectral = 0;
+    double st = 0, rpe = 0, de = 0, corr = 0, rms = 0, secs = 0, bound = 0;
+    int n = 0, nb = 0, spectral = 0;
     for (int seed = 1; seed <= seeds; ++seed) {
       const MeasuredRecord rec = MakeSyntheticRecord(run, Channels(model), 1000, noise, seed);
+      {
+        MeasuredRecord stated = rec;  // the noise level the record was made with, stated
+        const MeasuredRecord clean = MakeSyntheticRecord(run, Channels(model), 1000, 0.0, seed);
+        stated.noise.clear();
+        for (Eigen::Index ch = 0; ch < clean.values.cols(); ++ch)
+          stated.noise.push_back(noise * clean.values.col(ch).cwiseAbs().mean());
+        for (const DynamicBound& b : DynamicLoadBound(model, stated, spec, run)) bound += b.relative_error, ++nb;
+      }
       const auto t0 = std::chrono::steady_clock::now();
       double known_s = 0;
       const IdentificationResult id =
@@ -218,9 +231,9 @@ int main(int argc, char** argv) {
         ++n;
       }
     }
-    std::printf("%-11s %-14s %-4s %-6.0f %-9zu %-8.2f %-8.2f %-8.3f %-7.3f %-10.2f %-6.2f %d/%d\n", c.bridge.c_str(),
-                c.vehicle.c_str(), c.road.c_str(), c.speed, Channels(model).size(), 100 * st / n, 100 * rpe / n,
-                de / n, corr / n, rms / n / 1e3, secs, spectral, seeds);
+    std::printf("%-11s %-14s %-4s %-6.0f %-9zu %-8.2f %-8.2f %-8.3f %-7.3f %-7.3f %-10.2f %-6.2f %d/%d\n",
+                c.bridge.c_str(), c.vehicle.c_str(), c.road.c_str(), c.speed, Channels(model).size(), 100 * st / n,
+                100 * rpe / n, de / n, bound / nb, corr / n, rms / n / 1e3, secs, spectral, seeds);
     std::fflush(stdout);
   }
   return 0;

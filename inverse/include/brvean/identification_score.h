@@ -32,4 +32,26 @@ struct AxleScore {
 std::vector<AxleScore> ScoreIdentification(const SimulationResult& truth, const IdentificationResult& id,
                                            const std::vector<double>& static_loads);
 
+// How well any identification could recover the dynamic part with this
+// sensor layout and noise (issue 18): the Bayesian Cramer-Rao bound (van
+// Trees) of the linear-Gaussian problem y = A f + e that identify solves
+// (its moving-force operator A on the config's model, its rate, the record's
+// channel noise), with each axle's dynamic part a stationary Gaussian
+// process whose autocovariance is the truth's own (the biased estimate from
+// `truth`'s block-averaged axle force, axles independent) and its mean free
+// (a prior 10 x the largest force wide). The expected error of the best
+// estimator under that prior, sqrt(E ||d_hat - d||^2 / L), as a fraction of
+// the true dynamic part's RMS, per axle: an identification that scores
+// above it has room to improve, one near it does not (with this layout and
+// noise; the bound ignores model error, which the benchmark's records from a
+// finer mesh add). Assumptions, labelled: Gaussian, stationary, the truth's
+// covariance known exactly (a best case for every prior).
+struct DynamicBound {
+  std::string axle;
+  double relative_error = 0;  // of the dynamic part, fraction of its RMS
+  int samples = 0;
+};
+std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredRecord& record,
+                                           const IdentificationSpec& spec, const SimulationResult& truth);
+
 }  // namespace brvean
