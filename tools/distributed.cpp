@@ -66,7 +66,11 @@ const BrveanMpiApi* LoadMpiModule() {
       candidates.push_back(dir + "/../lib/brvean/libbrvean_mpi.so");
     }
     for (const std::string& c : candidates) {
-      void* handle = dlopen(c.c_str(), RTLD_NOW | RTLD_LOCAL);
+      // RTLD_GLOBAL: Open MPI's own components (dlopen'ed by MPI_Init) look
+      // for libmpi's symbols in the global scope; a locally loaded libmpi
+      // broke them before Open MPI 3 (open-mpi/ompi#3705), and mpi4py loads
+      // it globally for the same reason.
+      void* handle = dlopen(c.c_str(), RTLD_NOW | RTLD_GLOBAL);
       if (!handle) continue;
       using Entry = const BrveanMpiApi* (*)();
       const auto entry = reinterpret_cast<Entry>(dlsym(handle, "brvean_mpi_api"));
