@@ -98,9 +98,7 @@ TEST(DynamicLoads, CramerRaoBoundLimits) {
   const MeasuredRecord clean = MakeSyntheticRecord(run, channels, 1000, 0.0, 1);
   auto with_noise = [&](double fraction) {
     MeasuredRecord r = rec;
-    r.noise.clear();
-    for (Eigen::Index c = 0; c < clean.values.cols(); ++c)
-      r.noise.push_back(fraction * clean.values.col(c).cwiseAbs().mean());
+    r.noise = RecordNoiseLevels(clean, fraction);
     return r;
   };
   const IdentificationSpec spec;

@@ -211,9 +211,7 @@ int main(int argc, char** argv) {
       {
         MeasuredRecord stated = rec;  // the noise level the record was made with, stated
         const MeasuredRecord clean = MakeSyntheticRecord(run, Channels(model), 1000, 0.0, seed);
-        stated.noise.clear();
-        for (Eigen::Index ch = 0; ch < clean.values.cols(); ++ch)
-          stated.noise.push_back(noise * clean.values.col(ch).cwiseAbs().mean());
+        stated.noise = RecordNoiseLevels(clean, noise);
         for (const DynamicBound& b : DynamicLoadBound(model, stated, spec, run)) bound += b.relative_error, ++nb;
       }
       const auto t0 = std::chrono::steady_clock::now();

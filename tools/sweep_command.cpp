@@ -29,7 +29,10 @@
 namespace brvean {
 namespace {
 
-// The ranks k >= size whose journals sweep.partial.<k>.csv lie in `dir`.
+// The journal of rank k: sweep.partial.csv for the first, sweep.partial.<k>.csv the others.
+std::string JournalName(int k) { return k == 0 ? "sweep.partial.csv" : "sweep.partial." + std::to_string(k) + ".csv"; }
+
+// The ranks k >= size whose journals (JournalName) lie in `dir`.
 std::vector<int> OrphanJournalRanks(const std::string& dir, int size) {
   std::vector<int> found;
   std::error_code ec;
@@ -253,7 +256,7 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
   ranks.together([&] {
     made_journal = std::make_unique<SweepJournal>(
         common.output_dir, SweepFingerprint(doc, vary), total, 2 * cols.size(),
-        ranks.rank == 0 ? std::string("sweep.partial.csv") : "sweep.partial." + std::to_string(ranks.rank) + ".csv");
+        JournalName(ranks.rank));
   });
   SweepJournal& journal = *made_journal;
   if (!journal.discarded().empty() && !common.quiet)
@@ -262,14 +265,12 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
   // ranks than it resumes with): the first rank takes their rows and removes
   // them with its own once the set is committed.
   std::vector<std::unique_ptr<SweepJournal>> orphans;
-  if (ranks.rank == 0)
-    ranks.together([&] {
-      for (int k : OrphanJournalRanks(common.output_dir, ranks.size))
-        orphans.push_back(std::make_unique<SweepJournal>(common.output_dir, SweepFingerprint(doc, vary), total,
-                                                          2 * cols.size(), "sweep.partial." + std::to_string(k) + ".csv"));
-    });
-  else
-    ranks.together([] {});
+  ranks.together([&] {
+    if (ranks.rank != 0) return;
+    for (int k : OrphanJournalRanks(common.output_dir, ranks.size))
+      orphans.push_back(std::make_unique<SweepJournal>(common.output_dir, SweepFingerprint(doc, vary), total,
+                                                        2 * cols.size(), JournalName(k)));
+  });
   std::vector<std::vector<double>> results(total);
   std::map<size_t, std::string> held;
   for (const auto& [r, row] : journal.done()) held[r] = RowText(row);

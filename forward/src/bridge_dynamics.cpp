@@ -16,10 +16,7 @@ namespace {
 class PairedSymmetricProduct {
  public:
   PairedSymmetricProduct() = default;
-  PairedSymmetricProduct(const SparseMatrix& m_in, const SparseMatrix& k_in) {
-    SparseMatrix m = m_in, k = k_in;
-    m.makeCompressed();
-    k.makeCompressed();
+  PairedSymmetricProduct(const SparseMatrix& m, const SparseMatrix& k) {
     const int n = static_cast<int>(m.cols());
     start_.assign(1, 0);
     for (int j = 0; j < n; ++j) {
@@ -77,11 +74,11 @@ class FullDynamics : public BridgeDynamics {
  public:
   explicit FullDynamics(const DynamicsSetup& s) : c_(s.newmark), outputs_(s.outputs), w_(s.w_dofs) {
     const BridgeModel& model = *s.model;
-    m_ = model.mass();
-    k_ = model.stiffness();
+    const SparseMatrix& m = model.mass();
+    const SparseMatrix& k = model.stiffness();
     alpha_ = s.damping.alpha;
     beta_r_ = s.damping.beta;
-    const SparseMatrix k_eff = (1 + c_.a1 * beta_r_) * k_ + (c_.a0 + c_.a1 * alpha_) * m_;
+    const SparseMatrix k_eff = (1 + c_.a1 * beta_r_) * k + (c_.a0 + c_.a1 * alpha_) * m;
     if (!solver_.factor(k_eff))
       throw RunError("effective stiffness is not positive definite (check supports)");
     const int n = model.dof_count();
@@ -98,7 +95,7 @@ class FullDynamics : public BridgeDynamics {
     work_ = Vector::Zero(n);
     rhs_ = Vector::Zero(n);
     work2_ = Vector::Zero(n);
-    mk_ = PairedSymmetricProduct(m_, k_);
+    mk_ = PairedSymmetricProduct(m, k);
   }
 
   void predict(const std::vector<const WheelSite*>& sites, Eigen::Ref<Vector> b_hist,
@@ -151,7 +148,6 @@ class FullDynamics : public BridgeDynamics {
   NewmarkConstants c_;
   const std::vector<CompiledOutput>* outputs_;
   std::vector<int> w_;
-  SparseMatrix m_, k_;
   double alpha_ = 0, beta_r_ = 0;
   SparseSpdSolver solver_;
   Matrix h_, flex_;

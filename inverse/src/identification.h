@@ -60,6 +60,12 @@ struct ResampledRecord {
 };
 ResampledRecord Resample(const MeasuredRecord& record, double rate_hz);
 
+// The run's axle force column `col` averaged over its samples in [lo, hi),
+// as the resampling averages the record (scores and bounds against a known
+// run); NaN if none. *from: where to start looking, advanced to the first
+// sample at or after lo (blocks in increasing time).
+double TruthBlockMean(const SimulationResult& truth, int col, double lo, double hi, size_t* from);
+
 // An axle of the run and the identification samples while it is on the
 // bridge: its unknowns are columns [column, column + last - first].
 struct AxleWindow : AxleLine {

@@ -14,21 +14,14 @@ using namespace identification;
 
 namespace {
 
-// The run's axle force `col` averaged over the block [t - dt/2, t + dt/2)
-// of each identification sample (as ScoreIdentification and the record's
-// resampling do).
+// TruthBlockMean over the identification samples [first, last].
 Vector BlockAveraged(const SimulationResult& truth, int col, const std::vector<double>& time, int first, int last,
                      double dt) {
   Vector f(last - first + 1);
   size_t j = 0;
   for (int k = first; k <= last; ++k) {
-    const double lo = time[k] - dt / 2, hi = time[k] + dt / 2;
-    while (j < truth.time.size() && truth.time[j] < lo) ++j;
-    double sum = 0;
-    int n = 0;
-    for (size_t i = j; i < truth.time.size() && truth.time[i] < hi; ++i, ++n) sum += truth.axle_forces(i, col);
-    BRVEAN_CHECK(n > 0, "the run covers the record's time");
-    f(k - first) = sum / n;
+    f(k - first) = TruthBlockMean(truth, col, time[k] - dt / 2, time[k] + dt / 2, &j);
+    BRVEAN_CHECK(std::isfinite(f(k - first)), "the run covers the record's time");
   }
   return f;
 }

@@ -4,8 +4,18 @@
 #include <cmath>
 
 #include "brvean/errors.h"
+#include "identification.h"
 
 namespace brvean {
+
+double identification::TruthBlockMean(const SimulationResult& truth, int col, double lo, double hi, size_t* from) {
+  size_t& j = *from;
+  while (j < truth.time.size() && truth.time[j] < lo) ++j;
+  double sum = 0;
+  int n = 0;
+  for (size_t i = j; i < truth.time.size() && truth.time[i] < hi; ++i, ++n) sum += truth.axle_forces(i, col);
+  return n > 0 ? sum / n : NAN;
+}
 
 std::vector<AxleScore> ScoreIdentification(const SimulationResult& truth, const IdentificationResult& id,
                                            const std::vector<double>& static_loads) {
@@ -22,13 +32,9 @@ std::vector<AxleScore> ScoreIdentification(const SimulationResult& truth, const 
     for (size_t k = 0; k < id.time.size(); ++k) {
       if (!std::isfinite(id.forces(k, a))) continue;
       // The truth averaged over the block [t - dt/2, t + dt/2).
-      const double lo = id.time[k] - dt / 2, hi = id.time[k] + dt / 2;
-      while (j < truth.time.size() && truth.time[j] < lo) ++j;
-      double sum = 0;
-      int n = 0;
-      for (size_t i = j; i < truth.time.size() && truth.time[i] < hi; ++i, ++n) sum += truth.axle_forces(i, col);
-      if (n == 0) continue;
-      f.push_back(sum / n);
+      const double mean = identification::TruthBlockMean(truth, col, id.time[k] - dt / 2, id.time[k] + dt / 2, &j);
+      if (std::isnan(mean)) continue;
+      f.push_back(mean);
       g.push_back(id.forces(k, a));
     }
     AxleScore s;

@@ -8,12 +8,19 @@
 
 namespace brvean {
 
+std::vector<double> RecordNoiseLevels(const MeasuredRecord& clean, double e_p) {
+  std::vector<double> level;
+  for (Eigen::Index c = 0; c < clean.values.cols(); ++c) level.push_back(e_p * clean.values.col(c).cwiseAbs().mean());
+  return level;
+}
+
 void AddRecordNoise(MeasuredRecord* r, double e_p, unsigned long long seed) {
   if (e_p <= 0) return;
   std::mt19937_64 rng(seed);
   auto uniform = [&] { return (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53; };  // (0, 1)
+  const std::vector<double> levels = RecordNoiseLevels(*r, e_p);
   for (Eigen::Index c = 0; c < r->values.cols(); ++c) {
-    const double level = e_p * r->values.col(c).cwiseAbs().mean();
+    const double level = levels[c];
     for (Eigen::Index k = 0; k < r->values.rows(); ++k) {
       const double g = std::sqrt(-2 * std::log(uniform())) * std::cos(2 * M_PI * uniform());
       r->values(k, c) += level * g;

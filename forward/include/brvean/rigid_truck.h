@@ -105,8 +105,8 @@ class RigidBodyVehicle : public Vehicle {
   std::vector<DampedTireSuspensionUnit> damped_units_;
   Coordinates q_, qdot_, qddot_, q_pred_, qdot_pred_;
   WheelVector z_pred_, p_trial_, slope_, slope_u_, f_, r_, step_;
-  WheelMatrix jac_;
-  // jac_'s factorisation and the unit slopes it was formed at (solve_forces;
+  // The factorisation of the Newton Jacobian I + S H and the unit slopes S
+  // it was formed at (solve_forces;
   // forces() reuses it for dP/du when the slopes are still those).
   Eigen::PartialPivLU<WheelMatrix> lu_;
   WheelVector lu_slope_;

@@ -53,7 +53,6 @@ void RigidBodyVehicle<M>::finish(const NewmarkParameters& nm) {
   for (WheelVector* v : {&z_pred_, &slope_, &slope_u_, &f_, &r_, &step_, &branch_slope_, &road_, &road_rate_, &w_,
                          &w_previous_})
     v->setZero(n_);
-  jac_.setZero(n_, n_);
   branch_.assign(n_, TireSuspensionUnit::Branch::kStick);
 }
 
@@ -106,8 +105,7 @@ void RigidBodyVehicle<M>::unit_trials(const Eigen::Ref<const Eigen::VectorXd>& u
 
 template <int M>
 void RigidBodyVehicle<M>::factor_jacobian() {
-  jac_ = WheelMatrix::Identity(n_, n_) + slope_.asDiagonal() * h_;
-  lu_.compute(jac_);
+  lu_.compute(WheelMatrix(WheelMatrix::Identity(n_, n_) + slope_.asDiagonal() * h_));
   lu_slope_ = slope_;
 }
 

@@ -18,4 +18,9 @@ MeasuredRecord MakeSyntheticRecord(const SimulationResult& run, const std::vecto
 // Adds noise to a record in place (same convention).
 void AddRecordNoise(MeasuredRecord* record, double noise_fraction, unsigned long long seed);
 
+// The noise std dev per channel that AddRecordNoise gives a record whose
+// values are `clean`: noise_fraction x the channel's mean |value| (what a
+// caller states as MeasuredRecord::noise).
+std::vector<double> RecordNoiseLevels(const MeasuredRecord& clean, double noise_fraction);
+
 }  // namespace brvean
