@@ -38,4 +38,5 @@ wim:
     units: si
     channels: [r0, q1, mid, q3, r1]
   detectors: {entry: r0, exit: r1}
+  directions: both              # two lanes, opposite directions (a beam: the same influence lines)
   reference: ../datasets/wim/beam20_2min/reference.csv

@@ -518,6 +518,16 @@ std::vector<Case> Catalogue() {
            {"wim_reference_lacks_speed", beam + "  reference: ref.csv\n", wim_record(300), "no column 'speed'", "ref.csv"},
            {"wim_speed_range_reversed", beam + "  speed_range: [30, 5]\n", wim_record(10), "min < max",
             "wim.speed_range"},
+           {"wim_unknown_direction", beam + "  directions: sideways\n", wim_record(10), "forward, both",
+            "wim.directions"},
+           {"wim_opposite_lane_on_a_beam", beam + "  directions: both\n  opposite_lane_y: 3.0\n", wim_record(10),
+            "only for decks", "wim.opposite_lane_y"},
+           {"wim_opposite_lane_one_way", beam + "  opposite_influence_lines: il.csv\n", wim_record(10),
+            "only with directions: both", "wim.opposite_influence_lines"},
+           {"wim_notch_above_nyquist", beam + "  detector_notch: [80]\n", wim_record(300), "above the record's Nyquist",
+            "wim.detector_notch"},
+           {"wim_notch_not_a_list", beam + "  detector_notch: sometimes\n", wim_record(10), "auto, none",
+            "wim.detector_notch"},
        })
     k.push_back({name, "wim", {{"c.yaml", config}, {"r.csv", record}, {"ref.csv", "time,axles\n1,2\n"}}, "", expect,
                  where});

@@ -56,25 +56,30 @@ std::vector<std::map<std::string, std::string>> Rows(const fs::path& file) {
 }
 
 struct Score {
-  int reference = 0, matched = 0, axles_right = 0;
-  double max_gross_error = 0, max_speed_error = 0, max_spacing_error = 0;
+  int reference = 0, matched = 0, axles_right = 0, backward = 0, backward_matched = 0, meeting = 0;
+  double max_gross_error = 0, max_speed_error = 0, max_spacing_error = 0, mean_time_error = 0;
   std::vector<double> gross;
 };
 
-// Each reference vehicle against the result nearest in time (within 0.3 s).
+// Each reference vehicle against the result of its direction nearest in
+// time (within 0.3 s).
 Score Compare(const fs::path& vehicles, const fs::path& reference) {
   Score s;
   const auto found = Rows(vehicles), truth = Rows(reference);
   for (const auto& r : truth) {
     ++s.reference;
+    s.backward += r.at("direction") == "-1";
     const double t = std::stod(r.at("time"));
     const std::map<std::string, std::string>* best = nullptr;
     for (const auto& v : found)
-      if (std::abs(std::stod(v.at("time")) - t) < 0.3 && (!best || std::abs(std::stod(v.at("time")) - t) <
+      if (v.at("direction") == r.at("direction") && std::abs(std::stod(v.at("time")) - t) < 0.3 && (!best || std::abs(std::stod(v.at("time")) - t) <
                                                                        std::abs(std::stod(best->at("time")) - t)))
         best = &v;
     if (!best) continue;
     ++s.matched;
+    s.mean_time_error += std::abs(std::stod(best->at("time")) - t);
+    s.backward_matched += r.at("direction") == "-1";
+    s.meeting += std::stoi(best->at("presence")) > 1 && r.at("direction") == "-1";
     const double e = 100 * (std::stod(best->at("gross_weight")) / std::stod(r.at("gross_weight")) - 1);
     s.gross.push_back(e);
     s.max_gross_error = std::max(s.max_gross_error, std::abs(e));
@@ -86,6 +91,7 @@ Score Compare(const fs::path& vehicles, const fs::path& reference) {
       s.max_spacing_error = std::max(s.max_spacing_error, std::abs(std::stod(best->at(c)) - std::stod(r.at(c))));
     }
   }
+  if (s.matched) s.mean_time_error /= s.matched;
   return s;
 }
 
@@ -103,7 +109,7 @@ class WimCli : public ::testing::Test {
     std::string c = Slurp(kSource + "/configs/wim_20m_beam.yaml");
     c = c.substr(0, c.find("\nwim:"));
     c += "\nwim:\n  measured: {file: " + record + ", units: si, channels: [r0, q1, mid, q3, r1]}\n"
-         "  detectors: {entry: r0, exit: r1}\n  reference: " + reference + "\n";
+         "  detectors: {entry: r0, exit: r1}\n  directions: both\n  reference: " + reference + "\n";
     const fs::path p = dir_ / "wim.yaml";
     std::ofstream(p) << c;
     return p.string();
@@ -112,10 +118,12 @@ class WimCli : public ::testing::Test {
 };
 
 TEST_F(WimCli, RecordOfAFinerModelIsWeighedWithinTheClass) {
-  // Three minutes of traffic (seed 2, 400 trucks/h) on the 80-element full-FE
-  // model, 2% noise and drift; weighed on 20 elements.
+  // Three minutes of traffic (seed 2, 400 trucks/h, 300/h the other way:
+  // meeting traffic) on the 80-element full-FE model, 2% noise and drift;
+  // weighed on 20 elements.
   ASSERT_EQ(Shell(std::string(BRVEAN_BIN_DIR) + "/make_wim_record " + kSource + "/configs/wim_20m_beam.yaml -o " +
-                dir_.string() + " --duration 180 --flow 400 --seed 2 --set bridge.mesh.longitudinal=80 -j 2 >/dev/null"),
+                dir_.string() + " --duration 180 --flow 400 --opposite-flow 300 --seed 2 "
+                "--set bridge.mesh.longitudinal=80 -j 2 >/dev/null"),
             0);
   std::string err;
   ASSERT_EQ(Shell(std::string(BRVEAN_EXE) + " wim " + Config("record.csv", "reference.csv") + " -q -o " +
@@ -128,9 +136,21 @@ TEST_F(WimCli, RecordOfAFinerModelIsWeighedWithinTheClass) {
   // tolerance; measured: all found, max 3.5%).
   EXPECT_GE(s.matched, 0.99 * s.reference);
   EXPECT_GE(s.axles_right, 0.98 * s.matched);
+  // The opposite lane's vehicles are found as well, some weighed together
+  // with a vehicle they met on the span.
+  std::printf("wim: %d of %d backward found, %d of them weighed with another\n", s.backward_matched, s.backward,
+              s.meeting);
+  EXPECT_GE(s.backward, 10);
+  EXPECT_GE(s.backward_matched, 0.99 * s.backward);
+  EXPECT_GE(s.meeting, 1);
   EXPECT_LT(s.max_speed_error, 0.02);
   EXPECT_LT(s.max_spacing_error, 0.1);
   EXPECT_LT(s.max_gross_error, 10.0);
+  // The stream's clock keeps the record's: its step is estimated over many
+  // rows, not from the first difference of times rounded to 1 us (0.001953
+  // for 1/512 s put the clock 6 ms behind by the middle of these 3 minutes,
+  // 0.23 s after an hour). Measured: 0.6 ms mean.
+  EXPECT_LT(s.mean_time_error, 0.002);
   // accuracy.yaml says the same as this independent count.
   const YAML::Node a = YAML::LoadFile((dir_ / "out" / "accuracy.yaml").string());
   EXPECT_EQ(a["vehicles"]["matched"].as<int>(), s.matched);
@@ -169,17 +189,24 @@ TEST_F(WimCli, RecordOfAFinerModelIsWeighedWithinTheClass) {
 }
 
 TEST_F(WimCli, ShippedDatasetAsDocumented) {
-  // datasets/wim/beam20_2min (21 trucks): docs/wim.md quotes 19 found (the
-  // two missed are empty two-axle trucks, axles under 40 kN), none false,
-  // axle counts all right, gross weight mean +1.3%, std 0.7% (A(5)).
+  // datasets/wim/beam20_2min (30 trucks, 9 of them in the opposite lane, 13
+  // on the span with another): docs/wim.md quotes 29 found (the one missed an
+  // empty two-axle truck of 54 kN whose front axle the far detector does not
+  // see), none false, axle counts all right, every gross weight within 10%
+  // (the worst -9.4%: the vehicle just before the missed one, which the
+  // weighing window's drift terms absorb part of).
   std::string err;
   ASSERT_EQ(Shell(std::string(BRVEAN_EXE) + " wim " + kSource + "/configs/wim_20m_beam.yaml -q -o " +
                 (dir_ / "out").string(), &err), 0) << err;
   const Score s = Compare(dir_ / "out" / "vehicles.csv", kSource + "/datasets/wim/beam20_2min/reference.csv");
-  EXPECT_EQ(s.reference, 21);
-  EXPECT_GE(s.matched, 19);
+  EXPECT_EQ(s.reference, 30);
+  EXPECT_EQ(s.backward, 9);
+  EXPECT_GE(s.matched, 29);
+  EXPECT_EQ(s.backward_matched, s.backward);
   EXPECT_EQ(s.axles_right, s.matched);
-  EXPECT_LT(s.max_gross_error, 5.0);
+  EXPECT_LT(s.max_gross_error, 10.0);
+  EXPECT_LT(s.max_speed_error, 0.02);
+  EXPECT_LT(s.max_spacing_error, 0.1);
   EXPECT_EQ(Rows(dir_ / "out" / "vehicles.csv").size(), static_cast<size_t>(s.matched));  // no false events
 }
 

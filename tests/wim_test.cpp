@@ -43,6 +43,42 @@ WimSettings Settings(double L) {
   return s;
 }
 
+TEST(Wim, NotchRemovesItsFrequencyAndPassesTheRest) {
+  // A notch of quality Q at f0 has |H(f)|^2 = (1 - r^2)^2 / ((1 - r^2)^2 +
+  // (r / Q)^2), r = f / f0 (the analog prototype; the bilinear transform
+  // moves it by tan(pi f dt) / (pi f dt) - 1 < 1% here); forward and
+  // backward the amplitude gain is |H|^2, with no phase shift. Sines at
+  // 512 Hz, measured away from the ends: at f0 gone, at 2 f0 ~0.965, DC 1.
+  const double dt = 1.0 / 512, f0 = 20.0, q = 5.0;
+  const int n = 8192;
+  auto through = [&](double f, double phase) {
+    Vector y(n);
+    for (int k = 0; k < n; ++k) y(k) = 3.0 + std::sin(2 * M_PI * f * k * dt + phase);
+    return NotchFiltered(y, dt, {f0}, q);
+  };
+  auto amplitude = [&](const Vector& y, double f) {
+    // Least-squares sine and cosine at f over the middle half, and the mean.
+    double sc = 0, cc = 0, ss = 0, ys = 0, yc = 0;
+    for (int k = n / 4; k < 3 * n / 4; ++k) {
+      const double s1 = std::sin(2 * M_PI * f * k * dt), c1 = std::cos(2 * M_PI * f * k * dt);
+      ss += s1 * s1, cc += c1 * c1, sc += s1 * c1, ys += (y(k) - 3.0) * s1, yc += (y(k) - 3.0) * c1;
+    }
+    const double det = ss * cc - sc * sc, a = (ys * cc - yc * sc) / det, b = (yc * ss - ys * sc) / det;
+    return std::hypot(a, b);
+  };
+  EXPECT_LT(amplitude(through(f0, 0.3), f0), 0.01);
+  const double r = 2.0, h2 = std::pow(1 - r * r, 2) / (std::pow(1 - r * r, 2) + std::pow(r / q, 2));
+  EXPECT_NEAR(amplitude(through(2 * f0, 0.3), 2 * f0), h2, 0.01);
+  const double r2 = 0.25, h2b = std::pow(1 - r2 * r2, 2) / (std::pow(1 - r2 * r2, 2) + std::pow(r2 / q, 2));
+  EXPECT_NEAR(amplitude(through(0.25 * f0, 0.3), 0.25 * f0), h2b, 0.01);
+  // No phase shift (zero phase): the 2 f0 sine keeps its zero crossings.
+  const Vector y = through(2 * f0, 0.0);
+  EXPECT_NEAR(y(n / 2) - 3.0, h2 * std::sin(2 * M_PI * 2 * f0 * (n / 2) * dt), 0.01);
+  // A constant passes untouched, ends included.
+  const Vector c = NotchFiltered(Vector::Constant(500, 7.0), dt, {f0}, q);
+  EXPECT_NEAR((c.array() - 7.0).abs().maxCoeff(), 0.0, 1e-9);
+}
+
 TEST(Wim, StudentCdfMatchesTables) {
   // Two-sided 95% points t_{0.975}: 12.706 (1), 2.228139 (10), 2.042272 (30);
   // one-sided 95%: 2.353363 (3). Normal limit: 1.959964 -> 0.975.
@@ -98,6 +134,30 @@ TEST(Wim, DetectorGeometryOfReactionsAndNearSupportSections) {
   EXPECT_NEAR(s.entry_gain, 0.5 * 19.5 / 20, 1e-12);
 }
 
+TEST(Wim, CloseAxlesSharingAnIntervalAreSplitAtTheValley) {
+  // Two events 45 ms apart (a tandem at ~29 m/s), Gaussian of 12 ms each,
+  // heights 1 and 0.8: between them the signal falls to ~0.31, above the
+  // lower threshold (4 x the 0.01 noise), so one interval holds both; the
+  // valley is under half the smaller peak (0.4), so it is cut there. Each
+  // part's centroid is near its own peak (pulled < 3 ms towards the other by
+  // the cut tails) and the areas keep their ratio 1 : 0.8 to ~10%.
+  const double dt = 1.0 / 1024, sigma = 0.012;
+  const int n = 2048;
+  Vector d(n);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal;
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt;
+    d(k) = std::exp(-0.5 * std::pow((t - 1.0) / sigma, 2)) + 0.8 * std::exp(-0.5 * std::pow((t - 1.045) / sigma, 2)) +
+           0.01 * normal(rng);
+  }
+  const std::vector<DetectedAxle> boxes = DetectAxleBoxes(d, 0.0, dt, 8.0);
+  ASSERT_EQ(boxes.size(), 2u);
+  EXPECT_NEAR(boxes[0].time, 1.0, 0.003);
+  EXPECT_NEAR(boxes[1].time, 1.045, 0.003);
+  EXPECT_NEAR(boxes[1].area / boxes[0].area, 0.8, 0.08);
+}
+
 // Boxes of axles at offsets behind a front reaching x = 0 at t0, speed v.
 void AddBoxes(double t0, double v, const std::vector<double>& offsets, const std::vector<double>& loads,
               const WimSettings& s, std::vector<DetectedAxle>* in, std::vector<DetectedAxle>* out) {
@@ -130,6 +190,38 @@ TEST(Wim, PairingRecoversSpeedsAndSpacingsUnderMultiplePresence) {
   EXPECT_NEAR(v[1].spacing[1], 1.35, 1e-9);
 }
 
+// A truck of static axle loads: its front axle at x = 0 at t0 (direction
+// -1: as it leaves, having entered at the far support).
+struct Truck {
+  double t0, v;
+  int direction;
+  std::vector<double> offsets, loads;
+};
+
+// The record of `trucks` through the closed-form lines: n samples at dt,
+// columns r0, q1, mid, q3, r1; white noise of `noise` x each channel's RMS
+// over a tenth of the record and a drift of `drift` x that RMS.
+Matrix StaticRecord(const std::vector<Truck>& trucks, double L, double dt, int n, double noise, double drift,
+                    unsigned seed) {
+  Matrix y = Matrix::Zero(n, 5);
+  for (int k = 0; k < n; ++k)
+    for (const Truck& tr : trucks)
+      for (size_t a = 0; a < tr.offsets.size(); ++a) {
+        // A backward axle `o` behind its front is at x = v (t0 - t) + o.
+        const double t = k * dt;
+        const double x = tr.direction > 0 ? tr.v * (t - tr.t0) - tr.offsets[a] : tr.v * (tr.t0 - t) + tr.offsets[a];
+        y.row(k) += tr.loads[a] * Eigen::RowVectorXd((Eigen::RowVectorXd(5) << R0(x, L), M(x, L / 4, L),
+                                                       M(x, L / 2, L), M(x, 3 * L / 4, L), R1(x, L)).finished());
+      }
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal;
+  for (int c = 0; c < 5; ++c) {
+    const double rms = std::sqrt(y.col(c).squaredNorm() / (n / 10.0));
+    for (int k = 0; k < n; ++k) y(k, c) += noise * rms * normal(rng) + drift * rms * std::sin(k * dt / 300.0);
+  }
+  return y;
+}
+
 TEST(Wim, StreamWeighsAStaticRecordAndDoesNotDependOnChunks) {
   // Static moving loads through the closed-form lines, 1% noise on each
   // channel's crossing RMS, a slow drift: the weighing inverts the same
@@ -137,26 +229,12 @@ TEST(Wim, StreamWeighsAStaticRecordAndDoesNotDependOnChunks) {
   // fed in one piece or in chunks of 997 rows, the same vehicles bit for bit.
   const double L = 20, dt = 1.0 / 512;
   const WimSettings s = Settings(L);
-  struct Truck { double t0, v; std::vector<double> offsets, loads; };
-  const std::vector<Truck> trucks = {{5.0, 22.0, {0, 4.6}, {60e3, 80e3}},
-                                     {30.0, 19.0, {0, 3.6, 4.9, 11.6, 12.9}, {50e3, 80e3, 80e3, 75e3, 75e3}},
-                                     {31.2, 19.5, {0, 4.2, 5.55}, {55e3, 85e3, 85e3}},
-                                     {70.0, 21.0, {0, 1.9, 4.9, 6.25}, {65e3, 65e3, 85e3, 85e3}}};
+  const std::vector<Truck> trucks = {{5.0, 22.0, 1, {0, 4.6}, {60e3, 80e3}},
+                                     {30.0, 19.0, 1, {0, 3.6, 4.9, 11.6, 12.9}, {50e3, 80e3, 80e3, 75e3, 75e3}},
+                                     {31.2, 19.5, 1, {0, 4.2, 5.55}, {55e3, 85e3, 85e3}},
+                                     {70.0, 21.0, 1, {0, 1.9, 4.9, 6.25}, {65e3, 65e3, 85e3, 85e3}}};
   const int n = static_cast<int>(100.0 / dt);
-  Matrix y = Matrix::Zero(n, 5);
-  for (int k = 0; k < n; ++k)
-    for (const Truck& tr : trucks)
-      for (size_t a = 0; a < tr.offsets.size(); ++a) {
-        const double x = tr.v * (k * dt - tr.t0) - tr.offsets[a];
-        y.row(k) += tr.loads[a] * Eigen::RowVectorXd((Eigen::RowVectorXd(5) << R0(x, L), M(x, L / 4, L),
-                                                       M(x, L / 2, L), M(x, 3 * L / 4, L), R1(x, L)).finished());
-      }
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> normal;
-  for (int c = 0; c < 5; ++c) {
-    const double rms = std::sqrt(y.col(c).squaredNorm() / (n / 10.0));
-    for (int k = 0; k < n; ++k) y(k, c) += 0.01 * rms * normal(rng) + 0.02 * rms * std::sin(k * dt / 300.0);
-  }
+  const Matrix y = StaticRecord(trucks, L, dt, n, 0.01, 0.02, 7);
   auto run = [&](int chunk) {
     WimStream stream(s, Lines(L), dt);
     std::vector<WimVehicle> all;
@@ -182,6 +260,63 @@ TEST(Wim, StreamWeighsAStaticRecordAndDoesNotDependOnChunks) {
     EXPECT_NEAR(whole[i].speed / trucks[i].v, 1.0, 0.003);
     EXPECT_NEAR(whole[i].time, trucks[i].t0, 0.01);
     EXPECT_EQ(whole[i].presence, i == 1 || i == 2 ? 2 : 1);
+  }
+}
+
+TEST(Wim, StreamFindsMeetingTrafficInBothDirections) {
+  // Two lanes on the beam, opposite directions, static loads through the
+  // closed-form lines, 1% noise: a backward truck's axle `o` behind its
+  // front is at x = v (T - t) + o (T: its front at x = 0, as it leaves). It
+  // enters where r1 rises and leaves where r0 falls, so the detectors' events
+  // of the other sign; weighed together with the forward truck it meets
+  // (presence 2), both come back within the noise as in the one-way test.
+  const double L = 20, dt = 1.0 / 512;
+  WimSettings s = Settings(L);
+  s.both_directions = true;
+  const std::vector<Truck> trucks = {{5.0, 22.0, 1, {0, 4.6}, {60e3, 80e3}},
+                                     {20.0, 21.0, -1, {0, 3.6, 4.9, 11.6, 12.9}, {50e3, 80e3, 80e3, 75e3, 75e3}},
+                                     {20.3, 19.5, 1, {0, 4.2, 5.55}, {55e3, 85e3, 85e3}},
+                                     {45.0, 23.0, -1, {0, 4.6}, {58e3, 90e3}}};
+  const int n = static_cast<int>(60.0 / dt);
+  const Matrix y = StaticRecord(trucks, L, dt, n, 0.01, 0.0, 11);
+  WimStream stream(s, Lines(L), dt);
+  stream.feed(0.0, y);
+  stream.finish();
+  const std::vector<WimVehicle> found = stream.take();
+  ASSERT_EQ(found.size(), trucks.size());
+  // In order of the time at x = 0: the backward truck 1 leaves at 20.0 s,
+  // before the forward truck 2 enters at 20.3 s; they met on the span. (At 20.4 s
+  // its second axle would enter within 1 ms of the backward truck's last axle
+  // leaving: the two events cancel on r0 and that axle is lost.)
+  for (size_t i = 0; i < trucks.size(); ++i) {
+    SCOPED_TRACE(i);
+    const WimVehicle& v = found[i];
+    EXPECT_EQ(v.direction, trucks[i].direction);
+    EXPECT_NEAR(v.time, trucks[i].t0, 0.01);
+    EXPECT_NEAR(v.speed / trucks[i].v, 1.0, 0.003);
+    ASSERT_EQ(v.weights.size(), trucks[i].loads.size());
+    for (size_t a = 1; a < trucks[i].offsets.size(); ++a)
+      EXPECT_NEAR(v.spacing[a - 1], trucks[i].offsets[a] - trucks[i].offsets[a - 1], 0.05);
+    double gross = 0;
+    for (double w : trucks[i].loads) gross += w;
+    EXPECT_NEAR(v.gross / gross, 1.0, 0.005);
+    EXPECT_EQ(v.presence, i == 1 || i == 2 ? 2 : 1);
+    // Entry and leave times (the weighing windows) of either direction.
+    double length = trucks[i].offsets.back();
+    EXPECT_NEAR(EntryTime(v, L), trucks[i].direction > 0 ? trucks[i].t0 : trucks[i].t0 - L / trucks[i].v, 0.02);
+    EXPECT_NEAR(LeaveTime(v, L), trucks[i].t0 + (trucks[i].direction > 0 ? L + length : length) / trucks[i].v, 0.02);
+  }
+  // One direction only: the backward trucks are not vehicles (their
+  // detector events have the other sign).
+  s.both_directions = false;
+  WimStream one_way(s, Lines(L), dt);
+  one_way.feed(0.0, y);
+  one_way.finish();
+  const std::vector<WimVehicle> forward_only = one_way.take();
+  for (size_t i = 0; i < trucks.size(); ++i) {
+    int near = 0;
+    for (const WimVehicle& v : forward_only) near += std::abs(v.time - trucks[i].t0) < 0.1;
+    EXPECT_EQ(near, trucks[i].direction > 0 ? 1 : 0) << i;
   }
 }
 

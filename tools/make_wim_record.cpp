@@ -15,8 +15,12 @@
 // N(0.45, 0.05)), 70% laden (x N(0.95, 0.07)), clipped to [0.3, 1.15];
 // speed N(22, 2.5) m/s clipped to [14, 30]; arrivals at --flow vehicles
 // per hour, headways shifted exponential (1.5 s + exponential: a Poisson
-// stream with a minimum gap); one lane, one
-// direction. Noise: --noise x the channel's RMS while vehicles are on the
+// stream with a minimum gap). Meeting traffic: --opposite-flow vehicles per
+// hour of the same mix in the opposite direction (entering at the far
+// support; arrivals drawn from their own stream of the seed, so the forward
+// traffic does not depend on it), on the deck's --opposite-lane-y (a beam:
+// the same axis; the road profile along x is the same for both: an
+// ASSUMPTION, a second lane's wheel tracks would have their own). Noise: --noise x the channel's RMS while vehicles are on the
 // span; drift: --drift x the channel's peak, a sine of period 20-60 min
 // with a random phase per channel. Same arguments and seed, same files.
 #include <CLI/CLI.hpp>
@@ -46,6 +50,7 @@ struct Traffic {
   double time = 0.0;  // front axle at x = 0
   double speed = 0.0;
   double load = 1.0;  // factor on the library's axle loads
+  int direction = 1;  // -1: enters at the far support
   std::vector<double> offsets, weights;  // axles: behind the front, static N
   int presence = 1;
 };
@@ -54,8 +59,11 @@ const std::vector<std::pair<std::string, double>> kMix = {
     {"control_truck", 0.25}, {"rigid_3axle", 0.20}, {"rigid_4axle", 0.10}, {"tractor_3s2", 0.35}, {"tractor_3s3", 0.10}};
 
 // The library vehicle `type` at `speed`, axle loads scaled by `load`,
-// entering at `entry` (its front at x = -approach then).
-YAML::Node Vehicle(const std::string& library, const Traffic& t, double entry) {
+// entering at `entry` (its front at x = -approach then, or at the far end +
+// approach for the opposite direction), on the lane `lane_y` (decks; NaN:
+// the library's) if it goes backward, `forward_lane_y` if not.
+YAML::Node Vehicle(const std::string& library, const Traffic& t, double entry, double lane_y = NAN,
+                   double forward_lane_y = NAN) {
   YAML::Node v = YAML::LoadFile(library + "/" + t.type + ".yaml");
   auto scale = [&](YAML::Node body) {
     YAML::Node m = body["axle_mass"];
@@ -70,6 +78,12 @@ YAML::Node Vehicle(const std::string& library, const Traffic& t, double entry) {
   }
   v["speed"] = t.speed;
   v["entry_time"] = entry;
+  if (t.direction < 0) {
+    v["direction"] = "backward";
+    if (!std::isnan(lane_y)) v["centreline_y"] = lane_y;
+  } else if (!std::isnan(forward_lane_y)) {
+    v["centreline_y"] = forward_lane_y;
+  }
   return v;
 }
 
@@ -79,7 +93,8 @@ int main(int argc, char** argv) {
   CLI::App app{"make_wim_record: a synthetic continuous B-WIM record from the brvean forward model"};
   std::string config, output, library;
   std::vector<std::string> sets;
-  double duration = 600, rate = 512, flow = 300, noise = 0.02, drift = 0.03;
+  double duration = 600, rate = 512, flow = 300, noise = 0.02, drift = 0.03, opposite_flow = 0;
+  double lane_y = NAN, opposite_lane_y = NAN;
   unsigned long long seed = 1;
   int jobs = 0, digits = 7;
   app.add_option("CONFIG", config, "bridge, outputs, road, analysis (vehicles are generated)")->required();
@@ -88,6 +103,10 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration, "s of record")->capture_default_str();
   app.add_option("--rate", rate, "sampling rate, Hz")->capture_default_str();
   app.add_option("--flow", flow, "heavy vehicles per hour")->capture_default_str();
+  app.add_option("--opposite-flow", opposite_flow, "heavy vehicles per hour in the opposite direction (meeting traffic)")
+      ->capture_default_str();
+  app.add_option("--lane-y", lane_y, "decks: the forward lane's centre line, m (default: the library's)");
+  app.add_option("--opposite-lane-y", opposite_lane_y, "decks: the opposite lane's centre line, m");
   app.add_option("--noise", noise, "white noise std dev / channel RMS with vehicles on")->capture_default_str();
   app.add_option("--drift", drift, "zero drift amplitude / channel peak")->capture_default_str();
   app.add_option("--seed", seed, "traffic, noise and drift seed")->capture_default_str();
@@ -97,8 +116,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     if (!(duration >= 10 && duration <= 86400) || !(rate >= 16 && rate <= 20000) || !(flow > 0 && flow <= 3600) ||
+        !(opposite_flow >= 0 && opposite_flow <= 3600) ||
         !(noise >= 0 && noise < 1) || !(drift >= 0 && drift < 1))
-      throw brvean::InputError("make_wim_record: --duration 10..86400, --rate 16..20000, --flow 0..3600, "
+      throw brvean::InputError("make_wim_record: --duration 10..86400, --rate 16..20000, --flow 0..3600, --opposite-flow 0..3600, "
                                "--noise and --drift 0..1");
     brvean::ConfigDocument base = brvean::LoadConfigDocument(config);
     for (const auto& s : sets) brvean::ApplyOverride(&base, s);
@@ -117,33 +137,50 @@ int main(int argc, char** argv) {
     std::normal_distribution<double> normal(0.0, 1.0);
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
     std::vector<Traffic> traffic;
-    double t = 5.0;
-    for (;;) {
-      // Shifted exponential headways (at least 1.5 s, mean 3600/flow s).
-      t += 1.5 + std::max(0.0, 3600.0 / flow - 1.5) * -std::log(1.0 - uniform(rng));
-      if (t > duration - 8.0) break;
-      Traffic v;
-      double u = uniform(rng), acc = 0.0;
-      v.type = kMix.back().first;
-      for (const auto& [name, share] : kMix)
-        if (u < (acc += share)) {
-          v.type = name;
-          break;
-        }
-      const bool empty = uniform(rng) < 0.3;
-      v.load = std::clamp(empty ? 0.45 + 0.05 * normal(rng) : 0.95 + 0.07 * normal(rng), 0.3, 1.15);
-      v.speed = std::clamp(22.0 + 2.5 * normal(rng), 14.0, 30.0);
-      v.time = t;
-      traffic.push_back(v);
+    // One direction's stream: front axle entering the span at Poisson times
+    // (its time at x = 0 then: on entry forward, on leaving backward).
+    auto draw = [&](std::mt19937_64& rng, double per_hour, int direction) {
+      double t = 5.0;
+      for (;;) {
+        // Shifted exponential headways (at least 1.5 s, mean 3600/flow s).
+        t += 1.5 + std::max(0.0, 3600.0 / per_hour - 1.5) * -std::log(1.0 - uniform(rng));
+        if (t > duration - 8.0) break;
+        Traffic v;
+        double u = uniform(rng), acc = 0.0;
+        v.type = kMix.back().first;
+        for (const auto& [name, share] : kMix)
+          if (u < (acc += share)) {
+            v.type = name;
+            break;
+          }
+        const bool empty = uniform(rng) < 0.3;
+        v.load = std::clamp(empty ? 0.45 + 0.05 * normal(rng) : 0.95 + 0.07 * normal(rng), 0.3, 1.15);
+        v.speed = std::clamp(22.0 + 2.5 * normal(rng), 14.0, 30.0);
+        v.direction = direction;
+        v.time = direction > 0 ? t : t + span / v.speed;
+        traffic.push_back(v);
+      }
+    };
+    draw(rng, flow, 1);
+    if (opposite_flow > 0) {
+      std::mt19937_64 opposite_rng(seed ^ 0x9e3779b97f4a7c15ULL);
+      draw(opposite_rng, opposite_flow, -1);
     }
+    // When each vehicle's front reaches the span, its simulation starts (at
+    // -approach or the far end + approach) and it has left the span (+2 m).
+    auto on_span = [&](const Traffic& v) { return v.direction > 0 ? v.time : v.time - span / v.speed; };
+    auto begin = [&](const Traffic& v) { return on_span(v) - approach / v.speed; };
+    std::stable_sort(traffic.begin(), traffic.end(),
+                     [&](const Traffic& p, const Traffic& q) { return on_span(p) < on_span(q); });
     // Axles and static weights of each, from the model's own static loads.
     for (Traffic& v : traffic) {
       brvean::ConfigDocument d = base;
       d.root.reset(YAML::Clone(base.root));
-      d.root["vehicles"].push_back(Vehicle(library, v, 0.0));
+      d.root["vehicles"].push_back(Vehicle(library, v, 0.0, opposite_lane_y, lane_y));
       const brvean::Config c = brvean::ParseConfig(d);
       for (const brvean::WheelLoad& w : brvean::StaticWheelLoads(c.vehicles[0], c.bridge)) {
-        if (w.axle > static_cast<int>(v.offsets.size())) v.offsets.push_back(w.offset), v.weights.push_back(0.0);
+        // (A backward vehicle's offsets are negative: its rear is at larger x.)
+        if (w.axle > static_cast<int>(v.offsets.size())) v.offsets.push_back(std::abs(w.offset)), v.weights.push_back(0.0);
         v.weights[w.axle - 1] += w.force;
       }
     }
@@ -151,9 +188,9 @@ int main(int argc, char** argv) {
     std::vector<std::pair<size_t, size_t>> groups;
     for (size_t a = 0; a < traffic.size();) {
       size_t b = a + 1;
-      auto leave = [&](const Traffic& v) { return v.time + (span + v.offsets.back() + 2.0) / v.speed; };
+      auto leave = [&](const Traffic& v) { return on_span(v) + (span + v.offsets.back() + 2.0) / v.speed; };
       double until = leave(traffic[a]);
-      while (b < traffic.size() && traffic[b].time < until) until = std::max(until, leave(traffic[b++]));
+      while (b < traffic.size() && on_span(traffic[b]) < until) until = std::max(until, leave(traffic[b++]));
       for (size_t k = a; k < b; ++k) traffic[k].presence = static_cast<int>(b - a);
       groups.push_back({a, b});
       a = b;
@@ -179,14 +216,16 @@ int main(int argc, char** argv) {
     std::mutex mutex;
     brvean::ParallelFor(groups.size(), jobs > 0 ? jobs : brvean::HardwareThreads(), [&](size_t g) {
       const auto [a, b] = groups[g];
-      // The group's simulation starts when its first vehicle is at x = -approach.
-      const double start = traffic[a].time - approach / traffic[a].speed;
+      // The group's simulation starts when its first vehicle is at the
+      // start of its approach.
+      double start = begin(traffic[a]);
+      for (size_t k = a; k < b; ++k) start = std::min(start, begin(traffic[k]));
       brvean::ConfigDocument d = base;
       {
         std::lock_guard<std::mutex> lock(mutex);  // yaml-cpp nodes are not safe to read from two threads
         d.root.reset(YAML::Clone(base.root));
         for (size_t k = a; k < b; ++k)
-          d.root["vehicles"].push_back(Vehicle(library, traffic[k], traffic[k].time - approach / traffic[k].speed - start));
+          d.root["vehicles"].push_back(Vehicle(library, traffic[k], begin(traffic[k]) - start, opposite_lane_y, lane_y));
       }
       const brvean::Config c = brvean::ParseConfig(d);
       const brvean::SimulationResult run = brvean::Simulate(c);
@@ -202,8 +241,8 @@ int main(int argc, char** argv) {
       for (Eigen::Index k = 0, r = 0; k < static_cast<Eigen::Index>(run.time.size()); k += stride, ++r) {
         for (size_t ch = 0; ch < channels.size(); ++ch) part.values(r, static_cast<int>(ch)) = run.outputs(k, cols[ch]);
         for (size_t v = 0; v < b - a; ++v) {
-          const double x = run.front_x(k, static_cast<int>(v));
-          if (x > 0 && x < span + traffic[a + v].offsets.back()) part.on[r] = true;
+          const double x = run.front_x(k, static_cast<int>(v)), length = traffic[a + v].offsets.back();
+          if (traffic[a + v].direction > 0 ? x > 0 && x < span + length : x < span && x > -length) part.on[r] = true;
         }
       }
       // The sample grid: the run starts at `start`, sample i at i / rate.
@@ -253,8 +292,13 @@ int main(int argc, char** argv) {
     std::string ref = "time,speed,axles";
     for (size_t k = 1; k < most; ++k) ref += ",spacing_" + std::to_string(k);
     for (size_t k = 1; k <= most; ++k) ref += ",axle_weight_" + std::to_string(k);
-    ref += ",gross_weight,presence\n";
-    for (const Traffic& v : traffic) {
+    ref += ",gross_weight,presence,direction\n";
+    // In order of the time at x = 0.
+    std::vector<const Traffic*> listed;
+    for (const Traffic& v : traffic) listed.push_back(&v);
+    std::stable_sort(listed.begin(), listed.end(), [](const Traffic* p, const Traffic* q) { return p->time < q->time; });
+    for (const Traffic* vp : listed) {
+      const Traffic& v = *vp;
       std::string row;
       brvean::AppendDouble(&row, v.time);
       row += ",";
@@ -271,15 +315,15 @@ int main(int argc, char** argv) {
       }
       row += ",";
       brvean::AppendDouble(&row, gross);
-      ref += row + "," + std::to_string(v.presence) + "\n";
+      ref += row + "," + std::to_string(v.presence) + "," + std::to_string(v.direction) + "\n";
     }
     files.write_text("reference.csv", ref);
     files.commit();
-    size_t multiple = 0;
-    for (const Traffic& v : traffic) multiple += v.presence > 1;
-    std::printf("make_wim_record: %zu vehicles (%zu with others on the span) in %.0f s, %ld samples x %zu channels "
+    size_t multiple = 0, backward = 0;
+    for (const Traffic& v : traffic) multiple += v.presence > 1, backward += v.direction < 0;
+    std::printf("make_wim_record: %zu vehicles (%zu in the opposite direction, %zu with others on the span) in %.0f s, %ld samples x %zu channels "
                 "at %g Hz, noise %g, drift %g, seed %llu -> %s/record.csv, reference.csv\n",
-                traffic.size(), multiple, duration, samples, channels.size(), rate, noise, drift, seed, output.c_str());
+                traffic.size(), backward, multiple, duration, samples, channels.size(), rate, noise, drift, seed, output.c_str());
   } catch (const brvean::InputError& e) {
     std::cerr << "make_wim_record: error: " << e.what() << "\n";
     return 2;

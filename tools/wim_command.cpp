@@ -36,7 +36,7 @@ std::string VehicleHeader() {
   std::string h = "time,speed,axles";
   for (int k = 1; k < kMaxAxles; ++k) h += ",spacing_" + std::to_string(k);
   for (int k = 1; k <= kMaxAxles; ++k) h += ",axle_weight_" + std::to_string(k);
-  return h + ",gross_weight,presence,fit_rms_percent\n";
+  return h + ",gross_weight,presence,fit_rms_percent,direction\n";
 }
 
 std::string VehicleRow(const WimVehicle& v) {
@@ -57,7 +57,7 @@ std::string VehicleRow(const WimVehicle& v) {
   AppendDouble(&r, v.gross);
   r += "," + std::to_string(v.presence) + ",";
   AppendDouble(&r, v.fit_rms_percent);
-  return r + "\n";
+  return r + "," + std::to_string(v.direction) + "\n";
 }
 
 // The record, line by line: the header's time and channel columns, each
@@ -143,7 +143,7 @@ class RecordReader {
 
 // The reference list: vehicles.csv's columns (time, speed, axles,
 // spacing_k, axle_weight_k; cells past a vehicle's axles empty), presence
-// optional; other columns ignored.
+// and direction (1 or -1) optional; other columns ignored.
 std::vector<WimVehicle> ReadReference(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
   std::string line;
@@ -161,7 +161,7 @@ std::vector<WimVehicle> ReadReference(const std::string& file) {
     return it == header.end() ? -1 : static_cast<int>(it - header.begin());
   };
   const int ct = column("time", true), cs = column("speed", true), ca = column("axles", true);
-  const int cp = column("presence", false);
+  const int cp = column("presence", false), cd = column("direction", false);
   std::vector<WimVehicle> out;
   while (std::getline(in, line)) {
     ++number;
@@ -191,8 +191,13 @@ std::vector<WimVehicle> ReadReference(const std::string& file) {
     }
     for (double w : v.weights) v.gross += w;
     if (cp >= 0) v.presence = static_cast<int>(number_at(cp, "presence"));
+    if (cd >= 0) {
+      const double d = number_at(cd, "direction");
+      if (d != 1 && d != -1) throw InputError(where + ": direction must be 1 (forward) or -1 (backward)");
+      v.direction = static_cast<int>(d);
+    }
     if (!(v.speed > 0) || !(v.gross > 0)) throw InputError(where + ": speed and weights must be positive");
-    if (!out.empty() && !(v.time > out.back().time)) throw InputError(where + ": times must increase");
+    if (!out.empty() && !(v.time >= out.back().time)) throw InputError(where + ": times must not decrease");
     out.push_back(v);
   }
   return out;
@@ -266,7 +271,7 @@ StreamSummary StreamRecord(const WimSetup& setup, const Ranks& ranks, bool quiet
   double last_t = NAN;
   int last_line = 0;
   auto start_stream = [&] {
-    stream = std::make_unique<WimStream>(setup.settings, setup.lines, sum.dt);
+    stream = std::make_unique<WimStream>(setup.settings, setup.lines, sum.dt, setup.opposite_lines);
     stream->set_blocks(block_base, [ranks](long id) { return id % ranks.size == ranks.rank; });
   };
   auto flush = [&] {
@@ -291,7 +296,14 @@ StreamSummary StreamRecord(const WimSetup& setup, const Ranks& ranks, bool quiet
         throw InputError(reader.where(line) + ": time " + FormatNumber(t[r]) + " s does not increase (line " +
                          std::to_string(last_line) + ": " + FormatNumber(last_t) + " s)");
       if (sum.dt == 0) {
-        sum.dt = step;
+        // The sampling step from the longest uniform run at the start of this
+        // chunk, not from one difference: the record's times are rounded
+        // (to 1 us by make_wim_record: 0.001953 for 1/512 s), and one
+        // rounded step, 6.4e-5 off, put the stream's clock 0.23 s behind
+        // the record's after an hour.
+        size_t m = r;
+        while (m + 1 < t.size() && std::abs((t[m + 1] - t[m]) - step) <= 0.02 * step) ++m;
+        sum.dt = m > r ? (t[m] - last_t) / static_cast<double>(m - r + 1) : step;
       } else if (step > 1.5 * sum.dt) {
         // A gap: the stream so far ends; the next starts after it.
         stream->feed(t[begin], y.middleRows(begin, r - begin));
@@ -334,6 +346,7 @@ std::string Pack(const WimVehicle& v) {
     t += " ";
   };
   put(v.time), put(v.speed), put(v.presence), put(v.fit_rms_percent), put(v.lag_spread), put(v.gross);
+  put(v.direction);
   put(static_cast<double>(v.spacing.size()));
   for (double x : v.spacing) put(x);
   for (double x : v.weights) put(x);
@@ -342,9 +355,10 @@ std::string Pack(const WimVehicle& v) {
 WimVehicle Unpack(const std::string& text) {
   std::istringstream in(text);
   WimVehicle v;
-  double presence = 0, n = 0;
-  in >> v.time >> v.speed >> presence >> v.fit_rms_percent >> v.lag_spread >> v.gross >> n;
+  double presence = 0, direction = 0, n = 0;
+  in >> v.time >> v.speed >> presence >> v.fit_rms_percent >> v.lag_spread >> v.gross >> direction >> n;
   v.presence = static_cast<int>(presence);
+  v.direction = static_cast<int>(direction);
   v.spacing.resize(static_cast<size_t>(n));
   v.weights.resize(static_cast<size_t>(n) + 1);
   for (double& x : v.spacing) in >> x;

@@ -117,7 +117,8 @@ WimAccuracy CompareWithReference(const std::vector<WimVehicle>& results, const s
   for (size_t r = 0; r < reference.size(); ++r) {
     while (lo < results.size() && results[lo].time < reference[r].time - tolerance) ++lo;
     for (size_t k = lo; k < results.size() && results[k].time <= reference[r].time + tolerance; ++k)
-      pairs.emplace_back(std::abs(results[k].time - reference[r].time), r, k);
+      if (results[k].direction == reference[r].direction)
+        pairs.emplace_back(std::abs(results[k].time - reference[r].time), r, k);
   }
   std::sort(pairs.begin(), pairs.end());
   std::vector<int> match(reference.size(), -1);
@@ -129,10 +130,13 @@ WimAccuracy CompareWithReference(const std::vector<WimVehicle>& results, const s
   std::map<std::string, WimAccuracy::Group> groups;
   std::map<std::string, std::vector<double>> group_gross;
   long spacings = 0, within = 0;
+  bool two_way = false;
+  for (const WimVehicle& v : reference) two_way = two_way || v.direction < 0;
   for (size_t r = 0; r < reference.size(); ++r) {
     const WimVehicle& ref = reference[r];
-    const std::vector<std::string> keys = {"axles=" + std::to_string(ref.weights.size()),
-                                           ref.presence > 1 ? "presence>1" : "presence=1"};
+    std::vector<std::string> keys = {"axles=" + std::to_string(ref.weights.size()),
+                                     ref.presence > 1 ? "presence>1" : "presence=1"};
+    if (two_way) keys.push_back(ref.direction < 0 ? "direction=backward" : "direction=forward");
     for (const auto& key : keys) ++groups[key].reference;
     if (match[r] < 0) continue;
     const WimVehicle& v = results[match[r]];

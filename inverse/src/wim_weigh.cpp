@@ -35,20 +35,24 @@ double NoiseLevel(const Matrix& y, int c) {
   return s > 0 ? s : 1e-300;
 }
 
-// The time the last axle leaves the span.
-double LeaveTime(const WimVehicle& v, double span) {
+double Length(const WimVehicle& v) {
   double length = 0.0;
   for (double s : v.spacing) length += s;
-  return v.time + (length + span) / v.speed;
+  return length;
+}
+
+// Where the axle `offset` behind the front of `v` is at time t.
+double AxleX(const WimVehicle& v, double offset, double t) {
+  return v.direction < 0 ? v.speed * (v.time - t) + offset : v.speed * (t - v.time) - offset;
 }
 
 // Weighs the vehicles [first, last) together on the rows [k0, k1).
 void WeighCluster(const Matrix& y, double t0, double dt, const InfluenceLineTable& lines,
-                  const std::vector<double>& noise, Eigen::Index k0, Eigen::Index k1, WimVehicle* first,
-                  WimVehicle* last) {
+                  const InfluenceLineTable& opposite, const std::vector<double>& noise, Eigen::Index k0,
+                  Eigen::Index k1, const std::vector<WimVehicle*>& cluster) {
   const int channels = static_cast<int>(y.cols());
   std::vector<std::pair<WimVehicle*, double>> axles;  // vehicle, offset behind its front axle
-  for (WimVehicle* v = first; v != last; ++v) {
+  for (WimVehicle* v : cluster) {
     double offset = 0.0;
     axles.push_back({v, 0.0});
     for (double sp : v->spacing) axles.push_back({v, offset += sp});
@@ -67,7 +71,7 @@ void WeighCluster(const Matrix& y, double t0, double dt, const InfluenceLineTabl
       row.setZero();
       for (int i = 0; i < na; ++i) {
         const WimVehicle& v = *axles[i].first;
-        row(i) = w * LineAt(lines, c, v.speed * (t - v.time) - axles[i].second);
+        row(i) = w * LineAt(v.direction < 0 ? opposite : lines, c, AxleX(v, axles[i].second, t));
       }
       row(na + 2 * c) = w;
       row(na + 2 * c + 1) = w * (t - mid);
@@ -87,7 +91,7 @@ void WeighCluster(const Matrix& y, double t0, double dt, const InfluenceLineTabl
       double model = 0.0;
       for (int i = 0; i < na; ++i) {
         const WimVehicle& v = *axles[i].first;
-        model += x(i) * LineAt(lines, c, v.speed * (t - v.time) - axles[i].second);
+        model += x(i) * LineAt(v.direction < 0 ? opposite : lines, c, AxleX(v, axles[i].second, t));
       }
       const double drift = x(na + 2 * c) + x(na + 2 * c + 1) * (t - mid);
       resid2 += w * w * std::pow(y(k, c) - model - drift, 2);
@@ -95,9 +99,9 @@ void WeighCluster(const Matrix& y, double t0, double dt, const InfluenceLineTabl
     }
   }
   (void)rows;
-  const int presence = static_cast<int>(last - first);
+  const int presence = static_cast<int>(cluster.size());
   int i = 0;
-  for (WimVehicle* v = first; v != last; ++v) {
+  for (WimVehicle* v : cluster) {
     v->weights.clear();
     v->gross = 0.0;
     for (size_t a = 0; a <= v->spacing.size(); ++a, ++i) {
@@ -117,42 +121,71 @@ std::vector<double> NoiseLevels(const Matrix& y) {
 
 // WeighVehicles with the channels' noise levels of y given.
 void WeighVehiclesWithNoise(const Matrix& y, double t0, double dt, const InfluenceLineTable& lines,
-                            const WimSettings& s, const std::vector<double>& noise, std::vector<WimVehicle>* vehicles) {
+                            const InfluenceLineTable& opposite, const WimSettings& s, const std::vector<double>& noise,
+                            std::vector<WimVehicle>* vehicles) {
   std::vector<WimVehicle>& vs = *vehicles;
   if (vs.empty()) return;
   const Eigen::Index n = y.rows();
-  // Clusters: vehicles whose times on the span overlap.
-  size_t a = 0;
-  while (a < vs.size()) {
+  // Clusters: vehicles whose times on the span overlap (in order of entry;
+  // a backward vehicle's time is its exit, so `vehicles`' order is not it).
+  std::vector<WimVehicle*> order;
+  for (WimVehicle& v : vs) order.push_back(&v);
+  std::stable_sort(order.begin(), order.end(), [&](const WimVehicle* p, const WimVehicle* q) {
+    return EntryTime(*p, s.span) < EntryTime(*q, s.span);
+  });
+  double before = -1e300;  // the previous cluster's last leave
+  for (size_t a = 0; a < order.size();) {
     size_t b = a + 1;
-    double leave = LeaveTime(vs[a], s.span);
-    while (b < vs.size() && vs[b].time < leave) leave = std::max(leave, LeaveTime(vs[b++], s.span));
+    double leave = LeaveTime(*order[a], s.span);
+    while (b < order.size() && EntryTime(*order[b], s.span) < leave) leave = std::max(leave, LeaveTime(*order[b++], s.span));
     // The window: the cluster's crossing, padded by up to 0.5 s but not into
     // the neighbours' crossings.
-    const double before = a > 0 ? LeaveTime(vs[a - 1], s.span) : -1e300;
-    const double after = b < vs.size() ? vs[b].time : 1e300;
-    const double w0 = std::max(vs[a].time - 0.5, 0.5 * (before + vs[a].time));
+    const double enter = EntryTime(*order[a], s.span);
+    const double after = b < order.size() ? EntryTime(*order[b], s.span) : 1e300;
+    const double w0 = std::max(enter - 0.5, 0.5 * (before + enter));
     const double w1 = std::min(leave + 0.5, 0.5 * (leave + after));
     const Eigen::Index k0 = std::clamp<Eigen::Index>(static_cast<Eigen::Index>(std::ceil((w0 - t0) / dt)), 0, n);
     const Eigen::Index k1 = std::clamp<Eigen::Index>(static_cast<Eigen::Index>(std::floor((w1 - t0) / dt)) + 1, 0, n);
-    if (k1 - k0 > 4) WeighCluster(y, t0, dt, lines, noise, k0, k1, &vs[a], &vs[a] + (b - a));
+    const std::vector<WimVehicle*> cluster(order.begin() + a, order.begin() + b);
+    if (k1 - k0 > 4) WeighCluster(y, t0, dt, lines, opposite, noise, k0, k1, cluster);
+    before = leave;
     a = b;
   }
 }
 
 }  // namespace
 
-void WeighVehicles(const Matrix& y, double t0, double dt, const InfluenceLineTable& lines, const WimSettings& s,
-                   std::vector<WimVehicle>* vehicles) {
-  WeighVehiclesWithNoise(y, t0, dt, lines, s, NoiseLevels(y), vehicles);
+double EntryTime(const WimVehicle& v, double span) { return v.direction < 0 ? v.time - span / v.speed : v.time; }
+
+double LeaveTime(const WimVehicle& v, double span) {
+  return v.direction < 0 ? v.time + Length(v) / v.speed : v.time + (Length(v) + span) / v.speed;
 }
 
-WimStream::WimStream(WimSettings settings, InfluenceLineTable lines, double dt)
-    : s_(std::move(settings)), lines_(std::move(lines)), dt_(dt) {
+void WeighVehicles(const Matrix& y, double t0, double dt, const InfluenceLineTable& lines, const WimSettings& s,
+                   std::vector<WimVehicle>* vehicles, const InfluenceLineTable* opposite) {
+  WeighVehiclesWithNoise(y, t0, dt, lines, opposite ? *opposite : lines, s, NoiseLevels(y), vehicles);
+}
+
+WimStream::WimStream(WimSettings settings, InfluenceLineTable lines, double dt, InfluenceLineTable opposite)
+    : s_(std::move(settings)), lines_(std::move(lines)), opposite_(std::move(opposite)), dt_(dt) {
   ValidateWimSettings(s_);
   if (!(dt > 0) || !std::isfinite(dt)) throw InputError("wim: the record's time step must be positive");
+  if (s_.notch_from_model)
+    s_.notch_hz.erase(std::remove_if(s_.notch_hz.begin(), s_.notch_hz.end(), [dt](double f) { return f * dt > 0.4; }),
+                      s_.notch_hz.end());
+  for (double f : s_.notch_hz)
+    if (!(f * dt < 0.5))
+      throw InputError("wim.detector_notch: " + std::to_string(f) + " Hz is above the record's Nyquist frequency (" +
+                       std::to_string(0.5 / dt) + " Hz)");
   if (static_cast<int>(lines_.channels.size()) != static_cast<int>(s_.channels.size()))
     throw InputError("wim: one influence line per channel");
+  if (opposite_.x.empty()) {
+    opposite_ = lines_;
+  } else if (opposite_.channels != lines_.channels || opposite_.values.rows() != static_cast<Eigen::Index>(opposite_.x.size()) ||
+             opposite_.x.size() < 2 || std::abs(opposite_.x.front() - lines_.x.front()) > 1e-9 * s_.span ||
+             std::abs(opposite_.x.back() - lines_.x.back()) > 1e-9 * s_.span) {
+    throw InputError("wim: the opposite lane's influence lines must have the lane's channels and span");
+  }
   // A vehicle matters from its front axle's entry until its last axle has
   // left (vehicle lengths up to 30 m assumed), at the lowest speed.
   const double margin = (s_.span + 30.0) / s_.min_speed + 10.0 * s_.smoothing + 1.0;
@@ -186,6 +219,52 @@ std::vector<WimVehicle> WimStream::take() {
   return v;
 }
 
+namespace {
+
+// A tentative axle (see WimVehicle) that carries less than 10 kN or 5% of
+// the vehicle was a coincidence of the bridge's vibration: dropped (its
+// vehicle then may have one axle left). (Either direction: the second axle
+// reaches x = 0 spacing / speed after the first.) True if any was dropped.
+bool DropUnloadedTentativeAxles(std::vector<WimVehicle>* vehicles) {
+  bool dropped = false;
+  for (WimVehicle& v : *vehicles) {
+    for (size_t k = v.weights.size(); k-- > 0;) {
+      if (k >= v.tentative.size() || !v.tentative[k] || v.weights[k] >= std::max(10e3, 0.05 * v.gross)) continue;
+      if (k == 0) {
+        if (v.spacing.empty()) continue;
+        v.time += v.spacing.front() / v.speed;
+        v.spacing.erase(v.spacing.begin());
+      } else if (k + 1 < v.weights.size()) {
+        v.spacing[k - 1] += v.spacing[k];
+        v.spacing.erase(v.spacing.begin() + static_cast<std::ptrdiff_t>(k));
+      } else {
+        v.spacing.pop_back();
+      }
+      v.weights.erase(v.weights.begin() + static_cast<std::ptrdiff_t>(k));
+      v.event_loads.erase(v.event_loads.begin() + static_cast<std::ptrdiff_t>(k));
+      v.tentative.erase(v.tentative.begin() + static_cast<std::ptrdiff_t>(k));
+      dropped = true;
+    }
+    v.tentative.assign(v.tentative.size(), false);  // the rest carry loads: axles
+  }
+  return dropped;
+}
+
+// A vehicle the weighing gives less than half the load its detector events
+// show is the bridge's ringing aliased into a train of events (found in the
+// opposite lane's detectors after a heavy crossing: events of 64 kN,
+// weighed 13 kN); real vehicles weigh 0.85-1.3 times their events on the
+// synthetic records (the events include the dynamic part and lose their
+// tails below the hysteresis threshold). ASSUMPTION: the factor 0.5 between
+// the two.
+bool Ghost(const WimVehicle& v) {
+  double events = 0.0;
+  for (double e : v.event_loads) events += e;
+  return !v.weights.empty() && v.gross < 0.5 * events;
+}
+
+}  // namespace
+
 // Block b owns the vehicles whose front axle reaches x = 0 in its rows
 // [b N, (b + 1) N) and is analysed on the rows [b N - M, (b + 1) N + M) (the
 // margin M covers a slow vehicle's whole crossing): its result depends on
@@ -194,43 +273,92 @@ std::vector<WimVehicle> WimStream::analyse(Eigen::Index w0, Eigen::Index w1) con
   const Eigen::Index r0 = w0 - buffer_index_, n = w1 - w0;
   const Matrix y = buffer_.middleRows(r0, n);
   const double t0 = time0_ + w0 * dt_;
-  const Vector entry = SmoothedDerivative(y.col(s_.entry_channel), dt_, s_.smoothing);
-  const Vector exit = -SmoothedDerivative(y.col(s_.exit_channel), dt_, s_.smoothing);
-  const std::vector<DetectedAxle> in = DetectAxleBoxes(entry, t0, dt_, s_.threshold);
-  const std::vector<DetectedAxle> out = DetectAxleBoxes(exit, t0, dt_, s_.threshold);
+  const Vector entry =
+      SmoothedDerivative(NotchFiltered(y.col(s_.entry_channel), dt_, s_.notch_hz, s_.notch_q), dt_, s_.smoothing);
+  const Vector exit =
+      -SmoothedDerivative(NotchFiltered(y.col(s_.exit_channel), dt_, s_.notch_hz, s_.notch_q), dt_, s_.smoothing);
   // A candidate vehicle's misfit: weighed alone on the window of its crossing.
   const std::vector<double> noise = NoiseLevels(y);
-  auto misfit = [&](const WimVehicle& candidate) {
-    WimVehicle v = candidate;
-    const double from = v.time - 0.2, to = LeaveTime(v, s_.span) + 0.2;
+  auto misfit = [&](WimVehicle v) {
+    const double from = EntryTime(v, s_.span) - 0.2, to = LeaveTime(v, s_.span) + 0.2;
     const Eigen::Index k0 = std::clamp<Eigen::Index>(static_cast<Eigen::Index>(std::ceil((from - t0) / dt_)), 0, n);
     const Eigen::Index k1 = std::clamp<Eigen::Index>(static_cast<Eigen::Index>(std::floor((to - t0) / dt_)) + 1, 0, n);
     if (k1 - k0 < 5) return 1e300;
-    WeighCluster(y, t0, dt_, lines_, noise, k0, k1, &v, &v + 1);
+    WeighCluster(y, t0, dt_, lines_, opposite_, noise, k0, k1, {&v});
     return v.fit_rms_percent;
   };
-  std::vector<WimVehicle> vehicles = PairAxles(in, out, s_, misfit);
-  // Weak boxes (half the threshold) for light steer axles the pairing missed.
-  RecoverLeadingAxles(DetectAxleBoxes(entry, t0, dt_, 0.5 * s_.threshold),
-                      DetectAxleBoxes(exit, t0, dt_, 0.5 * s_.threshold), s_, &vehicles);
+  // The axle events: at the threshold and at half of it (weak: light steer
+  // axles the pairing missed), of each sign of each detector. Forward: a
+  // rise of the entry channel, a fall of the exit channel; the opposite
+  // lane (both_directions): a rise of the exit channel, a fall of the entry
+  // channel. Where events of both signs meet on one channel (two lanes' axles
+  // over one support), each is marked overlapped.
+  struct Events {
+    std::vector<DetectedAxle> in, out, weak_in, weak_out;
+  };
+  auto events = [&](const Vector& in_signal, const Vector& out_signal) {
+    return Events{DetectAxleBoxes(in_signal, t0, dt_, s_.threshold), DetectAxleBoxes(out_signal, t0, dt_, s_.threshold),
+                  DetectAxleBoxes(in_signal, t0, dt_, 0.5 * s_.threshold),
+                  DetectAxleBoxes(out_signal, t0, dt_, 0.5 * s_.threshold)};
+  };
+  Events forward = events(entry, exit), backward;
+
+  if (s_.both_directions) {
+    backward = events(-exit, -entry);
+    const double window = 4.0 * s_.smoothing;
+    MarkOverlaps(&forward.in, &backward.out, window);
+    MarkOverlaps(&forward.out, &backward.in, window);
+    MarkOverlaps(&forward.weak_in, &backward.weak_out, window);
+    MarkOverlaps(&forward.weak_out, &backward.weak_in, window);
+  }
+  // One direction's vehicles from its events, in the frame of settings `s`
+  // (mirrored: times of the front at x' = 0, i.e. at the far support),
+  // turned into times at x = 0 by `to_record`.
+  // With two directions, the other lane's events of the other sign stand in
+  // for events this lane's axles lost to them (see PairAxles). (The lane's
+  // own weak events as fallbacks too were tried: on the synthetic hours they
+  // found more light axles on one record and lost vehicles on the other,
+  // the ringing's trains aliasing them; not kept.)
+  auto find = [&](const Events& e, const Events* other, const WimSettings& s,
+                  const std::function<void(WimVehicle*)>& to_record) {
+    StandIns stand_ins;
+    if (other) stand_ins = {other->out, other->in};
+    std::vector<WimVehicle> found = PairAxles(
+        e.in, e.out, s,
+        [&](const WimVehicle& candidate) {
+          WimVehicle v = candidate;
+          to_record(&v);
+          return misfit(v);
+        },
+        other ? &stand_ins : nullptr);
+    RecoverLeadingAxles(e.weak_in, e.weak_out, s, &found);
+    for (WimVehicle& v : found) to_record(&v);
+    return found;
+  };
+  std::vector<WimVehicle> vehicles = find(forward, s_.both_directions ? &backward : nullptr, s_, [](WimVehicle*) {});
+  if (s_.both_directions) {
+    const double span = s_.span;
+    for (WimVehicle& v : find(backward, &forward, MirroredSettings(s_), [span](WimVehicle* v) {
+           v->direction = -1;
+           v->time += span / v->speed;
+         }))
+      vehicles.push_back(v);
+    std::stable_sort(vehicles.begin(), vehicles.end(),
+                     [](const WimVehicle& a, const WimVehicle& b) { return a.time < b.time; });
+  }
   auto single = [](const WimVehicle& v) { return v.spacing.empty(); };
   vehicles.erase(std::remove_if(vehicles.begin(), vehicles.end(), single), vehicles.end());
-  WeighVehiclesWithNoise(y, t0, dt_, lines_, s_, noise, &vehicles);
-  // A recovered leading axle that carries less than 10 kN or 5% of the
-  // vehicle was a coincidence of the bridge's vibration: dropped (with its
-  // vehicle if one axle is left), the block weighed again.
-  bool dropped = false;
-  for (WimVehicle& v : vehicles)
-    if (v.recovered && !v.weights.empty() && v.weights[0] < std::max(10e3, 0.05 * v.gross)) {
-      v.time += v.spacing.front() / v.speed;
-      v.spacing.erase(v.spacing.begin());
-      v.recovered = false;
-      dropped = true;
-    }
-  if (dropped) {
+  WeighVehiclesWithNoise(y, t0, dt_, lines_, opposite_, s_, noise, &vehicles);
+  const bool dropped = DropUnloadedTentativeAxles(&vehicles);
+  const size_t before = vehicles.size();
+  vehicles.erase(std::remove_if(vehicles.begin(), vehicles.end(), Ghost), vehicles.end());
+  if (dropped || vehicles.size() != before) {
     vehicles.erase(std::remove_if(vehicles.begin(), vehicles.end(), single), vehicles.end());
-    WeighVehiclesWithNoise(y, t0, dt_, lines_, s_, noise, &vehicles);
+    WeighVehiclesWithNoise(y, t0, dt_, lines_, opposite_, s_, noise, &vehicles);
   }
+  // In time order (a dropped leading axle moves its vehicle's time later).
+  std::stable_sort(vehicles.begin(), vehicles.end(),
+                   [](const WimVehicle& a, const WimVehicle& b) { return a.time < b.time; });
   return vehicles;
 }
 

@@ -20,6 +20,7 @@ struct WimSetup {
   std::vector<std::string> columns;   // the record's columns for the channels
   WimSettings settings;               // channels named as the outputs
   InfluenceLineTable lines;           // per channel, per N, 0 .. span
+  InfluenceLineTable opposite_lines;  // the opposite lane's (directions: both on a deck; empty: `lines`)
   std::string influence_lines = "model";
   std::string reference;              // "" if none
   double confidence = 0.95;           // pi0 of the accuracy classes

@@ -5,6 +5,7 @@
 
 #include "brvean/errors.h"
 #include "brvean/influence.h"
+#include "brvean/natural_modes.h"
 #include "config/sections.h"
 #include "config/wim_config.h"
 #include "csv_table.h"
@@ -33,6 +34,63 @@ double OutputX(const Config& c, const std::string& name) {
   return NAN;
 }
 
+// The influence lines per N of the config's bridge under a unit load on the
+// lane y = lane_y (decks; NaN: the deck's centre), one column per channel.
+InfluenceLineTable ModelLines(const Config& config, const std::vector<std::string>& channels, double lane_y) {
+  Config lane = config;
+  lane.vehicles.clear();
+  if (!std::isnan(lane_y)) {
+    VehicleConfig v;
+    v.model = "moving_force";
+    v.centreline_y = lane_y;
+    lane.vehicles.push_back(v);
+  }
+  std::vector<std::string> columns;
+  const double span = config.bridge.extent().length();
+  const InfluenceTable it = ConfigInfluence(lane, true, std::min(0.05, span / 400), &columns);
+  InfluenceLineTable t;
+  t.x = it.position;
+  t.values.resize(static_cast<Eigen::Index>(t.x.size()), static_cast<int>(channels.size()));
+  for (size_t c = 0; c < channels.size(); ++c) {
+    int found = -1;
+    for (size_t k = 0; k < columns.size(); ++k)
+      if (columns[k].compare(columns[k].find(':') + 1, std::string::npos, channels[c]) == 0) found = static_cast<int>(k);
+    t.values.col(static_cast<int>(c)) = it.values.col(found);
+    t.channels.push_back(channels[c]);
+  }
+  return t;
+}
+
+// Calibrated influence lines from an influence_lines.csv (x from 0 to the
+// span, a column per channel).
+InfluenceLineTable FileLines(const std::string& file, const std::vector<std::string>& channels, double span) {
+  const CsvTable f = ReadCsv(file);
+  const int cx = f.require_column("x");
+  RequireIncreasing(f, cx);
+  const Eigen::Index n = f.values.rows();
+  if (n < 3 || std::abs(f.values(0, cx)) > 1e-6 * span || std::abs(f.values(n - 1, cx) - span) > 1e-6 * span)
+    throw InputError(f.file + ": column 'x' must run from 0 to the span (" + FormatNumber(span) + " m)");
+  InfluenceLineTable t;
+  for (Eigen::Index r = 0; r < n; ++r) t.x.push_back(f.values(r, cx));
+  t.values.resize(n, static_cast<int>(channels.size()));
+  for (size_t c = 0; c < channels.size(); ++c) {
+    t.channels.push_back(channels[c]);
+    t.values.col(static_cast<int>(c)) = f.values.col(f.require_column(channels[c]));
+  }
+  return t;
+}
+
+// `detector_notch: auto`: the model bridge's lowest natural frequency
+// between 10 Hz and 2 / (2 pi smoothing), if any (see LoadWim).
+std::vector<double> ModelNotch(const Config& config, double smoothing) {
+  const auto model = BuildBridgeModel(config.bridge, RequiredMeshLinesX(config.outputs));
+  const Vector f = SolveNaturalModes(*model, 12, false).frequencies_hz();
+  const double top = 2.0 / (2 * M_PI * smoothing);
+  for (Eigen::Index k = 0; k < f.size(); ++k)
+    if (f(k) >= 10.0 && f(k) <= top) return {f(k)};
+  return {};
+}
+
 }  // namespace
 
 WimSetup LoadWim(const ConfigDocument& doc) {
@@ -41,7 +99,9 @@ WimSetup LoadWim(const ConfigDocument& doc) {
   WimSetup setup;
   setup.config = ParseConfig(doc);
   const MapReader wim = top.map("wim", {"measured", "detectors", "lane_y", "influence_lines", "smoothing", "threshold",
-                                        "speed_range", "max_axle_spacing", "block", "reference", "accuracy"});
+                                        "speed_range", "max_axle_spacing", "block", "reference", "accuracy",
+                                        "directions", "opposite_lane_y", "opposite_influence_lines",
+                                        "detector_notch", "detector_notch_q"});
   const MapReader meas = wim.map("measured", {"file", "units", "channels"});
   setup.units = meas.choice("units", {"strain", "microstrain", "si"}, "si");
   const YAML::Node chn = meas.require("channels");
@@ -92,6 +152,24 @@ WimSetup LoadWim(const ConfigDocument& doc) {
     s.max_speed = r[1];
   }
   s.max_axle_spacing = wim.number("max_axle_spacing", Between(1, 50, "m"), s.max_axle_spacing);
+  // The detectors' notches: `auto` (default) the model bridge's natural
+  // frequencies between 10 Hz and 2 / (2 pi smoothing) (80 Hz at 4 ms, the
+  // band where the smoothed derivative passes them), the lowest; `none`; or
+  // a list in Hz (from the measured record's spectrum: a real bridge's
+  // frequencies differ from its model's). ASSUMPTION: the 10 Hz floor (the
+  // first bending mode's ringing is slow, its derivative small beside an
+  // axle's step), one notch and Q = 20 (a 5% band: a notch rings for ~Q / pi
+  // periods after each step with ~1/Q of it, so a wide notch makes false
+  // events of its own; a model 2% off still works), chosen on the synthetic
+  // hour (docs/wim.md).
+  s.notch_q = wim.number("detector_notch_q", Between(0.5, 100), s.notch_q);
+  const YAML::Node notch = wim.has("detector_notch") ? doc.root["wim"]["detector_notch"] : YAML::Node();
+  if (notch && notch.IsSequence()) {
+    s.notch_hz = wim.list("detector_notch", Between(0.1, 1e5, "Hz"));
+  } else if (wim.choice("detector_notch", {"auto", "none"}, "auto") == "auto") {
+    s.notch_hz = ModelNotch(setup.config, s.smoothing);
+    s.notch_from_model = true;
+  }
   s.block = wim.number("block", Between(1, 3600, "s"), s.block);
   if (wim.has("reference")) {
     setup.reference = Resolve(doc, wim.text("reference"));
@@ -101,49 +179,54 @@ WimSetup LoadWim(const ConfigDocument& doc) {
   if (wim.has("accuracy"))
     setup.confidence = wim.map("accuracy", {"confidence"}).number("confidence", Between(0.5, 0.999), 0.95);
 
-  // Influence lines per N along the lane: the model's, or a calibrated file's.
-  Config lane = setup.config;
-  lane.vehicles.clear();
-  if (wim.has("lane_y")) {
-    if (setup.config.bridge.type == BridgeType::kBeam) wim.fail("lane_y", "only for decks (a beam has one lane)");
-    VehicleConfig v;
-    v.model = "moving_force";
-    v.centreline_y = wim.number("lane_y", Between(0, setup.config.bridge.width, "m"));
-    lane.vehicles.push_back(v);
-  }
-  setup.influence_lines = wim.text("influence_lines", "model");
-  InfluenceLineTable& t = setup.lines;
-  if (setup.influence_lines == "model") {
-    std::vector<std::string> columns;
-    lane.outputs = setup.config.outputs;
-    const InfluenceTable it = ConfigInfluence(lane, true, std::min(0.05, s.span / 400), &columns);
-    t.x = it.position;
-    t.values.resize(static_cast<Eigen::Index>(t.x.size()), static_cast<int>(s.channels.size()));
-    for (size_t c = 0; c < s.channels.size(); ++c) {
-      int found = -1;
-      for (size_t k = 0; k < columns.size(); ++k)
-        if (columns[k].compare(columns[k].find(':') + 1, std::string::npos, s.channels[c]) == 0) found = static_cast<int>(k);
-      t.values.col(static_cast<int>(c)) = it.values.col(found);
-      t.channels.push_back(s.channels[c]);
+  s.both_directions = wim.choice("directions", {"forward", "both"}, "forward") == "both";
+  const bool deck = setup.config.bridge.type != BridgeType::kBeam;
+  if (!s.both_directions)
+    for (const char* key : {"opposite_lane_y", "opposite_influence_lines"})
+      if (wim.has(key)) wim.fail(key, "only with directions: both");
+  if (!deck && wim.has("opposite_lane_y")) wim.fail("opposite_lane_y", "only for decks (a beam has one lane)");
+
+  // Influence lines per N along a lane: the model's (a unit load on the
+  // lane `lane_key`'s centre line, decks), or a calibrated file's.
+  auto lines_of = [&](const char* lane_key, const char* file_key, const std::string& file_value) {
+    double lane_y = NAN;
+    if (wim.has(lane_key)) {
+      if (!deck) wim.fail(lane_key, "only for decks (a beam has one lane)");
+      lane_y = wim.number(lane_key, Between(0, setup.config.bridge.width, "m"));
     }
-  } else {
-    const std::string file = Resolve(doc, setup.influence_lines);
+    if (file_value == "model") return ModelLines(setup.config, s.channels, lane_y);
+    const std::string file = Resolve(doc, file_value);
     if (!InputFileProblem(file).empty())
-      wim.fail("influence_lines", "'" + setup.influence_lines + "' is not model or an existing influence_lines.csv");
-    const CsvTable f = ReadCsv(file);
-    const int cx = f.require_column("x");
-    RequireIncreasing(f, cx);
-    const Eigen::Index n = f.values.rows();
-    if (n < 3 || std::abs(f.values(0, cx)) > 1e-6 * s.span || std::abs(f.values(n - 1, cx) - s.span) > 1e-6 * s.span)
-      throw InputError(f.file + ": column 'x' must run from 0 to the span (" + FormatNumber(s.span) + " m)");
-    for (Eigen::Index r = 0; r < n; ++r) t.x.push_back(f.values(r, cx));
-    t.values.resize(n, static_cast<int>(s.channels.size()));
-    for (size_t c = 0; c < s.channels.size(); ++c) {
-      t.channels.push_back(s.channels[c]);
-      t.values.col(static_cast<int>(c)) = f.values.col(f.require_column(s.channels[c]));
+      wim.fail(file_key, "'" + file_value + "' is not model or an existing influence_lines.csv");
+    return FileLines(file, s.channels, s.span);
+  };
+  setup.influence_lines = wim.text("influence_lines", "model");
+  setup.lines = lines_of("lane_y", "influence_lines", setup.influence_lines);
+  InfluenceLineTable& t = setup.lines;
+  if (s.both_directions) {
+    // The opposite lane: a beam's lines are the lane's; a deck's are the
+    // model's on opposite_lane_y (required), or a calibrated file (required
+    // with calibrated lines: the lane's file does not hold them).
+    if (wim.has("opposite_influence_lines")) {
+      setup.opposite_lines =
+          lines_of("opposite_lane_y", "opposite_influence_lines", wim.text("opposite_influence_lines"));
+    } else if (deck && setup.influence_lines != "model") {
+      wim.fail("influence_lines", "with directions: both on a deck, give opposite_influence_lines too (the "
+                                  "opposite lane's calibrated lines)");
+    } else if (deck) {
+      if (!wim.has("opposite_lane_y"))
+        wim.fail("directions", "on a deck, give opposite_lane_y: the opposite lane's centre line (m)");
+      setup.opposite_lines = lines_of("opposite_lane_y", "opposite_influence_lines", "model");
     }
   }
   DetectorGeometry(t, reach, &s);
+  if (!setup.opposite_lines.x.empty()) {
+    // The opposite lane's events on the same detectors (its own lines).
+    WimSettings o = s;
+    DetectorGeometry(setup.opposite_lines, reach, &o);
+    s.opposite_entry_x = o.entry_x, s.opposite_exit_x = o.exit_x;
+    s.opposite_entry_gain = o.entry_gain, s.opposite_exit_gain = o.exit_gain;
+  }
   ValidateWimSettings(s);
   return setup;
 }

@@ -19,6 +19,13 @@
 // has the same lag (constant speed across the span), axles more than
 // `max_axle_spacing` apart start a new vehicle.
 //
+// Two directions (meeting traffic, `both_directions`): a vehicle of the
+// opposite lane enters at the far support and leaves at x = 0, so its
+// axles are the same detectors' events of the other sign — a rise of the
+// exit channel, a fall of the entry channel — paired by the same rules in
+// the mirrored frame x' = span - x; it is weighed on the opposite lane's
+// influence lines (a beam's are the lane's own).
+//
 // Weights (Moses 1979): every vehicle whose time on the span overlaps
 // another's is weighed with it (multiple presence, flagged) by least squares
 // over the window of their crossing: y_c(t) = sum_i W_i IL_c(x_i(t)) + a_c +
@@ -27,6 +34,7 @@
 // load along the lane (the model's or calibrated ones).
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -55,6 +63,20 @@ struct WimSettings {
   double max_axle_spacing = 10.0;     // m: a larger gap starts a new vehicle
   double min_axle_spacing = 0.8;      // m: no two axles closer (tyres): pairings that imply it are wrong
   double block = 60.0;                // s processed at a time (the stream's window)
+  bool both_directions = false;       // also vehicles travelling -x (entering at the far support)
+  // The opposite lane's event positions and gains on the entry and exit
+  // channels (x from the first support), where its influence lines differ
+  // from the lane's (a deck); NaN: the lane's.
+  double opposite_entry_x = NAN, opposite_exit_x = NAN, opposite_entry_gain = NAN, opposite_exit_gain = NAN;
+  // Notches (Hz, zero-phase biquads of quality `notch_q`: bandwidth f / Q)
+  // applied to the two detector channels before the derivative: the
+  // bridge's own modes ring in the support reactions after every axle step
+  // and their derivative makes trains of false events that hide light axles
+  // (the 20 m beam's second mode, 20.4 Hz: every ~49 ms at half the
+  // threshold). The loader's `auto` takes the model's modes (docs/wim.md).
+  std::vector<double> notch_hz;
+  double notch_q = 20.0;
+  bool notch_from_model = false;  // notch_hz are the model's modes: those above 0.4 x the sampling rate are left out
 };
 
 // The checks of a settings struct (InputError naming the field).
@@ -67,7 +89,8 @@ void ValidateWimSettings(const WimSettings& s);
 void DetectorGeometry(const InfluenceLineTable& lines, double reach, WimSettings* s);
 
 struct WimVehicle {
-  double time = 0.0;                  // s, front axle at x = 0
+  double time = 0.0;                  // s, front axle at x = 0 (a backward vehicle's: as it leaves)
+  int direction = 1;                  // +1: travels +x (enters at x = 0); -1: enters at the far support
   double speed = 0.0;                 // m/s
   std::vector<double> spacing;        // m, between consecutive axles
   std::vector<double> weights;        // N, static axle weights
@@ -75,7 +98,11 @@ struct WimVehicle {
   int presence = 1;                   // vehicles weighed together (multiple presence > 1)
   double fit_rms_percent = 0.0;       // residual of the weighing window, % of the signal RMS
   double lag_spread = 0.0;            // s, spread of the axles' entry-to-exit lags (speed consistency)
-  bool recovered = false;             // the first axle was found by RecoverLeadingAxles
+  std::vector<double> event_loads;    // N per axle: the detectors' view (mean of its two events' area / gain)
+  // Per axle: found at half the threshold (RecoverLeadingAxles) or seen on
+  // one side only (PairAxles' stand-ins); the weighing keeps such an axle
+  // only if it carries a load (WimStream).
+  std::vector<bool> tentative;
   long block = 0;                     // the stream block that found it (WimStream::set_blocks ids)
 };
 
@@ -83,7 +110,24 @@ struct WimVehicle {
 struct DetectedAxle {
   double time = 0.0;   // s, centroid of the box
   double area = 0.0;   // integral of the detector over the box (~ P a)
+  // An event of the other sign on the same channel close by (the other
+  // lane's axle over the same support): the two partly cancel, so the area
+  // is not this axle's and the load check between entry and exit is waived.
+  bool overlapped = false;
 };
+
+// Marks the boxes of `a` and `b` (the two signs of one channel's detector)
+// closer than `window` s to one of the other list as overlapped.
+void MarkOverlaps(std::vector<DetectedAxle>* a, std::vector<DetectedAxle>* b, double window);
+
+// When the vehicle's front axle enters the span and its last axle leaves it
+// (either direction).
+double EntryTime(const WimVehicle& v, double span);
+double LeaveTime(const WimVehicle& v, double span);
+
+// `y` through notches at `hz` (quality q), forward and backward (zero phase;
+// the ends padded by odd reflection).
+Vector NotchFiltered(const Vector& y, double dt, const std::vector<double>& hz, double q);
 
 // Gaussian-smoothed time derivative of `y` (uniform step dt).
 Vector SmoothedDerivative(const Vector& y, double dt, double sigma);
@@ -99,30 +143,50 @@ std::vector<DetectedAxle> DetectAxleBoxes(const Vector& detector, double t0, dou
 // `misfit` (optional) scores a candidate vehicle against the record (lower
 // is better: WimStream weighs it alone and returns its residual); it
 // decides between candidate pairings of equal length.
+// `stand_ins` (two directions): the other lane's events of the other sign
+// on the entry and exit channels, in time order. Where an axle's event on
+// one side is missing — cancelled by the other lane's axle over the same
+// support — and such an event sits where it should be, the axle is taken
+// with it (`tentative`, its load from the side that saw it). Runs are ranked
+// by their axles seen on both sides, then by misfit, then by length, so a
+// stand-in never makes a run win by length alone.
+struct StandIns {
+  std::vector<DetectedAxle> entry, exit;
+};
 std::vector<WimVehicle> PairAxles(const std::vector<DetectedAxle>& entry, const std::vector<DetectedAxle>& exit,
                                   const WimSettings& s,
-                                  const std::function<double(const WimVehicle&)>& misfit = nullptr);
+                                  const std::function<double(const WimVehicle&)>& misfit = nullptr,
+                                  const StandIns* stand_ins = nullptr);
 
 // A steer axle too light for the detector's threshold (an empty truck's):
 // for each vehicle, the nearest pair of weaker boxes (found with a lower
 // threshold) ahead of its front axle at its lag becomes its first axle
-// (`recovered`); the weighing keeps it only if it carries a load (see
+// (`tentative`); the weighing keeps it only if it carries a load (see
 // WimStream).
 void RecoverLeadingAxles(const std::vector<DetectedAxle>& entry, const std::vector<DetectedAxle>& exit,
                          const WimSettings& s, std::vector<WimVehicle>* vehicles);
 
+// The settings seen from the far support (x' = span - x): the detectors'
+// roles, positions and gains swapped (the opposite lane's, if given), for
+// pairing the opposite lane's axles.
+WimSettings MirroredSettings(const WimSettings& s);
+
 // Weighs `vehicles` (in place: weights, gross, presence, fit) on the samples
 // `y` (rows from time t0, step dt; columns the settings' channels) with the
-// influence lines `lines` (one column per channel, per N).
+// influence lines `lines` (one column per channel, per N) and, for vehicles
+// of direction -1, `opposite` (the opposite lane's, same x and channels;
+// nullptr: `lines`).
 void WeighVehicles(const Matrix& y, double t0, double dt, const InfluenceLineTable& lines, const WimSettings& s,
-                   std::vector<WimVehicle>* vehicles);
+                   std::vector<WimVehicle>* vehicles, const InfluenceLineTable* opposite = nullptr);
 
 // A stream processor: feed samples block by block (any sizes, in time
 // order); vehicles come out, in time order, once everything they need has
 // been seen. Memory: about block + margin seconds of samples.
 class WimStream {
  public:
-  WimStream(WimSettings settings, InfluenceLineTable lines, double dt);
+  // `opposite`: the opposite lane's influence lines (both_directions; empty:
+  // `lines`, as for a beam).
+  WimStream(WimSettings settings, InfluenceLineTable lines, double dt, InfluenceLineTable opposite = {});
   // Appends samples (rows: times t0 + k dt, continuing the stream).
   void feed(double t0, const Matrix& y);
   // No more samples: processes what is left.
@@ -140,7 +204,7 @@ class WimStream {
   void process(bool final);
   std::vector<WimVehicle> analyse(Eigen::Index w0, Eigen::Index w1) const;
   WimSettings s_;
-  InfluenceLineTable lines_;
+  InfluenceLineTable lines_, opposite_;
   double dt_;
   Eigen::Index block_rows_ = 0, margin_rows_ = 0;
   double time0_ = 0.0;             // time of the stream's first sample
@@ -177,9 +241,9 @@ const std::vector<double>& Cost323Tolerances(const std::string& criterion);
 AccuracyCriterion Cost323Criterion(const std::string& name, const std::vector<double>& errors_percent, double pi0);
 
 // Results against a reference list of weighed vehicles (the same struct:
-// time, speed, spacings, static axle weights). Each reference vehicle is
-// matched to the nearest result within `tolerance` s of its time (one to
-// one, nearest pairs first).
+// time, direction, speed, spacings, static axle weights). Each reference
+// vehicle is matched to the nearest result of its direction within
+// `tolerance` s of its time (one to one, nearest pairs first).
 struct WimAccuracy {
   int reference = 0, detected = 0, matched = 0, axles_right = 0;
   double detection_rate = 0, false_rate = 0, axle_count_rate = 0;
@@ -188,7 +252,7 @@ struct WimAccuracy {
   std::vector<AccuracyCriterion> criteria;  // gross_weight, group_of_axles, single_axle, axle_of_group, speed, axle_spacing
   std::string weight_class;                 // the worst of the four weight criteria
   struct Group {
-    std::string name;  // "axles=5", "presence=1", "presence>1"
+    std::string name;  // "axles=5", "presence=1", "presence>1", "direction=backward" (if any)
     int reference = 0, matched = 0;
     AccuracyCriterion gross;
   };
