@@ -1,11 +1,15 @@
 // The config layer: parsing, defaults, broadcasting, overrides and paths.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "brvean/errors.h"
 #include "config/config_loader.h"
+#include "config/wim_config.h"
 
 namespace brvean {
 namespace {
@@ -145,6 +149,53 @@ TEST(ConfigLoader, FuzzedInputThatHungLoadAllIsAnswered) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("fuzzed.yaml"), std::string::npos) << e.what();
   }
+}
+
+TEST(ConfigLoader, WimOppositeLaneOnADeckHasItsOwnLines) {
+  // A 12 m deck, girders at y = 1, 3, 5 (symmetric about y = 3), the lane at
+  // y = 1.5 and the opposite lane at y = 4.5 (its mirror image). Checks
+  // from statics and symmetry, not from the loader's own arithmetic: the
+  // support reactions (totals) have the same lines for both lanes; girder
+  // 1's gauge under the lane equals girder 3's under the opposite lane
+  // (mirror), and girder 1 strains more under the near lane than under the
+  // far one. The detectors' geometry of the opposite lane is set (the
+  // reactions: events at the supports, gain 1).
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("brvean_wim_lanes_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "r.csv") << "time,r0,g1,g3,r1\n0,0,0,0,0\n0.01,0,0,0,0\n";
+  std::ofstream(dir / "c.yaml") << R"(bridge:
+  type: slab_on_girder
+  span: 12.0
+  width: 6.0
+  deck: {thickness: 0.2, youngs_modulus: 3.0e10, poisson_ratio: 0.2, density: 2400}
+  girders: {y: [1.0, 3.0, 5.0], eccentricity: 0.6, area: 0.3, inertia: 0.03, inertia_lateral: 0.005,
+            torsion_ratio: 0.1, youngs_modulus: 3.0e10, density: 2500, bottom_fibre: 0.5}
+  mesh: {longitudinal: 12, transverse: 6}
+outputs:
+  gauges: [{name: g1, x: 6.0, girders: [1]}, {name: g3, x: 6.0, girders: [3]}]
+  reactions: [{name: r0, support: 0}, {name: r1, support: 1}]
+wim:
+  measured: {file: r.csv, channels: [r0, g1, g3, r1]}
+  detectors: {entry: r0, exit: r1}
+  directions: both
+  lane_y: 1.5
+  opposite_lane_y: 4.5
+)";
+  const WimSetup w = LoadWim(LoadConfigDocument((dir / "c.yaml").string()));
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(w.opposite_lines.x.size(), w.lines.x.size());
+  const Eigen::Index mid = static_cast<Eigen::Index>(w.lines.x.size() / 2);
+  const double g1_near = w.lines.values(mid, 1), g1_far = w.opposite_lines.values(mid, 1);
+  const double g3_far_lane = w.opposite_lines.values(mid, 2);
+  const double scale = w.lines.values.col(1).cwiseAbs().maxCoeff();
+  EXPECT_NEAR(g1_near, g3_far_lane, 1e-6 * scale);
+  EXPECT_GT(g1_near, 1.5 * g1_far);
+  for (int c : {0, 3})
+    EXPECT_NEAR((w.lines.values.col(c) - w.opposite_lines.values.col(c)).cwiseAbs().maxCoeff(), 0.0, 1e-6);
+  EXPECT_NEAR(w.settings.opposite_entry_gain, 1.0, 1e-6);
+  EXPECT_NEAR(w.settings.opposite_exit_x, 12.0, 1e-9);
+  EXPECT_TRUE(w.settings.both_directions);
 }
 
 }  // namespace
