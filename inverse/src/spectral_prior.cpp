@@ -75,6 +75,27 @@ LineBasis MakeLineBasis(const NormalEquations& ne, double max_frequency) {
   return lb;
 }
 
+// The inverse of the lower triangle of `l` (its upper part ignored), by
+// blocks: inv [L11 0; L21 L22] = [X11 0; -X22 L21 X11 X22], the products as
+// triangular-times-dense (n^3 / 3 flops at matrix-product speed; a
+// triangular solve against the identity took 3x the Cholesky's time on the
+// 1122 columns of the 7-channel record, this about 1x).
+Matrix LowerInverse(const Matrix& l) {
+  const Eigen::Index n = l.rows();
+  if (n <= 96) {
+    Matrix x = Matrix::Identity(n, n);
+    l.triangularView<Eigen::Lower>().solveInPlace(x);
+    return x;
+  }
+  const Eigen::Index h = n / 2;
+  Matrix x = Matrix::Zero(n, n);
+  x.topLeftCorner(h, h) = LowerInverse(l.topLeftCorner(h, h));
+  x.bottomRightCorner(n - h, n - h) = LowerInverse(l.bottomRightCorner(n - h, n - h));
+  const Matrix t = l.bottomLeftCorner(n - h, h) * x.topLeftCorner(h, h).triangularView<Eigen::Lower>();
+  x.bottomLeftCorner(n - h, h).noalias() = -(x.bottomRightCorner(n - h, n - h).triangularView<Eigen::Lower>() * t);
+  return x;
+}
+
 // One line's share of the log evidence as a function of x = log alpha_b,
 // the other hyperparameters held (Tipping & Faul 2003, for a group of g
 // coefficients; s_k, q_k the eigenvalues of its sparsity matrix S_b^- and its
@@ -148,8 +169,7 @@ void SparseLineLearning::posterior() {
   const Eigen::LLT<Matrix> llt(h);
   if (llt.info() != Eigen::Success) throw RunError("identification: the spectral prior's system is not positive definite");
   mu_ = beta_ * llt.solve(b);
-  linv_ = Matrix::Identity(m, m);
-  llt.matrixL().solveInPlace(linv_);
+  linv_ = LowerInverse(llt.matrixLLT());
   sigma_diag_ = linv_.colwise().squaredNorm().transpose();
   // ||W y - X mu||^2, with X_a^T X_a mu = (H mu - prec .* mu) / beta
   const Vector xtx_mu = (h * mu_ - prec_.cwiseProduct(mu_)) / beta_;
