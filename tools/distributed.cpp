@@ -85,8 +85,6 @@ const BrveanMpiApi* LoadMpiModule() {
 
 }  // namespace
 
-bool BuiltWithMpi() { return LoadMpiModule() != nullptr; }
-
 RanksSession::RanksSession(int* argc, char*** argv) {
   if (!LaunchedByMpi()) return;
   const BrveanMpiApi* api = LoadMpiModule();

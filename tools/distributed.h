@@ -53,7 +53,4 @@ class RanksSession {
   RanksSession& operator=(const RanksSession&) = delete;
 };
 
-// True if built with MPI.
-bool BuiltWithMpi();
-
 }  // namespace brvean
