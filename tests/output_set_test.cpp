@@ -115,6 +115,22 @@ TEST_F(OutputSetTest, StagingOfAKilledRunIsRemovedByTheNext) {
   EXPECT_EQ(Entries(out), (std::vector<std::string>{"mode_shapes.csv", "modes.yaml"}));
 }
 
+// Leftovers named by a process that does not exist (pid 999999: above the
+// default pid_max of 32768, as the other tests here assume) are removed by
+// the next run; names that only look like them are left alone.
+TEST_F(OutputSetTest, LeftoversOfDeadProcessesAreRemovedAndLookAlikesKept) {
+  const fs::path out = dir_ / "out";
+  fs::create_directories(out / ".brvean-staging-999999-3");
+  std::ofstream(out / ".modes.yaml.tmp999999") << "partial\n";       // a dead process's temporary file
+  std::ofstream(out / ".modes.yaml.tmpx999999") << "not ours\n";     // no number after .tmp
+  fs::create_directories(out / ".brvean-staging-999999-");            // no counter
+  fs::create_directories(out / ".brvean-staging-12a-0");              // not a pid
+  const pid_t b = Start(dir_, {"modes", (dir_ / "c.yaml").string(), "-q", "-o", out.string()});
+  EXPECT_EQ(WEXITSTATUS(Wait(b)), 0) << Slurp(dir_ / "stderr");
+  EXPECT_EQ(Entries(out), (std::vector<std::string>{".brvean-staging-12a-0", ".brvean-staging-999999-",
+                                                    ".modes.yaml.tmpx999999", "mode_shapes.csv", "modes.yaml"}));
+}
+
 // A commit interrupted after its journal and some renames (as a kill during
 // the renames leaves it): the next run finishes it first, so the directory
 // holds the interrupted run's complete set, then its own files.

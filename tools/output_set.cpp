@@ -167,23 +167,17 @@ void FinishInterruptedCommit(const fs::path& dir) {
 // (".brvean-staging-PID-N") and temporary files (".NAME.tmpPID"), or -1.
 // Parsed by hand: two std::regex cost ~1 ms of every command's start.
 long OwnerOf(const std::string& name) {
-  auto digits = [&](size_t from, size_t to) {  // all of [from, to) digits, non-empty
-    if (from >= to) return false;
-    for (size_t i = from; i < to; ++i)
-      if (name[i] < '0' || name[i] > '9') return false;
-    return true;
-  };
+  // Staging directories: <prefix><pid>-<counter>.
   const std::string prefix = kStagingPrefix;
   if (name.compare(0, prefix.size(), prefix) == 0) {
     const size_t dash = name.find('-', prefix.size());
-    if (dash == std::string::npos || !digits(prefix.size(), dash) || !digits(dash + 1, name.size())) return -1;
-    return std::stol(name.substr(prefix.size(), dash - prefix.size()));
+    if (dash == std::string::npos || NumberBetween(name.substr(dash), "-", "") < 0) return -1;
+    return NumberBetween(name.substr(0, dash), prefix, "");
   }
+  // Temporary files: .<name>.tmp<pid>.
   const size_t tmp = name.rfind(".tmp");
-  if (name.size() < 2 || name[0] != '.' || tmp == std::string::npos || tmp < 2 ||
-      !digits(tmp + 4, name.size()) || name.size() - tmp - 4 > 18)
-    return -1;
-  return std::stol(name.substr(tmp + 4));
+  if (name.size() < 2 || name[0] != '.' || tmp == std::string::npos || tmp < 2) return -1;
+  return NumberBetween(name.substr(tmp), ".tmp", "");
 }
 
 // Removes staging directories and temporary files of processes that no
@@ -197,6 +191,16 @@ void RemoveStale(const fs::path& dir) {
 }
 
 }  // namespace
+
+long NumberBetween(const std::string& name, const std::string& head, const std::string& tail, size_t max_digits) {
+  if (name.size() <= head.size() + tail.size() || name.compare(0, head.size(), head) != 0 ||
+      name.compare(name.size() - tail.size(), tail.size(), tail) != 0)
+    return -1;
+  const std::string digits = name.substr(head.size(), name.size() - head.size() - tail.size());
+  if (digits.size() > std::min<size_t>(max_digits, 18) || digits.find_first_not_of("0123456789") != std::string::npos)
+    return -1;
+  return std::stol(digits);
+}
 
 void InstallOutputSignalHandlers() {
   struct sigaction sa;

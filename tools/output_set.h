@@ -60,6 +60,11 @@ class OutputSet {
 // and SIGHUP and ignores SIGXFSZ (the command line calls it once).
 void InstallOutputSignalHandlers();
 
+// The number in a file name made of `head`, 1 to `max_digits` decimal
+// digits and `tail` (the output set's staging names, the sweep's rank
+// journals), or -1 if the name is not of that form.
+long NumberBetween(const std::string& name, const std::string& head, const std::string& tail, size_t max_digits = 18);
+
 // The text of a double that round-trips: "%.Pg" with the least P in 15..17
 // that does. FormatDoubleTo writes it into out (40 chars) and returns its
 // length; AppendDouble appends it.

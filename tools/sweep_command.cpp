@@ -37,15 +37,8 @@ std::vector<int> OrphanJournalRanks(const std::string& dir, int size) {
   std::vector<int> found;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    const std::string head = "sweep.partial.", tail = ".csv";
-    if (name.size() <= head.size() + tail.size() || name.compare(0, head.size(), head) != 0 ||
-        name.compare(name.size() - tail.size(), tail.size(), tail) != 0)
-      continue;
-    const std::string digits = name.substr(head.size(), name.size() - head.size() - tail.size());
-    if (digits.empty() || digits.size() > 6 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
-    const int k = std::stoi(digits);
-    if (k >= size) found.push_back(k);
+    const long k = NumberBetween(e.path().filename().string(), "sweep.partial.", ".csv", 6);
+    if (k >= size) found.push_back(static_cast<int>(k));
   }
   std::sort(found.begin(), found.end());
   return found;
