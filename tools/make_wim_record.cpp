@@ -60,10 +60,10 @@ const std::vector<std::pair<std::string, double>> kMix = {
 
 // The library vehicle `type` at `speed`, axle loads scaled by `load`,
 // entering at `entry` (its front at x = -approach then, or at the far end +
-// approach for the opposite direction), on the lane `lane_y` (decks; NaN:
-// the library's) if it goes backward, `forward_lane_y` if not.
-YAML::Node Vehicle(const std::string& library, const Traffic& t, double entry, double lane_y = NAN,
-                   double forward_lane_y = NAN) {
+// approach for the opposite direction), on its lane's centre line (decks;
+// NaN: the library's): `opposite_lane_y` if it goes backward, `lane_y` if not.
+YAML::Node Vehicle(const std::string& library, const Traffic& t, double entry, double opposite_lane_y = NAN,
+                   double lane_y = NAN) {
   YAML::Node v = YAML::LoadFile(library + "/" + t.type + ".yaml");
   auto scale = [&](YAML::Node body) {
     YAML::Node m = body["axle_mass"];
@@ -78,12 +78,9 @@ YAML::Node Vehicle(const std::string& library, const Traffic& t, double entry, d
   }
   v["speed"] = t.speed;
   v["entry_time"] = entry;
-  if (t.direction < 0) {
-    v["direction"] = "backward";
-    if (!std::isnan(lane_y)) v["centreline_y"] = lane_y;
-  } else if (!std::isnan(forward_lane_y)) {
-    v["centreline_y"] = forward_lane_y;
-  }
+  if (t.direction < 0) v["direction"] = "backward";
+  const double y = t.direction < 0 ? opposite_lane_y : lane_y;
+  if (!std::isnan(y)) v["centreline_y"] = y;
   return v;
 }
 

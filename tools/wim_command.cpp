@@ -197,7 +197,7 @@ std::vector<WimVehicle> ReadReference(const std::string& file) {
       v.direction = static_cast<int>(d);
     }
     if (!(v.speed > 0) || !(v.gross > 0)) throw InputError(where + ": speed and weights must be positive");
-    if (!out.empty() && !(v.time >= out.back().time)) throw InputError(where + ": times must not decrease");
+    if (!out.empty() && !(v.time > out.back().time)) throw InputError(where + ": times must increase");
     out.push_back(v);
   }
   return out;
@@ -303,7 +303,7 @@ StreamSummary StreamRecord(const WimSetup& setup, const Ranks& ranks, bool quiet
         // the record's after an hour.
         size_t m = r;
         while (m + 1 < t.size() && std::abs((t[m + 1] - t[m]) - step) <= 0.02 * step) ++m;
-        sum.dt = m > r ? (t[m] - last_t) / static_cast<double>(m - r + 1) : step;
+        sum.dt = (t[m] - last_t) / static_cast<double>(m - r + 1);
       } else if (step > 1.5 * sum.dt) {
         // A gap: the stream so far ends; the next starts after it.
         stream->feed(t[begin], y.middleRows(begin, r - begin));

@@ -82,6 +82,13 @@ void DetectorGeometry(const InfluenceLineTable& t, double reach, WimSettings* s)
   one(s->exit_channel, false, &s->exit_x, &s->exit_gain);
 }
 
+void CheckNotchesBelowNyquist(const std::vector<double>& hz, double dt) {
+  for (double f : hz)
+    if (!(f * dt < 0.5))
+      throw InputError("wim.detector_notch: " + std::to_string(f) + " Hz is above the record's Nyquist frequency (" +
+                       std::to_string(0.5 / dt) + " Hz)");
+}
+
 Vector NotchFiltered(const Vector& y, double dt, const std::vector<double>& hz, double q) {
   const Eigen::Index n = y.size();
   if (hz.empty() || n < 3) return y;
@@ -95,10 +102,8 @@ Vector NotchFiltered(const Vector& y, double dt, const std::vector<double>& hz, 
     x[static_cast<size_t>(n + pad + i)] = 2 * y(n - 1) - y(n - 2 - i);
   }
   for (Eigen::Index i = 0; i < n; ++i) x[static_cast<size_t>(pad + i)] = y(i);
+  CheckNotchesBelowNyquist(hz, dt);
   for (double f : hz) {
-    if (!(f * dt < 0.5))
-      throw InputError("wim.detector_notch: " + std::to_string(f) + " Hz is above the record's Nyquist frequency (" +
-                       std::to_string(0.5 / dt) + " Hz)");
     // RBJ audio-EQ-cookbook notch: H(z) = (1 - 2c z^-1 + z^-2) / ((1 + a) - 2c z^-1 + (1 - a) z^-2).
     const double w0 = 2 * M_PI * f * dt, c = std::cos(w0), alpha = std::sin(w0) / (2 * q);
     const double a0 = 1 + alpha, b0 = 1 / a0, b1 = -2 * c / a0, b2 = 1 / a0, a1 = -2 * c / a0, a2 = (1 - alpha) / a0;
@@ -272,7 +277,12 @@ const DetectedAxle* Near(const std::vector<DetectedAxle>* list, double time, dou
 Run Extend(const std::vector<DetectedAxle>& entry, const std::vector<DetectedAxle>& exit, size_t i, size_t j,
            double distance, const WimSettings& s, const StandIns* stand_ins) {
   Run run;
+  double lag_sum = 0.0, lo = 1e300, hi = -1e300;  // of the axles' entry-to-exit lags
   auto add = [&](size_t e, size_t x, double t_in, double t_out, double load) {
+    const double lag_k = t_out - t_in;
+    lag_sum += lag_k;
+    lo = std::min(lo, lag_k);
+    hi = std::max(hi, lag_k);
     run.entry.push_back(e);
     run.exit.push_back(x);
     run.in_time.push_back(t_in);
@@ -281,10 +291,9 @@ Run Extend(const std::vector<DetectedAxle>& entry, const std::vector<DetectedAxl
     run.tentative.push_back(e == kNone || x == kNone);
     run.both_sides += e != kNone && x != kNone;
   };
-  const std::vector<DetectedAxle>* stand_in_entry = stand_ins ? &stand_ins->entry : nullptr;
-  const std::vector<DetectedAxle>* stand_in_exit = stand_ins ? &stand_ins->exit : nullptr;
+  const std::vector<DetectedAxle>* stand_in_entry = stand_ins ? stand_ins->entry : nullptr;
+  const std::vector<DetectedAxle>* stand_in_exit = stand_ins ? stand_ins->exit : nullptr;
   add(i, j, entry[i].time, exit[j].time, 0.5 * (entry[i].area / s.entry_gain + exit[j].area / s.exit_gain));
-  double lag_sum = exit[j].time - entry[i].time, lo = lag_sum, hi = lag_sum;
   size_t a = i, b = j;  // the last entry and exit boxes taken
   for (;;) {
     const double lag = lag_sum / run.entry.size();
@@ -310,12 +319,8 @@ Run Extend(const std::vector<DetectedAxle>& entry, const std::vector<DetectedAxl
         const size_t na = a + da, nb = b + db;
         if (na >= entry.size() || nb >= exit.size()) continue;
         if (!spacing_ok(entry[na].time - last_in)) continue;
-        const double lag_k = exit[nb].time - entry[na].time;
-        if (std::abs(lag_k - lag) > tol || !SameLoad(entry[na], exit[nb], s)) continue;
+        if (std::abs(exit[nb].time - entry[na].time - lag) > tol || !SameLoad(entry[na], exit[nb], s)) continue;
         add(na, nb, entry[na].time, exit[nb].time, 0.5 * (entry[na].area / s.entry_gain + exit[nb].area / s.exit_gain));
-        lag_sum += lag_k;
-        lo = std::min(lo, lag_k);
-        hi = std::max(hi, lag_k);
         a = na;
         b = nb;
         found = true;
@@ -335,12 +340,6 @@ Run Extend(const std::vector<DetectedAxle>& entry, const std::vector<DetectedAxl
         }
     }
     if (!found) break;
-    if (run.entry.back() == kNone || run.exit.back() == kNone) {
-      const double lag_k = run.out_time.back() - run.in_time.back();
-      lag_sum += lag_k;
-      lo = std::min(lo, lag_k);
-      hi = std::max(hi, lag_k);
-    }
   }
   run.lag = lag_sum / run.entry.size();
   for (size_t k = 0; k < run.entry.size(); ++k)

@@ -46,7 +46,8 @@ double AxleX(const WimVehicle& v, double offset, double t) {
   return v.direction < 0 ? v.speed * (v.time - t) + offset : v.speed * (t - v.time) - offset;
 }
 
-// Weighs the vehicles [first, last) together on the rows [k0, k1).
+// Weighs the vehicles of `cluster` together on the rows [k0, k1) (each on its
+// direction's influence lines).
 void WeighCluster(const Matrix& y, double t0, double dt, const InfluenceLineTable& lines,
                   const InfluenceLineTable& opposite, const std::vector<double>& noise, Eigen::Index k0,
                   Eigen::Index k1, const std::vector<WimVehicle*>& cluster) {
@@ -173,10 +174,7 @@ WimStream::WimStream(WimSettings settings, InfluenceLineTable lines, double dt, 
   if (s_.notch_from_model)
     s_.notch_hz.erase(std::remove_if(s_.notch_hz.begin(), s_.notch_hz.end(), [dt](double f) { return f * dt > 0.4; }),
                       s_.notch_hz.end());
-  for (double f : s_.notch_hz)
-    if (!(f * dt < 0.5))
-      throw InputError("wim.detector_notch: " + std::to_string(f) + " Hz is above the record's Nyquist frequency (" +
-                       std::to_string(0.5 / dt) + " Hz)");
+  CheckNotchesBelowNyquist(s_.notch_hz, dt);
   if (static_cast<int>(lines_.channels.size()) != static_cast<int>(s_.channels.size()))
     throw InputError("wim: one influence line per channel");
   if (opposite_.x.empty()) {
@@ -322,7 +320,7 @@ std::vector<WimVehicle> WimStream::analyse(Eigen::Index w0, Eigen::Index w1) con
   auto find = [&](const Events& e, const Events* other, const WimSettings& s,
                   const std::function<void(WimVehicle*)>& to_record) {
     StandIns stand_ins;
-    if (other) stand_ins = {other->out, other->in};
+    if (other) stand_ins = {&other->out, &other->in};
     std::vector<WimVehicle> found = PairAxles(
         e.in, e.out, s,
         [&](const WimVehicle& candidate) {
@@ -343,8 +341,6 @@ std::vector<WimVehicle> WimStream::analyse(Eigen::Index w0, Eigen::Index w1) con
            v->time += span / v->speed;
          }))
       vehicles.push_back(v);
-    std::stable_sort(vehicles.begin(), vehicles.end(),
-                     [](const WimVehicle& a, const WimVehicle& b) { return a.time < b.time; });
   }
   auto single = [](const WimVehicle& v) { return v.spacing.empty(); };
   vehicles.erase(std::remove_if(vehicles.begin(), vehicles.end(), single), vehicles.end());
@@ -356,7 +352,8 @@ std::vector<WimVehicle> WimStream::analyse(Eigen::Index w0, Eigen::Index w1) con
     vehicles.erase(std::remove_if(vehicles.begin(), vehicles.end(), single), vehicles.end());
     WeighVehiclesWithNoise(y, t0, dt_, lines_, opposite_, s_, noise, &vehicles);
   }
-  // In time order (a dropped leading axle moves its vehicle's time later).
+  // In time order (the directions were found apart, and a dropped leading
+  // axle moves its vehicle's time later; the weighing orders by entry itself).
   std::stable_sort(vehicles.begin(), vehicles.end(),
                    [](const WimVehicle& a, const WimVehicle& b) { return a.time < b.time; });
   return vehicles;

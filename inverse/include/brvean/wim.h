@@ -125,6 +125,8 @@ void MarkOverlaps(std::vector<DetectedAxle>* a, std::vector<DetectedAxle>* b, do
 double EntryTime(const WimVehicle& v, double span);
 double LeaveTime(const WimVehicle& v, double span);
 
+// InputError unless every notch is below the Nyquist frequency of step dt.
+void CheckNotchesBelowNyquist(const std::vector<double>& hz, double dt);
 // `y` through notches at `hz` (quality q), forward and backward (zero phase;
 // the ends padded by odd reflection).
 Vector NotchFiltered(const Vector& y, double dt, const std::vector<double>& hz, double q);
@@ -151,7 +153,8 @@ std::vector<DetectedAxle> DetectAxleBoxes(const Vector& detector, double t0, dou
 // by their axles seen on both sides, then by misfit, then by length, so a
 // stand-in never makes a run win by length alone.
 struct StandIns {
-  std::vector<DetectedAxle> entry, exit;
+  const std::vector<DetectedAxle>* entry = nullptr;
+  const std::vector<DetectedAxle>* exit = nullptr;
 };
 std::vector<WimVehicle> PairAxles(const std::vector<DetectedAxle>& entry, const std::vector<DetectedAxle>& exit,
                                   const WimSettings& s,
