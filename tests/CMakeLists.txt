@@ -31,6 +31,7 @@ brvean_test_executable(brvean_unit_tests unit
   hysteretic_spring_test.cpp
   vehicle_test.cpp
   dynamics_test.cpp
+  perturbed_preparation_test.cpp
   multispan_beam_test.cpp
   multispan_deck_test.cpp
   skew_deck_test.cpp

@@ -318,6 +318,7 @@ std::vector<Case> Catalogue() {
           "did you mean 'parameters'", "c.yaml"),
       Cal("loss_without_scale", cal + "  loss: {type: huber}\n", rec, "needs a scale", "c.yaml"),
       Cal("unknown_profile_jacobian", cal + "  profile_jacobian: adjoint\n", rec, "is not one of", "c.yaml"),
+      Cal("unknown_bridge_jacobian", cal + "  bridge_jacobian: adjoint\n", rec, "is not one of", "c.yaml"),
       Cal("no_calibration_section", c, rec, "calibration: required key is missing", "c.yaml"),
   };
   k.insert(k.end(), calibration.begin(), calibration.end());

@@ -3,7 +3,10 @@
 // bench_simulate [CONFIG] (default configs/ma_tau_wai.yaml). Then the road
 // sensitivities of the modal run (RoadSensitivity, tangent-linear) for 60 to
 // 480 knots along the wheel path, against the finite-difference cost of the
-// same columns (one run per knot).
+// same columns (one run per knot). Then the steps of bridge values that a
+// calibration's finite differences take (relative 1e-3): a fresh preparation
+// against PerturbPreparation, their times and how far the perturbed column
+// d outputs / d value is from the fresh one.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,6 +18,65 @@
 #include "config/config_loader.h"
 
 using namespace brvean;
+
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The bridge values a calibration varies, as edits of a config.
+struct BridgeValue {
+  const char* name;
+  void (*scale)(Config*, double);
+};
+
+void BridgeSteps(const std::string& file) {
+  std::printf("\nbridge-value steps (modal, 30 modes, step 1e-3 relative): fresh preparation s, perturbed "
+              "preparation s, run s, |column perturbed - fresh| / |column fresh| over all outputs\n");
+  const Config c = LoadConfig(file, {"analysis.method=modal", "analysis.modes=30"});
+  std::vector<BridgeValue> values;
+  if (c.bridge.type == BridgeType::kBeam) {
+    values.push_back({"flexural_rigidity", [](Config* x, double f) { x->bridge.flexural_rigidity *= f; }});
+    values.push_back({"mass_per_length", [](Config* x, double f) { x->bridge.mass_per_length *= f; }});
+  } else {
+    values.push_back({"girders.youngs_modulus", [](Config* x, double f) {
+                        for (double& e : x->bridge.girders.youngs_modulus) e *= f;
+                      }});
+    values.push_back({"girders.torsion_ratio", [](Config* x, double f) {
+                        for (double& r : x->bridge.girders.torsion_ratio) r *= f;
+                      }});
+    values.push_back({"deck.youngs_modulus", [](Config* x, double f) { x->bridge.deck.youngs_modulus *= f; }});
+    values.push_back({"deck.density", [](Config* x, double f) { x->bridge.deck.density *= f; }});
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  const auto base = PrepareBridge(c);
+  const double t_base = Seconds(t0);
+  const SimulationResult run0 = Simulate(c, base.get());
+  for (const auto& v : values) {
+    Config cp = c;
+    v.scale(&cp, 1 + 1e-3);
+    t0 = std::chrono::steady_clock::now();
+    const auto fresh = PrepareBridge(cp);
+    const double t_fresh = Seconds(t0);
+    t0 = std::chrono::steady_clock::now();
+    const auto perturbed = PerturbPreparation(base, cp);
+    const double t_perturbed = Seconds(t0);
+    if (!perturbed) {
+      std::printf("  %-24s %8.4f  (no perturbed preparation: close modes)\n", v.name, t_fresh);
+      continue;
+    }
+    t0 = std::chrono::steady_clock::now();
+    const SimulationResult run_p = Simulate(cp, perturbed.get());
+    const double t_run = Seconds(t0);
+    const SimulationResult run_f = Simulate(cp, fresh.get());
+    const Matrix d_fresh = run_f.outputs - run0.outputs, d_pert = run_p.outputs - run0.outputs;
+    std::printf("  %-24s %8.4f %8.4f %8.4f %12.3e   (base preparation %.4f s)\n", v.name, t_fresh, t_perturbed,
+                t_run, (d_pert - d_fresh).norm() / d_fresh.norm(), t_base);
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   const std::string file = argc > 1 ? argv[1] : std::string(BRVEAN_SOURCE_DIR) + "/configs/ma_tau_wai.yaml";
@@ -78,5 +140,6 @@ int main(int argc, char** argv) {
     }
     std::printf("  %4d %10.4f %10.4f %10.2f\n", knots, plain, tangent, knots * plain);
   }
+  BridgeSteps(file);
   return 0;
 }

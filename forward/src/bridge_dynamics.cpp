@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "brvean/interaction_solver.h"
 #include "brvean/errors.h"
 
 namespace brvean {
@@ -195,14 +196,10 @@ class ModalDynamics : public BridgeDynamics {
     residual_w_ = Matrix::Zero(nw, nw);
     residual_out_ = Matrix::Zero(nout, nw);
     if (s.static_correction) {
-      const Matrix& kinv_w = *s.static_flexibility;
       const Matrix scaled = phi_w_ * omega_.cwiseInverse().cwiseAbs2().asDiagonal();
-      for (int j = 0; j < nw; ++j) residual_w_.row(j) = kinv_w.row(s.w_dofs[j]);
+      residual_w_ = s.static_flexibility->at_w;
       residual_w_ -= scaled * phi_w_.transpose();
-      for (int o = 0; o < nout; ++o) {
-        const SparseRow& row = (*s.outputs)[o].functional.row;
-        for (int j = 0; j < nw; ++j) residual_out_(o, j) = row.dot(kinv_w.col(j));
-      }
+      residual_out_ = s.static_flexibility->at_outputs;
       residual_out_ -= out_modal_ * omega_.cwiseInverse().cwiseAbs2().asDiagonal() * phi_w_.transpose();
     }
     q_ = Vector::Zero(m);

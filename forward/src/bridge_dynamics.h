@@ -29,6 +29,8 @@
 
 namespace brvean {
 
+struct StaticFlexibility;  // interaction_solver.h
+
 // A wheel position in the integrator's compact dof space W (the dofs any
 // wheel load touches during the run).
 struct WheelSite {
@@ -74,7 +76,7 @@ struct DynamicsSetup {
   const NaturalModes* modes = nullptr;  // modal: the retained modes
   int mode_count = 0;
   bool static_correction = true;
-  const Matrix* static_flexibility = nullptr;  // K^-1 E_W (modal correction)
+  const StaticFlexibility* static_flexibility = nullptr;  // on W (modal correction)
   int max_sites = 8;  // wheels in the run
 };
 

@@ -25,6 +25,12 @@
 
 namespace brvean::crossing {
 
+// The preparation's pieces that PrepareBridge and PerturbPreparation share:
+// how many modes it holds, and its damping and compiled outputs from its
+// model and modes.
+int ModesToPrepare(const Config& config);
+void DampingAndOutputs(const Config& config, PreparedBridge* p);
+
 struct VehicleSet {
   VehicleSet(const Config& config, const NewmarkParameters& newmark);
   std::vector<std::unique_ptr<Vehicle>> vehicles;

@@ -28,13 +28,13 @@ using crossing::WheelSiteTable;
 // Eq. (32): w^2 = g sum W y / sum W y^2 with the bridge's self-weight (as
 // consistent nodal weights M u g) and the given static wheel loads, y the
 // static deflection under all of them.
-double RayleighFrequency(const BridgeModel& model, const SparseSpdSolver& k_solver,
-                         const std::vector<std::pair<LoadSite, double>>& wheel_loads) {
+double RayleighFrequency(const PreparedBridge& prepared, const std::vector<std::pair<LoadSite, double>>& wheel_loads) {
+  const BridgeModel& model = *prepared.model;
   const Vector unit = model.downward_unit();
   Vector f = kGravity * (model.mass() * unit);
   for (const auto& [site, force] : wheel_loads)
     if (site.on_bridge) f += force * site.load.dense(model.dof_count());
-  const Vector y = k_solver.solve(f);
+  const Vector y = prepared.solve_stiffness(f);
   double kinetic = y.dot(model.mass() * y);  // sum m y^2 of the bridge (consistent)
   for (const auto& [site, force] : wheel_loads)
     if (site.on_bridge) kinetic += force / kGravity * std::pow(site.load.dot(y), 2);
@@ -50,8 +50,8 @@ void RayleighEstimates(const Config& config, const PreparedBridge& prepared, con
   const double front =
       config.bridge.extent().length() / 2 + AxleLayoutOf(config.vehicles[0], config.bridge).length() / 2;
   for (const auto& w : first.wheels()) loads.emplace_back(model.vertical_load(front - w.offset, w.y), w.force);
-  res->rayleigh_loaded_hz = RayleighFrequency(model, prepared.k_solver, loads);
-  res->rayleigh_unloaded_hz = RayleighFrequency(model, prepared.k_solver, {});
+  res->rayleigh_loaded_hz = RayleighFrequency(prepared, loads);
+  res->rayleigh_unloaded_hz = RayleighFrequency(prepared, {});
 }
 
 // Average-acceleration Newmark is stable for any step, but a mode with fewer
@@ -76,7 +76,7 @@ void TimeStepWarning(const AnalysisConfig& an, const NaturalModes& modes, Simula
 // The bridge operator for the run: full FE or modal, on the wheels' dof set W.
 std::unique_ptr<BridgeDynamics> MakeDynamics(const Config& config, const PreparedBridge& prepared,
                                              const NewmarkParameters& nm, const std::vector<int>& w_dofs,
-                                             const Matrix* kinv_w, int wheels) {
+                                             const StaticFlexibility* flexibility, int wheels) {
   const AnalysisConfig& an = config.analysis;
   DynamicsSetup setup;
   setup.model = prepared.model.get();
@@ -87,7 +87,7 @@ std::unique_ptr<BridgeDynamics> MakeDynamics(const Config& config, const Prepare
   setup.modes = &prepared.modes;
   setup.mode_count = an.modes;
   setup.static_correction = an.static_correction;
-  setup.static_flexibility = kinv_w;
+  setup.static_flexibility = flexibility;
   setup.max_sites = wheels;
   return an.method == SolverMethod::kFull ? MakeFullDynamics(setup) : MakeModalDynamics(setup);
 }
@@ -159,33 +159,88 @@ OutputPeaks PeaksOf(const SimulationResult& result, int o) {
   return {positive ? dyn.maxCoeff() : dyn.minCoeff(), positive ? smax : smin};
 }
 
-std::shared_ptr<const Matrix> PreparedBridge::static_flexibility(const std::vector<int>& w) const {
+std::shared_ptr<const Matrix> PreparedBridge::full_flexibility(const std::vector<int>& w) const {
   std::lock_guard<std::mutex> lock(cache_mutex_);
-  auto it = flexibility_cache_.find(w);
-  if (it != flexibility_cache_.end()) return it->second;
-  Matrix unit = Matrix::Zero(model->dof_count(), static_cast<int>(w.size()));
-  for (size_t j = 0; j < w.size(); ++j) unit(w[j], static_cast<int>(j)) = 1.0;
-  auto flex = std::make_shared<const Matrix>(k_solver.solve(unit));
-  flexibility_cache_.emplace(w, flex);
-  return flex;
+  Flexibility& entry = flexibility_cache_[w];
+  if (!entry.full) {
+    Matrix unit = Matrix::Zero(model->dof_count(), static_cast<int>(w.size()));
+    for (size_t j = 0; j < w.size(); ++j) unit(w[j], static_cast<int>(j)) = 1.0;
+    entry.full = std::make_shared<const Matrix>(k_solver.solve(unit));
+  }
+  return entry.full;
 }
+
+std::shared_ptr<const StaticFlexibility> PreparedBridge::static_flexibility(const std::vector<int>& w) const {
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    auto it = flexibility_cache_.find(w);
+    if (it != flexibility_cache_.end() && it->second.restricted) return it->second.restricted;
+  }
+  const int nw = static_cast<int>(w.size()), nout = static_cast<int>(outputs.size());
+  auto flex = std::make_shared<StaticFlexibility>();
+  flex->at_w.resize(nw, nw);
+  flex->at_outputs.resize(nout, nw);
+  // A factored preparation: rows of its own K^-1 E_W. A perturbed one:
+  // E^T K'^-1 E_W = E^T F - (K^-1 E)^T dK F to first order, F = K_base^-1 E_W.
+  const Matrix& f = base ? *base->full_flexibility(w) : *full_flexibility(w);
+  for (int j = 0; j < nw; ++j) flex->at_w.row(j) = f.row(w[j]);
+  for (int o = 0; o < nout; ++o)
+    for (int j = 0; j < nw; ++j) flex->at_outputs(o, j) = outputs[o].functional.row.dot(f.col(j));
+  if (base) {
+    // dK F is zero outside the rows dK touches (a girder value: the girders'
+    // dofs), so the products run over those rows S only.
+    std::vector<int> s;
+    for (int i = 0; i < delta_k.outerSize(); ++i)
+      if (delta_k.col(i).nonZeros() > 0) s.push_back(i);  // dK symmetric: column pattern = row pattern
+    const Matrix dk_f = (delta_k * f)(s, Eigen::all);
+    flex->at_w.noalias() -= f(s, Eigen::all).transpose() * dk_f;
+    Matrix rows = Matrix::Zero(model->dof_count(), nout);
+    for (int o = 0; o < nout; ++o) {
+      const SparseRow& r = outputs[o].functional.row;
+      for (size_t k = 0; k < r.index.size(); ++k) rows(r.index[k], o) += r.value[k];
+    }
+    flex->at_outputs.noalias() -= base->k_solver.solve(rows)(s, Eigen::all).transpose() * dk_f;
+  }
+  std::lock_guard<std::mutex> lock(cache_mutex_);
+  Flexibility& entry = flexibility_cache_[w];
+  if (!entry.restricted) entry.restricted = flex;
+  return entry.restricted;
+}
+
+Vector PreparedBridge::solve_stiffness(const Vector& b) const {
+  if (!base) return k_solver.solve(b);
+  const Vector x = base->k_solver.solve(b);
+  return x - base->k_solver.solve(Vector(delta_k * x));
+}
+
+namespace crossing {
+
+int ModesToPrepare(const Config& config) {
+  const auto& dm = config.bridge.damping.modes;
+  return std::max({dm[0], dm[1], 5, config.analysis.method == SolverMethod::kModal ? config.analysis.modes : 0});
+}
+
+void DampingAndOutputs(const Config& config, PreparedBridge* p) {
+  const auto& dm = config.bridge.damping.modes;
+  p->damping = RayleighDamping(config.bridge.damping.ratio, p->modes.omega(dm[0] - 1), p->modes.omega(dm[1] - 1));
+  p->outputs = CompileOutputs(*p->model, config.outputs, p->damping.alpha, p->damping.beta);
+}
+
+}  // namespace crossing
 
 std::shared_ptr<const PreparedBridge> PrepareBridge(const Config& config) {
   ValidateBridgeConfig(config);
   auto p = std::make_shared<PreparedBridge>();
-  const AnalysisConfig& an = config.analysis;
   p->key = PreparationKey(config);
   p->model = BuildBridgeModel(config.bridge, RequiredMeshLinesX(config.outputs));
-  const auto& dm = config.bridge.damping.modes;
-  const int need = std::max({dm[0], dm[1], 5, an.method == SolverMethod::kModal ? an.modes : 0});
+  const int need = crossing::ModesToPrepare(config);
   if (need >= p->model->dof_count())
     throw InputError(config.source_file + ": analysis.modes: the model has only " +
                      std::to_string(p->model->dof_count()) + " dofs");
-  p->modes = SolveNaturalModes(*p->model, need, /*label=*/false);
-  p->damping = RayleighDamping(config.bridge.damping.ratio, p->modes.omega(dm[0] - 1), p->modes.omega(dm[1] - 1));
-  p->outputs = CompileOutputs(*p->model, config.outputs, p->damping.alpha, p->damping.beta);
   if (!p->k_solver.factor(p->model->stiffness()))
     throw RunError("bridge stiffness is singular (a mechanism): check supports and sections");
+  p->modes = SolveNaturalModes(*p->model, need, /*label=*/false, &p->k_solver);
+  crossing::DampingAndOutputs(config, p.get());
   return p;
 }
 
@@ -238,16 +293,13 @@ SimulationResult Simulate(const Config& config, const PreparedBridge* prepared, 
   const RoadInputs road(config, vs, res.time, sensitivity);
   const WheelSiteTable sites(model, vs, res.time);
 
-  const std::shared_ptr<const Matrix> kinv_w = prepared->static_flexibility(sites.w_dofs());
-  const auto bridge = MakeDynamics(config, *prepared, nm, sites.w_dofs(), kinv_w.get(), vs.wheels);
+  const std::shared_ptr<const StaticFlexibility> flexibility = prepared->static_flexibility(sites.w_dofs());
+  const auto bridge = MakeDynamics(config, *prepared, nm, sites.w_dofs(), flexibility.get(), vs.wheels);
   res.dofs = model.dof_count();
   res.modes_used = an.method == SolverMethod::kModal ? an.modes : 0;
   // Static response of each output to a unit load on each W dof: row K^-1 E_W.
   const auto& outputs = prepared->outputs;
-  const int nout = static_cast<int>(outputs.size()), nw = static_cast<int>(sites.w_dofs().size());
-  Matrix static_w(nout, nw);
-  for (int o = 0; o < nout; ++o)
-    for (int j = 0; j < nw; ++j) static_w(o, j) = outputs[o].functional.row.dot(kinv_w->col(j));
+  const Matrix& static_w = flexibility->at_outputs;
   RayleighEstimates(config, *prepared, *vs.vehicles[0], &res);
 
   Recorder recorder(outputs, sites, vs, static_w, steps, config.bridge.type == BridgeType::kBeam, &res);

@@ -18,20 +18,29 @@ namespace {
 class ShiftInvertOp {
  public:
   using Scalar = double;
-  ShiftInvertOp(const SparseMatrix& k, const SparseMatrix& m) : k_(k), m_(m) {}
+  // `k_factor` (optional): K already factored, used for the shift 0.
+  ShiftInvertOp(const SparseMatrix& k, const SparseMatrix& m, const SparseSpdSolver* k_factor)
+      : k_(k), m_(m), k_factor_(k_factor) {}
   Eigen::Index rows() const { return k_.rows(); }
   Eigen::Index cols() const { return k_.cols(); }
   void set_shift(const double& sigma) {
+    if (sigma == 0.0 && k_factor_) {
+      active_ = k_factor_;
+      return;
+    }
     const SparseMatrix a = k_ - sigma * m_;
     if (!solver_.factor(a))
       throw RunError("bridge stiffness is singular (a mechanism): check supports and sections");
+    active_ = &solver_;
   }
-  void perform_op(const double* x_in, double* y_out) const { solver_.solve(x_in, y_out); }
+  void perform_op(const double* x_in, double* y_out) const { active_->solve(x_in, y_out); }
 
  private:
   const SparseMatrix& k_;
   const SparseMatrix& m_;
+  const SparseSpdSolver* k_factor_;
   SparseSpdSolver solver_;
+  const SparseSpdSolver* active_ = nullptr;
 };
 
 int CountHalfWaves(const std::vector<double>& w) {
@@ -102,12 +111,12 @@ ModeLabel LabelMode(const BridgeModel& model, const Vector& phi) {
   return label;
 }
 
-NaturalModes SolveNaturalModes(const BridgeModel& model, int count, bool label) {
+NaturalModes SolveNaturalModes(const BridgeModel& model, int count, bool label, const SparseSpdSolver* k_factor) {
   const int n = model.dof_count();
   BRVEAN_CHECK(count >= 1, "mode count must be positive");
   const int nev = std::min(count, n - 1);
   const int ncv = std::min(n, std::max(2 * nev + 1, nev + 20));
-  ShiftInvertOp op(model.stiffness(), model.mass());
+  ShiftInvertOp op(model.stiffness(), model.mass(), k_factor);
   Spectra::SparseSymMatProd<double> bop(model.mass());
   Spectra::SymGEigsShiftSolver<ShiftInvertOp, Spectra::SparseSymMatProd<double>,
                                Spectra::GEigsMode::ShiftInvert>

@@ -186,7 +186,10 @@ void Evaluator::compute_jacobian() {
       return;
     }
     const size_t j = i - chunks.size();
-    const SimulationResult run = Simulate(configs[j], prepared[j]);
+    // A bridge value's step: on the base preparation perturbed to first order.
+    std::shared_ptr<const PreparedBridge> perturbed;
+    if (!prepared[j] && spec_.bridge_perturbation) perturbed = PerturbPreparation(prepared_, configs[j]);
+    const SimulationResult run = Simulate(configs[j], prepared[j] ? prepared[j] : perturbed.get());
     jacobian_.col(column[j]) = (residual_of(run, shift) - residual_) / steps[j];
   });
   evaluations_ += static_cast<int>(configs.size() + chunks.size());

@@ -20,7 +20,7 @@ CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
   const Config base = ParseConfig(doc);
   const MapReader cal = top.map("calibration", {"measured", "time_shift", "parameters", "loss",
                                                 "max_iterations", "threads", "discretization_check",
-                                                "profile_jacobian"});
+                                                "profile_jacobian", "bridge_jacobian"});
   CalibrationSetup setup;
   CalibrationSpec& spec = setup.spec;
 
@@ -133,6 +133,8 @@ CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
   spec.max_iterations = cal.integer("max_iterations", 1, 10000, 50);
   spec.threads = cal.integer("threads", 0, 256, 0);
   spec.profile_tangent = cal.choice("profile_jacobian", {"tangent", "finite_difference"}, "tangent") == "tangent";
+  spec.bridge_perturbation =
+      cal.choice("bridge_jacobian", {"perturbation", "preparation"}, "perturbation") == "perturbation";
   spec.discretization_check = cal.boolean("discretization_check", spec.discretization_check);
 
   // The factory: substitute, re-validate. Values at both bounds must be valid.

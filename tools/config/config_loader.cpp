@@ -21,7 +21,7 @@ namespace {
 void CheckKeysOnly(const MapReader& top) {
   if (top.has("calibration"))
     top.map("calibration", {"measured", "time_shift", "parameters", "loss", "max_iterations", "threads",
-                            "discretization_check", "profile_jacobian"});
+                            "discretization_check", "profile_jacobian", "bridge_jacobian"});
   if (top.has("identification"))
     top.map("identification", {"measured", "method", "regularization", "rate_hz", "estimate", "influence_lines",
                                "influence_line_intervals"});

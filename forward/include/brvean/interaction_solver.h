@@ -67,27 +67,66 @@ struct RoadSensitivity {
 };
 bool RoadSensitivitySupported(const Config& config);
 
+// The static flexibility a run needs on a set W of loaded dofs: the rows W
+// of K^-1 E_W (the modal static correction) and the compiled outputs' rows
+// times K^-1 E_W (the static history).
+struct StaticFlexibility {
+  Matrix at_w;        // |W| x |W|
+  Matrix at_outputs;  // outputs x |W|
+};
+
 // What a run needs of the bridge alone: the FE model, the compiled outputs,
 // the natural modes, Rayleigh damping and the factored stiffness. Runs that
 // differ only in vehicle or road values can share one (calibration does);
 // it is read-only during a run and may be shared between threads.
+//
+// A perturbed preparation (PerturbPreparation) has no factorisation of its
+// own: it holds the one it was perturbed from (`base`) and K - K_base, and
+// its stiffness solves and flexibilities are first order in K - K_base.
 struct PreparedBridge {
   std::string key;  // PreparationKey of the config it was made from
   std::unique_ptr<BridgeModel> model;
   std::vector<CompiledOutput> outputs;
   NaturalModes modes;
   RayleighCoefficients damping;
-  SparseSpdSolver k_solver;
-  // K^-1 E_W for a set W of loaded dofs (n x |W|), computed once per set and
-  // shared (thread-safe): the static flexibility behind the static history
-  // and the modal static correction.
-  std::shared_ptr<const Matrix> static_flexibility(const std::vector<int>& w_dofs) const;
+  SparseSpdSolver k_solver;  // factored (not in a perturbed preparation)
+  std::shared_ptr<const PreparedBridge> base;  // a perturbed preparation's base
+  SparseMatrix delta_k;                        // K - K_base (perturbed)
+
+  // Computed once per set W and shared (thread-safe).
+  std::shared_ptr<const StaticFlexibility> static_flexibility(const std::vector<int>& w_dofs) const;
+  // K^-1 b.
+  Vector solve_stiffness(const Vector& b) const;
 
  private:
+  // K^-1 E_W (n x |W|) of a factored preparation, kept for the perturbed
+  // preparations made from it.
+  std::shared_ptr<const Matrix> full_flexibility(const std::vector<int>& w_dofs) const;
+  struct Flexibility {
+    std::shared_ptr<const Matrix> full;
+    std::shared_ptr<const StaticFlexibility> restricted;
+  };
   mutable std::mutex cache_mutex_;
-  mutable std::map<std::vector<int>, std::shared_ptr<const Matrix>> flexibility_cache_;
+  mutable std::map<std::vector<int>, Flexibility> flexibility_cache_;
 };
 std::shared_ptr<const PreparedBridge> PrepareBridge(const Config& config);
+
+// The preparation of `config`, a bridge that differs from base's by a small
+// change of its values (a finite-difference step of a calibrated bridge
+// parameter), to first order in K - K_base and M - M_base and without a
+// factorisation or an eigen solve: eigenvalues by lambda' = lambda +
+// phi^T (dK - lambda dM) phi; each mode's change within the retained modes by
+// first-order perturbation theory and outside them by a few block iterations
+// on (K - lambda M) y = -(dK - lambda dM) phi deflated of the retained modes
+// (the first is the mode-acceleration correction); the static flexibility by
+// K'^-1 = K^-1 - K^-1 dK K^-1. A finite difference against base of a run on
+// it is the derivative of the modal model up to what those iterations leave
+// of the truncated modes' part (measured in docs/performance.md).
+// nullptr where this does not apply: the full method, another dof set or
+// mode count, a base that is itself perturbed, or modes so close that the
+// change couples them (|phi_j^T dK phi_i| > 1% of their eigenvalue gap).
+std::shared_ptr<const PreparedBridge> PerturbPreparation(const std::shared_ptr<const PreparedBridge>& base,
+                                                         const Config& config);
 
 // Everything PrepareBridge reads of a config (the bridge, the outputs, the
 // method and mode count, the damping), as text: two configs with the same

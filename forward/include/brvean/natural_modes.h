@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "brvean/bridge_model.h"
+#include "brvean/sparse_solver.h"
 
 namespace brvean {
 
@@ -23,8 +24,11 @@ struct NaturalModes {
 };
 
 // Throws RunError if the eigen solver does not converge. `label`: classify
-// each mode (costs a deflection lookup per deck node and mode).
-NaturalModes SolveNaturalModes(const BridgeModel& model, int count, bool label = true);
+// each mode (costs a deflection lookup per deck node and mode). `k_factor`
+// (optional): the model's stiffness already factored, which the solve then
+// uses instead of factoring K itself (PrepareBridge keeps one).
+NaturalModes SolveNaturalModes(const BridgeModel& model, int count, bool label = true,
+                               const SparseSpdSolver* k_factor = nullptr);
 
 // Rayleigh damping C = alpha M + beta K with the same ratio at two circular
 // frequencies (Clough & Penzien Eq. 12-40).

@@ -71,6 +71,11 @@ struct CalibrationSpec {
   // one run (RoadSensitivitySupported: modal, moving_force / two_axle_3d);
   // false, or where unsupported: finite differences, one run per knot.
   bool profile_tangent = true;
+  // Jacobian columns of bridge values (modal method): the finite difference
+  // runs on a first-order perturbation of the base point's preparation
+  // (PerturbPreparation: no eigen solve, no factorisation) instead of a fresh
+  // preparation; false, or where it does not apply: fresh preparations.
+  bool bridge_perturbation = true;
   // Called after each Levenberg-Marquardt iteration (the CLI prints a line);
   // empty: silent.
   std::function<void(const CalibrationIteration&)> progress;
