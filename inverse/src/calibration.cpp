@@ -79,6 +79,54 @@ class Progress : public ceres::IterationCallback {
   const std::function<void(const CalibrationIteration&)>& report_;
 };
 
+// Ends the fit once a successful step has moved every unknown by less than
+// kStepInSigma of its standard deviation from the noise as calibration.yaml
+// reports it (std_dev_noise: (J^T J)^-1 at the new point times the residual
+// variance 2 cost / (m - n) and the residuals' correlation factor). Each further trial
+// costs a forward run, and none can move an estimate by a meaningful part of
+// its uncertainty: near the solution Gauss-Newton's steps shrink faster than
+// linearly (the shipped Ma Tau Wai fit: 0.27, 0.094, 0.0029 in scaled units,
+// then only rejected trials). ASSUMPTION: 0.1 sigma, so the step after it
+// would be ~0.01 sigma or less. Small problems only (a roughness profile's
+// hundreds of unknowns end by Ceres' tolerances).
+constexpr double kStepInSigma = 0.1;
+
+class SmallStep : public ceres::IterationCallback {
+ public:
+  SmallStep(Evaluator* ev, const double* x, int nx, int channels)
+      : ev_(ev), x_(x), nx_(nx), channels_(channels), before_(x, x + nx) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (!s.step_is_successful || s.iteration == 0) return ceres::SOLVER_CONTINUE;
+    const std::vector<double> before = before_;
+    before_.assign(x_, x_ + nx_);
+    try {
+      ev_->ensure(x_, true);  // Ceres has just evaluated the Jacobian here: no run
+    } catch (const RunError&) {
+      return ceres::SOLVER_CONTINUE;
+    }
+    const Matrix j = ev_->full_jacobian();
+    const Eigen::LDLT<Matrix> normal(j.transpose() * j);
+    if (normal.info() != Eigen::Success || !normal.isPositive()) return ceres::SOLVER_CONTINUE;
+    const Matrix inverse = normal.solve(Matrix::Identity(nx_, nx_));
+    const double s2 = 2 * s.cost / std::max<double>(1.0, static_cast<double>(j.rows() - nx_)) *
+                      calibration::ResidualCorrelationFactor(ev_->residual(), channels_);
+    for (int k = 0; k < nx_; ++k) {
+      const double sigma = std::sqrt(inverse(k, k) * s2);
+      if (!(std::abs(x_[k] - before[k]) < kStepInSigma * sigma)) return ceres::SOLVER_CONTINUE;
+    }
+    stopped_ = true;
+    return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+  }
+  bool stopped() const { return stopped_; }
+
+ private:
+  Evaluator* ev_;
+  const double* x_;
+  int nx_, channels_;
+  std::vector<double> before_;
+  bool stopped_ = false;
+};
+
 ceres::LossFunction* MakeLoss(LossType type, double scale) {
   switch (type) {
     case LossType::kHuber:
@@ -210,10 +258,10 @@ CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& 
   AddResiduals(&ev, spec, nc, &x, &problem);
   ceres::Solver::Options options = SolverOptions(spec, nx);
   Progress progress(spec.progress);
-  if (spec.progress) {
-    options.callbacks.push_back(&progress);
-    options.update_state_every_iteration = true;
-  }
+  if (spec.progress) options.callbacks.push_back(&progress);
+  SmallStep small_step(&ev, x.data(), nx, nc);
+  if (nx <= kLargeProblem) options.callbacks.push_back(&small_step);
+  options.update_state_every_iteration = true;  // the callbacks read x
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
   res.linear_solver_seconds = summary.linear_solver_time_in_seconds;
@@ -222,6 +270,12 @@ CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& 
   res.iterations = static_cast<int>(summary.iterations.size()) - 1;
   res.termination = summary.message;
   res.converged = summary.termination_type == ceres::CONVERGENCE;
+  if (small_step.stopped() && summary.termination_type == ceres::USER_SUCCESS) {
+    char m[120];
+    std::snprintf(m, sizeof m, "Steps below %.2g of every unknown's standard deviation.", kStepInSigma);
+    res.termination = m;
+    res.converged = true;
+  }
   if (summary.termination_type == ceres::FAILURE) throw RunError("calibration failed: " + summary.message);
 
   // The estimate, and how well the records determine it.
