@@ -55,24 +55,35 @@ struct SparseSpdSolver::Impl {
     return d;
   }
   void solve_into(const double* b, double* out, int cols) {
+    if (cols > 1) return solve_block(b, out, cols);
     std::lock_guard<std::mutex> lock(mutex);
+    cholmod_dense rhs = View(b, n, 1);
+    const int status = cholmod_solve2(CHOLMOD_A, factor, &rhs, nullptr, &x, nullptr, &y, &e, &common);
+    BRVEAN_CHECK(status == 1 && x, "CHOLMOD solve failed");
+    std::memcpy(out, x->x, sizeof(double) * static_cast<size_t>(n));
+  }
+  // Several columns: with a Common of the call's own (CHOLMOD's rule: one
+  // per thread; the factor is only read), so that blocks of columns may be
+  // solved on several threads at once. Each column's arithmetic is the same
+  // whatever block it is solved in.
+  void solve_block(const double* b, double* out, int cols) const {
+    cholmod_common local;
+    cholmod_start(&local);
+    local.print = 0;
+    local.error_handler = nullptr;
     cholmod_dense rhs = View(b, n, cols);
-    cholmod_dense* x_local = cols == 1 ? x : nullptr;
-    cholmod_dense* y_local = cols == 1 ? y : nullptr;
-    cholmod_dense* e_local = cols == 1 ? e : nullptr;
-    const int status = cholmod_solve2(CHOLMOD_A, factor, &rhs, nullptr, &x_local, nullptr, &y_local,
-                                      &e_local, &common);
-    BRVEAN_CHECK(status == 1 && x_local, "CHOLMOD solve failed");
-    std::memcpy(out, x_local->x, sizeof(double) * static_cast<size_t>(n) * cols);
-    if (cols == 1) {
-      x = x_local;
-      y = y_local;
-      e = e_local;
-    } else {
-      cholmod_free_dense(&x_local, &common);
-      cholmod_free_dense(&y_local, &common);
-      cholmod_free_dense(&e_local, &common);
-    }
+    cholmod_dense* x_local = nullptr;
+    cholmod_dense* y_local = nullptr;
+    cholmod_dense* e_local = nullptr;
+    const int status =
+        cholmod_solve2(CHOLMOD_A, factor, &rhs, nullptr, &x_local, nullptr, &y_local, &e_local, &local);
+    const bool ok = status == 1 && x_local;
+    if (ok) std::memcpy(out, x_local->x, sizeof(double) * static_cast<size_t>(n) * cols);
+    cholmod_free_dense(&x_local, &local);
+    cholmod_free_dense(&y_local, &local);
+    cholmod_free_dense(&e_local, &local);
+    cholmod_finish(&local);
+    BRVEAN_CHECK(ok, "CHOLMOD solve failed");
   }
 };
 

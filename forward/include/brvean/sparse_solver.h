@@ -1,7 +1,9 @@
-// Sparse symmetric positive-definite solver: CHOLMOD (SuiteSparse) supernodal
-// Cholesky through Eigen's CholmodSupport. Factor once, solve many times.
-// Each instance owns its CHOLMOD workspace; solves on one instance from
-// several threads are serialised by a mutex (uncontended in a time loop).
+// Sparse symmetric positive-definite solver: CHOLMOD (SuiteSparse) LDL^T
+// (simplicial below 20000 dofs, CHOLMOD's choice above). Factor once, solve
+// many times. Single-vector solves reuse the instance's CHOLMOD workspace
+// and are serialised by a mutex (uncontended in a time loop); solves of
+// several columns use a workspace of their own and may run on several
+// threads at once.
 #pragma once
 
 #include <memory>
