@@ -110,7 +110,8 @@ TEST(PerturbPreparation, DeckColumnsMatchCentralDifferencesOfFreshPreparations) 
 }
 
 // Where first order does not apply: the full method (no modes to perturb), a
-// changed mesh (another dof set), a base that is itself perturbed.
+// changed mesh (another dof set), a base that is itself perturbed, a change
+// that is not small (the deck's E doubled: |dK| / |K| ~ 0.5 > 0.05).
 TEST(PerturbPreparation, DeclinesWhatItCannotPerturb) {
   const Config full = SmallDeck("full");
   EXPECT_FALSE(PerturbPreparation(PrepareBridge(full), full));
@@ -125,6 +126,9 @@ TEST(PerturbPreparation, DeclinesWhatItCannotPerturb) {
   ASSERT_TRUE(once);
   EXPECT_FALSE(PerturbPreparation(once, stiffer));
   EXPECT_FALSE(PerturbPreparation(nullptr, stiffer));
+  Config doubled = c;
+  doubled.bridge.deck.youngs_modulus *= 2;
+  EXPECT_FALSE(PerturbPreparation(base, doubled));
 }
 
 }  // namespace

@@ -19,6 +19,10 @@ constexpr int kOutsideIterations = 3;
 // First-order theory needs the change's coupling of two modes small against
 // their eigenvalue gap.
 constexpr double kCouplingToGap = 0.1;
+// The largest change taken, |dK| / |K| and |dM| / |M| (Frobenius): a
+// finite-difference step is 1e-3; ASSUMPTION: 0.05, where the second order
+// is ~0.25% of the change.
+constexpr double kLargestChange = 0.05;
 
 // The modes of (K + dK, M + dM) from those of (K, M), to first order; false
 // where two modes are too close for it.
@@ -77,6 +81,10 @@ std::shared_ptr<const PreparedBridge> PerturbPreparation(const std::shared_ptr<c
   if (p->model->dof_count() != m0.dof_count()) return nullptr;
   p->delta_k = SparseMatrix(p->model->stiffness() - m0.stiffness()).pruned();  // entries dK leaves alone: none
   const SparseMatrix dm = SparseMatrix(p->model->mass() - m0.mass()).pruned();
+  // A small change only: first order's error grows with its square.
+  if (!(p->delta_k.norm() <= kLargestChange * m0.stiffness().norm()) ||
+      !(dm.norm() <= kLargestChange * m0.mass().norm()))
+    return nullptr;
   if (!PerturbedModes(base->modes, m0, base->k_solver, p->delta_k, dm, &p->modes)) return nullptr;
   crossing::DampingAndOutputs(config, p.get());
   p->base = base;

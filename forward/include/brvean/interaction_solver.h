@@ -121,10 +121,11 @@ std::shared_ptr<const PreparedBridge> PrepareBridge(const Config& config);
 // (the first is the mode-acceleration correction); the static flexibility by
 // K'^-1 = K^-1 - K^-1 dK K^-1. A finite difference against base of a run on
 // it is the derivative of the modal model up to what those iterations leave
-// of the truncated modes' part (measured in docs/performance.md).
+// of the truncated modes' part (measured in docs/calibration.md).
 // nullptr where this does not apply: the full method, another dof set or
-// mode count, a base that is itself perturbed, or modes so close that the
-// change couples them (|phi_j^T dK phi_i| > 1% of their eigenvalue gap).
+// mode count, a base that is itself perturbed, a change that is not small
+// (|dK| > 5% of |K| or |dM| > 5% of |M|), or modes so close that the change
+// couples them (|phi_j^T (dK - lambda_i dM) phi_i| > 10% of their eigenvalue gap).
 std::shared_ptr<const PreparedBridge> PerturbPreparation(const std::shared_ptr<const PreparedBridge>& base,
                                                          const Config& config);
 
