@@ -6,6 +6,7 @@
 
 #include "brvean/errors.h"
 #include "brvean/impulse_response.h"
+#include "brvean/thread_pool.h"
 #include "identification.h"
 
 namespace brvean::identification {
@@ -115,41 +116,46 @@ Matrix MovingForceOperator(const PreparedBridge& prepared, const Config& config,
 
   Matrix a_mat = Matrix::Zero(nt * nc, unknowns);
   const double t0 = time.front();
-  for (const AxleWindow& ax : axles) {
-    for (int j = ax.first; j <= ax.last; ++j) {
-      const int col = ax.column + (j - ax.first);
-      // The hat of sample j over fine steps i in (j-1, j+1) identification steps.
-      Matrix qcoarse = Matrix::Zero(nt, nm);  // modal displacement at the coarse samples
-      Matrix vcoarse, acoarse;                 // and, for motion channels, velocity and acceleration
-      if (motion) vcoarse = acoarse = Matrix::Zero(nt, nm);
-      for (int i = std::max(0, (j - 1) * q_sub + 1); i <= std::min(nf - 1, (j + 1) * q_sub - 1); ++i) {
-        const double hat = 1.0 - std::abs(i - j * q_sub) / static_cast<double>(q_sub);
-        const double x = ax.trajectory.axle(t0 + i * dtf, ax.offset);
-        if (hat <= 0 || !extent.on_deck(x)) continue;
-        const Vector s = modes.shapes.leftCols(nm).transpose() * UnitAxleLoad(model, ax, x, nullptr);
-        for (int k = (i + q_sub - 1) / q_sub; k < nt; ++k) {
-          qcoarse.row(k) += hat * s.transpose().cwiseProduct(h.displacement.row(k * q_sub - i));
-          if (!motion) continue;
-          vcoarse.row(k) += hat * s.transpose().cwiseProduct(h.velocity.row(k * q_sub - i));
-          acoarse.row(k) += hat * s.transpose().cwiseProduct(h.acceleration.row(k * q_sub - i));
-        }
-      }
-      Matrix resp = qcoarse * out_modal.transpose();  // nt x nc
-      if (motion) resp += vcoarse * out_velocity.transpose() + acoarse * out_acceleration.transpose();
-      for (int k = 0; k < nt; ++k)
-        for (int c = 0; c < nc; ++c) a_mat(k * nc + c, col) = resp(k, c);
-      std::vector<LoadSite> sites;
-      const Vector f = UnitAxleLoad(model, ax, ax.trajectory.axle(time[j], ax.offset), &sites);
-      const Vector s = modes.shapes.leftCols(nm).transpose() * f;
-      // Quasi-static response of the truncated modes, at the loaded step.
-      for (int c = 0; c < nc; ++c) {
-        double corr = kinv_rows.col(c).dot(f) - out_modal.row(c).dot(s.cwiseProduct(inv_w2));
-        for (size_t w = 0; w < sites.size(); ++w)
-          if (sites[w].on_bridge) corr += rows[c]->load_term(sites[w], ax.share[w]);
-        a_mat(j * nc + c, col) += corr;
+  // One column per (axle, sample), each written by one job: on the hardware
+  // threads, every column's arithmetic as in one thread.
+  std::vector<std::pair<const AxleWindow*, int>> columns;
+  for (const AxleWindow& ax : axles)
+    for (int j = ax.first; j <= ax.last; ++j) columns.emplace_back(&ax, j);
+  ParallelFor(columns.size(), HardwareThreads(), [&](size_t q) {
+    const AxleWindow& ax = *columns[q].first;
+    const int j = columns[q].second;
+    const int col = ax.column + (j - ax.first);
+    // The hat of sample j over fine steps i in (j-1, j+1) identification steps.
+    Matrix qcoarse = Matrix::Zero(nt, nm);  // modal displacement at the coarse samples
+    Matrix vcoarse, acoarse;                 // and, for motion channels, velocity and acceleration
+    if (motion) vcoarse = acoarse = Matrix::Zero(nt, nm);
+    for (int i = std::max(0, (j - 1) * q_sub + 1); i <= std::min(nf - 1, (j + 1) * q_sub - 1); ++i) {
+      const double hat = 1.0 - std::abs(i - j * q_sub) / static_cast<double>(q_sub);
+      const double x = ax.trajectory.axle(t0 + i * dtf, ax.offset);
+      if (hat <= 0 || !extent.on_deck(x)) continue;
+      const Vector s = modes.shapes.leftCols(nm).transpose() * UnitAxleLoad(model, ax, x, nullptr);
+      for (int k = (i + q_sub - 1) / q_sub; k < nt; ++k) {
+        qcoarse.row(k) += hat * s.transpose().cwiseProduct(h.displacement.row(k * q_sub - i));
+        if (!motion) continue;
+        vcoarse.row(k) += hat * s.transpose().cwiseProduct(h.velocity.row(k * q_sub - i));
+        acoarse.row(k) += hat * s.transpose().cwiseProduct(h.acceleration.row(k * q_sub - i));
       }
     }
-  }
+    Matrix resp = qcoarse * out_modal.transpose();  // nt x nc
+    if (motion) resp += vcoarse * out_velocity.transpose() + acoarse * out_acceleration.transpose();
+    for (int k = 0; k < nt; ++k)
+      for (int c = 0; c < nc; ++c) a_mat(k * nc + c, col) = resp(k, c);
+    std::vector<LoadSite> sites;
+    const Vector f = UnitAxleLoad(model, ax, ax.trajectory.axle(time[j], ax.offset), &sites);
+    const Vector s = modes.shapes.leftCols(nm).transpose() * f;
+    // Quasi-static response of the truncated modes, at the loaded step.
+    for (int c = 0; c < nc; ++c) {
+      double corr = kinv_rows.col(c).dot(f) - out_modal.row(c).dot(s.cwiseProduct(inv_w2));
+      for (size_t w = 0; w < sites.size(); ++w)
+        if (sites[w].on_bridge) corr += rows[c]->load_term(sites[w], ax.share[w]);
+      a_mat(j * nc + c, col) += corr;
+    }
+  });
   return a_mat;
 }
 
