@@ -91,22 +91,14 @@ std::vector<double> ModelNotch(const Config& config, double smoothing) {
   return {};
 }
 
-}  // namespace
-
-WimSetup LoadWim(const ConfigDocument& doc) {
-  const Context ctx{&doc.file, &doc.overridden};
-  const MapReader top(ctx, doc.root, "", TopLevelKeys());
-  WimSetup setup;
-  setup.config = ParseConfig(doc);
-  const MapReader wim = top.map("wim", {"measured", "detectors", "lane_y", "influence_lines", "smoothing", "threshold",
-                                        "speed_range", "max_axle_spacing", "block", "reference", "accuracy",
-                                        "directions", "opposite_lane_y", "opposite_influence_lines",
-                                        "detector_notch", "detector_notch_q"});
+// wim.measured: the record file, its units and channels (outputs of the config).
+void ReadMeasured(const ConfigDocument& doc, const Context& ctx, const MapReader& wim, WimSetup* out) {
+  WimSetup& setup = *out;
+  WimSettings& s = setup.settings;
   const MapReader meas = wim.map("measured", {"file", "units", "channels"});
   setup.units = meas.choice("units", {"strain", "microstrain", "si"}, "si");
   const YAML::Node chn = meas.require("channels");
   if (!chn.IsSequence() || chn.size() < 3) meas.fail("channels", "expected a list of at least 3 output names (two near the supports)");
-  WimSettings& s = setup.settings;
   for (size_t k = 0; k < chn.size(); ++k) {
     const std::string where = meas.path("channels") + "[" + std::to_string(k) + "]";
     const std::string name = ToString(ctx, chn[k], where);
@@ -121,7 +113,13 @@ WimSetup LoadWim(const ConfigDocument& doc) {
   setup.record = Resolve(doc, meas.text("file"));
   const std::string problem = InputFileProblem(setup.record);
   if (!problem.empty()) meas.fail("file", "record '" + setup.record + "': " + problem);
+}
 
+// wim.detectors: the entry and exit channels near the two supports. Returns
+// how far from its support a detector may be.
+double ReadDetectors(const MapReader& wim, WimSetup* out) {
+  WimSetup& setup = *out;
+  WimSettings& s = setup.settings;
   const MapReader det = wim.map("detectors", {"entry", "exit"});
   auto channel = [&](const char* key) {
     const std::string name = det.text(key);
@@ -143,6 +141,14 @@ WimSetup LoadWim(const ConfigDocument& doc) {
   if (!(exit_at <= s.span && exit_at >= s.span - reach))
     det.fail("exit", "the exit detector must be the far support's reaction or an output within " + FormatNumber(reach) +
                          " m of it, got x = " + FormatNumber(exit_at) + " m");
+  return reach;
+}
+
+// The detection's tuning: smoothing, threshold, speeds, spacing, notches,
+// the block length, the reference list and the accuracy's confidence.
+void ReadTuning(const ConfigDocument& doc, const MapReader& wim, WimSetup* out) {
+  WimSetup& setup = *out;
+  WimSettings& s = setup.settings;
   s.smoothing = wim.number("smoothing", Between(1e-4, 0.1, "s"), s.smoothing);
   s.threshold = wim.number("threshold", Between(2, 1000, "robust standard deviations"), s.threshold);
   if (wim.has("speed_range")) {
@@ -179,6 +185,13 @@ WimSetup LoadWim(const ConfigDocument& doc) {
   if (wim.has("accuracy"))
     setup.confidence = wim.map("accuracy", {"confidence"}).number("confidence", Between(0.5, 0.999), 0.95);
 
+}
+
+// The lanes: the direction(s), the influence lines of the lane and of the
+// opposite lane, and the detectors' geometry on them.
+void ReadLanes(const ConfigDocument& doc, const MapReader& wim, double reach, WimSetup* out) {
+  WimSetup& setup = *out;
+  WimSettings& s = setup.settings;
   s.both_directions = wim.choice("directions", {"forward", "both"}, "forward") == "both";
   const bool deck = setup.config.bridge.type != BridgeType::kBeam;
   if (!s.both_directions)
@@ -227,7 +240,24 @@ WimSetup LoadWim(const ConfigDocument& doc) {
     s.opposite_entry_x = o.entry_x, s.opposite_exit_x = o.exit_x;
     s.opposite_entry_gain = o.entry_gain, s.opposite_exit_gain = o.exit_gain;
   }
-  ValidateWimSettings(s);
+}
+
+}  // namespace
+
+WimSetup LoadWim(const ConfigDocument& doc) {
+  const Context ctx{&doc.file, &doc.overridden};
+  const MapReader top(ctx, doc.root, "", TopLevelKeys());
+  WimSetup setup;
+  setup.config = ParseConfig(doc);
+  const MapReader wim = top.map("wim", {"measured", "detectors", "lane_y", "influence_lines", "smoothing", "threshold",
+                                        "speed_range", "max_axle_spacing", "block", "reference", "accuracy",
+                                        "directions", "opposite_lane_y", "opposite_influence_lines",
+                                        "detector_notch", "detector_notch_q"});
+  ReadMeasured(doc, ctx, wim, &setup);
+  const double reach = ReadDetectors(wim, &setup);
+  ReadTuning(doc, wim, &setup);
+  ReadLanes(doc, wim, reach, &setup);
+  ValidateWimSettings(setup.settings);
   return setup;
 }
 
