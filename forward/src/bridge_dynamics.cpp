@@ -84,9 +84,7 @@ class FullDynamics : public BridgeDynamics {
       throw RunError("effective stiffness is not positive definite (check supports)");
     const int n = model.dof_count();
     const int nw = static_cast<int>(w_.size());
-    Matrix unit = Matrix::Zero(n, nw);
-    for (int j = 0; j < nw; ++j) unit(w_[j], j) = 1.0;
-    h_ = solver_.solve(unit);  // K_eff^-1 E_W
+    h_ = solver_.solve_unit_columns(w_);  // K_eff^-1 E_W
     flex_.resize(nw, nw);
     for (int j = 0; j < nw; ++j) flex_.row(j) = h_.row(w_[j]);
     d_ = Vector::Zero(n);

@@ -163,24 +163,7 @@ OutputPeaks PeaksOf(const SimulationResult& result, int o) {
 std::shared_ptr<const Matrix> PreparedBridge::full_flexibility(const std::vector<int>& w) const {
   std::lock_guard<std::mutex> lock(cache_mutex_);
   Flexibility& entry = flexibility_cache_[w];
-  if (!entry.full) {
-    // In blocks of 8 columns on the hardware threads (the solves are most of
-    // a preparation; each column's result does not depend on its block).
-    // Measured on Ma Tau Wai 56 x 20 (224 columns): 0.29 s in one block,
-    // 0.18 s in blocks of 8 on one thread, 0.09 s on two; on the 84 x 30
-    // mesh of the calibration's discretisation check (336): 1.0, 0.7, 0.4 s.
-    const int n = model->dof_count(), nw = static_cast<int>(w.size());
-    auto f = std::make_shared<Matrix>(n, nw);
-    constexpr int kColumns = 8;
-    const int blocks = (nw + kColumns - 1) / kColumns;
-    ParallelFor(static_cast<size_t>(blocks), HardwareThreads(), [&](size_t b) {
-      const int j0 = static_cast<int>(b) * kColumns, j1 = std::min(nw, j0 + kColumns);
-      Matrix unit = Matrix::Zero(n, j1 - j0);
-      for (int j = j0; j < j1; ++j) unit(w[j], j - j0) = 1.0;
-      f->middleCols(j0, j1 - j0) = k_solver.solve(unit);
-    });
-    entry.full = f;
-  }
+  if (!entry.full) entry.full = std::make_shared<const Matrix>(k_solver.solve_unit_columns(w));
   return entry.full;
 }
 

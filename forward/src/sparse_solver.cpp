@@ -9,10 +9,12 @@
 
 #include <cholmod.h>
 
+#include <algorithm>
 #include <cstring>
 #include <mutex>
 
 #include "brvean/errors.h"
+#include "brvean/thread_pool.h"
 
 namespace brvean {
 
@@ -136,6 +138,24 @@ Matrix SparseSpdSolver::solve(const Matrix& b) const {
 void SparseSpdSolver::solve(const double* b, double* x) const {
   BRVEAN_CHECK(impl_->ok, "solve before a successful factorization");
   impl_->solve_into(b, x, 1);
+}
+
+// Measured on Ma Tau Wai 56 x 20 (224 columns): 0.29 s in one block, 0.18 s
+// in blocks of 8 on one thread, 0.09 s on two; on 84 x 30 (336): 1.0, 0.7,
+// 0.4 s.
+Matrix SparseSpdSolver::solve_unit_columns(const std::vector<int>& rows) const {
+  BRVEAN_CHECK(impl_->ok, "solve before a successful factorization");
+  const int n = impl_->n, nw = static_cast<int>(rows.size());
+  Matrix x(n, nw);
+  constexpr int kColumns = 8;
+  const int blocks = (nw + kColumns - 1) / kColumns;
+  ParallelFor(static_cast<size_t>(blocks), HardwareThreads(), [&](size_t b) {
+    const int j0 = static_cast<int>(b) * kColumns, j1 = std::min(nw, j0 + kColumns);
+    Matrix unit = Matrix::Zero(n, j1 - j0);
+    for (int j = j0; j < j1; ++j) unit(rows[j], j - j0) = 1.0;
+    impl_->solve_into(unit.data(), x.col(j0).data(), j1 - j0);
+  });
+  return x;
 }
 
 int SparseSpdSolver::rows() const { return impl_->n; }

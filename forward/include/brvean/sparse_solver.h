@@ -7,6 +7,7 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "brvean/linear_algebra.h"
 
@@ -26,6 +27,9 @@ class SparseSpdSolver {
   Matrix solve(const Matrix& b) const;
   // In-place on raw memory, for the eigen solver's inner loop.
   void solve(const double* b, double* x) const;
+  // A^-1 E_rows (n x rows.size(), E_rows the unit columns at `rows`): in
+  // blocks of 8 columns on the hardware threads, each column as alone.
+  Matrix solve_unit_columns(const std::vector<int>& rows) const;
   int rows() const;
 
  private:
