@@ -12,9 +12,11 @@ namespace {
 
 // Block iterations for each mode's part outside the retained modes: the
 // first is the mode-acceleration (static) approximation; each further one
-// gains a factor lambda_i / lambda_(N+1) on mode i. ASSUMPTION: 3, chosen by
-// the Jacobian comparison in docs/performance.md (the columns of a 30-mode
-// Ma Tau Wai calibration within ~1e-3 of fresh preparations' with 3).
+// gains a factor lambda_i / lambda_(N+1) on mode i. ASSUMPTION: 3, chosen on
+// the small deck's columns against fresh preparations (test
+// DeckColumnsMatchCentralDifferencesOfFreshPreparations): girder E 2.6e-4
+// with one iteration, 4.4e-5 with three, 4.1e-5 with six; torsion ratio
+// 4.7e-3, 2.9e-3, 2.4e-3 (docs/calibration.md).
 constexpr int kOutsideIterations = 3;
 // First-order theory needs the change's coupling of two modes small against
 // their eigenvalue gap.
