@@ -191,11 +191,8 @@ std::shared_ptr<const StaticFlexibility> PreparedBridge::static_flexibility(cons
       if (delta_k.col(i).nonZeros() > 0) s.push_back(i);  // dK symmetric: column pattern = row pattern
     const Matrix dk_f = (delta_k * f)(s, Eigen::all);
     flex->at_w.noalias() -= f(s, Eigen::all).transpose() * dk_f;
-    Matrix rows = Matrix::Zero(model->dof_count(), nout);
-    for (int o = 0; o < nout; ++o) {
-      const SparseRow& r = outputs[o].functional.row;
-      for (size_t k = 0; k < r.index.size(); ++k) rows(r.index[k], o) += r.value[k];
-    }
+    Matrix rows(model->dof_count(), nout);
+    for (int o = 0; o < nout; ++o) rows.col(o) = outputs[o].functional.row.dense(model->dof_count());
     flex->at_outputs.noalias() -= base->k_solver.solve(rows)(s, Eigen::all).transpose() * dk_f;
   }
   std::lock_guard<std::mutex> lock(cache_mutex_);
