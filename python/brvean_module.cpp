@@ -225,6 +225,19 @@ py::dict IdentifyPy(const ConfigHandle& c) {
   }
   out["fit"] = fit;
   out["regularization_weight"] = r.lambda;
+  if (setup.method != "moses") {
+    out["prior"] = r.prior == ForcePrior::kSpectral ? "spectral" : r.prior == ForcePrior::kVehicle ? "vehicle" : "smooth";
+    out["noise_scale"] = r.noise_scale;
+  }
+  if (setup.method != "moses" && r.prior == ForcePrior::kVehicle) {
+    py::dict q;  // the quarter car whose tyre-force spectrum the evidence chose (regularization.prior: vehicle)
+    q["body_hz"] = r.vehicle_spectrum.body_hz;
+    q["hop_hz"] = r.vehicle_spectrum.hop_hz;
+    q["damping"] = r.vehicle_spectrum.damping;
+    q["mass_ratio"] = r.vehicle_spectrum.mass_ratio;
+    out["quarter_car"] = q;
+    out["dynamic_load_coefficient"] = r.dynamic_load_coefficient;
+  }
   out["warning"] = r.warning;
   if (run.estimated) {
     py::dict k;

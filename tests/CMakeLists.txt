@@ -11,8 +11,9 @@ include(GoogleTest)
 function(brvean_test_executable name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE brvean_config brvean_io brvean_inverse GTest::gtest_main)
-  # White-box tests also see forward/'s internal headers (element kernels).
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/forward/src)
+  # White-box tests also see forward/'s and inverse/'s internal headers
+  # (element kernels, the identification priors).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/forward/src ${PROJECT_SOURCE_DIR}/inverse/src)
   target_compile_definitions(${name} PRIVATE BRVEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              BRVEAN_EXE="$<TARGET_FILE:brvean>")
   target_compile_definitions(${name} PRIVATE BRVEAN_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
@@ -41,6 +42,7 @@ brvean_test_executable(brvean_unit_tests unit
   validation_test.cpp
   csv_table_test.cpp
   wim_test.cpp
+  vehicle_prior_test.cpp
 )
 
 brvean_test_executable(brvean_e2e_tests e2e

@@ -365,6 +365,9 @@ std::vector<Case> Catalogue() {
   k.push_back({"identify_smooth_key_with_spectral_prior", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
                "--set identification.regularization.prior=spectral", "applies to prior: smooth or auto",
                "identification.regularization.order"});
+  k.push_back({"identify_smooth_key_with_vehicle_prior", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
+               "--set identification.regularization.prior=vehicle", "hyperparameters come from the evidence",
+               "identification.regularization.order"});
   k.push_back({"identify_max_frequency_with_smooth_prior", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
                "--set identification.regularization.max_frequency=20", "applies to prior: spectral or auto",
                "identification.regularization.max_frequency"});

@@ -42,11 +42,13 @@ struct Mean {
   double static_error = 0, dynamic_error = 0, correlation = 0;
 };
 
-Mean Score(const std::string& vehicle) {
+Mean Score(const std::string& vehicle, ForcePrior prior = ForcePrior::kAuto) {
   const Config truth = Beam(vehicle, true), model = Beam(vehicle, false);
   const SimulationResult run = Simulate(truth);
   const MeasuredRecord rec = MakeSyntheticRecord(run, {"moment:q1", "moment:mid", "moment:q3"}, 1000, 0.02, 1);
-  const IdentificationResult id = IdentifyForces(model, rec, IdentificationSpec{});
+  IdentificationSpec spec;
+  spec.prior = prior;
+  const IdentificationResult id = IdentifyForces(model, rec, spec);
   std::vector<double> loads;
   for (const auto& a : AxleLayoutOf(model.vehicles[0], model.bridge).axles) loads.push_back(a.load);
   Mean m;
@@ -74,6 +76,24 @@ TEST(DynamicLoads, BaselineOnTheBeam) {
   EXPECT_LT(three.static_error, 0.03);
   EXPECT_LT(three.dynamic_error, 1.0);  // measured 0.849: the tandem's split is not identified
   EXPECT_GT(three.correlation, 0.6);    // measured 0.702
+}
+
+// The vehicle prior (a quarter car's tyre-force spectrum, its parameters by
+// evidence) on the same records, against the smooth prior's on each:
+// measured control truck 0.197 / 0.251 (correlation 0.980 / 0.967),
+// three-axle truck 0.595 / 0.553 (its tandem's split is identified by
+// neither). On the 12 road x speed cases of bench_dynamic_loads the vehicle
+// prior's mean is 0.236 / 0.492 against the smooth prior's 0.257 / 0.521
+// (docs/identification.md); here the two-axle truck must gain at least 10%
+// on the smooth prior, and the three-axle truck lose no more than 10%.
+TEST(DynamicLoads, VehiclePriorOnTheBeam) {
+  const Mean two = Score("control_truck", ForcePrior::kVehicle), two_smooth = Score("control_truck", ForcePrior::kSmooth);
+  EXPECT_LT(two.static_error, 0.01);
+  EXPECT_LT(two.dynamic_error, 0.9 * two_smooth.dynamic_error);
+  EXPECT_GT(two.correlation, 0.97);
+  const Mean three = Score("rigid_3axle", ForcePrior::kVehicle), three_smooth = Score("rigid_3axle", ForcePrior::kSmooth);
+  EXPECT_LT(three.static_error, 0.03);
+  EXPECT_LT(three.dynamic_error, 1.1 * three_smooth.dynamic_error);
 }
 
 // The Bayesian Cramer-Rao bound of the dynamic part (DynamicLoadBound) on the

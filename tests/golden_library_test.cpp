@@ -56,7 +56,9 @@ void AddIdentification(Digest* d, const std::string& label, const Identification
   d->add_number(label + "|residual_norm", r.residual_norm);
   d->add_number(label + "|lambda", r.lambda);
   d->add_number(label + "|noise_scale", r.noise_scale);
-  d->add_text(label + "|prior", r.prior == ForcePrior::kSpectral ? "spectral" : "smooth");
+  d->add_text(label + "|prior", r.prior == ForcePrior::kSpectral  ? "spectral"
+                                : r.prior == ForcePrior::kVehicle ? "vehicle"
+                                                                  : "smooth");
   d->add_text(label + "|lines_kept", std::to_string(r.line_frequency.size()));
   if (!std::isnan(r.criterion_smooth)) d->add_number(label + "|criterion_smooth", r.criterion_smooth);
   if (!std::isnan(r.criterion_spectral)) d->add_number(label + "|criterion_spectral", r.criterion_spectral);
@@ -84,6 +86,40 @@ TEST(GoldenLibrary, BenchmarkIdentificationEachPrior) {
   AddIdentification(&d, "smooth_order0_lcurve", IdentifyForces(c, rec, order2));
   AddIdentification(&d, "moses", IdentifyStaticWeights(c, rec));
   CheckGolden("library_benchmark_identification", d);
+}
+
+// The vehicle prior (not among auto's candidates) on a leaf-spring truck's
+// record (ISO B road, 15 m/s, 3 moments, 2% noise; brvean's own model): its
+// forces, evidence and the quarter car it chose. The hyperparameters are a
+// Nelder-Mead optimum converged to 0.02 nats, fixed by it only to ~1e-3:
+// held to 1e-6 relative (round-off moves them by far less); the forces,
+// which depend on them smoothly, to the usual 1e-9 of their scale.
+TEST(GoldenLibrary, TruckIdentificationVehiclePrior) {
+  ConfigDocument doc = ConfigDocumentFromString(
+      "bridge: {type: beam, span: 20.0, flexural_rigidity: 14.45e9, mass_per_length: 8613.5, mesh: {longitudinal: 20},"
+      " damping: {ratio: 0.02, modes: [1, 2]}}\n"
+      "outputs: {sections: [{name: q1, x: 5.0}, {name: mid, x: 10.0}, {name: q3, x: 15.0}]}\n"
+      "vehicles: [{include: vehicles/control_truck.yaml, speed: 15.0}]\n"
+      "road: {approach: 20.0, roughness: {model: iso8608, class: B, seed: 7, tyre_patch: 0.24}}\n"
+      "analysis: {time_step: 0.001, method: modal, modes: 30, free_vibration: 0.3}\n",
+      std::string(BRVEAN_SOURCE_DIR) + "/configs/golden_truck.yaml");
+  ExpandVehicleIncludes(&doc);
+  const Config c = ParseConfig(doc);
+  const MeasuredRecord rec = MakeSyntheticRecord(Simulate(c), {"moment:q1", "moment:mid", "moment:q3"}, 1000, 0.02, 1);
+  IdentificationSpec spec;
+  spec.prior = ForcePrior::kVehicle;
+  const IdentificationResult r = IdentifyForces(c, rec, spec);
+  Digest d;
+  AddIdentification(&d, "vehicle", r);
+  d.add_number("vehicle|evidence", r.evidence_vehicle, 1e-6);
+  d.add_number("vehicle|criterion", r.criterion_vehicle, 1e-6);
+  d.add_number("vehicle|body_hz", r.vehicle_spectrum.body_hz, 1e-6);
+  d.add_number("vehicle|hop_hz", r.vehicle_spectrum.hop_hz, 1e-6);
+  d.add_number("vehicle|damping", r.vehicle_spectrum.damping, 1e-6);
+  d.add_number("vehicle|mass_ratio", r.vehicle_spectrum.mass_ratio, 1e-6);
+  d.add_number("vehicle|dynamic_load_coefficient", r.dynamic_load_coefficient, 1e-6);
+  d.add_text("vehicle|evaluations", std::to_string(r.evidence_evaluations));
+  CheckGolden("library_truck_vehicle_prior", d);
 }
 
 TEST(GoldenLibrary, InfluenceLineCalibrationAndKinematics) {

@@ -179,11 +179,14 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--noise") && i + 1 < argc) noise = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--prior") && i + 1 < argc) {
       const std::string p = argv[++i];
-      spec.prior = p == "smooth" ? ForcePrior::kSmooth : p == "spectral" ? ForcePrior::kSpectral : ForcePrior::kAuto;
+      spec.prior = p == "smooth"     ? ForcePrior::kSmooth
+                   : p == "spectral" ? ForcePrior::kSpectral
+                   : p == "vehicle"  ? ForcePrior::kVehicle
+                                     : ForcePrior::kAuto;
     }
     else {
       std::fprintf(stderr, "usage: bench_dynamic_loads [--quick] [--deck] [--known] [--seeds N] [--noise F] "
-                   "[--prior auto|smooth|spectral]\n");
+                   "[--prior auto|smooth|spectral|vehicle]\n");
       return 2;
     }
   }
@@ -198,14 +201,14 @@ int main(int argc, char** argv) {
   std::printf("bench_dynamic_loads: noise %.3g, %d seed(s); per case the means over axles and seeds\n", noise, seeds);
   std::printf("%-11s %-14s %-4s %-6s %-9s %-8s %-8s %-8s %-7s %-7s %-10s %-6s %s\n", "bridge", "vehicle", "road",
               "speed", "channels", "static%", "RPE%", "dyn_err", "bound", "corr", "dyn_rms_kN", "id_s",
-              "prior (spectral/all)");
+              "priors chosen (smooth spectral vehicle)");
   for (const Case& c : cases) {
     const Config truth = Make(c, true, 0.0005), model = Make(c, false, 0.001);
     const SimulationResult run = Simulate(truth);
     std::vector<double> loads;
     for (const auto& a : AxleLayoutOf(model.vehicles[0], model.bridge).axles) loads.push_back(a.load);
     double st = 0, rpe = 0, de = 0, corr = 0, rms = 0, secs = 0, bound = 0;
-    int n = 0, nb = 0, spectral = 0;
+    int n = 0, nb = 0, chosen[3] = {0, 0, 0};
     for (int seed = 1; seed <= seeds; ++seed) {
       const MeasuredRecord rec = MakeSyntheticRecord(run, Channels(model), 1000, noise, seed);
       {
@@ -218,7 +221,13 @@ int main(int argc, char** argv) {
       double known_s = 0;
       const IdentificationResult id =
           known ? KnownVehicle(c, rec, Channels(model), 0.25, &known_s) : IdentifyForces(model, rec, spec);
-      spectral += id.prior == ForcePrior::kSpectral;
+      ++chosen[id.prior == ForcePrior::kSpectral ? 1 : id.prior == ForcePrior::kVehicle ? 2 : 0];
+      if (id.prior == ForcePrior::kVehicle)
+        std::printf("  vehicle prior: body %.2f Hz, hop %.2f Hz, damping %.3f, mass ratio %.3f, DLC %.4f, noise x%.3f, "
+                    "%d evaluations\n",
+                    id.vehicle_spectrum.body_hz, id.vehicle_spectrum.hop_hz, id.vehicle_spectrum.damping,
+                    id.vehicle_spectrum.mass_ratio, id.dynamic_load_coefficient, id.noise_scale,
+                    id.evidence_evaluations);
       secs += (known ? known_s : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) / seeds;
       for (const AxleScore& s : ScoreIdentification(run, id, loads)) {
         st += std::abs(s.static_error);
@@ -229,9 +238,9 @@ int main(int argc, char** argv) {
         ++n;
       }
     }
-    std::printf("%-11s %-14s %-4s %-6.0f %-9zu %-8.2f %-8.2f %-8.3f %-7.3f %-7.3f %-10.2f %-6.2f %d/%d\n",
+    std::printf("%-11s %-14s %-4s %-6.0f %-9zu %-8.2f %-8.2f %-8.3f %-7.3f %-7.3f %-10.2f %-6.2f %d %d %d\n",
                 c.bridge.c_str(), c.vehicle.c_str(), c.road.c_str(), c.speed, Channels(model).size(), 100 * st / n,
-                100 * rpe / n, de / n, bound / nb, corr / n, rms / n / 1e3, secs, spectral, seeds);
+                100 * rpe / n, de / n, bound / nb, corr / n, rms / n / 1e3, secs, chosen[0], chosen[1], chosen[2]);
     std::fflush(stdout);
   }
   return 0;

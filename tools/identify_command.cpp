@@ -24,6 +24,93 @@ const char* RuleName(WeightRule rule) {
   }
   return "given";
 }
+
+// regularization: the prior used and its hyperparameters.
+void WriteSpectralPrior(const IdentificationSetup& setup, const IdentificationResult& r, YAML::Emitter& y) {
+  y << YAML::Key << "regularization" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "prior" << YAML::Value << "spectral";
+  y << YAML::Key << "prior_note" << YAML::Value
+    << "sparse Bayesian learning of a line spectrum shared by the axles (amplitudes in proportion to axle_scale); "
+       "line weights and the noise scale maximise the evidence";
+  y << YAML::Key << "max_frequency" << YAML::Value << r.max_frequency;
+  y << YAML::Key << "frequency_step" << YAML::Value << r.frequency_step;
+  y << YAML::Key << "lines_searched" << YAML::Value << r.lines_searched;
+  y << YAML::Key << "lines_kept" << YAML::Value << r.line_frequency.size();
+  y << YAML::Key << "iterations" << YAML::Value << r.iterations;
+  y << YAML::Key << "noise_scale" << YAML::Value << r.noise_scale;
+  y << YAML::Key << "noise_scale_note" << YAML::Value
+    << "the records' noise estimated from the evidence, as a multiple of measured.noise (or of 1% of each "
+       "channel's RMS when not stated)";
+  y << YAML::Key << "log_evidence" << YAML::Value << r.evidence_spectral;
+  y << YAML::Key << "scale" << YAML::Value << (setup.spec.scale_by_weight ? "static_weights" : "none");
+  y << YAML::Key << "axle_scale" << YAML::Value << YAML::Flow << r.regularization_scale;
+  y << YAML::EndMap;
+  // The kept lines, strongest first: the identified dynamic loads' spectrum.
+  std::vector<int> order(r.line_frequency.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
+  std::stable_sort(order.begin(), order.end(), [&](int p, int q) {
+    return r.line_amplitude.row(p).squaredNorm() > r.line_amplitude.row(q).squaredNorm();
+  });
+  y << YAML::Key << "line_spectrum" << YAML::Value << YAML::BeginSeq;
+  for (int k : order) {
+    y << YAML::Flow << YAML::BeginMap << YAML::Key << "frequency" << YAML::Value << r.line_frequency[k];
+    for (size_t a = 0; a < r.axle_columns.size(); ++a)
+      y << YAML::Key << r.axle_columns[a] << YAML::Value << r.line_amplitude(k, static_cast<int>(a));
+    y << YAML::EndMap;
+  }
+  y << YAML::EndSeq;
+  y << YAML::Key << "line_spectrum_note" << YAML::Value
+    << "kept lines, strongest first: frequency (Hz) and each axle's amplitude (N) over its time on the span";
+}
+
+void WriteVehiclePrior(const IdentificationSetup& setup, const IdentificationResult& r, YAML::Emitter& y) {
+  y << YAML::Key << "regularization" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "prior" << YAML::Value << "vehicle";
+  y << YAML::Key << "prior_note" << YAML::Value
+    << "each axle's dynamic force a Gaussian process with the tyre-force spectrum of a linear quarter car on a road "
+       "of white vertical velocity (amplitudes in proportion to axle_scale); its parameters and the noise scale "
+       "maximise the evidence";
+  const QuarterCarSpectrum& q = r.vehicle_spectrum;
+  y << YAML::Key << "quarter_car" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "body_hz"
+    << YAML::Value << q.body_hz << YAML::Key << "hop_hz" << YAML::Value << q.hop_hz << YAML::Key << "damping"
+    << YAML::Value << q.damping << YAML::Key << "mass_ratio" << YAML::Value << q.mass_ratio << YAML::EndMap;
+  y << YAML::Key << "dynamic_load_coefficient" << YAML::Value << r.dynamic_load_coefficient;
+  y << YAML::Key << "dynamic_load_coefficient_note" << YAML::Value
+    << "the prior's RMS dynamic force relative to the mean static axle weight (times axle_scale per axle)";
+  y << YAML::Key << "noise_scale" << YAML::Value << r.noise_scale;
+  y << YAML::Key << "log_evidence" << YAML::Value << r.evidence_vehicle;
+  y << YAML::Key << "evidence_evaluations" << YAML::Value << r.evidence_evaluations;
+  y << YAML::Key << "scale" << YAML::Value << (setup.spec.scale_by_weight ? "static_weights" : "none");
+  y << YAML::Key << "axle_scale" << YAML::Value << YAML::Flow << r.regularization_scale;
+  y << YAML::EndMap;
+}
+
+void WriteSmoothPrior(const IdentificationSetup& setup, const IdentificationResult& r, YAML::Emitter& y) {
+  y << YAML::Key << "regularization" << YAML::Value << YAML::BeginMap << YAML::Key << "prior" << YAML::Value
+    << "smooth" << YAML::Key << "order" << YAML::Value << setup.spec.order << YAML::Key << "rule" << YAML::Value
+    << RuleName(setup.spec.rule) << YAML::Key << "weight" << YAML::Value << r.lambda << YAML::Key << "weight_note"
+    << YAML::Value << "relative to trace(A^T W^2 A) / trace(L^T L)" << YAML::Key << "scale" << YAML::Value
+    << (setup.spec.scale_by_weight ? "static_weights" : "none") << YAML::Key << "axle_scale" << YAML::Value
+    << YAML::Flow << r.regularization_scale << YAML::Key << "correlation_time" << YAML::Value
+    << (setup.spec.order > 0 ? setup.spec.correlation_time : 0.0) << YAML::EndMap;
+}
+
+const char* PriorName(ForcePrior p) {
+  return p == ForcePrior::kSpectral ? "spectral" : p == ForcePrior::kVehicle ? "vehicle" : "smooth";
+}
+
+// prior: auto's comparison, both priors' criteria.
+void WritePriorComparison(const IdentificationResult& r, YAML::Emitter& y) {
+  y << YAML::Key << "prior_comparison" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "chosen" << YAML::Value << PriorName(r.prior);
+  y << YAML::Key << "log_evidence_smooth" << YAML::Value << r.criterion_smooth;
+  y << YAML::Key << "log_evidence_spectral" << YAML::Value << r.criterion_spectral;
+  y << YAML::Key << "note" << YAML::Value
+    << "each prior's log evidence with its hyperparameters integrated out (log-uniform hyperpriors), the noise "
+       "scale maximised; the larger wins (regularization.prior: auto)";
+  y << YAML::EndMap;
+}
+
 }  // namespace
 
 void WriteIdentifyFiles(const IdentificationSetup& setup, const IdentifyRun& run, OutputSet* out) {
@@ -103,65 +190,18 @@ void WriteIdentifyFiles(const IdentificationSetup& setup, const IdentifyRun& run
     y << YAML::EndMap;
   }
   const bool spectral = !moses && r.prior == ForcePrior::kSpectral;
-  if (spectral) {
-    y << YAML::Key << "regularization" << YAML::Value << YAML::BeginMap;
-    y << YAML::Key << "prior" << YAML::Value << "spectral";
-    y << YAML::Key << "prior_note" << YAML::Value
-      << "sparse Bayesian learning of a line spectrum shared by the axles (amplitudes in proportion to axle_scale); "
-         "line weights and the noise scale maximise the evidence";
-    y << YAML::Key << "max_frequency" << YAML::Value << r.max_frequency;
-    y << YAML::Key << "frequency_step" << YAML::Value << r.frequency_step;
-    y << YAML::Key << "lines_searched" << YAML::Value << r.lines_searched;
-    y << YAML::Key << "lines_kept" << YAML::Value << r.line_frequency.size();
-    y << YAML::Key << "iterations" << YAML::Value << r.iterations;
-    y << YAML::Key << "noise_scale" << YAML::Value << r.noise_scale;
-    y << YAML::Key << "noise_scale_note" << YAML::Value
-      << "the records' noise estimated from the evidence, as a multiple of measured.noise (or of 1% of each "
-         "channel's RMS when not stated)";
-    y << YAML::Key << "log_evidence" << YAML::Value << r.evidence_spectral;
-    y << YAML::Key << "scale" << YAML::Value << (setup.spec.scale_by_weight ? "static_weights" : "none");
-    y << YAML::Key << "axle_scale" << YAML::Value << YAML::Flow << r.regularization_scale;
-    y << YAML::EndMap;
-    // The kept lines, strongest first: the identified dynamic loads' spectrum.
-    std::vector<int> order(r.line_frequency.size());
-    for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
-    std::stable_sort(order.begin(), order.end(), [&](int p, int q) {
-      return r.line_amplitude.row(p).squaredNorm() > r.line_amplitude.row(q).squaredNorm();
-    });
-    y << YAML::Key << "line_spectrum" << YAML::Value << YAML::BeginSeq;
-    for (int k : order) {
-      y << YAML::Flow << YAML::BeginMap << YAML::Key << "frequency" << YAML::Value << r.line_frequency[k];
-      for (size_t a = 0; a < r.axle_columns.size(); ++a)
-        y << YAML::Key << r.axle_columns[a] << YAML::Value << r.line_amplitude(k, static_cast<int>(a));
-      y << YAML::EndMap;
-    }
-    y << YAML::EndSeq;
-    y << YAML::Key << "line_spectrum_note" << YAML::Value
-      << "kept lines, strongest first: frequency (Hz) and each axle's amplitude (N) over its time on the span";
-  } else if (!moses) {
-    y << YAML::Key << "regularization" << YAML::Value << YAML::BeginMap << YAML::Key << "prior" << YAML::Value
-      << "smooth" << YAML::Key << "order" << YAML::Value << setup.spec.order << YAML::Key << "rule" << YAML::Value
-      << RuleName(setup.spec.rule) << YAML::Key << "weight" << YAML::Value << r.lambda << YAML::Key << "weight_note"
-      << YAML::Value << "relative to trace(A^T W^2 A) / trace(L^T L)" << YAML::Key << "scale" << YAML::Value
-      << (setup.spec.scale_by_weight ? "static_weights" : "none") << YAML::Key << "axle_scale" << YAML::Value
-      << YAML::Flow << r.regularization_scale << YAML::Key << "correlation_time" << YAML::Value
-      << (setup.spec.order > 0 ? setup.spec.correlation_time : 0.0) << YAML::EndMap;
-  }
+  if (spectral)
+    WriteSpectralPrior(setup, r, y);
+  else if (!moses && r.prior == ForcePrior::kVehicle)
+    WriteVehiclePrior(setup, r, y);
+  else if (!moses)
+    WriteSmoothPrior(setup, r, y);
   if (moses)
     y << YAML::Key << "influence_lines" << YAML::Value
       << (calibrate_il ? std::string("calibrated from this record with the configured axle loads (influence_lines.csv)")
           : setup.influence_lines != "model" ? "calibrated, read from " + setup.influence_lines
                      : std::string("static, from the bridge model (Moses 1979)"));
-  if (!moses && !std::isnan(r.criterion_smooth) && !std::isnan(r.criterion_spectral)) {
-    y << YAML::Key << "prior_comparison" << YAML::Value << YAML::BeginMap;
-    y << YAML::Key << "chosen" << YAML::Value << (spectral ? "spectral" : "smooth");
-    y << YAML::Key << "log_evidence_smooth" << YAML::Value << r.criterion_smooth;
-    y << YAML::Key << "log_evidence_spectral" << YAML::Value << r.criterion_spectral;
-    y << YAML::Key << "note" << YAML::Value
-      << "each prior's log evidence with its hyperparameters integrated out (log-uniform hyperpriors), the noise "
-         "scale maximised; the larger wins (regularization.prior: auto)";
-    y << YAML::EndMap;
-  }
+  if (!moses && !std::isnan(r.criterion_smooth) && !std::isnan(r.criterion_spectral)) WritePriorComparison(r, y);
   y << YAML::Key << "residual_norm" << YAML::Value << r.residual_norm;
   y << YAML::Key << "solution_norm" << YAML::Value << r.solution_norm;
   y << YAML::Key << "unknowns" << YAML::Value << r.unknowns << YAML::Key << "equations" << YAML::Value << r.equations;
@@ -209,6 +249,11 @@ int RunIdentify(const CommonOptions& common) {
                   "noise %.3g x stated, %d iterations, %.2f s\n",
                   setup.method.c_str(), r.unknowns, r.equations, r.line_frequency.size(), r.lines_searched,
                   r.max_frequency, r.noise_scale, r.iterations, r.seconds);
+    else if (!moses && r.prior == ForcePrior::kVehicle)
+      std::printf("identify (%s, vehicle prior): %d unknowns, %d equations, quarter car body %.3g Hz, hop %.3g Hz, "
+                  "damping %.3g, dynamic load coefficient %.3g, noise %.3g x stated, %.2f s\n",
+                  setup.method.c_str(), r.unknowns, r.equations, r.vehicle_spectrum.body_hz, r.vehicle_spectrum.hop_hz,
+                  r.vehicle_spectrum.damping, r.dynamic_load_coefficient, r.noise_scale, r.seconds);
     else
       std::printf("identify (%s): %d unknowns, %d equations, weight %.3g (%s), %.2f s\n", setup.method.c_str(),
                   r.unknowns, r.equations, r.lambda, moses ? "none" : RuleName(setup.spec.rule), r.seconds);

@@ -61,8 +61,15 @@ NormalEquations Normal(const Matrix& a_mat, const ResampledRecord& r, const std:
 // out) wins; on ties and where no criterion could be computed, the earlier.
 std::vector<std::unique_ptr<Prior>> Candidates(const IdentificationSpec& spec, double max_frequency) {
   std::vector<std::unique_ptr<Prior>> priors;
-  if (spec.prior != ForcePrior::kSmooth) priors.push_back(MakeSpectralPrior(max_frequency));
-  if (spec.prior != ForcePrior::kSpectral) priors.push_back(MakeSmoothPrior(spec));
+  // The vehicle prior is not among auto's candidates: with it, the evidence
+  // picked it on the sinusoidal benchmark at 5% noise, where its forces are
+  // worse than the line spectrum's (front axle 4.63 -> 6.2%), and picked the
+  // line spectrum on real trucks' records, where the vehicle prior is
+  // better (docs/identification.md has the measurements).
+  const bool all = spec.prior == ForcePrior::kAuto;
+  if (all || spec.prior == ForcePrior::kSpectral) priors.push_back(MakeSpectralPrior(max_frequency));
+  if (all || spec.prior == ForcePrior::kSmooth) priors.push_back(MakeSmoothPrior(spec));
+  if (spec.prior == ForcePrior::kVehicle) priors.push_back(MakeVehiclePrior());
   return priors;
 }
 
@@ -215,7 +222,7 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   for (double w : moses.static_weights) weight_mean += std::abs(w) / moses.static_weights.size();
   ne.weight_mean = weight_mean > 0 ? weight_mean : 1e4;
   const double fmax = spec.max_frequency > 0 ? spec.max_frequency : std::min(40.0, spec.rate_hz / 4);
-  if (spec.prior != ForcePrior::kSmooth && fmax >= 0.5 / r.dt)
+  if ((spec.prior == ForcePrior::kAuto || spec.prior == ForcePrior::kSpectral) && fmax >= 0.5 / r.dt)
     throw InputError("IdentificationSpec::max_frequency (" + std::to_string(fmax) +
                      " Hz) is not below the Nyquist frequency of the identification rate (" +
                      std::to_string(0.5 / r.dt) + " Hz)");

@@ -8,7 +8,7 @@
 //     rate;
 //   - the priors on the force histories behind one interface, working from
 //     the normal equations of the weighted problem (smooth_prior.cpp,
-//     spectral_prior.cpp);
+//     spectral_prior.cpp, vehicle_prior.cpp);
 //   - Moses' static fit shared by identify and its gross-weight check.
 #pragma once
 
@@ -121,5 +121,15 @@ class Prior {
 };
 std::unique_ptr<Prior> MakeSmoothPrior(const IdentificationSpec& spec);
 std::unique_ptr<Prior> MakeSpectralPrior(double max_frequency);
+std::unique_ptr<Prior> MakeVehiclePrior();
+
+// The vehicle prior's log evidence at the given amplitude (of the dynamic
+// part, relative to the mean static weight) and quarter car, the noise scale
+// maximised: -inf where the car is infeasible or a factorisation fails.
+// With `mean` and `beta`: the posterior mean of the forces and the noise
+// precision scale. (vehicle_prior.cpp; here for the tests' independent
+// check of the formula.)
+double VehicleLogEvidence(const NormalEquations& ne, double amplitude, const QuarterCarSpectrum& car, Vector* mean,
+                          double* beta);
 
 }  // namespace brvean::identification

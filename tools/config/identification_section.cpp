@@ -31,14 +31,15 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
     // unless a key of the smooth prior (order, weight, correlation_time) is
     // given: SPEC.md's example `{order: 1, weight: gcv}` keeps its meaning.
     const bool smooth_keys = r.has("order") || r.has("weight") || r.has("correlation_time");
-    const std::string prior = r.choice("prior", {"auto", "smooth", "spectral"}, smooth_keys ? "smooth" : "auto");
-    setup.spec.prior = prior == "spectral" ? ForcePrior::kSpectral
-                       : prior == "smooth" ? ForcePrior::kSmooth
-                                           : ForcePrior::kAuto;
-    if (setup.spec.prior == ForcePrior::kSpectral)
+    const std::string prior = r.choice("prior", {"auto", "smooth", "spectral", "vehicle"}, smooth_keys ? "smooth" : "auto");
+    setup.spec.prior = prior == "spectral"  ? ForcePrior::kSpectral
+                       : prior == "smooth"  ? ForcePrior::kSmooth
+                       : prior == "vehicle" ? ForcePrior::kVehicle
+                                            : ForcePrior::kAuto;
+    if (setup.spec.prior == ForcePrior::kSpectral || setup.spec.prior == ForcePrior::kVehicle)
       for (const char* key : {"order", "weight", "correlation_time"})
-        if (r.has(key)) r.fail(key, "applies to prior: smooth or auto (the spectral prior's line weights come from the evidence)");
-    if (setup.spec.prior == ForcePrior::kSmooth && r.has("max_frequency"))
+        if (r.has(key)) r.fail(key, "applies to prior: smooth or auto (the " + prior + " prior's hyperparameters come from the evidence)");
+    if ((setup.spec.prior == ForcePrior::kSmooth || setup.spec.prior == ForcePrior::kVehicle) && r.has("max_frequency"))
       r.fail("max_frequency", "applies to prior: spectral or auto");
     setup.spec.max_frequency = r.number("max_frequency", Positive("Hz"), 0.0);
     setup.spec.order = r.integer("order", 0, 2, 1);
@@ -69,7 +70,7 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
   // be below rate_hz: the spectral prior's highest line (given, or the
   // default min(40 Hz, rate_hz / 4)) must stay below its Nyquist frequency.
   const auto& time = setup.record.time;
-  if (setup.spec.prior != ForcePrior::kSmooth && time.size() >= 4 && time.back() > time.front()) {
+  if ((setup.spec.prior == ForcePrior::kAuto || setup.spec.prior == ForcePrior::kSpectral) && time.size() >= 4 && time.back() > time.front()) {
     const double dt_rec = (time.back() - time.front()) / (time.size() - 1);
     const int block = std::max(1, static_cast<int>(std::lround(1.0 / (setup.spec.rate_hz * dt_rec))));
     const double nyquist = 0.5 / (block * dt_rec);

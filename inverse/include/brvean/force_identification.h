@@ -51,10 +51,39 @@ enum class WeightRule { kGiven, kGcv, kLcurve, kDiscrepancy };
 //             (body bounce, pitch, axle hop) at frequencies the axles share,
 //             with amplitudes in proportion to the static weights. No weight
 //             to choose: the evidence sets every line's.
-//  kAuto:     both; the one with the larger evidence (Bayesian model
-//             comparison; the smooth prior's evidence maximised over its
-//             weight) gives the forces.
-enum class ForcePrior { kAuto, kSmooth, kSpectral };
+//  kVehicle:  each axle's force its free mean plus a stationary Gaussian
+//             process with the spectrum of the tyre force of a linear
+//             quarter car (body, axle, suspension spring and damper, tyre
+//             spring) driven by a road whose elevation PSD falls as n^-2
+//             (ISO 8608, w = 2: the road's vertical velocity at the tyre is
+//             white); amplitudes in proportion to the static weights (s_i as
+//             in kSmooth). Its hyperparameters (body and axle-hop
+//             frequencies, suspension damping, unsprung mass ratio, the
+//             dynamic amplitude) and the noise scale maximise the evidence
+//             of the records: the physics of a vehicle on a random road,
+//             not a generic smoothness or line spectrum. See
+//             QuarterCarForceAutocorrelation below and vehicle_prior.cpp.
+//             Not among kAuto's candidates (measured: the evidence does not
+//             pick it where it is better; docs/identification.md). The prior
+//             to use for a real truck's broadband dynamic loads.
+//  kAuto:     kSmooth and kSpectral; the one with the larger evidence
+//             (Bayesian model comparison, each prior's hyperparameters
+//             integrated out over log-uniform hyperpriors) gives the forces.
+enum class ForcePrior { kAuto, kSmooth, kSpectral, kVehicle };
+
+// The linear quarter car of the vehicle prior: body (sprung) mass 1, unsprung
+// mass `mass_ratio`, suspension stiffness (2 pi body_hz)^2, tyre stiffness
+// such that the uncoupled axle-hop frequency sqrt((k_s + k_t) / m_u) / 2 pi
+// is hop_hz, suspension damping ratio `damping` (of the body on the
+// suspension spring); the road's vertical velocity under the tyre white.
+struct QuarterCarSpectrum {
+  double body_hz = 2.0, hop_hz = 12.0, damping = 0.2, mass_ratio = 0.12;
+};
+// The autocorrelation (1 at lag 0) of the quarter car's tyre force at lags
+// k dt, k = 0 .. lags - 1 (from the stationary covariance, a Lyapunov
+// equation, propagated by the exact transition exp(F dt)); empty if the
+// car is not a stable one with a positive tyre stiffness.
+std::vector<double> QuarterCarForceAutocorrelation(const QuarterCarSpectrum& car, double dt, int lags);
 
 struct IdentificationSpec {
   ForcePrior prior = ForcePrior::kAuto;
@@ -121,6 +150,14 @@ struct IdentificationResult {
   // integrated out (log-uniform hyperpriors; the noise scale maximised). The
   // larger wins.
   double criterion_smooth = NAN, criterion_spectral = NAN;
+  // kVehicle: the evidence (maximised) and criterion (hyperparameters
+  // integrated out by Laplace's approximation), the fitted quarter car and
+  // its dynamic load coefficient (RMS dynamic force / static weight, at the
+  // estimated noise scale), the evidence evaluations.
+  double evidence_vehicle = NAN, criterion_vehicle = NAN;
+  QuarterCarSpectrum vehicle_spectrum;
+  double dynamic_load_coefficient = 0.0;
+  int evidence_evaluations = 0;
 };
 
 IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& record,

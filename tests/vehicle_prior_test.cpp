@@ -1,0 +1,151 @@
+// The vehicle prior of identification (ForcePrior::kVehicle,
+// inverse/src/vehicle_prior.cpp): its quarter-car autocorrelation against
+// the frequency-domain integral of the car's transfer function, and its log
+// evidence (computed in the unknowns' space, with the means integrated out
+// in closed form) against the marginal likelihood of the records computed
+// directly in the records' space.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <random>
+
+#include "brvean/force_identification.h"
+#include "identification.h"
+
+namespace brvean {
+namespace {
+
+// The tyre deflection z_u - z_r of the quarter car of QuarterCarSpectrum
+// (body mass 1, axle mass mu) for a road of vertical velocity w = e^{i w t}:
+// from the equations of motion in the frequency domain, not the state-space
+// form the library uses. With z_r = w / (i omega):
+//   (-omega^2 + i omega c + k_s) z_s - (i omega c + k_s) z_u = 0
+//   -(i omega c + k_s) z_s + (-mu omega^2 + i omega c + k_s + k_t) z_u = k_t z_r
+std::complex<double> TyreDeflection(const QuarterCarSpectrum& q, double omega) {
+  using C = std::complex<double>;
+  const double ks = std::pow(2 * M_PI * q.body_hz, 2), mu = q.mass_ratio;
+  const double kt = mu * std::pow(2 * M_PI * q.hop_hz, 2) - ks, c = 2 * q.damping * std::sqrt(ks);
+  const C iw(0, omega), zr = 1.0 / iw;
+  const C a11 = -omega * omega + iw * c + ks, a12 = -(iw * c + ks);
+  const C a22 = -mu * omega * omega + iw * c + ks + kt;
+  const C zu = kt * zr * a11 / (a11 * a22 - a12 * a12);
+  return zu - zr;
+}
+
+// The autocovariance of a stationary response to unit white noise is
+// C(tau) = (1 / pi) int_0^inf |H(omega)|^2 cos(omega tau) d omega. At high
+// frequency the tyre cannot follow the road and |H|^2 -> 1 / omega^2, whose
+// tail converges slowly; it is taken out with g = 1 / (omega^2 + a^2)
+// (a = 2 pi x 50 Hz), whose transform is exp(-a tau) / (2 a) exactly:
+// C = (1 / pi) int (|H|^2 - g) cos + exp(-a tau) / (2 a), the remainder
+// falling as omega^-4 and integrated by the trapezoidal rule on 0 .. 2 pi x
+// 800 Hz in steps of 0.02 rad/s (resolves cos(omega tau) to tau = 0.5 s and
+// the peaks, 2 zeta omega >= 3.5 rad/s wide). Its truncation falls as
+// Omega^-3 (measured: 1.7e-4 of C(0) at 200 Hz, 3.4e-6 at 800 Hz): the
+// tolerance 2e-5. Three cars: a leaf-spring truck, a soft car, a stiff
+// lightly damped one.
+TEST(VehiclePrior, QuarterCarAutocorrelationMatchesTheSpectrumIntegral) {
+  const QuarterCarSpectrum cars[] = {{2.0, 12.0, 0.2, 0.12}, {1.1, 9.0, 0.35, 0.15}, {3.5, 25.0, 0.08, 0.05}};
+  const double dt = 0.005, a = 2 * M_PI * 50;
+  const int lags = 101;
+  for (const QuarterCarSpectrum& q : cars) {
+    const std::vector<double> r = QuarterCarForceAutocorrelation(q, dt, lags);
+    ASSERT_EQ(static_cast<int>(r.size()), lags);
+    const double top = 2 * M_PI * 800, step = 0.02;
+    const int n = static_cast<int>(top / step);
+    std::vector<double> cov(lags);
+    for (int l = 0; l < lags; ++l) cov[l] = std::exp(-a * l * dt) / (2 * a);
+    for (int k = 0; k <= n; ++k) {
+      const double w = k * step, weight = (k == 0 || k == n) ? 0.5 : 1.0;
+      const double h2 = k == 0 ? 0.0 : std::norm(TyreDeflection(q, w));  // the tyre deflection vanishes at DC
+      const double rem = h2 - 1 / (w * w + a * a);
+      for (int l = 0; l < lags; ++l) cov[l] += weight * step * rem * std::cos(w * l * dt) / M_PI;
+    }
+    double worst = 0;
+    for (int l = 0; l < lags; ++l) worst = std::max(worst, std::abs(r[l] - cov[l] / cov[0]));
+    std::printf("quarter car %.1f / %.1f Hz, damping %.2f: autocorrelation within %.2e of the spectrum integral; "
+                "r(5 ms) %.4f, r(50 ms) %.4f, r(0.5 s) %.4f\n",
+                q.body_hz, q.hop_hz, q.damping, worst, r[1], r[10], r[100]);
+    EXPECT_LT(worst, 2e-5);
+  }
+  // Infeasible cars: no tyre stiffness left (hop below what the suspension
+  // alone gives the axle), no damping.
+  EXPECT_TRUE(QuarterCarForceAutocorrelation({3.0, 5.0, 0.2, 0.12}, dt, 10).empty());
+  EXPECT_TRUE(QuarterCarForceAutocorrelation({2.0, 12.0, 0.0, 0.12}, dt, 10).empty());
+}
+
+// The evidence. A small problem: two axles of 40 and 30 samples at 20 ms,
+// 150 equations y = A f + e with a random A (W = I), forces with means 5 and
+// 12 kN. Directly in the records' space: with each axle's mean N(0, tau^2)
+// (proper), y ~ N(0, S), S = (A (C + tau^2 blockdiag(1 1^T)) A^T + I) / beta,
+// C the prior covariance of the dynamic parts (the library's correlation,
+// with its 1e-9 jitter, times (rho w s_i)^2), so log p(y) = -y^T S^-1 y / 2
+// - log|S| / 2 - m log(2 pi) / 2; the flat mean of density 1 is the limit of
+// this plus log(2 pi tau^2 / beta) / 2 per axle as tau grows. At tau = 1e7 N
+// (1e3 x the forces) the remaining error is O(1 / tau^2) of the data's
+// information on the means: the two must agree to 1e-6 of |log p|, at the
+// library's beta (its maximiser; also checked: the data-space value is
+// smaller at 0.9 beta and 1.1 beta).
+TEST(VehiclePrior, LogEvidenceEqualsTheDataSpaceMarginalLikelihood) {
+  using identification::AxleBlock;
+  using identification::NormalEquations;
+  const int m = 150, l0 = 40, l1 = 30, u = l0 + l1;
+  const double dt = 0.02, weight_mean = 8e3, amplitude = 0.07;
+  const QuarterCarSpectrum car{2.2, 11.0, 0.25, 0.14};
+  std::mt19937_64 gen(7);
+  std::normal_distribution<double> normal;
+  Matrix a(m, u);
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < u; ++j) a(i, j) = normal(gen) * 1e-3;
+  Vector f(u);
+  for (int j = 0; j < u; ++j) f(j) = (j < l0 ? 5e3 : 12e3) + 400 * std::sin(0.3 * j);
+  Vector y = a * f;
+  for (int i = 0; i < m; ++i) y(i) += 0.5 * normal(gen);
+  NormalEquations ne;
+  ne.normal = a.transpose() * a;
+  ne.rhs = a.transpose() * y;
+  ne.wy2 = y.squaredNorm();
+  ne.equations = m;
+  ne.dt = dt;
+  ne.weight_mean = weight_mean;
+  ne.blocks = {AxleBlock{0, l0, 0.6}, AxleBlock{l0, l1, 1.4}};
+  double beta = 0;
+  Vector mean;
+  const double log_p = identification::VehicleLogEvidence(ne, amplitude, car, &mean, &beta);
+  ASSERT_TRUE(std::isfinite(log_p));
+  const std::vector<double> r = QuarterCarForceAutocorrelation(car, dt, std::max(l0, l1));
+  auto direct = [&](double b, double tau) {
+    Matrix c = Matrix::Zero(u, u);
+    for (const AxleBlock& blk : ne.blocks) {
+      const double var = std::pow(amplitude * weight_mean * blk.scale, 2);
+      for (int i = 0; i < blk.length; ++i)
+        for (int j = 0; j < blk.length; ++j)
+          c(blk.column + i, blk.column + j) = var * (r[std::abs(i - j)] + (i == j ? 1e-9 : 0.0)) + tau * tau;
+    }
+    const Matrix s = (a * c * a.transpose() + Matrix::Identity(m, m)) / b;
+    const Eigen::LLT<Matrix> llt(s);
+    const double log_det = 2 * llt.matrixLLT().diagonal().array().log().sum();
+    return -0.5 * y.dot(llt.solve(y)) - 0.5 * log_det - 0.5 * m * std::log(2 * M_PI) +
+           ne.blocks.size() * 0.5 * std::log(2 * M_PI * tau * tau / b);
+  };
+  const double d = direct(beta, 1e7);
+  std::printf("vehicle prior log evidence %.8f, data-space %.8f (beta %.4f); at 0.9 / 1.1 beta %.4f / %.4f\n", log_p,
+              d, beta, direct(0.9 * beta, 1e7), direct(1.1 * beta, 1e7));
+  EXPECT_NEAR(log_p, d, 1e-6 * std::abs(d));
+  EXPECT_LT(direct(0.9 * beta, 1e7), d);
+  EXPECT_LT(direct(1.1 * beta, 1e7), d);
+  // The posterior mean: E[f | y] = mu_prior + C A^T S^-1 y in the records'
+  // space has no finite prior mean here; instead check the normal equations
+  // it solves, (N + Q) f = b, through its residual's orthogonality to the
+  // means: 1_i^T A^T (y - A f) = 0 for each axle (the means are not
+  // penalised, so the data alone fix them).
+  const Vector res = a.transpose() * (y - a * mean);
+  EXPECT_LT(std::abs(res.head(l0).sum()), 1e-8 * (a.transpose() * y).head(l0).cwiseAbs().sum());
+  EXPECT_LT(std::abs(res.tail(l1).sum()), 1e-8 * (a.transpose() * y).tail(l1).cwiseAbs().sum());
+}
+
+}  // namespace
+}  // namespace brvean
