@@ -236,6 +236,7 @@ py::dict IdentifyPy(const ConfigHandle& c) {
     q["damping"] = r.vehicle_spectrum.damping;
     q["mass_ratio"] = r.vehicle_spectrum.mass_ratio;
     out["quarter_car"] = q;
+    out["road_coherence"] = r.road_coherence;
     out["dynamic_load_coefficient"] = r.dynamic_load_coefficient;
   }
   out["warning"] = r.warning;

@@ -78,22 +78,24 @@ TEST(DynamicLoads, BaselineOnTheBeam) {
   EXPECT_GT(three.correlation, 0.6);    // measured 0.702
 }
 
-// The vehicle prior (a quarter car's tyre-force spectrum, its parameters by
+// The vehicle prior (a quarter car's tyre-force spectrum, the axles sharing
+// their road delayed by the spacing over the speed, its parameters by
 // evidence) on the same records, against the smooth prior's on each:
-// measured control truck 0.197 / 0.251 (correlation 0.980 / 0.967),
-// three-axle truck 0.595 / 0.553 (its tandem's split is identified by
-// neither). On the 12 road x speed cases of bench_dynamic_loads the vehicle
-// prior's mean is 0.236 / 0.492 against the smooth prior's 0.257 / 0.521
-// (docs/identification.md); here the two-axle truck must gain at least 10%
-// on the smooth prior, and the three-axle truck lose no more than 10%.
+// measured control truck 0.155 / 0.251 (correlation 0.988 / 0.967),
+// three-axle truck 0.313 / 0.553 (0.953 / 0.848): the common road separates
+// the tandem's axles, which reach each point of it at different times. On
+// the 12 road x speed cases of bench_dynamic_loads the vehicle prior's mean
+// is 0.207 / 0.393 against the smooth prior's 0.257 / 0.521
+// (docs/identification.md). Asserted: both trucks gain at least 30% on the
+// smooth prior, the two-axle truck's correlation above 0.975.
 TEST(DynamicLoads, VehiclePriorOnTheBeam) {
   const Mean two = Score("control_truck", ForcePrior::kVehicle), two_smooth = Score("control_truck", ForcePrior::kSmooth);
   EXPECT_LT(two.static_error, 0.01);
-  EXPECT_LT(two.dynamic_error, 0.9 * two_smooth.dynamic_error);
-  EXPECT_GT(two.correlation, 0.97);
+  EXPECT_LT(two.dynamic_error, 0.7 * two_smooth.dynamic_error);
+  EXPECT_GT(two.correlation, 0.975);
   const Mean three = Score("rigid_3axle", ForcePrior::kVehicle), three_smooth = Score("rigid_3axle", ForcePrior::kSmooth);
-  EXPECT_LT(three.static_error, 0.03);
-  EXPECT_LT(three.dynamic_error, 1.1 * three_smooth.dynamic_error);
+  EXPECT_LT(three.static_error, 0.02);
+  EXPECT_LT(three.dynamic_error, 0.7 * three_smooth.dynamic_error);
 }
 
 // The Bayesian Cramer-Rao bound of the dynamic part (DynamicLoadBound) on the

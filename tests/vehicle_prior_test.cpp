@@ -77,23 +77,28 @@ TEST(VehiclePrior, QuarterCarAutocorrelationMatchesTheSpectrumIntegral) {
   EXPECT_TRUE(QuarterCarForceAutocorrelation({2.0, 12.0, 0.0, 0.12}, dt, 10).empty());
 }
 
-// The evidence. A small problem: two axles of 40 and 30 samples at 20 ms,
-// 150 equations y = A f + e with a random A (W = I), forces with means 5 and
-// 12 kN. Directly in the records' space: with each axle's mean N(0, tau^2)
-// (proper), y ~ N(0, S), S = (A (C + tau^2 blockdiag(1 1^T)) A^T + I) / beta,
-// C the prior covariance of the dynamic parts (the library's correlation,
-// with its 1e-9 jitter, times (rho w s_i)^2), so log p(y) = -y^T S^-1 y / 2
-// - log|S| / 2 - m log(2 pi) / 2; the flat mean of density 1 is the limit of
-// this plus log(2 pi tau^2 / beta) / 2 per axle as tau grows. At tau = 1e7 N
-// (1e3 x the forces) the remaining error is O(1 / tau^2) of the data's
-// information on the means: the two must agree to 1e-6 of |log p|, at the
-// library's beta (its maximiser; also checked: the data-space value is
-// smaller at 0.9 beta and 1.1 beta).
+// The evidence. A small problem: two axles of one vehicle, 40 and 30
+// samples at 20 ms, the second passing each road point 15 1/3 steps after
+// the first; 150 equations y = A f + e with a random A (W = I), forces with
+// means 5 and 12 kN. Directly in the records' space: with the dynamic parts
+// N(0, C / beta), C built here from the public autocorrelation at a third of
+// the step (so that every lag between the axles is on its grid): (rho w)^2
+// s_i s_j [R(t - t') within an axle, kappa R(lag + t - t') between them]
+// plus the library's 1e-9 jitter, y ~ N(B m, S), B = A M the records of unit
+// means, S = (A C A^T + I) / beta; the means m flat with density 1
+// integrate out exactly (restricted likelihood): with m^ the generalised
+// least-squares means and r = y - B m^,
+//   log p = -r^T S^-1 r / 2 - log|S| / 2 - (neq - n) log(2 pi) / 2 - log|B^T S^-1 B| / 2.
+// The library computes it in the unknowns' space instead (vehicle_prior.cpp):
+// the two must agree to 1e-9 of |log p| (the round-off of two Cholesky
+// routes through 150 x 150 systems), at the library's beta (its maximiser;
+// also checked: the data-space value is smaller at 0.9 beta and 1.1 beta),
+// for the axles independent (kappa = 0) and sharing 60% of their road.
 TEST(VehiclePrior, LogEvidenceEqualsTheDataSpaceMarginalLikelihood) {
   using identification::AxleBlock;
   using identification::NormalEquations;
   const int m = 150, l0 = 40, l1 = 30, u = l0 + l1;
-  const double dt = 0.02, weight_mean = 8e3, amplitude = 0.07;
+  const double dt = 0.02, weight_mean = 8e3, amplitude = 0.07, lag = (15 + 1.0 / 3) * dt;
   const QuarterCarSpectrum car{2.2, 11.0, 0.25, 0.14};
   std::mt19937_64 gen(7);
   std::normal_distribution<double> normal;
@@ -111,40 +116,53 @@ TEST(VehiclePrior, LogEvidenceEqualsTheDataSpaceMarginalLikelihood) {
   ne.equations = m;
   ne.dt = dt;
   ne.weight_mean = weight_mean;
-  ne.blocks = {AxleBlock{0, l0, 0.6}, AxleBlock{l0, l1, 1.4}};
-  double beta = 0;
-  Vector mean;
-  const double log_p = identification::VehicleLogEvidence(ne, amplitude, car, &mean, &beta);
-  ASSERT_TRUE(std::isfinite(log_p));
-  const std::vector<double> r = QuarterCarForceAutocorrelation(car, dt, std::max(l0, l1));
-  auto direct = [&](double b, double tau) {
-    Matrix c = Matrix::Zero(u, u);
-    for (const AxleBlock& blk : ne.blocks) {
-      const double var = std::pow(amplitude * weight_mean * blk.scale, 2);
-      for (int i = 0; i < blk.length; ++i)
-        for (int j = 0; j < blk.length; ++j)
-          c(blk.column + i, blk.column + j) = var * (r[std::abs(i - j)] + (i == j ? 1e-9 : 0.0)) + tau * tau;
-    }
-    const Matrix s = (a * c * a.transpose() + Matrix::Identity(m, m)) / b;
-    const Eigen::LLT<Matrix> llt(s);
-    const double log_det = 2 * llt.matrixLLT().diagonal().array().log().sum();
-    return -0.5 * y.dot(llt.solve(y)) - 0.5 * log_det - 0.5 * m * std::log(2 * M_PI) +
-           ne.blocks.size() * 0.5 * std::log(2 * M_PI * tau * tau / b);
-  };
-  const double d = direct(beta, 1e7);
-  std::printf("vehicle prior log evidence %.8f, data-space %.8f (beta %.4f); at 0.9 / 1.1 beta %.4f / %.4f\n", log_p,
-              d, beta, direct(0.9 * beta, 1e7), direct(1.1 * beta, 1e7));
-  EXPECT_NEAR(log_p, d, 1e-6 * std::abs(d));
-  EXPECT_LT(direct(0.9 * beta, 1e7), d);
-  EXPECT_LT(direct(1.1 * beta, 1e7), d);
-  // The posterior mean: E[f | y] = mu_prior + C A^T S^-1 y in the records'
-  // space has no finite prior mean here; instead check the normal equations
-  // it solves, (N + Q) f = b, through its residual's orthogonality to the
-  // means: 1_i^T A^T (y - A f) = 0 for each axle (the means are not
-  // penalised, so the data alone fix them).
-  const Vector res = a.transpose() * (y - a * mean);
-  EXPECT_LT(std::abs(res.head(l0).sum()), 1e-8 * (a.transpose() * y).head(l0).cwiseAbs().sum());
-  EXPECT_LT(std::abs(res.tail(l1).sum()), 1e-8 * (a.transpose() * y).tail(l1).cwiseAbs().sum());
+  // The second axle's road time is `lag` before the first's (it reaches each
+  // point later).
+  ne.blocks = {AxleBlock{0, l0, 0.6, 0, 0.0}, AxleBlock{l0, l1, 1.4, 0, -lag}};
+  // R at multiples of dt / 3, up to the longest lag between two samples.
+  const std::vector<double> r3 = QuarterCarForceAutocorrelation(car, dt / 3, 3 * (l0 + l1) + 60);
+  auto r_at = [&](int thirds) { return r3[std::abs(thirds)]; };
+  for (double kappa : {0.0, 0.6}) {
+    double beta = 0;
+    Vector mean;
+    const double log_p = identification::VehicleLogEvidence(ne, amplitude, car, kappa, &mean, &beta);
+    ASSERT_TRUE(std::isfinite(log_p));
+    auto direct = [&](double b) {
+      Matrix c(u, u);
+      for (int i = 0; i < u; ++i)
+        for (int j = 0; j < u; ++j) {
+          const int ai = i < l0 ? 0 : 1, aj = j < l0 ? 0 : 1, ki = i - (ai ? l0 : 0), kj = j - (aj ? l0 : 0);
+          const double si = ne.blocks[ai].scale, sj = ne.blocks[aj].scale;
+          // road-time difference of the two samples, in thirds of a step
+          const int thirds = 3 * (ki - kj) + (ai == aj ? 0 : ai == 0 ? 46 : -46);
+          const double rho = ai == aj ? r_at(thirds) + (i == j ? 1e-9 : 0.0) : kappa * r_at(thirds);
+          c(i, j) = std::pow(amplitude * weight_mean, 2) * si * sj * rho;
+        }
+      const Matrix s0 = (a * c * a.transpose() + Matrix::Identity(m, m)) / b;
+      Matrix bm = Matrix::Zero(m, 2);  // A M: the records of unit means
+      bm.col(0) = a.leftCols(l0).rowwise().sum();
+      bm.col(1) = a.rightCols(l1).rowwise().sum();
+      const Eigen::LLT<Matrix> llt(s0);
+      const Matrix sb = llt.solve(bm);
+      const Eigen::LLT<Matrix> lm(bm.transpose() * sb);
+      const Vector mhat = lm.solve(sb.transpose() * y);
+      const Vector r = y - bm * mhat;
+      auto log_det = [](const Eigen::LLT<Matrix>& l) { return 2 * l.matrixLLT().diagonal().array().log().sum(); };
+      return -0.5 * r.dot(llt.solve(r)) - 0.5 * log_det(llt) - 0.5 * (m - 2) * std::log(2 * M_PI) -
+             0.5 * log_det(lm);
+    };
+    const double d = direct(beta);
+    std::printf("coherence %.1f: vehicle prior log evidence %.10f, data-space %.10f (beta %.4f); at 0.9 / 1.1 beta "
+                "%.4f / %.4f\n", kappa, log_p, d, beta, direct(0.9 * beta), direct(1.1 * beta));
+    EXPECT_NEAR(log_p, d, 1e-9 * std::abs(d)) << kappa;
+    EXPECT_LT(direct(0.9 * beta), d) << kappa;
+    EXPECT_LT(direct(1.1 * beta), d) << kappa;
+    // The posterior mean solves (N + Q) f = b with Q 1_i = 0 (the means are
+    // not penalised, the data alone fix them): 1_i^T A^T (y - A f) = 0.
+    const Vector res = a.transpose() * (y - a * mean);
+    EXPECT_LT(std::abs(res.head(l0).sum()), 1e-8 * (a.transpose() * y).head(l0).cwiseAbs().sum()) << kappa;
+    EXPECT_LT(std::abs(res.tail(l1).sum()), 1e-8 * (a.transpose() * y).tail(l1).cwiseAbs().sum()) << kappa;
+  }
 }
 
 }  // namespace

@@ -223,10 +223,10 @@ int main(int argc, char** argv) {
           known ? KnownVehicle(c, rec, Channels(model), 0.25, &known_s) : IdentifyForces(model, rec, spec);
       ++chosen[id.prior == ForcePrior::kSpectral ? 1 : id.prior == ForcePrior::kVehicle ? 2 : 0];
       if (id.prior == ForcePrior::kVehicle)
-        std::printf("  vehicle prior: body %.2f Hz, hop %.2f Hz, damping %.3f, mass ratio %.3f, DLC %.4f, noise x%.3f, "
+        std::printf("  vehicle prior: body %.2f Hz, hop %.2f Hz, damping %.3f, mass ratio %.3f, coherence %.2f, DLC %.4f, noise x%.3f, "
                     "%d evaluations\n",
                     id.vehicle_spectrum.body_hz, id.vehicle_spectrum.hop_hz, id.vehicle_spectrum.damping,
-                    id.vehicle_spectrum.mass_ratio, id.dynamic_load_coefficient, id.noise_scale,
+                    id.vehicle_spectrum.mass_ratio, id.road_coherence, id.dynamic_load_coefficient, id.noise_scale,
                     id.evidence_evaluations);
       secs += (known ? known_s : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) / seeds;
       for (const AxleScore& s : ScoreIdentification(run, id, loads)) {

@@ -216,8 +216,14 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   res.regularization_scale = RegularizationScale(moses, axles.size(), spec.scale_by_weight);
 
   NormalEquations ne = Normal(a_mat, r, sigma);
-  for (size_t a = 0; a < axles.size(); ++a)
-    ne.blocks.push_back({axles[a].column, axles[a].length(), res.regularization_scale[a]});
+  for (size_t a = 0; a < axles.size(); ++a) {
+    const AxleWindow& ax = axles[a];
+    // Road position over speed of the first sample (the vehicle prior's
+    // coherence): the mean speed over the axle's window.
+    const double x0 = ax.trajectory.axle(r.time[ax.first], ax.offset), x1 = ax.trajectory.axle(r.time[ax.last], ax.offset);
+    const double speed = ax.last > ax.first ? (x1 - x0) / (r.time[ax.last] - r.time[ax.first]) : 0.0;
+    ne.blocks.push_back({ax.column, ax.length(), res.regularization_scale[a], ax.vehicle, speed != 0 ? x0 / speed : 0.0});
+  }
   double weight_mean = 0;
   for (double w : moses.static_weights) weight_mean += std::abs(w) / moses.static_weights.size();
   ne.weight_mean = weight_mean > 0 ? weight_mean : 1e4;

@@ -87,10 +87,15 @@ Matrix MovingForceOperator(const PreparedBridge& prepared, const Config& config,
                            const std::vector<double>& time, double dt, int unknowns);
 
 // One axle's unknowns: its first column, how many samples, and its prior
-// scale s_i (its static weight relative to the mean).
+// scale s_i (its static weight relative to the mean); its vehicle, and the
+// road position of its first sample over the vehicle's speed (s): two
+// samples of a vehicle's axles pass the same road point road_time_i -
+// road_time_j + (k - l) dt apart (the vehicle prior's coherence).
 struct AxleBlock {
   int column = 0, length = 0;
   double scale = 1.0;
+  int vehicle = 0;
+  double road_time = 0.0;
 };
 
 // What every prior works from: the normal equations of the weighted problem.
@@ -124,12 +129,12 @@ std::unique_ptr<Prior> MakeSpectralPrior(double max_frequency);
 std::unique_ptr<Prior> MakeVehiclePrior();
 
 // The vehicle prior's log evidence at the given amplitude (of the dynamic
-// part, relative to the mean static weight) and quarter car, the noise scale
-// maximised: -inf where the car is infeasible or a factorisation fails.
+// part, relative to the mean static weight), quarter car and road coherence
+// between a vehicle's axles, the noise scale maximised: -inf where the car is infeasible or a factorisation fails.
 // With `mean` and `beta`: the posterior mean of the forces and the noise
 // precision scale. (vehicle_prior.cpp; here for the tests' independent
 // check of the formula.)
-double VehicleLogEvidence(const NormalEquations& ne, double amplitude, const QuarterCarSpectrum& car, Vector* mean,
-                          double* beta);
+double VehicleLogEvidence(const NormalEquations& ne, double amplitude, const QuarterCarSpectrum& car,
+                          double coherence, Vector* mean, double* beta);
 
 }  // namespace brvean::identification

@@ -57,11 +57,14 @@ enum class WeightRule { kGiven, kGcv, kLcurve, kDiscrepancy };
 //             spring) driven by a road whose elevation PSD falls as n^-2
 //             (ISO 8608, w = 2: the road's vertical velocity at the tyre is
 //             white); amplitudes in proportion to the static weights (s_i as
-//             in kSmooth). Its hyperparameters (body and axle-hop
-//             frequencies, suspension damping, unsprung mass ratio, the
-//             dynamic amplitude) and the noise scale maximise the evidence
-//             of the records: the physics of a vehicle on a random road,
-//             not a generic smoothness or line spectrum. See
+//             in kSmooth); the axles of a vehicle share a fraction (the
+//             coherence) of their dynamic loads, the same road delayed by
+//             the axle spacing over the speed. Its hyperparameters (body and
+//             axle-hop frequencies, suspension damping, unsprung mass ratio,
+//             the dynamic amplitude, the coherence) and the noise scale
+//             maximise the evidence of the records: the physics of a
+//             vehicle on a random road, not a generic smoothness or line
+//             spectrum. See
 //             QuarterCarForceAutocorrelation below and vehicle_prior.cpp.
 //             Not among kAuto's candidates (measured: the evidence does not
 //             pick it where it is better; docs/identification.md). The prior
@@ -156,6 +159,7 @@ struct IdentificationResult {
   // estimated noise scale), the evidence evaluations.
   double evidence_vehicle = NAN, criterion_vehicle = NAN;
   QuarterCarSpectrum vehicle_spectrum;
+  double road_coherence = 0.0;  // the share of a vehicle's axles' dynamic load that is the same road's
   double dynamic_load_coefficient = 0.0;
   int evidence_evaluations = 0;
 };
