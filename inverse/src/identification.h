@@ -125,6 +125,10 @@ class Prior {
   virtual void copy_evidence(const IdentificationResult& from, IdentificationResult* to) const = 0;
 };
 std::unique_ptr<Prior> MakeSmoothPrior(const IdentificationSpec& spec);
+// The inverse of the lower triangle of `l` (its upper part ignored), by
+// blocks at matrix-product speed (spectral_prior.cpp; the spectral and
+// vehicle priors' inverses from their Cholesky factors).
+Matrix LowerInverse(const Matrix& l);
 std::unique_ptr<Prior> MakeSpectralPrior(double max_frequency);
 std::unique_ptr<Prior> MakeVehiclePrior();
 

@@ -23,6 +23,28 @@
 #include "identification.h"
 
 namespace brvean::identification {
+
+// LowerInverse (identification.h): the inverse of the lower triangle by
+// blocks: inv [L11 0; L21 L22] = [X11 0; -X22 L21 X11 X22], the products as
+// triangular-times-dense (n^3 / 3 flops at matrix-product speed; a
+// triangular solve against the identity took 3x the Cholesky's time on the
+// 1122 columns of the 7-channel record, this about 1x).
+Matrix LowerInverse(const Matrix& l) {
+  const Eigen::Index n = l.rows();
+  if (n <= 96) {
+    Matrix x = Matrix::Identity(n, n);
+    l.triangularView<Eigen::Lower>().solveInPlace(x);
+    return x;
+  }
+  const Eigen::Index h = n / 2;
+  Matrix x = Matrix::Zero(n, n);
+  x.topLeftCorner(h, h) = LowerInverse(l.topLeftCorner(h, h));
+  x.bottomRightCorner(n - h, n - h) = LowerInverse(l.bottomRightCorner(n - h, n - h));
+  const Matrix t = l.bottomLeftCorner(n - h, h) * x.topLeftCorner(h, h).triangularView<Eigen::Lower>();
+  x.bottomLeftCorner(n - h, h).noalias() = -(x.bottomRightCorner(n - h, n - h).triangularView<Eigen::Lower>() * t);
+  return x;
+}
+
 namespace {
 
 // The line basis: per axle its free mean and the cos / sin of lines
@@ -73,27 +95,6 @@ LineBasis MakeLineBasis(const NormalEquations& ne, double max_frequency) {
   }
   lb.xtx = 0.5 * (lb.xtx + lb.xtx.transpose()).eval();
   return lb;
-}
-
-// The inverse of the lower triangle of `l` (its upper part ignored), by
-// blocks: inv [L11 0; L21 L22] = [X11 0; -X22 L21 X11 X22], the products as
-// triangular-times-dense (n^3 / 3 flops at matrix-product speed; a
-// triangular solve against the identity took 3x the Cholesky's time on the
-// 1122 columns of the 7-channel record, this about 1x).
-Matrix LowerInverse(const Matrix& l) {
-  const Eigen::Index n = l.rows();
-  if (n <= 96) {
-    Matrix x = Matrix::Identity(n, n);
-    l.triangularView<Eigen::Lower>().solveInPlace(x);
-    return x;
-  }
-  const Eigen::Index h = n / 2;
-  Matrix x = Matrix::Zero(n, n);
-  x.topLeftCorner(h, h) = LowerInverse(l.topLeftCorner(h, h));
-  x.bottomRightCorner(n - h, n - h) = LowerInverse(l.bottomRightCorner(n - h, n - h));
-  const Matrix t = l.bottomLeftCorner(n - h, h) * x.topLeftCorner(h, h).triangularView<Eigen::Lower>();
-  x.bottomLeftCorner(n - h, h).noalias() = -(x.bottomRightCorner(n - h, n - h).triangularView<Eigen::Lower>() * t);
-  return x;
 }
 
 // One line's share of the log evidence as a function of x = log alpha_b,

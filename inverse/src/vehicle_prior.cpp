@@ -117,7 +117,12 @@ double LogEvidence(const NormalEquations& ne, const Hyper& h, Posterior* out) {
   const double var = std::pow(h.amplitude * ne.weight_mean, 2);
   const Eigen::LLT<Matrix> lc(PriorCorrelation(ne, corr, h.coherence));
   if (lc.info() != Eigen::Success) return -INFINITY;
-  const Matrix cinv = lc.solve(Matrix::Identity(u, u)) / var;
+  // C^-1 = L^-T L^-1 (a blocked triangular inverse and a symmetric product,
+  // 2 u^3 / 3 flops; a solve against the identity took 2 u^3).
+  const Matrix linv = LowerInverse(lc.matrixLLT());
+  Matrix cinv = Matrix::Zero(u, u);
+  cinv.selfadjointView<Eigen::Lower>().rankUpdate(linv.transpose(), 1.0 / var);
+  cinv = cinv.selfadjointView<Eigen::Lower>();
   Matrix cm(u, n);  // C^-1 M
   for (int i = 0; i < n; ++i) cm.col(i) = cinv.middleCols(ne.blocks[i].column, ne.blocks[i].length).rowwise().sum();
   Matrix smat(n, n);  // M^T C^-1 M
