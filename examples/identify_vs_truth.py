@@ -5,9 +5,11 @@ suspensions with interleaf friction) crosses the 20 m beam of the seed's
 Table 1 at 15 m/s on an ISO 8608 class B road. The "measured" record is made
 by a different model than the one identifying (80 full-FE elements at 0.5 ms
 against 20 elements, modal, 1 ms) with 2% noise on three moment channels;
-the axle forces are identified with the smooth prior and compared with the
-simulated truth: static weights, and the error and correlation of the
-dynamic part (force minus its mean while the axle is on the span).
+the axle forces are identified with the vehicle prior (a quarter car on a
+random road, the axles sharing it, its parameters from the records) and the
+smooth prior, and compared with the simulated truth: static weights, and the
+error and correlation of the dynamic part (force minus its mean while the
+axle is on the span).
 
     PYTHONPATH=build/python examples/identify_vs_truth.py [OUT.png]
 """
@@ -57,32 +59,36 @@ with tempfile.TemporaryDirectory() as tmp:
                comments="", fmt="%.17g")
     # Identify on the coarse model: only the bridge and where the axles are
     # (speed, spacing, entry time) are used, not the truck's masses or springs.
-    result = brvean.identify(brvean.load_config(beam(20,
+    results = {prior: brvean.identify(brvean.load_config(beam(20,
         road={"approach": 20.0},
         analysis={"time_step": 0.001, "method": "modal", "modes": 30},
         identification={"measured": {"file": record, "units": "si", "channels": channels},
-                        "method": "tikhonov", "regularization": {"prior": "smooth"}, "rate_hz": 200})))
+                        "method": "tikhonov", "regularization": {"prior": prior}, "rate_hz": 200})))
+        for prior in ("vehicle", "smooth")}
 
-forces = result["forces"]
 fig, axes = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
 for k, (axle, offset) in enumerate([("axle:0:1", 0.0), ("axle:0:2", spacing)]):
-    ti = forces["time"]
-    identified = forces[axle]
-    true = np.interp(ti, truth["wheel_forces"]["time"], truth["wheel_forces"][axle])
-    x = np.interp(ti, t, truth["response"]["front_x:0"]) - offset   # the axle's position
-    on = (x > 0.0) & (x < span)
-    d_true = true[on] - true[on].mean()
-    d_id = identified[on] - identified[on].mean()
-    error = np.sqrt(np.mean((d_id - d_true) ** 2) / np.mean(d_true ** 2))
-    corr = np.corrcoef(d_id, d_true)[0, 1]
-    static_true = true[on].mean()
-    static_id = result["static_axle_weights"][axle]
-    print(f"{axle}: static {static_id / 1e3:7.2f} kN (truth {static_true / 1e3:7.2f}, "
-          f"{100 * (static_id / static_true - 1):+.2f}%), dynamic part RMS {np.sqrt(np.mean(d_true ** 2)) / 1e3:.2f} kN, "
-          f"error {error:.3f} of it, correlation {corr:.3f}")
     ax = axes[k]
-    ax.plot(ti[on], true[on] / 1e3, label="truth (80 elements, full FE)")
-    ax.plot(ti[on], identified[on] / 1e3, "--", label="identified (20 elements, smooth prior)")
+    for prior, result in results.items():
+        forces = result["forces"]
+        ti = forces["time"]
+        identified = forces[axle]
+        true = np.interp(ti, truth["wheel_forces"]["time"], truth["wheel_forces"][axle])
+        x = np.interp(ti, t, truth["response"]["front_x:0"]) - offset   # the axle's position
+        on = (x > 0.0) & (x < span)
+        d_true = true[on] - true[on].mean()
+        d_id = identified[on] - identified[on].mean()
+        error = np.sqrt(np.mean((d_id - d_true) ** 2) / np.mean(d_true ** 2))
+        corr = np.corrcoef(d_id, d_true)[0, 1]
+        static_true = true[on].mean()
+        static_id = result["static_axle_weights"][axle]
+        print(f"{axle} ({prior} prior): static {static_id / 1e3:7.2f} kN (truth {static_true / 1e3:7.2f}, "
+              f"{100 * (static_id / static_true - 1):+.2f}%), dynamic part RMS "
+              f"{np.sqrt(np.mean(d_true ** 2)) / 1e3:.2f} kN, error {error:.3f} of it, correlation {corr:.3f}")
+        if prior == "vehicle":
+            ax.plot(ti[on], true[on] / 1e3, label="truth (80 elements, full FE)")
+        ax.plot(ti[on], identified[on] / 1e3, "--" if prior == "vehicle" else ":",
+                label=f"identified (20 elements, {prior} prior)")
     ax.set_ylabel(f"{axle} (kN)")
     ax.grid(True, alpha=0.3)
 axes[0].legend(fontsize=8)
@@ -90,5 +96,8 @@ axes[0].set_title("Control truck, 15 m/s, ISO B road, 3 moments with 2% noise")
 axes[1].set_xlabel("time (s)")
 fig.tight_layout()
 fig.savefig(out, dpi=120)
-print("gross weight", f"{result['gross_weight'] / 1e3:.2f} kN", "regularization weight", result["regularization_weight"])
+q = results["vehicle"]["quarter_car"]
+print("vehicle prior: quarter car", f"body {q['body_hz']:.2f} Hz, hop {q['hop_hz']:.2f} Hz, damping {q['damping']:.2f},",
+      f"road coherence {results['vehicle']['road_coherence']:.2f}; gross weight",
+      f"{results['vehicle']['gross_weight'] / 1e3:.2f} kN")
 print("wrote", out)

@@ -179,17 +179,20 @@ def run_example(name):
 def test_example_identify_vs_truth():
     # A finer, full-FE record of a leaf-spring truck on an ISO B road with 2%
     # noise, identified on a 4x coarser modal model: the static weights
-    # within 1.5% (the 2%, discretisation error included), the
-    # dynamic part within 0.40 of its RMS with correlation >= 0.93 (the
-    # smooth prior's benchmark level for this truck, docs/identification.md:
-    # mean 0.257, 10 of 12 cases <= 0.30).
+    # within 1.5% (the 2%, discretisation error included); the
+    # dynamic part, with the vehicle prior, within 0.25 of its RMS with
+    # correlation >= 0.97 (measured 0.208 / 0.165, 0.978 / 0.986; its
+    # benchmark mean 0.207, docs/identification.md), with the smooth prior
+    # within 0.40 and >= 0.93 (measured 0.235 / 0.312, 0.973 / 0.951; its
+    # benchmark mean 0.257).
     lines = [line for line in run_example("identify_vs_truth.py").splitlines() if line.startswith("axle:")]
-    assert len(lines) == 2
+    assert len(lines) == 4
     for line in lines:
         static = float(line.split("(truth")[1].split(",")[1].split("%")[0])
         error = float(line.split("error ")[1].split(" ")[0])
         corr = float(line.split("correlation ")[1])
-        assert abs(static) < 1.5 and error < 0.40 and corr > 0.93, line
+        bound, floor = (0.25, 0.97) if "(vehicle prior)" in line else (0.40, 0.93)
+        assert abs(static) < 1.5 and error < bound and corr > floor, line
 
 
 def test_example_calibrate_and_predict():
