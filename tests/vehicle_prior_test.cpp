@@ -3,7 +3,9 @@
 // the frequency-domain integral of the car's transfer function, and its log
 // evidence (computed in the unknowns' space, with the means integrated out
 // in closed form) against the marginal likelihood of the records computed
-// directly in the records' space.
+// directly in the records' space. Also the normal equations every prior
+// works from, by blocks over a causal operator's started columns, against
+// the dense product.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -163,6 +165,35 @@ TEST(VehiclePrior, LogEvidenceEqualsTheDataSpaceMarginalLikelihood) {
     EXPECT_LT(std::abs(res.head(l0).sum()), 1e-8 * (a.transpose() * y).head(l0).cwiseAbs().sum()) << kappa;
     EXPECT_LT(std::abs(res.tail(l1).sum()), 1e-8 * (a.transpose() * y).tail(l1).cwiseAbs().sum()) << kappa;
   }
+}
+
+// The normal equations of identification by blocks over the started
+// columns (identification::CausalGram) against the dense product A^T W^2 A
+// and (W A)^T W y: a random 1300 x 90 matrix whose columns start at random
+// rows (a causal operator's staircase, columns out of order, two never
+// started, one starting at row 0), rows in more than two of its 512-row
+// blocks. Exact in exact arithmetic: equal to 1e-13 of the largest entry
+// (the sums' order differs).
+TEST(IdentificationNormalEquations, CausalGramEqualsTheDenseProduct) {
+  const int m = 1300, n = 90;
+  std::mt19937_64 gen(11);
+  std::normal_distribution<double> normal;
+  std::uniform_int_distribution<int> row(0, m - 1);
+  Matrix a = Matrix::Zero(m, n);
+  for (int j = 0; j < n; ++j) {
+    const int start = j == 5 ? 0 : j == 7 || j == 8 ? m : row(gen);
+    for (int i = start; i < m; ++i) a(i, j) = normal(gen);
+  }
+  Vector w(m), wy(m);
+  for (int i = 0; i < m; ++i) w(i) = 0.5 + std::abs(normal(gen)), wy(i) = normal(gen);
+  Vector rhs;
+  const Matrix g = identification::CausalGram(a, w, wy, &rhs);
+  const Matrix wa = w.asDiagonal() * a;
+  const Matrix dense = wa.transpose() * wa;
+  const Vector b = wa.transpose() * wy;
+  EXPECT_LT((g - dense).cwiseAbs().maxCoeff(), 1e-13 * dense.cwiseAbs().maxCoeff());
+  EXPECT_LT((rhs - b).cwiseAbs().maxCoeff(), 1e-13 * b.cwiseAbs().maxCoeff());
+  EXPECT_EQ(g.col(7).squaredNorm(), 0.0);
 }
 
 }  // namespace

@@ -16,6 +16,53 @@
 #include "identification.h"
 
 namespace brvean {
+
+namespace identification {
+
+// CausalGram (identification.h): A^T W^2 A for a causal A: a force sample moves the records only from its
+// own time on, so column j is zero above its first nonzero row r_j. With the
+// columns ordered by r_j and the rows in blocks of 512, a block's rows see
+// only the columns that have started by its end: a prefix, whose symmetric
+// rank update is all the block adds (the zero rows of the prefix's late
+// starters inside the block are included; exact). Flops: sum over blocks of
+// rows x prefix^2 / 2 instead of rows x columns^2 / 2.
+// Also b = (W A)^T (W y) into *rhs.
+Matrix CausalGram(const Matrix& a, const Vector& w, const Vector& wy, Vector* rhs) {
+  const Eigen::Index m = a.rows(), n = a.cols();
+  std::vector<Eigen::Index> start(n, m);
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = 0; i < m; ++i)
+      if (a(i, j) != 0) {
+        start[j] = i;
+        break;
+      }
+  std::vector<Eigen::Index> order(n);
+  for (Eigen::Index j = 0; j < n; ++j) order[j] = j;
+  std::stable_sort(order.begin(), order.end(), [&](Eigen::Index p, Eigen::Index q) { return start[p] < start[q]; });
+  Matrix wa(m, n);  // W A, columns in start order
+  for (Eigen::Index k = 0; k < n; ++k) wa.col(k) = w.cwiseProduct(a.col(order[k]));
+  Matrix gram = Matrix::Zero(n, n);
+  constexpr Eigen::Index kRows = 512;
+  Eigen::Index prefix = 0;
+  for (Eigen::Index r0 = 0; r0 < m; r0 += kRows) {
+    const Eigen::Index rows = std::min(kRows, m - r0);
+    while (prefix < n && start[order[prefix]] < r0 + rows) ++prefix;
+    if (prefix == 0) continue;
+    gram.topLeftCorner(prefix, prefix).selfadjointView<Eigen::Lower>().rankUpdate(
+        wa.block(r0, 0, rows, prefix).transpose());
+  }
+  const Vector b = wa.transpose() * wy;
+  rhs->resize(n);
+  for (Eigen::Index k = 0; k < n; ++k) (*rhs)(order[k]) = b(k);
+  Matrix out(n, n);
+  const Matrix full = gram.selfadjointView<Eigen::Lower>();
+  for (Eigen::Index q = 0; q < n; ++q)
+    for (Eigen::Index p = 0; p < n; ++p) out(order[p], order[q]) = full(p, q);
+  return out;
+}
+
+}  // namespace identification
+
 namespace {
 
 using namespace identification;
@@ -42,14 +89,9 @@ NormalEquations Normal(const Matrix& a_mat, const ResampledRecord& r, const std:
       y(k * nc + c) = r.values(k, c);
       wvec(k * nc + c) = 1.0 / sigma[c];
     }
-  const Matrix wa = wvec.asDiagonal() * a_mat;
   const Vector wy = wvec.cwiseProduct(y);
   NormalEquations ne;
-  // A^T W^2 A by a symmetric rank update (half the flops of the product).
-  ne.normal = Matrix::Zero(a_mat.cols(), a_mat.cols());
-  ne.normal.selfadjointView<Eigen::Lower>().rankUpdate(wa.transpose());
-  ne.normal = ne.normal.selfadjointView<Eigen::Lower>();
-  ne.rhs = wa.transpose() * wy;
+  ne.normal = CausalGram(a_mat, wvec, wy, &ne.rhs);
   ne.wy2 = wy.squaredNorm();
   ne.equations = neq;
   ne.dt = r.dt;
