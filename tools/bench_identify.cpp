@@ -31,8 +31,8 @@ int main() {
   c.analysis.free_vibration = 2.0 - 44.0 / 40;
   c.outputs.sections = {{"q1", 10}, {"mid", 20}, {"q3", 30}};
   const MeasuredRecord rec = MakeSyntheticRecord(Simulate(c), {"q1", "mid", "q3"}, 200, 0.01, 1);
-  // Each prior alone and the default (auto: both on two threads, the
-  // larger evidence kept).
+  // Each prior alone and the default (auto: smooth and spectral on two
+  // threads, the larger evidence kept).
   auto timed = [](const Config& config, const MeasuredRecord& record, IdentificationSpec spec, ForcePrior prior,
                   IdentificationResult* out) {
     spec.prior = prior;
@@ -45,10 +45,12 @@ int main() {
     IdentificationResult r;
     const double t_smooth = timed(config, record, spec, ForcePrior::kSmooth, &r);
     const double t_spectral = timed(config, record, spec, ForcePrior::kSpectral, &r);
+    const double t_vehicle = timed(config, record, spec, ForcePrior::kVehicle, &r);
+    const int evaluations = r.evidence_evaluations;
     const double t_auto = timed(config, record, spec, ForcePrior::kAuto, &r);
-    std::printf("bench_identify: %s: %d unknowns, %d equations; smooth (GCV) %.3f s, spectral %.3f s, auto %.3f s "
-                "(chose %s)\n", what, r.unknowns, r.equations, t_smooth, t_spectral, t_auto,
-                r.prior == ForcePrior::kSpectral ? "spectral" : "smooth");
+    std::printf("bench_identify: %s: %d unknowns, %d equations; smooth (GCV) %.3f s, spectral %.3f s, vehicle %.3f s "
+                "(%d evidence evaluations), auto %.3f s (chose %s)\n", what, r.unknowns, r.equations, t_smooth,
+                t_spectral, t_vehicle, evaluations, t_auto, r.prior == ForcePrior::kSpectral ? "spectral" : "smooth");
   };
   char what[160];
   std::snprintf(what, sizeof what, "beam 40 m, 2 axles, 3 channels, %zu samples (%.1f s at 200 Hz)", rec.time.size(),
