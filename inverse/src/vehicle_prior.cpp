@@ -231,7 +231,8 @@ NormalEquations Coarsen(const NormalEquations& ne, int factor) {
 // ~10 ms here) and the largest that keeps the coarse rate at 50 Hz or more
 // (Nyquist 25 Hz, above the axle hop of trucks, 8-15 Hz). Measured on
 // bench_dynamic_loads' beam (12 road x speed cases, ~270 unknowns a truck
-// at 15 m/s; mean dynamic error of the two- / three-axle truck): k = 2
+// at 15 m/s; mean dynamic error of the two- / three-axle truck, measured
+// before the coherence was added): k = 2
 // 0.239 / 0.491 at 0.6 / 1.2 s per identification, k = 4 0.245 / 0.519 at
 // 0.16 / 0.33 s; Ma Tau Wai Test 3 (1400 unknowns) 67 s at k = 2, 3.5 s at
 // k = 4.
