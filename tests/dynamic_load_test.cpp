@@ -81,11 +81,11 @@ TEST(DynamicLoads, BaselineOnTheBeam) {
 // The vehicle prior (a quarter car's tyre-force spectrum, the axles sharing
 // their road delayed by the spacing over the speed, its parameters by
 // evidence) on the same records, against the smooth prior's on each:
-// measured control truck 0.155 / 0.251 (correlation 0.988 / 0.967),
+// measured control truck 0.151 / 0.251 (correlation 0.989 / 0.967),
 // three-axle truck 0.313 / 0.553 (0.953 / 0.848): the common road separates
 // the tandem's axles, which reach each point of it at different times. On
 // the 12 road x speed cases of bench_dynamic_loads the vehicle prior's mean
-// is 0.207 / 0.393 against the smooth prior's 0.257 / 0.521
+// is 0.202 / 0.393 against the smooth prior's 0.257 / 0.521
 // (docs/identification.md). Asserted: both trucks gain at least 30% on the
 // smooth prior, the two-axle truck's correlation above 0.975.
 TEST(DynamicLoads, VehiclePriorOnTheBeam) {

@@ -44,10 +44,12 @@ namespace {
 // vehicles: dynamic amplitude rho 1e-4 to 1 of the mean static weight (the
 // spectral prior's line amplitudes span 1e-6 to 10), body bounce 0.5-6 Hz,
 // axle hop 4-40 Hz (leaf-spring trucks 8-15 Hz, stiff tyres higher),
-// suspension damping ratio 0.05-1 (dampers 0.1-0.4; dry friction acts as
-// heavy damping at small amplitudes; the benchmark's trucks fitted
-// 0.18-0.99), unsprung mass 3-50% of the sprung, coherence 0-0.95 (1 would
-// make two axles crossing the same road point the same force). Searched in
+// suspension damping ratio 0.05-3 (dampers 0.1-0.4; dry friction acts as
+// heavy damping at small amplitudes: with an upper bound of 1 the
+// benchmark's leaf-spring trucks fitted up to it; with 3, 0.19-3.0, mean
+// dynamic error 0.207 -> 0.202), unsprung mass 3-50% of the sprung,
+// coherence 0-0.95 (1 would make two axles crossing the same road point the
+// same force; 0.99 gained nothing measurable). Searched in
 // the logs of the first five, the coherence itself.
 struct Range {
   double lo, hi;
@@ -57,7 +59,7 @@ struct Range {
   double value(double x) const { return log ? std::exp(x) : x; }
 };
 constexpr Range kRanges[6] = {{1e-4, 1.0, true}, {0.5, 6.0, true},  {4.0, 40.0, true},
-                              {0.05, 1.0, true}, {0.03, 0.5, true}, {0.0, 0.95, false}};
+                              {0.05, 3.0, true}, {0.03, 0.5, true}, {0.0, 0.95, false}};
 // Starting point: a leaf-spring truck (body 2 Hz, hop 12 Hz, damping 0.2,
 // unsprung 12%), half its dynamic load the road's; the amplitude by a scan.
 constexpr double kStart[6] = {0.05, 2.0, 12.0, 0.2, 0.12, 0.5};
