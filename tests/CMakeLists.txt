@@ -65,7 +65,7 @@ brvean_test_executable(brvean_slow_tests slow
 # Thread safety, a separate small executable so that tools/tsan.sh can build
 # it alone with ThreadSanitizer.
 add_executable(brvean_thread_tests thread_safety_test.cpp)
-target_link_libraries(brvean_thread_tests PRIVATE brvean_config GTest::gtest_main)
+target_link_libraries(brvean_thread_tests PRIVATE brvean_config brvean_inverse GTest::gtest_main)
 target_compile_definitions(brvean_thread_tests PRIVATE BRVEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(brvean_thread_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 

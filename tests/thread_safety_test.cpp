@@ -1,15 +1,19 @@
 // Thread safety of the forward layer: the sweep and the calibration run
 // crossings in parallel threads, sharing one bridge preparation (model,
-// modes, factorization). Two runs in parallel must give bit-identical results
+// modes, factorization); and of identification, which runs its operator's
+// columns and its priors on threads. Two runs in parallel must give bit-identical results
 // to the same runs in sequence. This executable is small on purpose: .ci/run
 // also builds it with ThreadSanitizer (tools/tsan.sh), which reports any data
 // race these runs contain even when the numbers happen to agree.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <thread>
 
+#include "brvean/force_identification.h"
 #include "brvean/interaction_solver.h"
 #include "brvean/natural_modes.h"
+#include "brvean/synthetic_record.h"
 #include "config/config_loader.h"
 
 namespace brvean {
@@ -64,6 +68,37 @@ TEST(ThreadSafety, PreparationsInParallel) {
   ASSERT_TRUE(sa && pa && sb && pb);
   EXPECT_TRUE(sa->modes.omega == pa->modes.omega);
   EXPECT_TRUE(sb->modes.omega == pb->modes.omega);
+}
+
+// Identification runs on the hardware threads inside one call: the
+// moving-force operator's columns, the priors of `auto` side by side, the
+// vehicle prior's Laplace Hessian. A small record (40 m beam, two constant
+// axles, 3 moments at 100 Hz, 1% noise: ~200 unknowns) so that TSan's
+// slowdown stays small; two calls must agree bit for bit (each thread
+// writes only its own outputs), and TSan reports any race between them.
+TEST(ThreadSafety, IdentificationOnThreadsIsDeterministic) {
+  Config c = ParseConfig(ConfigDocumentFromString(
+      "bridge: {type: beam, span: 40, flexural_rigidity: 1.274916e11, mass_per_length: 12000, mesh: {longitudinal: "
+      "20}, damping: {ratio: 0.02}}\n"
+      "vehicles: [{model: moving_force, speed: 40, axle_offsets: [0, 4], axle_load: [5000, 20000]}]\n"
+      "road: {approach: 0}\nanalysis: {method: modal, modes: 10, free_vibration: 0.5}\n"
+      "outputs: {sections: [{name: q1, x: 10}, {name: mid, x: 20}, {name: q3, x: 30}]}\n",
+      "thread_identification.yaml"));
+  const MeasuredRecord rec = MakeSyntheticRecord(Simulate(c), {"q1", "mid", "q3"}, 100, 0.01, 1);
+  for (ForcePrior prior : {ForcePrior::kAuto, ForcePrior::kVehicle}) {
+    IdentificationSpec spec;
+    spec.prior = prior;
+    spec.rate_hz = 100;
+    const IdentificationResult a = IdentifyForces(c, rec, spec), b = IdentifyForces(c, rec, spec);
+    // equal where both are forces; NaN (an axle off the span) in the same places
+    EXPECT_EQ(a.forces.cwiseEqual(b.forces).count() + a.forces.array().isNaN().count(), a.forces.size());
+    EXPECT_TRUE(a.forces.array().isNaN().cwiseEqual(b.forces.array().isNaN()).all());
+    if (prior == ForcePrior::kVehicle) {
+      EXPECT_EQ(a.prior, ForcePrior::kVehicle);
+      EXPECT_EQ(a.criterion_vehicle, b.criterion_vehicle);
+    }
+    EXPECT_GT(a.unknowns, 100);
+  }
 }
 
 }  // namespace
