@@ -169,13 +169,15 @@ TEST(VehiclePrior, LogEvidenceEqualsTheDataSpaceMarginalLikelihood) {
 
 // The normal equations of identification by blocks over the started
 // columns (identification::CausalGram) against the dense product A^T W^2 A
-// and (W A)^T W y: a random 1300 x 90 matrix whose columns start at random
+// and (W A)^T W y: a random 1300 x 300 matrix whose columns start at random
 // rows (a causal operator's staircase, columns out of order, two never
 // started, one starting at row 0), rows in more than two of its 512-row
-// blocks. Exact in exact arithmetic: equal to 1e-13 of the largest entry
-// (the sums' order differs).
+// blocks, prefixes long enough (>= 256) to be split into column tiles.
+// Exact in exact arithmetic: equal to 1e-13 of the largest entry (the sums'
+// order differs). And the same bits on 1, 2, 3 and 5 threads (the tiles
+// differ, every element's sum must not).
 TEST(IdentificationNormalEquations, CausalGramEqualsTheDenseProduct) {
-  const int m = 1300, n = 90;
+  const int m = 1300, n = 300;
   std::mt19937_64 gen(11);
   std::normal_distribution<double> normal;
   std::uniform_int_distribution<int> row(0, m - 1);
@@ -187,13 +189,19 @@ TEST(IdentificationNormalEquations, CausalGramEqualsTheDenseProduct) {
   Vector w(m), wy(m);
   for (int i = 0; i < m; ++i) w(i) = 0.5 + std::abs(normal(gen)), wy(i) = normal(gen);
   Vector rhs;
-  const Matrix g = identification::CausalGram(a, w, wy, &rhs);
+  const Matrix g = identification::CausalGram(a, w, wy, &rhs, 1);
   const Matrix wa = w.asDiagonal() * a;
   const Matrix dense = wa.transpose() * wa;
   const Vector b = wa.transpose() * wy;
   EXPECT_LT((g - dense).cwiseAbs().maxCoeff(), 1e-13 * dense.cwiseAbs().maxCoeff());
   EXPECT_LT((rhs - b).cwiseAbs().maxCoeff(), 1e-13 * b.cwiseAbs().maxCoeff());
   EXPECT_EQ(g.col(7).squaredNorm(), 0.0);
+  for (int threads : {2, 3, 5}) {
+    Vector rhs_t;
+    const Matrix g_t = identification::CausalGram(a, w, wy, &rhs_t, threads);
+    EXPECT_EQ((g_t - g).cwiseAbs().maxCoeff(), 0.0) << threads;
+    EXPECT_EQ((rhs_t - rhs).cwiseAbs().maxCoeff(), 0.0) << threads;
+  }
 }
 
 }  // namespace

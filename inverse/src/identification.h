@@ -89,8 +89,9 @@ Matrix MovingForceOperator(const PreparedBridge& prepared, const Config& config,
 // A^T W^2 A (w the diagonal of W) by symmetric rank updates of row blocks
 // over the columns that have started (their first nonzero row) by the
 // block's end: exact for any A, fast for a causal one (the moving-force
-// operator). Also b = (W A)^T wy into *rhs. (force_identification.cpp.)
-Matrix CausalGram(const Matrix& a, const Vector& w, const Vector& wy, Vector* rhs);
+// operator). Also b = (W A)^T wy into *rhs. On `threads` threads, the same
+// bits for every count. (force_identification.cpp.)
+Matrix CausalGram(const Matrix& a, const Vector& w, const Vector& wy, Vector* rhs, int threads);
 
 // One axle's unknowns: its first column, how many samples, and its prior
 // scale s_i (its static weight relative to the mean); its vehicle, and the
