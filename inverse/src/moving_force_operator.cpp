@@ -73,6 +73,21 @@ Vector UnitAxleLoad(const BridgeModel& model, const AxleLine& ax, double x, std:
   return f;
 }
 
+// The same load on the first nm modes, q = Phi^T f, from the wheels'
+// sparse rows (a few dozen dofs each) and the shapes' transpose (nm x n: a
+// dof's nm values contiguous) instead of a dense n-vector and an n x nm
+// product (0.3 s of the Ma Tau Wai record's 1400 columns).
+Vector ModalAxleLoad(const BridgeModel& model, const Matrix& shapes_t, const AxleLine& ax, double x) {
+  Vector s = Vector::Zero(shapes_t.rows());
+  for (size_t w = 0; w < ax.y.size(); ++w) {
+    const LoadSite site = model.vertical_load(x, ax.y[w]);
+    if (!site.on_bridge) continue;
+    for (size_t k = 0; k < site.load.index.size(); ++k)
+      s.noalias() += (ax.share[w] * site.load.value[k]) * shapes_t.col(site.load.index[k]);
+  }
+  return s;
+}
+
 }  // namespace
 
 Matrix MovingForceOperator(const PreparedBridge& prepared, const Config& config,
@@ -113,6 +128,7 @@ Matrix MovingForceOperator(const PreparedBridge& prepared, const Config& config,
   }
   kinv_rows = prepared.k_solver.solve(kinv_rows);
   const Vector inv_w2 = modes.omega.head(nm).cwiseInverse().cwiseAbs2();
+  const Matrix shapes_t = modes.shapes.leftCols(nm).transpose();
 
   Matrix a_mat = Matrix::Zero(nt * nc, unknowns);
   const double t0 = time.front();
@@ -133,7 +149,7 @@ Matrix MovingForceOperator(const PreparedBridge& prepared, const Config& config,
       const double hat = 1.0 - std::abs(i - j * q_sub) / static_cast<double>(q_sub);
       const double x = ax.trajectory.axle(t0 + i * dtf, ax.offset);
       if (hat <= 0 || !extent.on_deck(x)) continue;
-      const Vector s = modes.shapes.leftCols(nm).transpose() * UnitAxleLoad(model, ax, x, nullptr);
+      const Vector s = ModalAxleLoad(model, shapes_t, ax, x);
       for (int k = (i + q_sub - 1) / q_sub; k < nt; ++k) {
         qcoarse.row(k) += hat * s.transpose().cwiseProduct(h.displacement.row(k * q_sub - i));
         if (!motion) continue;
@@ -147,7 +163,7 @@ Matrix MovingForceOperator(const PreparedBridge& prepared, const Config& config,
       for (int c = 0; c < nc; ++c) a_mat(k * nc + c, col) = resp(k, c);
     std::vector<LoadSite> sites;
     const Vector f = UnitAxleLoad(model, ax, ax.trajectory.axle(time[j], ax.offset), &sites);
-    const Vector s = modes.shapes.leftCols(nm).transpose() * f;
+    const Vector s = ModalAxleLoad(model, shapes_t, ax, ax.trajectory.axle(time[j], ax.offset));
     // Quasi-static response of the truncated modes, at the loaded step.
     for (int c = 0; c < nc; ++c) {
       double corr = kinv_rows.col(c).dot(f) - out_modal.row(c).dot(s.cwiseProduct(inv_w2));
