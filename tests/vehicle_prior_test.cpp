@@ -204,5 +204,73 @@ TEST(IdentificationNormalEquations, CausalGramEqualsTheDenseProduct) {
   }
 }
 
+// The smooth prior's spectrum without eigenvectors
+// (identification::GeneralisedSpectrum) on a problem shaped like the real
+// one: N = X^T X from a random 500 x 300 X with columns scaled over 4
+// decades (ill-conditioned), B = a second-difference penalty plus 1e-6 I
+// (condition ~1e7). Its eigenvalues are Eigen's
+// GeneralizedSelfAdjointEigenSolver's to the bit (the same steps). c enters
+// only through sums over the spectrum: S1(l) = sum c_i^2 / (lam_i + l) and
+// S2(l) = sum c_i^2 / (lam_i + l)^2, equal to rhs . u and u^T B u for
+// (N + l B) u = rhs. Checked against
+//  - the same sums from Eigen's eigenvectors (c = V^T rhs): 1e-12 relative
+//    (the same algorithm but for the accumulation of Z: measured 1e-14);
+//  - an independent reference, u from a long-double Cholesky of
+//    N + l B: 1e-6 relative (the decomposition of an ill-conditioned
+//    pencil through B's Cholesky factor loses digits at small weights:
+//    measured 1.2e-7 at l = 1e-6 trace(N) / trace(B), 1e-11 at 1).
+// The forces at the chosen weight come from a double Cholesky solve of
+// (N + l B) f = rhs (SmoothPrior::solve), not from V c / (lam + l). Against
+// the long-double solution of the same (N, B): measured 1.6e-15, 3.2e-14,
+// 2.6e-12, 5.9e-11, 3.5e-10 relative at the five weights (asserted < 1e-9),
+// V c / (lam + l) 4.1e-7, 1.6e-8, 1.9e-9, 9.2e-12, 1.2e-11 (the direct
+// solve asserted nearer at the weights up to 1e-2, where GCV picks on the
+// records: 0.04 on the 7-channel one).
+TEST(IdentificationSmoothPrior, SpectrumWithoutEigenvectors) {
+  using MatL = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  using VecL = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
+  const int m = 500, n = 300;
+  std::mt19937_64 gen(5);
+  std::normal_distribution<double> normal;
+  Matrix x(m, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < m; ++i) x(i, j) = normal(gen) * std::pow(10.0, -4.0 * j / n);
+  const Matrix nmat = x.transpose() * x;
+  Matrix b = 1e-6 * Matrix::Identity(n, n);
+  for (int r = 0; r + 2 < n; ++r) {
+    const double st[3] = {1, -2, 1};
+    for (int p = 0; p < 3; ++p)
+      for (int q = 0; q < 3; ++q) b(r + p, r + q) += st[p] * st[q];
+  }
+  Vector rhs(n);
+  for (int i = 0; i < n; ++i) rhs(i) = normal(gen);
+  Vector lam, c;
+  identification::GeneralisedSpectrum(nmat, b, rhs, &lam, &c);
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Matrix> ges(nmat, b);
+  ASSERT_EQ(lam.size(), n);
+  for (int i = 0; i < n; ++i) EXPECT_EQ(lam(i), ges.eigenvalues()(i)) << i;
+  const Vector ce = ges.eigenvectors().transpose() * rhs;
+  const MatL nl = nmat.cast<long double>(), bl = b.cast<long double>();
+  const VecL rhsl = rhs.cast<long double>();
+  const double scale = nmat.trace() / b.trace();
+  for (double rel : {1e-6, 1e-4, 1e-2, 1.0, 1e2}) {
+    const double l = rel * scale;
+    const Vector d = (lam.array() + l).inverse();
+    const double s1 = (c.array().square() * d.array()).sum(), s2 = (c.array().square() * d.array().square()).sum();
+    EXPECT_NEAR(s1, (ce.array().square() * d.array()).sum(), 1e-12 * s1) << rel;
+    EXPECT_NEAR(s2, (ce.array().square() * d.array().square()).sum(), 1e-12 * s2) << rel;
+    const MatL hl = nl + static_cast<long double>(l) * bl;
+    const VecL ul = hl.llt().solve(rhsl);
+    const double r1 = static_cast<double>(rhsl.dot(ul)), r2 = static_cast<double>(ul.dot(bl * ul));
+    EXPECT_NEAR(s1, r1, 1e-6 * r1) << rel;
+    EXPECT_NEAR(s2, r2, 1e-6 * r2) << rel;
+    const Vector u_direct = (nmat + l * b).llt().solve(rhs);
+    const Vector u_spectral = ges.eigenvectors() * ce.cwiseProduct(d);
+    const Vector u_ref = ul.cast<double>();
+    EXPECT_LT((u_direct - u_ref).norm(), 1e-9 * u_ref.norm()) << rel;
+    if (rel <= 1e-2) EXPECT_LT((u_direct - u_ref).norm(), (u_spectral - u_ref).norm()) << rel;
+  }
+}
+
 }  // namespace
 }  // namespace brvean

@@ -132,6 +132,10 @@ class Prior {
   virtual void copy_evidence(const IdentificationResult& from, IdentificationResult* to) const = 0;
 };
 std::unique_ptr<Prior> MakeSmoothPrior(const IdentificationSpec& spec);
+// The generalised eigenvalues of N v = lam B v (B positive definite,
+// ascending) and c = V^T rhs for the B-orthonormal eigenvectors V, without
+// forming V (smooth_prior.cpp).
+void GeneralisedSpectrum(const Matrix& normal, const Matrix& b, const Vector& rhs, Vector* lam, Vector* c);
 // The inverse of the lower triangle of `l` (its upper part ignored), by
 // blocks at matrix-product speed (spectral_prior.cpp; the spectral and
 // vehicle priors' inverses from their Cholesky factors).

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "brvean/errors.h"
 #include "identification.h"
@@ -53,12 +54,77 @@ Matrix DifferencePenalty(const std::vector<AxleBlock>& blocks, int unknowns, dou
   return ltl;
 }
 
+// The eigenvalues of the symmetric tridiagonal (diag, sub), ascending, into
+// *diag, and Z^T g into *g: Eigen's implicit QR (computeFromTridiagonal_impl
+// and tridiagonal_qr_step, Eigen 3.4) with its rotations applied to g.
+void TridiagonalQr(Vector* diag_p, Vector* sub_p, Vector* g_p) {
+  Vector& diag = *diag_p;
+  Vector& subdiag = *sub_p;
+  const Eigen::Index n = diag.size();
+  Eigen::Map<Eigen::RowVectorXd> r(g_p->data(), n);
+  const double considerAsZero = std::numeric_limits<double>::min();
+  const double precision_inv = 1.0 / std::numeric_limits<double>::epsilon();
+  const Eigen::Index max_iterations = 30 * n;
+  Eigen::Index end = n - 1, start = 0, iter = 0;
+  while (end > 0) {
+    for (Eigen::Index i = start; i < end; ++i) {
+      if (std::abs(subdiag[i]) < considerAsZero) {
+        subdiag[i] = 0;
+      } else {
+        const double scaled = precision_inv * subdiag[i];
+        if (scaled * scaled <= std::abs(diag[i]) + std::abs(diag[i + 1])) subdiag[i] = 0;
+      }
+    }
+    while (end > 0 && subdiag[end - 1] == 0) --end;
+    if (end <= 0) break;
+    if (++iter > max_iterations) throw RunError("identification: the smooth prior's eigenvalues did not converge");
+    start = end - 1;
+    while (start > 0 && subdiag[start - 1] != 0) --start;
+    // One step with Wilkinson's shift (Eigen's, with its underflow guards).
+    const double td = (diag[end - 1] - diag[end]) * 0.5, e = subdiag[end - 1];
+    double mu = diag[end];
+    if (td == 0) {
+      mu -= std::abs(e);
+    } else if (e != 0) {
+      const double e2 = e * e, h = std::hypot(td, e);
+      mu -= e2 == 0 ? e / ((td + (td > 0 ? h : -h)) / e) : e2 / (td + (td > 0 ? h : -h));
+    }
+    double x = diag[start] - mu, z = subdiag[start];
+    for (Eigen::Index k = start; k < end && z != 0; ++k) {
+      Eigen::JacobiRotation<double> rot;
+      rot.makeGivens(x, z);
+      const double c = rot.c(), sn = rot.s();
+      const double sdk = sn * diag[k] + c * subdiag[k], dkp1 = sn * subdiag[k] + c * diag[k + 1];
+      diag[k] = c * (c * diag[k] - sn * subdiag[k]) - sn * (c * subdiag[k] - sn * diag[k + 1]);
+      diag[k + 1] = sn * sdk + c * dkp1;
+      subdiag[k] = c * sdk - sn * dkp1;
+      if (k > start) subdiag[k - 1] = c * subdiag[k - 1] - sn * z;
+      x = subdiag[k];
+      if (k < end - 1) {
+        z = -sn * subdiag[k + 1];
+        subdiag[k + 1] = c * subdiag[k + 1];
+      }
+      r.applyOnTheRight(k, k + 1, rot);
+    }
+  }
+  for (Eigen::Index i = 0; i < n - 1; ++i) {
+    Eigen::Index k;
+    diag.segment(i, n - i).minCoeff(&k);
+    if (k > 0) {
+      std::swap(diag[i], diag[k + i]);
+      std::swap(r[i], r[k + i]);
+    }
+  }
+}
+
 // The Tikhonov solutions for every weight l, in closed form from the
 // generalised eigen decomposition N v = lam B v (B = L^T L + delta I,
-// B-orthonormal v): f(l) = V c / (lam + l), c = V^T rhs.
+// B-orthonormal v): f(l) = V c / (lam + l), c = V^T rhs. Every rule needs
+// only lam and c (the forces are one solve at the chosen weight), so the
+// eigenvectors are never formed (GeneralisedSpectrum).
 struct Spectrum {
   Vector lam, c;
-  Matrix v;
+  Matrix bmat;  // B
   double scale = 0.0, delta = 0.0;  // trace(N) / trace(B); the jitter
   double wy2 = 0.0;
   double residual2(double l) const {
@@ -71,16 +137,12 @@ Spectrum Decompose(const NormalEquations& ne, const Matrix& ltl) {
   const int unknowns = static_cast<int>(ne.rhs.size());
   Spectrum s;
   s.wy2 = ne.wy2;
-  const double ltl_trace = ltl.trace();
-  s.delta = 1e-10 * ltl_trace / unknowns;  // jitter: B = L^T L + delta I
-  Matrix bmat = ltl;
-  bmat.diagonal().array() += s.delta;
-  const Eigen::GeneralizedSelfAdjointEigenSolver<Matrix> ges(ne.normal, bmat);
-  if (ges.info() != Eigen::Success) throw RunError("identification: generalised eigen decomposition failed");
-  s.lam = ges.eigenvalues().cwiseMax(0.0);
-  s.v = ges.eigenvectors();
-  s.c = s.v.transpose() * ne.rhs;
-  s.scale = ne.normal.trace() / bmat.trace();
+  s.delta = 1e-10 * ltl.trace() / unknowns;  // jitter: B = L^T L + delta I
+  s.bmat = ltl;
+  s.bmat.diagonal().array() += s.delta;
+  s.scale = ne.normal.trace() / s.bmat.trace();
+  GeneralisedSpectrum(ne.normal, s.bmat, ne.rhs, &s.lam, &s.c);
+  s.lam = s.lam.cwiseMax(0.0);
   return s;
 }
 
@@ -206,7 +268,12 @@ class SmoothPrior : public Prior {
         break;
     }
     const double l = res->lambda * s.scale;
-    const Vector f = s.v * s.c.cwiseQuotient(s.lam + Vector::Constant(s.lam.size(), l));
+    // (N + l B) f = rhs: f = V c / (lam + l)
+    Matrix h = s.bmat * l;
+    h += ne.normal;
+    const Eigen::LLT<Matrix> llt(h);
+    if (llt.info() != Eigen::Success) throw RunError("identification: the smooth prior's system is not positive definite");
+    const Vector f = llt.solve(ne.rhs);
     res->residual_norm = std::sqrt(s.residual2(l));
     res->solution_norm = std::sqrt(s.solution2(l));
     res->effective_parameters = (s.lam.array() / (s.lam.array() + l)).sum();
@@ -223,6 +290,33 @@ class SmoothPrior : public Prior {
 };
 
 }  // namespace
+
+// GeneralisedSpectrum (identification.h): lam and c without the
+// eigenvectors. With B = G G^T (Cholesky), C = G^-1 N G^-T = Q T Q^T
+// (Householder tridiagonalisation) and T = Z Lam Z^T (implicit QR with
+// Wilkinson shifts), V = G^-T Q Z, so c = Z^T Q^T G^-1 rhs: the QR sweeps'
+// Givens rotations applied to one vector instead of accumulated into Z, and
+// Q^T applied to it as reflections. The steps are Eigen's
+// (GeneralizedSelfAdjointEigenSolver: C, its scaling to [-1, 1], the
+// tridiagonalisation, the deflation test, the shift, the final sort), so lam
+// is Eigen's to the bit (unit test); accumulating Z and forming V took
+// 0.7-0.9 s of the 1.6 s on the 1400 unknowns of the 7-channel record.
+void GeneralisedSpectrum(const Matrix& normal, const Matrix& b, const Vector& rhs, Vector* lam, Vector* c) {
+  const Eigen::LLT<Matrix> chol(b);
+  if (chol.info() != Eigen::Success) throw RunError("identification: the smoothness penalty is not positive definite");
+  Matrix cmat = normal.selfadjointView<Eigen::Lower>();
+  chol.matrixL().solveInPlace<Eigen::OnTheLeft>(cmat);
+  chol.matrixU().solveInPlace<Eigen::OnTheRight>(cmat);
+  double cscale = cmat.triangularView<Eigen::Lower>().toDenseMatrix().cwiseAbs().maxCoeff();
+  if (cscale == 0) cscale = 1;
+  cmat.triangularView<Eigen::Lower>() /= cscale;
+  const Eigen::Tridiagonalization<Matrix> tri(cmat);
+  Vector diag = tri.diagonal(), sub = tri.subDiagonal();
+  *c = chol.matrixL().solve(rhs);
+  *c = tri.matrixQ().adjoint() * *c;
+  TridiagonalQr(&diag, &sub, c);
+  *lam = diag * cscale;
+}
 
 std::unique_ptr<Prior> MakeSmoothPrior(const IdentificationSpec& spec) { return std::make_unique<SmoothPrior>(spec); }
 
