@@ -226,7 +226,7 @@ py::dict IdentifyPy(const ConfigHandle& c) {
   out["fit"] = fit;
   out["regularization_weight"] = r.lambda;
   if (setup.method != "moses") {
-    out["prior"] = r.prior == ForcePrior::kSpectral ? "spectral" : r.prior == ForcePrior::kVehicle ? "vehicle" : "smooth";
+    out["prior"] = ForcePriorName(r.prior);
     out["noise_scale"] = r.noise_scale;
   }
   if (setup.method != "moses" && r.prior == ForcePrior::kVehicle) {

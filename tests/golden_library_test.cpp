@@ -56,9 +56,7 @@ void AddIdentification(Digest* d, const std::string& label, const Identification
   d->add_number(label + "|residual_norm", r.residual_norm);
   d->add_number(label + "|lambda", r.lambda);
   d->add_number(label + "|noise_scale", r.noise_scale);
-  d->add_text(label + "|prior", r.prior == ForcePrior::kSpectral  ? "spectral"
-                                : r.prior == ForcePrior::kVehicle ? "vehicle"
-                                                                  : "smooth");
+  d->add_text(label + "|prior", ForcePriorName(r.prior));
   d->add_text(label + "|lines_kept", std::to_string(r.line_frequency.size()));
   if (!std::isnan(r.criterion_smooth)) d->add_number(label + "|criterion_smooth", r.criterion_smooth);
   if (!std::isnan(r.criterion_spectral)) d->add_number(label + "|criterion_spectral", r.criterion_spectral);

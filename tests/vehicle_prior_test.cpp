@@ -272,5 +272,20 @@ TEST(IdentificationSmoothPrior, SpectrumWithoutEigenvectors) {
   }
 }
 
+// The priors' names, both ways (the config's, identification.yaml's and
+// Python's spelling): every prior round-trips; another spelling is refused.
+TEST(IdentificationPriorNames, RoundTrip) {
+  for (ForcePrior p : {ForcePrior::kAuto, ForcePrior::kSmooth, ForcePrior::kSpectral, ForcePrior::kVehicle}) {
+    ForcePrior back = p == ForcePrior::kAuto ? ForcePrior::kSmooth : ForcePrior::kAuto;
+    EXPECT_TRUE(ParseForcePrior(ForcePriorName(p), &back)) << ForcePriorName(p);
+    EXPECT_EQ(back, p);
+  }
+  EXPECT_STREQ(ForcePriorName(ForcePrior::kVehicle), "vehicle");
+  ForcePrior untouched = ForcePrior::kSpectral;
+  EXPECT_FALSE(ParseForcePrior("Smooth", &untouched));
+  EXPECT_FALSE(ParseForcePrior("", &untouched));
+  EXPECT_EQ(untouched, ForcePrior::kSpectral);
+}
+
 }  // namespace
 }  // namespace brvean

@@ -178,11 +178,10 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc) seeds = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--noise") && i + 1 < argc) noise = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--prior") && i + 1 < argc) {
-      const std::string p = argv[++i];
-      spec.prior = p == "smooth"     ? ForcePrior::kSmooth
-                   : p == "spectral" ? ForcePrior::kSpectral
-                   : p == "vehicle"  ? ForcePrior::kVehicle
-                                     : ForcePrior::kAuto;
+      if (!ParseForcePrior(argv[++i], &spec.prior)) {
+        std::fprintf(stderr, "bench_dynamic_loads: --prior: auto, smooth, spectral or vehicle\n");
+        return 2;
+      }
     }
     else {
       std::fprintf(stderr, "usage: bench_dynamic_loads [--quick] [--deck] [--known] [--seeds N] [--noise F] "

@@ -50,7 +50,7 @@ int main() {
     const double t_auto = timed(config, record, spec, ForcePrior::kAuto, &r);
     std::printf("bench_identify: %s: %d unknowns, %d equations; smooth (GCV) %.3f s, spectral %.3f s, vehicle %.3f s "
                 "(%d evidence evaluations), auto %.3f s (chose %s)\n", what, r.unknowns, r.equations, t_smooth,
-                t_spectral, t_vehicle, evaluations, t_auto, r.prior == ForcePrior::kSpectral ? "spectral" : "smooth");
+                t_spectral, t_vehicle, evaluations, t_auto, ForcePriorName(r.prior));
   };
   char what[160];
   std::snprintf(what, sizeof what, "beam 40 m, 2 axles, 3 channels, %zu samples (%.1f s at 200 Hz)", rec.time.size(),

@@ -99,14 +99,11 @@ void WriteSmoothPrior(const IdentificationSetup& setup, const IdentificationResu
     << (setup.spec.order > 0 ? setup.spec.correlation_time : 0.0) << YAML::EndMap;
 }
 
-const char* PriorName(ForcePrior p) {
-  return p == ForcePrior::kSpectral ? "spectral" : p == ForcePrior::kVehicle ? "vehicle" : "smooth";
-}
 
 // prior: auto's comparison, both priors' criteria.
 void WritePriorComparison(const IdentificationResult& r, YAML::Emitter& y) {
   y << YAML::Key << "prior_comparison" << YAML::Value << YAML::BeginMap;
-  y << YAML::Key << "chosen" << YAML::Value << PriorName(r.prior);
+  y << YAML::Key << "chosen" << YAML::Value << ForcePriorName(r.prior);
   y << YAML::Key << "log_evidence_smooth" << YAML::Value << r.criterion_smooth;
   y << YAML::Key << "log_evidence_spectral" << YAML::Value << r.criterion_spectral;
   y << YAML::Key << "note" << YAML::Value

@@ -32,10 +32,7 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
     // given: SPEC.md's example `{order: 1, weight: gcv}` keeps its meaning.
     const bool smooth_keys = r.has("order") || r.has("weight") || r.has("correlation_time");
     const std::string prior = r.choice("prior", {"auto", "smooth", "spectral", "vehicle"}, smooth_keys ? "smooth" : "auto");
-    setup.spec.prior = prior == "spectral"  ? ForcePrior::kSpectral
-                       : prior == "smooth"  ? ForcePrior::kSmooth
-                       : prior == "vehicle" ? ForcePrior::kVehicle
-                                            : ForcePrior::kAuto;
+    ParseForcePrior(prior, &setup.spec.prior);  // one of the choices
     if (setup.spec.prior == ForcePrior::kSpectral || setup.spec.prior == ForcePrior::kVehicle)
       for (const char* key : {"order", "weight", "correlation_time"})
         if (r.has(key)) r.fail(key, "applies to prior: smooth or auto (the " + prior + " prior's hyperparameters come from the evidence)");

@@ -73,6 +73,10 @@ enum class WeightRule { kGiven, kGcv, kLcurve, kDiscrepancy };
 //             (Bayesian model comparison, each prior's hyperparameters
 //             integrated out over log-uniform hyperpriors) gives the forces.
 enum class ForcePrior { kAuto, kSmooth, kSpectral, kVehicle };
+// The config's names of the priors ("auto", "smooth", "spectral",
+// "vehicle"), both ways; ParseForcePrior returns false for another name.
+const char* ForcePriorName(ForcePrior prior);
+bool ParseForcePrior(const std::string& name, ForcePrior* prior);
 
 // The linear quarter car of the vehicle prior: body (sprung) mass 1, unsprung
 // mass `mass_ratio`, suspension stiffness (2 pi body_hz)^2, tyre stiffness
