@@ -186,6 +186,8 @@ LoadSite BeamModel::vertical_load(double x, double) const {
   site.element_load.assign(n.data(), n.data() + 4);
   int full[4];
   element_dofs(e, full);
+  site.load.index.reserve(4);
+  site.load.value.reserve(4);
   for (int a = 0; a < 4; ++a) site.load.add(free_index_[full[a]], n(a));
   return site;
 }

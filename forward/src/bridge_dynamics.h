@@ -36,7 +36,6 @@ struct StaticFlexibility;  // interaction_solver.h
 struct WheelSite {
   bool on_bridge = false;
   int element = -1;
-  std::vector<double> element_load;
   std::vector<int> w;       // indices into W
   std::vector<double> val;  // unit downward load (and deflection) weights
 };

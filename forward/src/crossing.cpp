@@ -43,13 +43,12 @@ WheelSiteTable::WheelSiteTable(const BridgeModel& model, const VehicleSet& vs, c
   sites_.resize(raw_.size());
   for (size_t i = 0; i < raw_.size(); ++i) {
     const LoadSite& s = raw_[i];
-    sites_[i].on_bridge = s.on_bridge;
-    sites_[i].element = s.element;
-    sites_[i].element_load = s.element_load;
-    for (size_t a = 0; a < s.load.index.size(); ++a) {
-      sites_[i].w.push_back(w_of_dof[s.load.index[a]]);
-      sites_[i].val.push_back(s.load.value[a]);
-    }
+    WheelSite& site = sites_[i];
+    site.on_bridge = s.on_bridge;
+    site.element = s.element;
+    site.w.resize(s.load.index.size());
+    for (size_t a = 0; a < s.load.index.size(); ++a) site.w[a] = w_of_dof[s.load.index[a]];
+    site.val = s.load.value;
   }
 }
 

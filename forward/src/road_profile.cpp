@@ -111,7 +111,9 @@ RoadProfile::RoadProfile(const RoughnessConfig& c, double start, double end, dou
     // multiplications, several chains side by side keep the multiplier busy.
     // (The product written out: std::complex's operator* keeps a NaN check
     // that sends z through memory; the same two products and sum each.)
-    constexpr int kLanes = 4;
+    // Eight chains: a sweep of the 20 m impact study 1.28 -> 1.10 s against
+    // four, the same bits (16: 1.08 s).
+    constexpr int kLanes = 8;
     for (int t0 = 0; t0 < terms; t0 += kLanes) {
       const int lanes = std::min(kLanes, terms - t0);
       double sr[kLanes] = {}, si[kLanes] = {}, zr[kLanes] = {}, zi[kLanes] = {}, amp[kLanes] = {};

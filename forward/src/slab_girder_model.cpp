@@ -325,6 +325,8 @@ LoadSite SlabGirderModel::vertical_load(double x, double y) const {
   int nodes[4];
   element_nodes(s, j, nodes);
   // Downward unit force on upward w dofs: -N_a (Eq. 16 of the seed paper).
+  site.load.index.reserve(4);
+  site.load.value.reserve(4);
   for (int a = 0; a < 4; ++a) site.load.add(free_w(nodes[a]), -n(a));
   return site;
 }
