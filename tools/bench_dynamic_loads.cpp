@@ -12,7 +12,7 @@
 // sensors and noise (DynamicLoadBound: the expected error of the best
 // estimator for loads with the truth's own autocovariance, Gaussian and
 // stationary - an assumption; model error not included).
-// Usage: bench_dynamic_loads [--quick] [--deck] [--known] [--seeds N] [--noise F] [--prior P]
+// Usage: bench_dynamic_loads [--quick] [--deck] [--known] [--known-iterations N] [--seeds N] [--noise F] [--prior P]
 //   --known: the vehicle is known and the road is not: calibrate the road
 //   profile (knots every 0.25 m, vehicle held) and score the calibrated
 //   model's axle forces instead of identify's.
@@ -87,11 +87,12 @@ Config Make(const Case& c, bool truth, double dt) { return ParseConfig(MakeDocum
 
 // The known vehicle (issue 18, "known vehicle, unknown road"): the road
 // profile calibrated from the record with the vehicle held (knots every
-// `spacing` m, the PSD prior), then the calibrated model's axle forces
+// `spacing` m, the PSD prior, at most `iterations` Levenberg-Marquardt
+// steps), then the calibrated model's axle forces
 // scored like an identification's (block means at `rate` while each axle is
 // on the span).
 IdentificationResult KnownVehicle(const Case& c, const MeasuredRecord& rec, const std::vector<std::string>& channels,
-                                  double spacing, double* seconds) {
+                                  double spacing, int iterations, double* seconds) {
   namespace fs = std::filesystem;
   const fs::path file = fs::temp_directory_path() / "bench_dynamic_loads_record.csv";
   {
@@ -114,7 +115,7 @@ IdentificationResult KnownVehicle(const Case& c, const MeasuredRecord& rec, cons
   for (const auto& ch : channels) list += (list.empty() ? "" : ", ") + ch;
   const std::string cal = "calibration:\n  measured: {file: " + file.string() + ", units: si, channels: [" + list +
                           "]}\n  parameters:\n    - {path: road.roughness, fit: profile, knots: " +
-                          std::to_string(knots) + "}\n  max_iterations: 10\n";
+                          std::to_string(knots) + "}\n  max_iterations: " + std::to_string(iterations) + "\n";
   const CalibrationSetup setup = LoadCalibration(MakeDocument(c, false, 0.001, cal));
   const auto t0 = std::chrono::steady_clock::now();
   const CalibrationResult r = Calibrate(setup.factory, setup.record, setup.spec);
@@ -168,6 +169,10 @@ std::vector<std::string> Channels(const Config& c) {
 
 int main(int argc, char** argv) {
   bool quick = false, deck = false, known = false;
+  // The road calibration's steps with --known: 10 stopped it short (2-axle
+  // dynamic error 0.331, 3-axle 0.646); 40 and 100 give the same 0.244 /
+  // 0.336 (class B, 15 m/s): converged.
+  int known_iterations = 40;
   int seeds = 1;
   double noise = 0.02;
   IdentificationSpec spec;
@@ -175,6 +180,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--deck")) deck = true;
     else if (!std::strcmp(argv[i], "--known")) known = true;
+    else if (!std::strcmp(argv[i], "--known-iterations") && i + 1 < argc) known_iterations = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc) seeds = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--noise") && i + 1 < argc) noise = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--prior") && i + 1 < argc) {
@@ -184,7 +190,7 @@ int main(int argc, char** argv) {
       }
     }
     else {
-      std::fprintf(stderr, "usage: bench_dynamic_loads [--quick] [--deck] [--known] [--seeds N] [--noise F] "
+      std::fprintf(stderr, "usage: bench_dynamic_loads [--quick] [--deck] [--known] [--known-iterations N] [--seeds N] [--noise F] "
                    "[--prior auto|smooth|spectral|vehicle]\n");
       return 2;
     }
@@ -219,7 +225,7 @@ int main(int argc, char** argv) {
       const auto t0 = std::chrono::steady_clock::now();
       double known_s = 0;
       const IdentificationResult id =
-          known ? KnownVehicle(c, rec, Channels(model), 0.25, &known_s) : IdentifyForces(model, rec, spec);
+          known ? KnownVehicle(c, rec, Channels(model), 0.25, known_iterations, &known_s) : IdentifyForces(model, rec, spec);
       ++chosen[id.prior == ForcePrior::kSpectral ? 1 : id.prior == ForcePrior::kVehicle ? 2 : 0];
       if (id.prior == ForcePrior::kVehicle)
         std::printf("  vehicle prior: body %.2f Hz, hop %.2f Hz, damping %.3f, mass ratio %.3f, coherence %.2f, DLC %.4f, noise x%.3f, "
