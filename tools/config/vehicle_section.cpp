@@ -14,28 +14,39 @@ namespace {
 const Range kMass = Between(1, 2e5, "SI units expected (kg)");
 const Range kStiffness = Between(1e2, 1e10, "SI units expected (N/m)");
 
+// The per-axle masses and springs of n axles (one value applies to every
+// axle), each unsprung mass below its axle's mass.
+void ReadAxleUnits(const MapReader& r, size_t n, RigidTruckParameters* t) {
+  t->axle_mass = r.per_item("axle_mass", n, kMass, "axle");
+  t->unsprung_mass = r.per_item("unsprung_mass", n, kMass, "axle");
+  for (size_t a = 0; a < n; ++a)
+    if (t->unsprung_mass[a] >= t->axle_mass[a])
+      r.fail("unsprung_mass", "must be smaller than axle_mass of axle " + std::to_string(a + 1));
+  t->tire_stiffness = r.per_item("tire_stiffness", n, kStiffness, "axle");
+  t->suspension_stiffness = r.per_item("suspension_stiffness", n, kStiffness, "axle");
+}
+
+// The optional dampers (per axle) and radii of gyration.
+void ReadDampersAndGyration(const MapReader& r, size_t n, RigidTruckParameters* t) {
+  const Range damping = Between(0, 1e7, "N s/m per axle");
+  if (r.has("tire_damping")) t->tire_damping = r.per_item("tire_damping", n, damping, "axle");
+  if (r.has("suspension_damping")) t->suspension_damping = r.per_item("suspension_damping", n, damping, "axle");
+  if (r.has("radius_of_gyration")) {
+    const MapReader g = r.map("radius_of_gyration", {"pitch", "roll"});
+    t->radius_of_gyration_pitch = g.optional_number("pitch", Between(1e-3, 50, "m"));
+    t->radius_of_gyration_roll = g.optional_number("roll", Between(1e-3, 50, "m"));
+  }
+}
+
 void ReadTwoAxle(const MapReader& r, VehicleConfig* v) {
   RigidTruckParameters t;
   const double spacing = r.number("axle_spacing", Between(0.1, 50, "SI units expected (m)"));
   t.axle_offsets = {0.0, spacing};
   t.track_width = r.number("track_width", Between(0.1, 10, "SI units expected (m)"));
-  t.axle_mass = r.per_item("axle_mass", 2, kMass, "axle");
-  t.unsprung_mass = r.per_item("unsprung_mass", 2, kMass, "axle");
-  for (int a = 0; a < 2; ++a)
-    if (t.unsprung_mass[a] >= t.axle_mass[a])
-      r.fail("unsprung_mass", "must be smaller than axle_mass of axle " + std::to_string(a + 1));
-  t.tire_stiffness = r.per_item("tire_stiffness", 2, kStiffness, "axle");
-  t.suspension_stiffness = r.per_item("suspension_stiffness", 2, kStiffness, "axle");
+  ReadAxleUnits(r, 2, &t);
   t.interleaf_friction = r.number("interleaf_friction", {0.0, 1.0, false, true, ""}, 0.0);
-  if (r.has("radius_of_gyration")) {
-    const MapReader g = r.map("radius_of_gyration", {"pitch", "roll"});
-    t.radius_of_gyration_pitch = g.optional_number("pitch", Between(1e-3, 50, "m"));
-    t.radius_of_gyration_roll = g.optional_number("roll", Between(1e-3, 50, "m"));
-  }
+  ReadDampersAndGyration(r, 2, &t);
   t.cg_height = r.number("cg_height", Between(0.1, 5, "m above the road"), 1.5);
-  const Range damping = Between(0, 1e7, "N s/m per axle");
-  if (r.has("tire_damping")) t.tire_damping = r.per_item("tire_damping", 2, damping, "axle");
-  if (r.has("suspension_damping")) t.suspension_damping = r.per_item("suspension_damping", 2, damping, "axle");
   v->parameters = t;
 }
 
@@ -59,13 +70,7 @@ RigidTruckParameters ReadRigidBody(const MapReader& r, bool front_at_zero, doubl
     if (!(t.axle_offsets[k] > t.axle_offsets[k - 1]))
       r.fail("axle_offsets", "offsets must increase strictly (front axle first)");
   t.track_width = r.number("track_width", Between(0.1, 10, "SI units expected (m)"));
-  t.axle_mass = r.per_item("axle_mass", n, kMass, "axle");
-  t.unsprung_mass = r.per_item("unsprung_mass", n, kMass, "axle");
-  for (size_t a = 0; a < n; ++a)
-    if (t.unsprung_mass[a] >= t.axle_mass[a])
-      r.fail("unsprung_mass", "must be smaller than axle_mass of axle " + std::to_string(a + 1));
-  t.tire_stiffness = r.per_item("tire_stiffness", n, kStiffness, "axle");
-  t.suspension_stiffness = r.per_item("suspension_stiffness", n, kStiffness, "axle");
+  ReadAxleUnits(r, n, &t);
   const Range mu{0.0, 1.0, false, true, ""};
   if (r.has("interleaf_friction") && r.get("interleaf_friction").IsSequence()) {
     t.interleaf_friction_per_axle = r.per_item("interleaf_friction", n, mu, "axle");
@@ -73,14 +78,7 @@ RigidTruckParameters ReadRigidBody(const MapReader& r, bool front_at_zero, doubl
   } else {
     t.interleaf_friction = r.number("interleaf_friction", mu, 0.0);
   }
-  const Range damping = Between(0, 1e7, "N s/m per axle");
-  if (r.has("tire_damping")) t.tire_damping = r.per_item("tire_damping", n, damping, "axle");
-  if (r.has("suspension_damping")) t.suspension_damping = r.per_item("suspension_damping", n, damping, "axle");
-  if (r.has("radius_of_gyration")) {
-    const MapReader g = r.map("radius_of_gyration", {"pitch", "roll"});
-    t.radius_of_gyration_pitch = g.optional_number("pitch", Between(1e-3, 50, "m"));
-    t.radius_of_gyration_roll = g.optional_number("roll", Between(1e-3, 50, "m"));
-  }
+  ReadDampersAndGyration(r, n, &t);
   t.cg_height = r.number("cg_height", Between(0.1, 5, "m above the road"), cg_height);
   return t;
 }
