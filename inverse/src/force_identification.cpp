@@ -255,29 +255,6 @@ void CheckSystemSize(const MeasuredRecord& record, const ResampledRecord& r, int
 
 }  // namespace
 
-const char* ForcePriorName(ForcePrior prior) {
-  switch (prior) {
-    case ForcePrior::kAuto:
-      return "auto";
-    case ForcePrior::kSmooth:
-      return "smooth";
-    case ForcePrior::kSpectral:
-      return "spectral";
-    case ForcePrior::kVehicle:
-      return "vehicle";
-  }
-  return "auto";
-}
-
-bool ParseForcePrior(const std::string& name, ForcePrior* prior) {
-  for (ForcePrior p : {ForcePrior::kAuto, ForcePrior::kSmooth, ForcePrior::kSpectral, ForcePrior::kVehicle})
-    if (name == ForcePriorName(p)) {
-      *prior = p;
-      return true;
-    }
-  return false;
-}
-
 double RelativePercentageError(const Vector& identified, const Vector& truth) {
   return 100.0 * (identified - truth).norm() / truth.norm();
 }

@@ -22,6 +22,7 @@
 #pragma once
 
 #include <cmath>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -75,8 +76,28 @@ enum class WeightRule { kGiven, kGcv, kLcurve, kDiscrepancy };
 enum class ForcePrior { kAuto, kSmooth, kSpectral, kVehicle };
 // The config's names of the priors ("auto", "smooth", "spectral",
 // "vehicle"), both ways; ParseForcePrior returns false for another name.
-const char* ForcePriorName(ForcePrior prior);
-bool ParseForcePrior(const std::string& name, ForcePrior* prior);
+// (Inline: the config reader uses them without linking the inverse library.)
+inline const char* ForcePriorName(ForcePrior prior) {
+  switch (prior) {
+    case ForcePrior::kAuto:
+      return "auto";
+    case ForcePrior::kSmooth:
+      return "smooth";
+    case ForcePrior::kSpectral:
+      return "spectral";
+    case ForcePrior::kVehicle:
+      return "vehicle";
+  }
+  return "auto";
+}
+inline bool ParseForcePrior(const std::string& name, ForcePrior* prior) {
+  for (ForcePrior p : {ForcePrior::kAuto, ForcePrior::kSmooth, ForcePrior::kSpectral, ForcePrior::kVehicle})
+    if (name == ForcePriorName(p)) {
+      *prior = p;
+      return true;
+    }
+  return false;
+}
 
 // The linear quarter car of the vehicle prior: body (sprung) mass 1, unsprung
 // mass `mass_ratio`, suspension stiffness (2 pi body_hz)^2, tyre stiffness
