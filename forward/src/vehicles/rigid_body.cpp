@@ -114,14 +114,19 @@ void RigidBodyVehicle<M>::factor_jacobian() {
 // residual is round-off on the branches the last factorisation was formed
 // at, the next step would be round-off too: stop there without forming and
 // factoring the Jacobian again (the confirming iteration was half the
-// vehicle's work).
+// vehicle's work). The factorisation is kept from step to step while the
+// branches stay (most steps: a 20 m impact-study sweep's vehicle work
+// measured in the commit message).
 template <int M>
 void RigidBodyVehicle<M>::solve_forces(const Eigen::Ref<const Eigen::VectorXd>& u) {
   const double tolerance = 1e-12 * p_static_.maxCoeff();
   for (int it = 0; it < 60; ++it) {
     unit_trials(u);
     if (it > 0 && factored_at_slopes() && r_.cwiseAbs().maxCoeff() <= tolerance) break;
-    factor_jacobian();
+    // The Jacobian I + S H changes only with the units' branches (H is the
+    // vehicle's constant flexibility): a factorisation formed at the same
+    // slopes, in this step or an earlier one, is this one to the bit.
+    if (!factored_at_slopes()) factor_jacobian();
     step_ = lu_.solve(r_);
     p_trial_ -= step_;
     if (step_.cwiseAbs().maxCoeff() <= tolerance) break;
