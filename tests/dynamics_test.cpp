@@ -1,7 +1,9 @@
 // Coupled time integration against closed forms and the seed paper.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <thread>
 #include <chrono>
@@ -214,6 +216,41 @@ TEST(Dynamics, FullStepWithoutDrift) {
 // modes would show as well). With the previous rule (the single largest
 // deflection) modes 6, 7, 13 and 19 flip under this perturbation (and modes
 // 4 and 7 between two fill-reducing orderings of the factor).
+// The modal outputs' quasi-static part adds only the columns of the W dofs
+// the wheels load (AddNonzeroColumns) and must keep the dense product's bits:
+// the calibration's finite differences amplify a last-bit change of the
+// outputs to 2e-7 of its uncertainties (measured). Expectation: Eigen's own
+// `y = b * q + a * x` with x dense (zeros outside the indices),
+// compared with ==, for W sets below and above Eigen's 128-column blocking
+// threshold and for 9, 3 and 17 rows (packet and scalar row paths).
+TEST(Dynamics, SparseColumnsAsDenseProduct) {
+  std::srand(3);
+  for (int rows : {9, 3, 17})
+    for (int cols : {40, 127, 128, 400, 1000}) {
+      const Matrix a = Matrix::Random(rows, cols), b = Matrix::Random(rows, 30);
+      const Vector q = Vector::Random(30);
+      for (int trial = 0; trial < 20; ++trial) {
+        std::vector<int> nz;
+        Vector x = Vector::Zero(cols);
+        const int count = 1 + trial % 12;  // up to 12: three wheels' shell nodes
+        for (int t = 0; t < count; ++t) {
+          // clustered, as a wheel's element dofs are, and sometimes spread
+          const int i = trial % 2 ? (std::rand() % cols) : std::min(cols - 1, (trial * 7) % cols + t);
+          if (x(i) != 0) continue;
+          x(i) = 1e5 * (0.5 + std::rand() / double(RAND_MAX));
+          nz.push_back(i);
+        }
+        std::sort(nz.begin(), nz.end());
+        Vector dense(rows), sparse(rows);
+        dense = b * q + a * x;  // the expression ModalDynamics::outputs had
+        sparse.noalias() = b * q;
+        AddNonzeroColumns(a, nz, x, sparse);
+        for (int r = 0; r < rows; ++r)
+          ASSERT_EQ(dense(r), sparse(r)) << rows << " x " << cols << ", trial " << trial << ", row " << r;
+      }
+    }
+}
+
 TEST(Dynamics, ModeSignsDoNotDependOnRoundOff) {
   const Config a = ShippedConfig("ma_tau_wai.yaml");
   Config b = a;

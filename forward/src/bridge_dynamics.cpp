@@ -164,6 +164,7 @@ class ModalDynamics : public BridgeDynamics {
     omega_ = s.modes->omega.head(m);
     phi_w_.resize(nw, m);
     for (int j = 0; j < nw; ++j) phi_w_.row(j) = s.modes->shapes.row(s.w_dofs[j]).head(m);
+    phi_w_t_ = phi_w_.transpose();  // a W dof's modal row contiguous (predict's sums)
     two_zeta_omega_.resize(m);
     for (int k = 0; k < m; ++k) {
       const double w = omega_(k);
@@ -210,6 +211,7 @@ class ModalDynamics : public BridgeDynamics {
     static_correction_ = s.static_correction;
     site_modal_.resize(m, s.max_sites);
     site_residual_.resize(s.max_sites, s.max_sites);
+    loaded_w_.reserve(64);
   }
 
   void predict(const std::vector<const WheelSite*>& sites, Eigen::Ref<Vector> b_hist,
@@ -221,7 +223,7 @@ class ModalDynamics : public BridgeDynamics {
       site_modal_.col(j).setZero();
       if (sites[j]->on_bridge)
         for (size_t a = 0; a < sites[j]->w.size(); ++a)
-          site_modal_.col(j) += sites[j]->val[a] * phi_w_.row(sites[j]->w[a]).transpose();
+          site_modal_.col(j) += sites[j]->val[a] * phi_w_t_.col(sites[j]->w[a]);
       b_hist(j) = site_modal_.col(j).dot(q_hist_);
     }
     for (int j = 0; j < ns; ++j)
@@ -237,17 +239,26 @@ class ModalDynamics : public BridgeDynamics {
   void commit(const std::vector<const WheelSite*>& sites, const Eigen::Ref<const Vector>& p) override {
     const int ns = static_cast<int>(sites.size());
     q_new_ = q_hist_;
-    load_w_.setZero();
+    for (int i : loaded_w_) load_w_(i) = 0.0;
+    loaded_w_.clear();
     for (int j = 0; j < ns; ++j) {
       if (!sites[j]->on_bridge) continue;
       q_new_ += p(j) * site_modal_.col(j).cwiseQuotient(k_hat_);
-      for (size_t a = 0; a < sites[j]->w.size(); ++a) load_w_(sites[j]->w[a]) += p(j) * sites[j]->val[a];
+      for (size_t a = 0; a < sites[j]->w.size(); ++a) {
+        const int i = sites[j]->w[a];
+        if (std::find(loaded_w_.begin(), loaded_w_.end(), i) == loaded_w_.end()) loaded_w_.push_back(i);
+        load_w_(i) += p(j) * sites[j]->val[a];
+      }
     }
+    std::sort(loaded_w_.begin(), loaded_w_.end());
     oscillators_.commit(q_new_, q_, qd_, qdd_, qdd_new_);
   }
 
   void outputs(Eigen::Ref<Vector> values) const override {
-    values = out_modal_ * q_ + residual_out_ * load_w_;
+    // The truncated modes' quasi-static part from the few W dofs loaded,
+    // with the bits of the dense residual_out_ * load_w_ over all of W.
+    values.noalias() = out_modal_ * q_;
+    if (static_correction_) AddNonzeroColumns(residual_out_, loaded_w_, load_w_, values);
     if (motion_) values += out_velocity_ * qd_ + out_acceleration_ * qdd_;
   }
 
@@ -309,10 +320,11 @@ class ModalDynamics : public BridgeDynamics {
   NewmarkConstants c_;
   ModalNewmark oscillators_;
   Vector omega_, k_hat_, two_zeta_omega_;
-  Matrix phi_w_, out_modal_, residual_w_, residual_out_, site_modal_, site_residual_;
+  Matrix phi_w_, phi_w_t_, out_modal_, residual_w_, residual_out_, site_modal_, site_residual_;
   Matrix out_velocity_, out_acceleration_;  // outputs x modes, when an output reads the motion
   bool motion_ = false;
   Vector q_, qd_, qdd_, q_hist_, q_new_, qdd_new_, load_w_;
+  std::vector<int> loaded_w_;  // the W dofs load_w_ holds nonzeros at (this step's sites)
   Matrix tq_, tqd_, tqdd_, tq_hist_, tq_new_, t_out_;  // tangent-linear state (modes x columns)
   Vector site_out_, site_col_, inv_k_hat_;
   bool static_correction_ = true;

@@ -40,4 +40,29 @@ struct SparseRow {
   }
 };
 
+// values += a * x for an x that is zero outside the ascending column indices
+// `nonzero`, with the bits of Eigen 3.4's `values = y + a * x` for values = y
+// (which adds the product's kernel into the destination; `values += a * x`
+// would first form the product in a temporary: other bits) (the kernel,
+// column-major kernel, GeneralMatrixVector.h: the columns in blocks of 16
+// once there are 128 or more, 4 if a column exceeds 32000 bytes, all in one
+// block otherwise; each row's block sum formed in column order from zero,
+// then added; a zero column adds an exact zero) at the cost of the nonzero
+// columns only. Test: Dynamics.SparseColumnsAsDenseProduct.
+template <typename Values>
+void AddNonzeroColumns(const Matrix& a, const std::vector<int>& nonzero, const Vector& x, Values&& values) {
+  const Eigen::Index cols = a.cols(), rows = a.rows();
+  const Eigen::Index block = cols < 128 ? cols : (rows * static_cast<Eigen::Index>(sizeof(double)) < 32000 ? 16 : 4);
+  for (size_t first = 0; first < nonzero.size();) {
+    size_t end = first + 1;
+    while (end < nonzero.size() && nonzero[end] / block == nonzero[first] / block) ++end;
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      double c = 0.0;
+      for (size_t t = first; t < end; ++t) c += a(r, nonzero[t]) * x(nonzero[t]);
+      values(r) += c;
+    }
+    first = end;
+  }
+}
+
 }  // namespace brvean

@@ -110,6 +110,10 @@ class RigidBodyVehicle : public Vehicle {
   // forces() reuses it for dP/du when the slopes are still those).
   Eigen::PartialPivLU<WheelMatrix> lu_;
   WheelVector lu_slope_;
+  // dP/du from lu_ (forces()) and the contact slopes it was formed with
+  // (damped units); empty when lu_ changed since.
+  WheelMatrix dp_du_;
+  WheelVector dp_du_slope_u_;
   bool factored_at_slopes() const {
     return lu_slope_.size() == slope_.size() && (lu_slope_.array() == slope_.array()).all();
   }

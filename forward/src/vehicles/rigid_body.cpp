@@ -107,6 +107,7 @@ template <int M>
 void RigidBodyVehicle<M>::factor_jacobian() {
   lu_.compute(WheelMatrix(WheelMatrix::Identity(n_, n_) + slope_.asDiagonal() * h_));
   lu_slope_ = slope_;
+  dp_du_.resize(0, 0);
 }
 
 // Solves P = unit(z(P), u) for the wheels, z(P) = z_pred - H P, by Newton on
@@ -141,11 +142,17 @@ void RigidBodyVehicle<M>::forces(const Eigen::Ref<const Eigen::VectorXd>& u, Eig
   p = p_trial_;
   // From P - T(z_pred - H P, u) = 0: dP/du = (I + S_z H)^-1 S_u, S_u = -S_z
   // without dampers.
+  // The same factorisation and slopes give the same dP/du: kept while they stay.
   if (!factored_at_slopes()) factor_jacobian();
-  if (damped_)
-    dp_du = lu_.solve(WheelMatrix(slope_u_.asDiagonal()));
-  else
-    dp_du = -lu_.solve(WheelMatrix(slope_.asDiagonal()));
+  if (damped_) {
+    if (dp_du_.size() == 0 || !(dp_du_slope_u_.array() == slope_u_.array()).all()) {
+      dp_du_ = lu_.solve(WheelMatrix(slope_u_.asDiagonal()));
+      dp_du_slope_u_ = slope_u_;
+    }
+  } else if (dp_du_.size() == 0) {
+    dp_du_ = -lu_.solve(WheelMatrix(slope_.asDiagonal()));
+  }
+  dp_du = dp_du_;
 }
 
 template <int M>
