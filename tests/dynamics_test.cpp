@@ -251,6 +251,40 @@ TEST(Dynamics, SparseColumnsAsDenseProduct) {
     }
 }
 
+// Runs on one preparation keep the wheels' load-site tables for the next
+// runs along the same paths (PreparedBridge::wheel_sites). Expectation: every
+// run on the shared preparation, whether its table was kept, made anew or
+// evicted and made again, equals (==) the run on its own fresh preparation;
+// the same paths give the same table, other paths another.
+TEST(Dynamics, KeptWheelSiteTablesGiveFreshRunsBits) {
+  const Config base = ShippedConfig("table1_20m_slab.yaml", {"analysis.method=modal", "analysis.modes=10"});
+  const auto prepared = PrepareBridge(base);
+  std::vector<double> speeds;
+  for (size_t i = 0; i < PreparedBridge::kSiteTables + 2; ++i) speeds.push_back(10.0 + 0.5 * i);
+  speeds.push_back(speeds.front());  // evicted by then: made again
+  speeds.push_back(speeds.back());   // kept
+  for (size_t i = 0; i < speeds.size(); ++i) {
+    Config c = base;
+    c.vehicles[0].speed = speeds[i];
+    c.road.roughness.seed = 3 + static_cast<int>(i);  // another road each run, as a sweep's seeds
+    const SimulationResult shared = Simulate(c, prepared.get()), fresh = Simulate(c);
+    ASSERT_EQ(shared.outputs.rows(), fresh.outputs.rows()) << "speed " << speeds[i];
+    EXPECT_TRUE(shared.outputs == fresh.outputs) << "run " << i << ", speed " << speeds[i];
+    EXPECT_TRUE(shared.wheel_forces == fresh.wheel_forces) << "run " << i << ", speed " << speeds[i];
+  }
+  int made = 0;
+  const auto make = [&] {
+    ++made;
+    return std::shared_ptr<const crossing::WheelSiteTable>();
+  };
+  const auto fresh_prep = PrepareBridge(base);
+  fresh_prep->wheel_sites({4, 1.0, 2.0}, make);
+  fresh_prep->wheel_sites({4, 1.0, 2.0}, make);
+  EXPECT_EQ(made, 1);
+  fresh_prep->wheel_sites({4, 1.0, 2.0 + 1e-15}, make);
+  EXPECT_EQ(made, 2);
+}
+
 TEST(Dynamics, ModeSignsDoNotDependOnRoundOff) {
   const Config a = ShippedConfig("ma_tau_wai.yaml");
   Config b = a;

@@ -226,9 +226,10 @@ class ModalDynamics : public BridgeDynamics {
           site_modal_.col(j) += sites[j]->val[a] * phi_w_t_.col(sites[j]->w[a]);
       b_hist(j) = site_modal_.col(j).dot(q_hist_);
     }
+    // g is symmetric to the bit ((a b) / k = (b a) / k, the same sum): one triangle, mirrored.
     for (int j = 0; j < ns; ++j)
-      for (int l = 0; l < ns; ++l)
-        g(j, l) = site_modal_.col(j).cwiseProduct(site_modal_.col(l)).cwiseQuotient(k_hat_).sum();
+      for (int l = j; l < ns; ++l)
+        g(l, j) = g(j, l) = site_modal_.col(j).cwiseProduct(site_modal_.col(l)).cwiseQuotient(k_hat_).sum();
     if (static_correction_) {  // static residual flexibility between the sites
       auto add = site_residual_.topLeftCorner(ns, ns);
       SiteFlexibility(sites, residual_w_, add);

@@ -21,6 +21,21 @@ VehicleSet::VehicleSet(const Config& config, const NewmarkParameters& newmark) {
     for (int j = 0; j < vehicles[v]->wheel_count(); ++j) p_static(first_wheel[v] + j) = vehicles[v]->wheels()[j].force;
 }
 
+std::vector<double> WheelPaths(const VehicleSet& vs, const std::vector<double>& time) {
+  std::vector<double> paths;
+  paths.reserve(2 * time.size() * vs.wheels + 1);
+  paths.push_back(vs.wheels);
+  for (size_t k = 0; k < time.size(); ++k)
+    for (size_t v = 0; v < vs.vehicles.size(); ++v) {
+      const double front = vs.trajectories[v].front(time[k]);
+      for (const WheelLoad& w : vs.vehicles[v]->wheels()) {
+        paths.push_back(front - w.offset);
+        paths.push_back(w.y);
+      }
+    }
+  return paths;
+}
+
 WheelSiteTable::WheelSiteTable(const BridgeModel& model, const VehicleSet& vs, const std::vector<double>& time)
     : wheels_(vs.wheels) {
   const int steps = static_cast<int>(time.size()) - 1;
@@ -148,7 +163,12 @@ CouplingStatus CouplingStep::solve(VehicleSet& vs, const Eigen::Ref<const Vector
     // Newton on R(P) = P - F(u(P)): (I - dF/du G) dP = R.
     jac_.noalias() = -d_ * g;
     jac_.diagonal().array() += 1.0;
-    lu_.compute(jac_);
+    // The same matrix as the last factored (an iteration whose vehicles kept
+    // their branches, in this step's fixed g): the same factors.
+    if (factored_jac_.rows() != jac_.rows() || factored_jac_ != jac_) {
+      lu_.compute(jac_);
+      factored_jac_ = jac_;
+    }
     dp_ = lu_.solve(p - f_);
     p -= dp_;
     status.change = 0;

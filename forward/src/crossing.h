@@ -40,6 +40,10 @@ struct VehicleSet {
   Vector p_static;  // static force of every wheel
 };
 
+// Every wheel's x and y at every step (the x at which WheelSiteTable asks
+// for its load site): the key of a kept table (PreparedBridge::wheel_sites).
+std::vector<double> WheelPaths(const VehicleSet& vehicles, const std::vector<double>& time);
+
 class WheelSiteTable {
  public:
   WheelSiteTable(const BridgeModel& model, const VehicleSet& vehicles, const std::vector<double>& time);
@@ -102,7 +106,7 @@ class CouplingStep {
   double tolerance_;
   int max_iterations_;
   Vector f_, dp_;
-  Matrix d_, jac_;
+  Matrix d_, jac_, factored_jac_;  // factored_jac_: the matrix lu_ holds the factors of
   Eigen::PartialPivLU<Matrix> lu_;
 };
 

@@ -19,6 +19,8 @@
 #include "brvean/sparse_solver.h"
 #include "brvean/trajectory.h"
 
+#include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -83,6 +85,10 @@ struct StaticFlexibility {
 // A perturbed preparation (PerturbPreparation) has no factorisation of its
 // own: it holds the one it was perturbed from (`base`) and K - K_base, and
 // its stiffness solves and flexibilities are first order in K - K_base.
+namespace crossing {
+class WheelSiteTable;  // forward/src/crossing.h
+}
+
 struct PreparedBridge {
   std::string key;  // PreparationKey of the config it was made from
   std::unique_ptr<BridgeModel> model;
@@ -97,6 +103,16 @@ struct PreparedBridge {
   std::shared_ptr<const StaticFlexibility> static_flexibility(const std::vector<int>& w_dofs) const;
   // K^-1 b.
   Vector solve_stiffness(const Vector& b) const;
+  // Where the wheels load the bridge at every step, for wheel paths `paths`
+  // (every wheel's x and y at every step: the table is a function of them
+  // and of the mesh alone); made by `make` on a miss and kept, the last
+  // kSiteTables while their keys hold at most kSiteCacheValues numbers
+  // (~300 bytes of table per 2 of them: ~150 MB; a long traffic run's table
+  // is not kept), for the next runs along the same paths (a sweep's road
+  // seeds at one speed). Keys compared exactly; thread-safe.
+  static constexpr size_t kSiteTables = 8, kSiteCacheValues = 1000000;
+  std::shared_ptr<const crossing::WheelSiteTable> wheel_sites(
+      std::vector<double> paths, const std::function<std::shared_ptr<const crossing::WheelSiteTable>()>& make) const;
 
  private:
   // K^-1 E_W (n x |W|) of a factored preparation, kept for the perturbed
@@ -108,6 +124,7 @@ struct PreparedBridge {
   };
   mutable std::mutex cache_mutex_;
   mutable std::map<std::vector<int>, Flexibility> flexibility_cache_;
+  mutable std::deque<std::pair<std::vector<double>, std::shared_ptr<const crossing::WheelSiteTable>>> site_cache_;
 };
 std::shared_ptr<const PreparedBridge> PrepareBridge(const Config& config);
 
