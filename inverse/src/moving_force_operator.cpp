@@ -77,14 +77,20 @@ Vector UnitAxleLoad(const BridgeModel& model, const AxleLine& ax, double x, std:
 // sparse rows (a few dozen dofs each) and the shapes' transpose (nm x n: a
 // dof's nm values contiguous) instead of a dense n-vector and an n x nm
 // product (0.3 s of the Ma Tau Wai record's 1400 columns).
+void AddModalLoad(const Matrix& shapes_t, double share, const LoadSite& site, Vector* s) {
+  if (!site.on_bridge) return;
+  for (size_t k = 0; k < site.load.index.size(); ++k)
+    s->noalias() += (share * site.load.value[k]) * shapes_t.col(site.load.index[k]);
+}
 Vector ModalAxleLoad(const BridgeModel& model, const Matrix& shapes_t, const AxleLine& ax, double x) {
   Vector s = Vector::Zero(shapes_t.rows());
-  for (size_t w = 0; w < ax.y.size(); ++w) {
-    const LoadSite site = model.vertical_load(x, ax.y[w]);
-    if (!site.on_bridge) continue;
-    for (size_t k = 0; k < site.load.index.size(); ++k)
-      s.noalias() += (ax.share[w] * site.load.value[k]) * shapes_t.col(site.load.index[k]);
-  }
+  for (size_t w = 0; w < ax.y.size(); ++w) AddModalLoad(shapes_t, ax.share[w], model.vertical_load(x, ax.y[w]), &s);
+  return s;
+}
+// The same from the wheels' sites already found (UnitAxleLoad's).
+Vector ModalAxleLoad(const Matrix& shapes_t, const AxleLine& ax, const std::vector<LoadSite>& sites) {
+  Vector s = Vector::Zero(shapes_t.rows());
+  for (size_t w = 0; w < sites.size(); ++w) AddModalLoad(shapes_t, ax.share[w], sites[w], &s);
   return s;
 }
 
@@ -163,7 +169,7 @@ Matrix MovingForceOperator(const PreparedBridge& prepared, const Config& config,
       for (int c = 0; c < nc; ++c) a_mat(k * nc + c, col) = resp(k, c);
     std::vector<LoadSite> sites;
     const Vector f = UnitAxleLoad(model, ax, ax.trajectory.axle(time[j], ax.offset), &sites);
-    const Vector s = ModalAxleLoad(model, shapes_t, ax, ax.trajectory.axle(time[j], ax.offset));
+    const Vector s = ModalAxleLoad(shapes_t, ax, sites);
     // Quasi-static response of the truncated modes, at the loaded step.
     for (int c = 0; c < nc; ++c) {
       double corr = kinv_rows.col(c).dot(f) - out_modal.row(c).dot(s.cwiseProduct(inv_w2));
