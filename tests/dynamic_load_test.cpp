@@ -168,6 +168,77 @@ TEST(DynamicLoads, CramerRaoBoundLimits) {
   }
 }
 
+// The joint-axle bound (BoundPrior::kJointAxles) in its limits. Without
+// information (noise 1e3 x the signal) the posterior is the prior: each
+// axle's expected error is its own prior's, E ||(I - 11^T/L) d||^2 =
+// tr(T) - 1^T T 1 / L with T the window's block of the joint covariance,
+// c_aa(i - j) from the whole record's block-averaged force (computed here
+// from the run); the mean's wide prior drops out of the centred error. With
+// noise 1e-7 the bound goes to zero. At 2% the common road lowers it below
+// the independent axles' bound for the two-axle truck (printed).
+TEST(DynamicLoads, JointAxleBoundLimits) {
+  const Config truth = Beam("control_truck", true), model = Beam("control_truck", false);
+  const SimulationResult run = Simulate(truth);
+  const std::vector<std::string> channels = {"moment:q1", "moment:mid", "moment:q3"};
+  const MeasuredRecord rec = MakeSyntheticRecord(run, channels, 1000, 0.02, 1);
+  const MeasuredRecord clean = MakeSyntheticRecord(run, channels, 1000, 0.0, 1);
+  auto with_noise = [&](double fraction) {
+    MeasuredRecord r = rec;
+    r.noise = RecordNoiseLevels(clean, fraction);
+    return r;
+  };
+  const IdentificationSpec spec;
+  const auto joint = BoundPrior::kJointAxles;
+  const std::vector<DynamicBound> none = DynamicLoadBound(model, with_noise(1e3), spec, run, joint);
+  const std::vector<DynamicBound> two = DynamicLoadBound(model, with_noise(0.02), spec, run, joint);
+  const std::vector<DynamicBound> two_independent = DynamicLoadBound(model, with_noise(0.02), spec, run);
+  const std::vector<DynamicBound> exact = DynamicLoadBound(model, with_noise(1e-7), spec, run, joint);
+  const IdentificationResult id = IdentifyForces(model, rec, spec);
+  ASSERT_EQ(none.size(), 2u);
+  const double dt = id.time[1] - id.time[0];
+  const int nt = static_cast<int>(id.time.size());
+  for (size_t a = 0; a < none.size(); ++a) {
+    // The block-averaged force over the whole grid, its mean removed.
+    std::vector<double> g(nt);
+    std::vector<int> window;
+    double mean = 0;
+    for (int k = 0; k < nt; ++k) {
+      double sum = 0;
+      int n = 0;
+      for (size_t i = 0; i < run.time.size(); ++i)
+        if (run.time[i] >= id.time[k] - dt / 2 && run.time[i] < id.time[k] + dt / 2) {
+          sum += run.axle_forces(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a));
+          ++n;
+        }
+      g[k] = sum / n;
+      mean += g[k] / nt;
+      if (std::isfinite(id.forces(k, static_cast<Eigen::Index>(a)))) window.push_back(k);
+    }
+    for (double& v : g) v -= mean;
+    const int len = static_cast<int>(window.size());
+    ASSERT_EQ(len, none[a].samples);
+    std::vector<double> c(nt, 0.0);  // c_aa(lag), biased, over the whole grid
+    for (int lag = 0; lag < nt; ++lag)
+      for (int k = 0; k + lag < nt; ++k) c[lag] += g[k] * g[k + lag] / nt;
+    double trace = 0, ones = 0;
+    for (int i = 0; i < len; ++i) {
+      trace += c[0];
+      for (int j = 0; j < len; ++j) ones += c[std::abs(window[i] - window[j])];
+    }
+    // The scored dynamic part: the window's force minus its own mean.
+    double wmean = 0, wrms = 0;
+    for (int k : window) wmean += (g[k] + mean) / len;
+    for (int k : window) wrms += std::pow(g[k] + mean - wmean, 2) / len;
+    const double prior_only = std::sqrt((trace - ones / len) / len) / std::sqrt(wrms);
+    std::printf("joint bound %s: noise 1e3 %.4f (prior alone %.4f), 2%% %.4f (independent axles %.4f), 1e-7 %.5f\n",
+                none[a].axle.c_str(), none[a].relative_error, prior_only, two[a].relative_error,
+                two_independent[a].relative_error, exact[a].relative_error);
+    EXPECT_NEAR(none[a].relative_error, prior_only, 2e-3);
+    EXPECT_LT(exact[a].relative_error, 0.02);
+    EXPECT_LT(two[a].relative_error, none[a].relative_error);
+  }
+}
+
 // A perfect identification scores 0 / 0 / 1: the truth itself, averaged
 // the same way, scored against the run.
 TEST(DynamicLoads, ScoreOfTheTruthIsPerfect) {

@@ -11,8 +11,12 @@
 // the Bayesian Cramer-Rao bound of the dynamic part's error for the case's
 // sensors and noise (DynamicLoadBound: the expected error of the best
 // estimator for loads with the truth's own autocovariance, Gaussian and
-// stationary - an assumption; model error not included).
-// Usage: bench_dynamic_loads [--quick] [--deck] [--known] [--known-iterations N] [--seeds N] [--noise F] [--prior P]
+// stationary - an assumption; model error not included); `joint` the same
+// with the axles' joint auto- and cross-covariances known (BoundPrior::
+// kJointAxles: the second-order statistics of a known vehicle).
+// Usage: bench_dynamic_loads [--quick] [--deck] [--same-mesh] [--known] [--known-iterations N] [--seeds N] [--noise F] [--prior P]
+//   --same-mesh: the record from the identification's own mesh (full FE,
+//   0.5 ms): no discretisation error, the method and time step still other.
 //   --known: the vehicle is known and the road is not: calibrate the road
 //   profile (knots every 0.25 m, vehicle held) and score the calibrated
 //   model's axle forces instead of identify's.
@@ -41,6 +45,10 @@ using namespace brvean;
 namespace {
 
 const std::string kSource = BRVEAN_SOURCE_DIR;
+// --same-mesh: the truth on the identification's own mesh (still full FE at
+// 0.5 ms against modal at 1 ms): the identification without the finer
+// mesh's discretisation error.
+bool g_same_mesh = false;
 
 // The 20 m beam of the seed's Table 1 (configs/table1_20m_beam.yaml: EI,
 // mass), 2% damping; moments at the quarter points and midspan.
@@ -59,14 +67,14 @@ ConfigDocument MakeDocument(const Case& c, bool truth, double dt, const std::str
   std::string text;
   std::vector<std::string> set;
   if (c.bridge == "beam") {
-    text = Beam(truth ? 80 : 20);
+    text = Beam(truth && !g_same_mesh ? 80 : 20);
   } else {
     const ConfigDocument mtw = LoadConfigDocument(kSource + "/configs/ma_tau_wai.yaml");
     YAML::Emitter e;
     e << YAML::BeginMap << YAML::Key << "bridge" << YAML::Value << mtw.root["bridge"] << YAML::Key << "outputs"
       << YAML::Value << mtw.root["outputs"] << YAML::EndMap;
     text = std::string(e.c_str()) + "\n";
-    if (truth) {
+    if (truth && !g_same_mesh) {
       const int nx = mtw.root["bridge"]["mesh"]["longitudinal"].as<int>();
       const int ny = mtw.root["bridge"]["mesh"]["transverse"].as<int>();
       set = {"bridge.mesh.longitudinal=" + std::to_string(2 * nx), "bridge.mesh.transverse=" + std::to_string(2 * ny)};
@@ -180,8 +188,19 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--deck")) deck = true;
     else if (!std::strcmp(argv[i], "--known")) known = true;
-    else if (!std::strcmp(argv[i], "--known-iterations") && i + 1 < argc) known_iterations = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc) seeds = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--same-mesh")) g_same_mesh = true;
+    else if (!std::strcmp(argv[i], "--known-iterations") && i + 1 < argc) {
+      if ((known_iterations = std::atoi(argv[++i])) < 1) {
+        std::fprintf(stderr, "bench_dynamic_loads: --known-iterations: a whole number of at least 1\n");
+        return 2;
+      }
+    }
+    else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc) {
+      if ((seeds = std::atoi(argv[++i])) < 1) {
+        std::fprintf(stderr, "bench_dynamic_loads: --seeds: a whole number of at least 1\n");
+        return 2;
+      }
+    }
     else if (!std::strcmp(argv[i], "--noise") && i + 1 < argc) noise = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--prior") && i + 1 < argc) {
       if (!ParseForcePrior(argv[++i], &spec.prior)) {
@@ -190,7 +209,7 @@ int main(int argc, char** argv) {
       }
     }
     else {
-      std::fprintf(stderr, "usage: bench_dynamic_loads [--quick] [--deck] [--known] [--known-iterations N] [--seeds N] [--noise F] "
+      std::fprintf(stderr, "usage: bench_dynamic_loads [--quick] [--deck] [--same-mesh] [--known] [--known-iterations N] [--seeds N] [--noise F] "
                    "[--prior auto|smooth|spectral|vehicle]\n");
       return 2;
     }
@@ -204,15 +223,15 @@ int main(int argc, char** argv) {
         for (double speed : {10.0, 15.0, 20.0, 25.0})
           if (!quick || (std::string(road) == "B" && speed == 15.0)) cases.push_back({b, v, road, speed});
   std::printf("bench_dynamic_loads: noise %.3g, %d seed(s); per case the means over axles and seeds\n", noise, seeds);
-  std::printf("%-11s %-14s %-4s %-6s %-9s %-8s %-8s %-8s %-7s %-7s %-10s %-6s %s\n", "bridge", "vehicle", "road",
-              "speed", "channels", "static%", "RPE%", "dyn_err", "bound", "corr", "dyn_rms_kN", "id_s",
+  std::printf("%-11s %-14s %-4s %-6s %-9s %-8s %-8s %-8s %-7s %-7s %-7s %-10s %-6s %s\n", "bridge", "vehicle", "road",
+              "speed", "channels", "static%", "RPE%", "dyn_err", "bound", "joint", "corr", "dyn_rms_kN", "id_s",
               "priors chosen (smooth spectral vehicle)");
   for (const Case& c : cases) {
     const Config truth = Make(c, true, 0.0005), model = Make(c, false, 0.001);
     const SimulationResult run = Simulate(truth);
     std::vector<double> loads;
     for (const auto& a : AxleLayoutOf(model.vehicles[0], model.bridge).axles) loads.push_back(a.load);
-    double st = 0, rpe = 0, de = 0, corr = 0, rms = 0, secs = 0, bound = 0;
+    double st = 0, rpe = 0, de = 0, corr = 0, rms = 0, secs = 0, bound = 0, joint_bound = 0;
     int n = 0, nb = 0, chosen[3] = {0, 0, 0};
     for (int seed = 1; seed <= seeds; ++seed) {
       const MeasuredRecord rec = MakeSyntheticRecord(run, Channels(model), 1000, noise, seed);
@@ -221,6 +240,8 @@ int main(int argc, char** argv) {
         const MeasuredRecord clean = MakeSyntheticRecord(run, Channels(model), 1000, 0.0, seed);
         stated.noise = RecordNoiseLevels(clean, noise);
         for (const DynamicBound& b : DynamicLoadBound(model, stated, spec, run)) bound += b.relative_error, ++nb;
+        for (const DynamicBound& b : DynamicLoadBound(model, stated, spec, run, BoundPrior::kJointAxles))
+          joint_bound += b.relative_error;
       }
       const auto t0 = std::chrono::steady_clock::now();
       double known_s = 0;
@@ -243,9 +264,9 @@ int main(int argc, char** argv) {
         ++n;
       }
     }
-    std::printf("%-11s %-14s %-4s %-6.0f %-9zu %-8.2f %-8.2f %-8.3f %-7.3f %-7.3f %-10.2f %-6.2f %d %d %d\n",
+    std::printf("%-11s %-14s %-4s %-6.0f %-9zu %-8.2f %-8.2f %-8.3f %-7.3f %-7.3f %-7.3f %-10.2f %-6.2f %d %d %d\n",
                 c.bridge.c_str(), c.vehicle.c_str(), c.road.c_str(), c.speed, Channels(model).size(), 100 * st / n,
-                100 * rpe / n, de / n, bound / nb, corr / n, rms / n / 1e3, secs, chosen[0], chosen[1], chosen[2]);
+                100 * rpe / n, de / n, bound / nb, joint_bound / nb, corr / n, rms / n / 1e3, secs, chosen[0], chosen[1], chosen[2]);
     std::fflush(stdout);
   }
   return 0;

@@ -1,6 +1,7 @@
 // The Bayesian Cramer-Rao bound of the dynamic axle loads. See
 // identification_score.h (DynamicLoadBound).
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 #include "brvean/errors.h"
@@ -26,10 +27,57 @@ Vector BlockAveraged(const SimulationResult& truth, int col, const std::vector<d
   return f;
 }
 
+int AxleColumn(const SimulationResult& truth, const AxleWindow& ax) {
+  const std::string name = "axle:" + std::to_string(ax.vehicle) + ":" + std::to_string(ax.number);
+  for (size_t c = 0; c < truth.axle_columns.size(); ++c)
+    if (truth.axle_columns[c] == name) return static_cast<int>(c);
+  BRVEAN_CHECK(false, "the run has the axle " + name);
+  return -1;
+}
+
+// The square root of a positive semi-definite matrix (eigenvalues clipped at 0).
+Matrix SymmetricRoot(const Matrix& cov) {
+  const Eigen::SelfAdjointEigenSolver<Matrix> es(cov);
+  if (es.info() != Eigen::Success) throw RunError("dynamic load bound: eigen decomposition failed");
+  return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
+}
+
+// The joint prior's root: cov((a, i), (b, j)) = c_ab(t_i - t_j) from the
+// whole record's block-averaged forces g (mean removed), c_ab(tau) =
+// sum_k g_a(k + tau) g_b(k) / nt, plus the free mean on each axle's block.
+Matrix JointPriorRoot(const SimulationResult& truth, const std::vector<AxleWindow>& axles, const ResampledRecord& r,
+                      int unknowns) {
+  const int nt = static_cast<int>(r.time.size()), na = static_cast<int>(axles.size());
+  std::vector<Vector> g(na);
+  std::vector<double> wide(na);
+  for (int a = 0; a < na; ++a) {
+    const Vector f = BlockAveraged(truth, AxleColumn(truth, axles[a]), r.time, 0, nt - 1, r.dt);
+    g[a] = f.array() - f.mean();
+    wide[a] = 10 * f.cwiseAbs().maxCoeff();
+  }
+  Matrix cov(unknowns, unknowns);
+  for (int a = 0; a < na; ++a)
+    for (int b = 0; b < na; ++b) {
+      // c_ab(tau) for tau = -(nt-1) ... nt-1, at index tau + nt - 1.
+      Vector c(2 * nt - 1);
+      for (int tau = -(nt - 1); tau < nt; ++tau) {
+        const int k0 = std::max(0, -tau), k1 = std::min(nt, nt - tau);
+        c(tau + nt - 1) = k1 > k0 ? g[a].segment(k0 + tau, k1 - k0).dot(g[b].segment(k0, k1 - k0)) / nt : 0.0;
+      }
+      const AxleWindow &wa = axles[a], &wb = axles[b];
+      for (int i = 0; i < wa.length(); ++i)
+        for (int j = 0; j < wb.length(); ++j)
+          cov(wa.column + i, wb.column + j) =
+              c((wa.first + i) - (wb.first + j) + nt - 1) + (a == b ? wide[a] * wide[a] : 0.0);
+    }
+  return SymmetricRoot(0.5 * (cov + cov.transpose()));
+}
+
 }  // namespace
 
 std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredRecord& record,
-                                           const IdentificationSpec& spec, const SimulationResult& truth) {
+                                           const IdentificationSpec& spec, const SimulationResult& truth,
+                                           BoundPrior prior) {
   ValidateConfig(config);
   if (record.noise.size() != record.channels.size())
     throw InputError(record.file + ": the dynamic load bound needs each channel's noise (MeasuredRecord::noise)");
@@ -56,14 +104,10 @@ std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredR
   std::vector<Vector> dynamic(axles.size());
   for (size_t a = 0; a < axles.size(); ++a) {
     const AxleWindow& ax = axles[a];
-    const std::string name = "axle:" + std::to_string(ax.vehicle) + ":" + std::to_string(ax.number);
-    int col = -1;
-    for (size_t c = 0; c < truth.axle_columns.size(); ++c)
-      if (truth.axle_columns[c] == name) col = static_cast<int>(c);
-    BRVEAN_CHECK(col >= 0, "the run has the axle " + name);
     const int len = ax.length();
-    const Vector f = BlockAveraged(truth, col, r.time, ax.first, ax.last, r.dt);
+    const Vector f = BlockAveraged(truth, AxleColumn(truth, ax), r.time, ax.first, ax.last, r.dt);
     dynamic[a] = f.array() - f.mean();
+    if (prior == BoundPrior::kJointAxles) continue;  // the joint root below
     Vector acov(len);  // biased autocovariance: a positive semi-definite Toeplitz matrix
     for (int lag = 0; lag < len; ++lag)
       acov(lag) = dynamic[a].head(len - lag).dot(dynamic[a].tail(len - lag)) / len;
@@ -71,11 +115,9 @@ std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredR
     Matrix cov(len, len);
     for (int i = 0; i < len; ++i)
       for (int j = 0; j < len; ++j) cov(i, j) = acov(std::abs(i - j)) + wide * wide;
-    const Eigen::SelfAdjointEigenSolver<Matrix> es(cov);
-    if (es.info() != Eigen::Success) throw RunError("dynamic load bound: eigen decomposition failed");
-    s_half.block(ax.column, ax.column, len, len) =
-        es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
+    s_half.block(ax.column, ax.column, len, len) = SymmetricRoot(cov);
   }
+  if (prior == BoundPrior::kJointAxles) s_half = JointPriorRoot(truth, axles, r, unknowns);
   // (I + S N S)^-1 by the eigen decomposition of S N S (eigenvalues clipped
   // at 0): its range spans 1 to ~1e20 between no noise and none at all, past
   // what a Cholesky of the sum keeps positive.

@@ -46,12 +46,22 @@ std::vector<AxleScore> ScoreIdentification(const SimulationResult& truth, const 
 // noise; the bound ignores model error, which the benchmark's records from a
 // finer mesh add). Assumptions, labelled: Gaussian, stationary, the truth's
 // covariance known exactly (a best case for every prior).
+//
+// kJointAxles: the axles' dynamic parts jointly Gaussian with the truth's own
+// auto- and cross-covariances (biased estimates over the whole record's
+// block-averaged forces, each mean removed: a positive semi-definite
+// multichannel Toeplitz form), each axle's mean free. The second-order
+// statistics of a known vehicle on a Gaussian road (a linear vehicle's forces
+// are exactly that), the best case of "known vehicle, unknown road" for
+// linear-Gaussian estimators (an ASSUMPTION for the hysteretic trucks).
 struct DynamicBound {
   std::string axle;
   double relative_error = 0;  // of the dynamic part, fraction of its RMS
   int samples = 0;
 };
+enum class BoundPrior { kIndependentAxles, kJointAxles };
 std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredRecord& record,
-                                           const IdentificationSpec& spec, const SimulationResult& truth);
+                                           const IdentificationSpec& spec, const SimulationResult& truth,
+                                           BoundPrior prior = BoundPrior::kIndependentAxles);
 
 }  // namespace brvean
