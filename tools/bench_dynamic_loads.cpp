@@ -14,9 +14,10 @@
 // stationary - an assumption; model error not included); `joint` the same
 // with the axles' joint auto- and cross-covariances known (BoundPrior::
 // kJointAxles: the second-order statistics of a known vehicle).
-// Usage: bench_dynamic_loads [--quick] [--deck] [--same-mesh] [--known] [--known-iterations N] [--seeds N] [--noise F] [--prior P]
+// Usage: bench_dynamic_loads [--quick] [--deck] [--same-mesh] [--gauges] [--known] [--known-iterations N] [--seeds N] [--noise F] [--prior P]
 //   --same-mesh: the record from the identification's own mesh (full FE,
 //   0.5 ms): no discretisation error, the method and time step still other.
+//   --gauges: the deck's 7 strain gauges only (default: its 9 outputs).
 //   --known: the vehicle is known and the road is not: calibrate the road
 //   profile (knots every 0.25 m, vehicle held) and score the calibrated
 //   model's axle forces instead of identify's.
@@ -49,6 +50,9 @@ const std::string kSource = BRVEAN_SOURCE_DIR;
 // 0.5 ms against modal at 1 ms): the identification without the finer
 // mesh's discretisation error.
 bool g_same_mesh = false;
+// --gauges: on the deck only its 7 strain gauges (not the midspan moment
+// and deflection), the sensor layout.
+bool g_gauges_only = false;
 
 // The 20 m beam of the seed's Table 1 (configs/table1_20m_beam.yaml: EI,
 // mass), 2% damping; moments at the quarter points and midspan.
@@ -167,9 +171,12 @@ IdentificationResult KnownVehicle(const Case& c, const MeasuredRecord& rec, cons
 
 std::vector<std::string> Channels(const Config& c) {
   std::vector<std::string> ch;
-  for (const auto& s : c.outputs.sections) ch.push_back("moment:" + s.name);
+  const bool all = !g_gauges_only || c.outputs.gauges.empty();
+  if (all)
+    for (const auto& s : c.outputs.sections) ch.push_back("moment:" + s.name);
   for (const auto& g : c.outputs.gauges) ch.push_back("strain:" + g.name);
-  for (const auto& d : c.outputs.deflections) ch.push_back("deflection:" + d.name);
+  if (all)
+    for (const auto& d : c.outputs.deflections) ch.push_back("deflection:" + d.name);
   return ch;
 }
 
@@ -189,6 +196,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--deck")) deck = true;
     else if (!std::strcmp(argv[i], "--known")) known = true;
     else if (!std::strcmp(argv[i], "--same-mesh")) g_same_mesh = true;
+    else if (!std::strcmp(argv[i], "--gauges")) g_gauges_only = true;
     else if (!std::strcmp(argv[i], "--known-iterations") && i + 1 < argc) {
       if ((known_iterations = std::atoi(argv[++i])) < 1) {
         std::fprintf(stderr, "bench_dynamic_loads: --known-iterations: a whole number of at least 1\n");
@@ -209,7 +217,7 @@ int main(int argc, char** argv) {
       }
     }
     else {
-      std::fprintf(stderr, "usage: bench_dynamic_loads [--quick] [--deck] [--same-mesh] [--known] [--known-iterations N] [--seeds N] [--noise F] "
+      std::fprintf(stderr, "usage: bench_dynamic_loads [--quick] [--deck] [--same-mesh] [--gauges] [--known] [--known-iterations N] [--seeds N] [--noise F] "
                    "[--prior auto|smooth|spectral|vehicle]\n");
       return 2;
     }
