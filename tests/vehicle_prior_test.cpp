@@ -268,7 +268,9 @@ TEST(IdentificationSmoothPrior, SpectrumWithoutEigenvectors) {
     const Vector u_spectral = ges.eigenvectors() * ce.cwiseProduct(d);
     const Vector u_ref = ul.cast<double>();
     EXPECT_LT((u_direct - u_ref).norm(), 1e-9 * u_ref.norm()) << rel;
-    if (rel <= 1e-2) EXPECT_LT((u_direct - u_ref).norm(), (u_spectral - u_ref).norm()) << rel;
+    if (rel <= 1e-2) {
+      EXPECT_LT((u_direct - u_ref).norm(), (u_spectral - u_ref).norm()) << rel;
+    }
   }
 }
 
