@@ -45,6 +45,15 @@ TEST(ThreadSafety, ModalRunsSharingOnePreparation) {
       Shipped("ma_tau_wai.yaml", {"analysis.method=modal", "vehicles[0].speed=14"}));
 }
 
+// Two roads along the same wheel paths: the threads share one preparation's
+// kept wheel-site table (PreparedBridge::wheel_sites), each making it if it
+// finds none (one is kept) or reading the kept one.
+TEST(ThreadSafety, ModalRunsAlongOnePathShareTheirSiteTable) {
+  ExpectParallelEqualsSequential(
+      Shipped("ma_tau_wai.yaml", {"analysis.method=modal", "road.roughness.seed=3"}),
+      Shipped("ma_tau_wai.yaml", {"analysis.method=modal", "road.roughness.seed=4"}));
+}
+
 // Full method: both threads solve with the one shared CHOLMOD factorization.
 TEST(ThreadSafety, FullRunsSharingOneFactorization) {
   ExpectParallelEqualsSequential(
