@@ -21,13 +21,13 @@ VehicleSet::VehicleSet(const Config& config, const NewmarkParameters& newmark) {
     for (int j = 0; j < vehicles[v]->wheel_count(); ++j) p_static(first_wheel[v] + j) = vehicles[v]->wheels()[j].force;
 }
 
-std::vector<double> WheelPaths(const VehicleSet& vs, const std::vector<double>& time) {
+std::vector<double> WheelPaths(const VehicleSet& vs, const Matrix& front_x) {
   std::vector<double> paths;
-  paths.reserve(2 * time.size() * vs.wheels + 1);
+  paths.reserve(2 * front_x.rows() * vs.wheels + 1);
   paths.push_back(vs.wheels);
-  for (size_t k = 0; k < time.size(); ++k)
-    for (size_t v = 0; v < vs.vehicles.size(); ++v) {
-      const double front = vs.trajectories[v].front(time[k]);
+  for (Eigen::Index k = 0; k < front_x.rows(); ++k)
+    for (size_t v = 0; v < vs.vehicles.size(); ++v) {  // wheel order: first_wheel[v] + j
+      const double front = front_x(k, static_cast<Eigen::Index>(v));
       for (const WheelLoad& w : vs.vehicles[v]->wheels()) {
         paths.push_back(front - w.offset);
         paths.push_back(w.y);
@@ -36,25 +36,19 @@ std::vector<double> WheelPaths(const VehicleSet& vs, const std::vector<double>& 
   return paths;
 }
 
-WheelSiteTable::WheelSiteTable(const BridgeModel& model, const VehicleSet& vs, const std::vector<double>& time)
-    : wheels_(vs.wheels) {
-  const int steps = static_cast<int>(time.size()) - 1;
-  raw_.resize(static_cast<size_t>(steps + 1) * wheels_);
+WheelSiteTable::WheelSiteTable(const BridgeModel& model, const std::vector<double>& paths)
+    : wheels_(static_cast<int>(paths.at(0))) {
+  raw_.resize((paths.size() - 1) / 2);  // step-major, wheel-minor: index(k, wheel)
   std::vector<int> w_of_dof(model.dof_count(), -1);
-  for (int k = 0; k <= steps; ++k)
-    for (size_t v = 0; v < vs.vehicles.size(); ++v) {
-      const double front = vs.trajectories[v].front(time[k]);
-      for (int j = 0; j < vs.vehicles[v]->wheel_count(); ++j) {
-        const WheelLoad& w = vs.vehicles[v]->wheels()[j];
-        LoadSite& site = raw_[index(k, vs.first_wheel[v] + j)];
-        site = model.vertical_load(front - w.offset, w.y);
-        for (int dof : site.load.index)
-          if (w_of_dof[dof] < 0) {
-            w_of_dof[dof] = static_cast<int>(w_dofs_.size());
-            w_dofs_.push_back(dof);
-          }
+  for (size_t i = 0; i < raw_.size(); ++i) {
+    LoadSite& site = raw_[i];
+    site = model.vertical_load(paths[1 + 2 * i], paths[2 + 2 * i]);
+    for (int dof : site.load.index)
+      if (w_of_dof[dof] < 0) {
+        w_of_dof[dof] = static_cast<int>(w_dofs_.size());
+        w_dofs_.push_back(dof);
       }
-    }
+  }
   sites_.resize(raw_.size());
   for (size_t i = 0; i < raw_.size(); ++i) {
     const LoadSite& s = raw_[i];

@@ -40,13 +40,15 @@ struct VehicleSet {
   Vector p_static;  // static force of every wheel
 };
 
-// Every wheel's x and y at every step (the x at which WheelSiteTable asks
-// for its load site): the key of a kept table (PreparedBridge::wheel_sites).
-std::vector<double> WheelPaths(const VehicleSet& vehicles, const std::vector<double>& time);
+// The wheel count, then every wheel's x and y at every step (step-major, in
+// the wheels' order), from the vehicles' front positions front_x (steps x
+// vehicles): what WheelSiteTable is made from, and so the key of a kept
+// table (PreparedBridge::wheel_sites).
+std::vector<double> WheelPaths(const VehicleSet& vehicles, const Matrix& front_x);
 
 class WheelSiteTable {
  public:
-  WheelSiteTable(const BridgeModel& model, const VehicleSet& vehicles, const std::vector<double>& time);
+  WheelSiteTable(const BridgeModel& model, const std::vector<double>& paths);  // paths: WheelPaths
   const LoadSite& raw(int step, int wheel) const { return raw_[index(step, wheel)]; }
   const WheelSite& site(int step, int wheel) const { return sites_[index(step, wheel)]; }
   const std::vector<int>& w_dofs() const { return w_dofs_; }

@@ -202,7 +202,7 @@ std::shared_ptr<const StaticFlexibility> PreparedBridge::static_flexibility(cons
 }
 
 std::shared_ptr<const crossing::WheelSiteTable> PreparedBridge::wheel_sites(
-    std::vector<double> paths, const std::function<std::shared_ptr<const crossing::WheelSiteTable>()>& make) const {
+    const std::vector<double>& paths, const std::function<std::shared_ptr<const crossing::WheelSiteTable>()>& make) const {
   {
     std::lock_guard<std::mutex> lock(cache_mutex_);
     for (const auto& [key, table] : site_cache_)
@@ -213,7 +213,7 @@ std::shared_ptr<const crossing::WheelSiteTable> PreparedBridge::wheel_sites(
   std::lock_guard<std::mutex> lock(cache_mutex_);
   for (const auto& [key, kept] : site_cache_)
     if (key == paths) return kept;  // another thread made it meanwhile: the same table
-  site_cache_.emplace_back(std::move(paths), table);
+  site_cache_.emplace_back(paths, table);
   size_t values = 0;
   for (const auto& entry : site_cache_) values += entry.first.size();
   while (site_cache_.size() > kSiteTables || values > kSiteCacheValues) {
@@ -307,8 +307,9 @@ SimulationResult Simulate(const Config& config, const PreparedBridge* prepared, 
     for (size_t v = 0; v < vs.vehicles.size(); ++v) res.front_x(k, static_cast<int>(v)) = vs.trajectories[v].front(res.time[k]);
   }
   const RoadInputs road(config, vs, res.time, sensitivity);
-  const std::shared_ptr<const WheelSiteTable> site_table = prepared->wheel_sites(
-      crossing::WheelPaths(vs, res.time), [&] { return std::make_shared<const WheelSiteTable>(model, vs, res.time); });
+  const std::vector<double> paths = crossing::WheelPaths(vs, res.front_x);
+  const std::shared_ptr<const WheelSiteTable> site_table =
+      prepared->wheel_sites(paths, [&] { return std::make_shared<const WheelSiteTable>(model, paths); });
   const WheelSiteTable& sites = *site_table;
 
   const std::shared_ptr<const StaticFlexibility> flexibility = prepared->static_flexibility(sites.w_dofs());

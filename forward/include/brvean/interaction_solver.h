@@ -112,7 +112,7 @@ struct PreparedBridge {
   // seeds at one speed). Keys compared exactly; thread-safe.
   static constexpr size_t kSiteTables = 8, kSiteCacheValues = 1000000;
   std::shared_ptr<const crossing::WheelSiteTable> wheel_sites(
-      std::vector<double> paths, const std::function<std::shared_ptr<const crossing::WheelSiteTable>()>& make) const;
+      const std::vector<double>& paths, const std::function<std::shared_ptr<const crossing::WheelSiteTable>()>& make) const;
 
  private:
   // K^-1 E_W (n x |W|) of a factored preparation, kept for the perturbed
