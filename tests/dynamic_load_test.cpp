@@ -98,6 +98,34 @@ TEST(DynamicLoads, VehiclePriorOnTheBeam) {
   EXPECT_LT(three.dynamic_error, 0.7 * three_smooth.dynamic_error);
 }
 
+// The bound tests' case: the control truck on the beam, its 2% record and
+// the record's channel noise at any stated fraction.
+struct BoundCase {
+  Config model = Beam("control_truck", false);
+  SimulationResult run = Simulate(Beam("control_truck", true));
+  std::vector<std::string> channels = {"moment:q1", "moment:mid", "moment:q3"};
+  MeasuredRecord rec = MakeSyntheticRecord(run, channels, 1000, 0.02, 1);
+  MeasuredRecord clean = MakeSyntheticRecord(run, channels, 1000, 0.0, 1);
+  MeasuredRecord with_noise(double fraction) const {
+    MeasuredRecord r = rec;
+    r.noise = RecordNoiseLevels(clean, fraction);
+    return r;
+  }
+};
+
+// The run's force of axle a averaged over the samples in [t - dt/2, t + dt/2),
+// written here independently of TruthBlockMean.
+double RunBlockMean(const SimulationResult& run, size_t a, double t, double dt) {
+  double sum = 0;
+  int n = 0;
+  for (size_t i = 0; i < run.time.size(); ++i)
+    if (run.time[i] >= t - dt / 2 && run.time[i] < t + dt / 2) {
+      sum += run.axle_forces(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a));
+      ++n;
+    }
+  return sum / n;
+}
+
 // The Bayesian Cramer-Rao bound of the dynamic part (DynamicLoadBound) on the
 // control-truck case. With noise 10^3 x the signal the records say nothing
 // and the best estimate of the dynamic part d is zero: its expected error is
@@ -113,20 +141,14 @@ TEST(DynamicLoads, VehiclePriorOnTheBeam) {
 // beside it, not compared (measured: bound 0.238 / 0.214, identify 0.204 /
 // 0.298 for the front / rear axle).
 TEST(DynamicLoads, CramerRaoBoundLimits) {
-  const Config truth = Beam("control_truck", true), model = Beam("control_truck", false);
-  const SimulationResult run = Simulate(truth);
-  const std::vector<std::string> channels = {"moment:q1", "moment:mid", "moment:q3"};
-  const MeasuredRecord rec = MakeSyntheticRecord(run, channels, 1000, 0.02, 1);
-  const MeasuredRecord clean = MakeSyntheticRecord(run, channels, 1000, 0.0, 1);
-  auto with_noise = [&](double fraction) {
-    MeasuredRecord r = rec;
-    r.noise = RecordNoiseLevels(clean, fraction);
-    return r;
-  };
+  const BoundCase bc;
+  const Config& model = bc.model;
+  const SimulationResult& run = bc.run;
+  const MeasuredRecord& rec = bc.rec;
   const IdentificationSpec spec;
-  const std::vector<DynamicBound> none = DynamicLoadBound(model, with_noise(1e3), spec, run);
-  const std::vector<DynamicBound> two = DynamicLoadBound(model, with_noise(0.02), spec, run);
-  const std::vector<DynamicBound> exact = DynamicLoadBound(model, with_noise(1e-7), spec, run);
+  const std::vector<DynamicBound> none = DynamicLoadBound(model, bc.with_noise(1e3), spec, run);
+  const std::vector<DynamicBound> two = DynamicLoadBound(model, bc.with_noise(0.02), spec, run);
+  const std::vector<DynamicBound> exact = DynamicLoadBound(model, bc.with_noise(1e-7), spec, run);
   const IdentificationResult id = IdentifyForces(model, rec, spec);
   std::vector<double> loads;
   for (const auto& a : AxleLayoutOf(model.vehicles[0], model.bridge).axles) loads.push_back(a.load);
@@ -138,14 +160,7 @@ TEST(DynamicLoads, CramerRaoBoundLimits) {
     std::vector<double> d;
     for (size_t k = 0; k < id.time.size(); ++k) {
       if (!std::isfinite(id.forces(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(a)))) continue;
-      double sum = 0;
-      int n = 0;
-      for (size_t i = 0; i < run.time.size(); ++i)
-        if (run.time[i] >= id.time[k] - dt / 2 && run.time[i] < id.time[k] + dt / 2) {
-          sum += run.axle_forces(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a));
-          ++n;
-        }
-      d.push_back(sum / n);
+      d.push_back(RunBlockMean(run, a, id.time[k], dt));
     }
     const int len = static_cast<int>(d.size());
     ASSERT_EQ(len, none[a].samples);
@@ -177,22 +192,16 @@ TEST(DynamicLoads, CramerRaoBoundLimits) {
 // noise 1e-7 the bound goes to zero. At 2% the common road lowers it below
 // the independent axles' bound for the two-axle truck (printed).
 TEST(DynamicLoads, JointAxleBoundLimits) {
-  const Config truth = Beam("control_truck", true), model = Beam("control_truck", false);
-  const SimulationResult run = Simulate(truth);
-  const std::vector<std::string> channels = {"moment:q1", "moment:mid", "moment:q3"};
-  const MeasuredRecord rec = MakeSyntheticRecord(run, channels, 1000, 0.02, 1);
-  const MeasuredRecord clean = MakeSyntheticRecord(run, channels, 1000, 0.0, 1);
-  auto with_noise = [&](double fraction) {
-    MeasuredRecord r = rec;
-    r.noise = RecordNoiseLevels(clean, fraction);
-    return r;
-  };
+  const BoundCase bc;
+  const Config& model = bc.model;
+  const SimulationResult& run = bc.run;
+  const MeasuredRecord& rec = bc.rec;
   const IdentificationSpec spec;
   const auto joint = BoundPrior::kJointAxles;
-  const std::vector<DynamicBound> none = DynamicLoadBound(model, with_noise(1e3), spec, run, joint);
-  const std::vector<DynamicBound> two = DynamicLoadBound(model, with_noise(0.02), spec, run, joint);
-  const std::vector<DynamicBound> two_independent = DynamicLoadBound(model, with_noise(0.02), spec, run);
-  const std::vector<DynamicBound> exact = DynamicLoadBound(model, with_noise(1e-7), spec, run, joint);
+  const std::vector<DynamicBound> none = DynamicLoadBound(model, bc.with_noise(1e3), spec, run, joint);
+  const std::vector<DynamicBound> two = DynamicLoadBound(model, bc.with_noise(0.02), spec, run, joint);
+  const std::vector<DynamicBound> two_independent = DynamicLoadBound(model, bc.with_noise(0.02), spec, run);
+  const std::vector<DynamicBound> exact = DynamicLoadBound(model, bc.with_noise(1e-7), spec, run, joint);
   const IdentificationResult id = IdentifyForces(model, rec, spec);
   ASSERT_EQ(none.size(), 2u);
   const double dt = id.time[1] - id.time[0];
@@ -203,14 +212,7 @@ TEST(DynamicLoads, JointAxleBoundLimits) {
     std::vector<int> window;
     double mean = 0;
     for (int k = 0; k < nt; ++k) {
-      double sum = 0;
-      int n = 0;
-      for (size_t i = 0; i < run.time.size(); ++i)
-        if (run.time[i] >= id.time[k] - dt / 2 && run.time[i] < id.time[k] + dt / 2) {
-          sum += run.axle_forces(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(a));
-          ++n;
-        }
-      g[k] = sum / n;
+      g[k] = RunBlockMean(run, a, id.time[k], dt);
       mean += g[k] / nt;
       if (std::isfinite(id.forces(k, static_cast<Eigen::Index>(a)))) window.push_back(k);
     }
@@ -254,14 +256,7 @@ TEST(DynamicLoads, ScoreOfTheTruthIsPerfect) {
   for (size_t k = 0; k < id.time.size(); ++k)
     for (int a = 0; a < 2; ++a) {
       if (id.time[k] < 2.0 || id.time[k] > 3.0) continue;  // "on the span" for 1 s
-      double sum = 0;
-      int n = 0;
-      for (size_t i = 0; i < run.time.size(); ++i)
-        if (run.time[i] >= id.time[k] - dt / 2 && run.time[i] < id.time[k] + dt / 2) {
-          sum += run.axle_forces(static_cast<Eigen::Index>(i), a);
-          ++n;
-        }
-      id.forces(static_cast<Eigen::Index>(k), a) = sum / n;
+      id.forces(static_cast<Eigen::Index>(k), a) = RunBlockMean(run, static_cast<size_t>(a), id.time[k], dt);
     }
   id.static_weights = loads;
   for (const AxleScore& s : ScoreIdentification(run, id, loads)) {
