@@ -27,6 +27,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -197,17 +198,16 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--known")) known = true;
     else if (!std::strcmp(argv[i], "--same-mesh")) g_same_mesh = true;
     else if (!std::strcmp(argv[i], "--gauges")) g_gauges_only = true;
-    else if (!std::strcmp(argv[i], "--known-iterations") && i + 1 < argc) {
-      if ((known_iterations = std::atoi(argv[++i])) < 1) {
-        std::fprintf(stderr, "bench_dynamic_loads: --known-iterations: a whole number of at least 1\n");
+    else if ((!std::strcmp(argv[i], "--known-iterations") || !std::strcmp(argv[i], "--seeds")) && i + 1 < argc) {
+      const char* flag = argv[i];
+      int* value = !std::strcmp(flag, "--seeds") ? &seeds : &known_iterations;
+      char* end = nullptr;
+      const long v = std::strtol(argv[++i], &end, 10);
+      if (*argv[i] == '\0' || *end != '\0' || v < 1 || v > 100000) {
+        std::fprintf(stderr, "bench_dynamic_loads: %s: a whole number from 1 to 100000\n", flag);
         return 2;
       }
-    }
-    else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc) {
-      if ((seeds = std::atoi(argv[++i])) < 1) {
-        std::fprintf(stderr, "bench_dynamic_loads: --seeds: a whole number of at least 1\n");
-        return 2;
-      }
+      *value = static_cast<int>(v);
     }
     else if (!std::strcmp(argv[i], "--noise") && i + 1 < argc) noise = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--prior") && i + 1 < argc) {
