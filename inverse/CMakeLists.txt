@@ -15,6 +15,7 @@ add_library(brvean_inverse
   src/static_weighing.cpp
   src/synthetic_record.cpp
   src/quarter_car.cpp
+  src/rigid_vehicle.cpp
   src/vehicle_prior.cpp
   src/wim_accuracy.cpp
   src/wim_detect.cpp

@@ -237,6 +237,7 @@ py::dict IdentifyPy(const ConfigHandle& c) {
     q["mass_ratio"] = r.vehicle_spectrum.mass_ratio;
     out["quarter_car"] = q;
     out["road_coherence"] = r.road_coherence;
+    out["pitch_ratio"] = r.vehicle_pitch_ratio;
     out["dynamic_load_coefficient"] = r.dynamic_load_coefficient;
   }
   out["warning"] = r.warning;

@@ -43,6 +43,7 @@ brvean_test_executable(brvean_unit_tests unit
   csv_table_test.cpp
   wim_test.cpp
   vehicle_prior_test.cpp
+  rigid_vehicle_test.cpp
 )
 
 brvean_test_executable(brvean_e2e_tests e2e

@@ -16,6 +16,7 @@
 
 #include "brvean/force_identification.h"
 #include "identification.h"
+#include "rigid_vehicle.h"
 
 namespace brvean {
 namespace {
@@ -79,28 +80,33 @@ TEST(VehiclePrior, QuarterCarAutocorrelationMatchesTheSpectrumIntegral) {
   EXPECT_TRUE(QuarterCarForceAutocorrelation({2.0, 12.0, 0.0, 0.12}, dt, 10).empty());
 }
 
-// The evidence. A small problem: two axles of one vehicle, 40 and 30
-// samples at 20 ms, the second passing each road point 15 1/3 steps after
-// the first; 150 equations y = A f + e with a random A (W = I), forces with
-// means 5 and 12 kN. Directly in the records' space: with the dynamic parts
-// N(0, C / beta), C built here from the public autocorrelation at a third of
-// the step (so that every lag between the axles is on its grid): (rho w)^2
-// s_i s_j [R(t - t') within an axle, kappa R(lag + t - t') between them]
-// plus the library's 1e-9 jitter, y ~ N(B m, S), B = A M the records of unit
-// means, S = (A C A^T + I) / beta; the means m flat with density 1
-// integrate out exactly (restricted likelihood): with m^ the generalised
-// least-squares means and r = y - B m^,
+// The evidence. A small problem: two axles, 40 and 30 samples at 20 ms,
+// the second starting 5 steps after the first; 150 equations y = A f + e
+// with a random A (W = I), forces with means 5 and 12 kN. Directly in the
+// records' space: with the dynamic parts N(0, C / beta), C built here
+// sample by sample plus the library's 1e-9 jitter, y ~ N(B m, S), B = A M
+// the records of unit means, S = (A C A^T + I) / beta; the means m flat
+// with density 1 integrate out exactly (restricted likelihood): with m^ the
+// generalised least-squares means and r = y - B m^,
 //   log p = -r^T S^-1 r / 2 - log|S| / 2 - (neq - n) log(2 pi) / 2 - log|B^T S^-1 B| / 2.
 // The library computes it in the unknowns' space instead (vehicle_prior.cpp):
 // the two must agree to 1e-9 of |log p| (the round-off of two Cholesky
 // routes through 150 x 150 systems), at the library's beta (its maximiser;
-// also checked: the data-space value is smaller at 0.9 beta and 1.1 beta),
-// for the axles independent (kappa = 0) and sharing 60% of their road.
+// also checked: the data-space value is smaller at 0.9 beta and 1.1 beta).
+// Three priors:
+//   - the axles on two vehicles: each its quarter car's (rho w)^2 s_i^2
+//     R(t - t'), from the public autocorrelation, no cross terms;
+//   - one vehicle, the second axle 0.3067 s behind the first, its axles
+//     independent (kappa = 0) and sharing 60% of their road (kappa = 0.6,
+//     pitch at 1.3 x the bounce): (rho w)^2 / g0 [kappa G_ij(t - t') +
+//     (1 - kappa) delta_ij G_ii(t - t')], G the rigid-body vehicle's
+//     covariances (rigid_vehicle.h, tested against the spectrum integral
+//     there) taken one sample pair at a time, g0 the mean of G_ii(0) / s_i^2.
 TEST(VehiclePrior, LogEvidenceEqualsTheDataSpaceMarginalLikelihood) {
   using identification::AxleBlock;
   using identification::NormalEquations;
-  const int m = 150, l0 = 40, l1 = 30, u = l0 + l1;
-  const double dt = 0.02, weight_mean = 8e3, amplitude = 0.07, lag = (15 + 1.0 / 3) * dt;
+  const int m = 150, l0 = 40, l1 = 30, u = l0 + l1, late = 5;
+  const double dt = 0.02, weight_mean = 8e3, amplitude = 0.07, delay = (15 + 1.0 / 3) * dt;
   const QuarterCarSpectrum car{2.2, 11.0, 0.25, 0.14};
   std::mt19937_64 gen(7);
   std::normal_distribution<double> normal;
@@ -118,27 +124,35 @@ TEST(VehiclePrior, LogEvidenceEqualsTheDataSpaceMarginalLikelihood) {
   ne.equations = m;
   ne.dt = dt;
   ne.weight_mean = weight_mean;
-  // The second axle's road time is `lag` before the first's (it reaches each
-  // point later).
-  ne.blocks = {AxleBlock{0, l0, 0.6, 0, 0.0}, AxleBlock{l0, l1, 1.4, 0, -lag}};
-  // R at multiples of dt / 3, up to the longest lag between two samples.
-  const std::vector<double> r3 = QuarterCarForceAutocorrelation(car, dt / 3, 3 * (l0 + l1) + 60);
-  auto r_at = [&](int thirds) { return r3[std::abs(thirds)]; };
-  for (double kappa : {0.0, 0.6}) {
+  const double scale[2] = {0.6, 1.4}, start[2] = {0.0, late * dt};
+  const std::vector<double> r = QuarterCarForceAutocorrelation(car, dt, u + late);
+  struct Prior {
+    bool one_vehicle;
+    double kappa, pitch;
+  };
+  for (const Prior& pr : {Prior{false, 0.0, 1.0}, Prior{true, 0.0, 1.0}, Prior{true, 0.6, 1.3}}) {
+    ne.blocks = {AxleBlock{0, l0, scale[0], 0, start[0], 0.0},
+                 AxleBlock{l0, l1, scale[1], pr.one_vehicle ? 0 : 1, start[1], pr.one_vehicle ? delay : 0.0}};
+    const identification::RigidVehicleCovariance g(car, pr.pitch, {0.0, delay}, {scale[0], scale[1]}, dt);
+    ASSERT_TRUE(g.valid());
+    const double g0 = (g.at(0, 0, 0, 0, 0)[0] / (scale[0] * scale[0]) + g.at(1, 1, 0, 0, 0)[0] / (scale[1] * scale[1])) / 2;
     double beta = 0;
     Vector mean;
-    const double log_p = identification::VehicleLogEvidence(ne, amplitude, car, kappa, &mean, &beta);
+    const double log_p = identification::VehicleLogEvidence(ne, amplitude, car, pr.kappa, pr.pitch, &mean, &beta);
     ASSERT_TRUE(std::isfinite(log_p));
     auto direct = [&](double b) {
       Matrix c(u, u);
       for (int i = 0; i < u; ++i)
         for (int j = 0; j < u; ++j) {
           const int ai = i < l0 ? 0 : 1, aj = j < l0 ? 0 : 1, ki = i - (ai ? l0 : 0), kj = j - (aj ? l0 : 0);
-          const double si = ne.blocks[ai].scale, sj = ne.blocks[aj].scale;
-          // road-time difference of the two samples, in thirds of a step
-          const int thirds = 3 * (ki - kj) + (ai == aj ? 0 : ai == 0 ? 46 : -46);
-          const double rho = ai == aj ? r_at(thirds) + (i == j ? 1e-9 : 0.0) : kappa * r_at(thirds);
-          c(i, j) = std::pow(amplitude * weight_mean, 2) * si * sj * rho;
+          double cov = 0;
+          if (!pr.one_vehicle) {
+            cov = ai == aj ? scale[ai] * scale[ai] * r[std::abs(ki - kj)] : 0.0;
+          } else if (ai == aj || pr.kappa > 0) {
+            const double lag = start[ai] - start[aj] + (ki - kj) * dt;
+            cov = (ai == aj ? 1.0 : pr.kappa) * g.at(ai, aj, lag, 0, 0)[0] / g0;
+          }
+          c(i, j) = std::pow(amplitude * weight_mean, 2) * (cov + (i == j ? 1e-9 * scale[ai] * scale[ai] : 0.0));
         }
       const Matrix s0 = (a * c * a.transpose() + Matrix::Identity(m, m)) / b;
       Matrix bm = Matrix::Zero(m, 2);  // A M: the records of unit means
@@ -148,22 +162,23 @@ TEST(VehiclePrior, LogEvidenceEqualsTheDataSpaceMarginalLikelihood) {
       const Matrix sb = llt.solve(bm);
       const Eigen::LLT<Matrix> lm(bm.transpose() * sb);
       const Vector mhat = lm.solve(sb.transpose() * y);
-      const Vector r = y - bm * mhat;
+      const Vector res = y - bm * mhat;
       auto log_det = [](const Eigen::LLT<Matrix>& l) { return 2 * l.matrixLLT().diagonal().array().log().sum(); };
-      return -0.5 * r.dot(llt.solve(r)) - 0.5 * log_det(llt) - 0.5 * (m - 2) * std::log(2 * M_PI) -
+      return -0.5 * res.dot(llt.solve(res)) - 0.5 * log_det(llt) - 0.5 * (m - 2) * std::log(2 * M_PI) -
              0.5 * log_det(lm);
     };
     const double d = direct(beta);
-    std::printf("coherence %.1f: vehicle prior log evidence %.10f, data-space %.10f (beta %.4f); at 0.9 / 1.1 beta "
-                "%.4f / %.4f\n", kappa, log_p, d, beta, direct(0.9 * beta), direct(1.1 * beta));
-    EXPECT_NEAR(log_p, d, 1e-9 * std::abs(d)) << kappa;
-    EXPECT_LT(direct(0.9 * beta), d) << kappa;
-    EXPECT_LT(direct(1.1 * beta), d) << kappa;
+    std::printf("%s, coherence %.1f, pitch x%.1f: vehicle prior log evidence %.10f, data-space %.10f (beta %.4f); "
+                "at 0.9 / 1.1 beta %.4f / %.4f\n", pr.one_vehicle ? "one vehicle" : "two vehicles", pr.kappa, pr.pitch,
+                log_p, d, beta, direct(0.9 * beta), direct(1.1 * beta));
+    EXPECT_NEAR(log_p, d, 1e-9 * std::abs(d)) << pr.kappa;
+    EXPECT_LT(direct(0.9 * beta), d) << pr.kappa;
+    EXPECT_LT(direct(1.1 * beta), d) << pr.kappa;
     // The posterior mean solves (N + Q) f = b with Q 1_i = 0 (the means are
     // not penalised, the data alone fix them): 1_i^T A^T (y - A f) = 0.
     const Vector res = a.transpose() * (y - a * mean);
-    EXPECT_LT(std::abs(res.head(l0).sum()), 1e-8 * (a.transpose() * y).head(l0).cwiseAbs().sum()) << kappa;
-    EXPECT_LT(std::abs(res.tail(l1).sum()), 1e-8 * (a.transpose() * y).tail(l1).cwiseAbs().sum()) << kappa;
+    EXPECT_LT(std::abs(res.head(l0).sum()), 1e-8 * (a.transpose() * y).head(l0).cwiseAbs().sum()) << pr.kappa;
+    EXPECT_LT(std::abs(res.tail(l1).sum()), 1e-8 * (a.transpose() * y).tail(l1).cwiseAbs().sum()) << pr.kappa;
   }
 }
 

@@ -67,17 +67,24 @@ void WriteVehiclePrior(const IdentificationSetup& setup, const IdentificationRes
   y << YAML::Key << "regularization" << YAML::Value << YAML::BeginMap;
   y << YAML::Key << "prior" << YAML::Value << "vehicle";
   y << YAML::Key << "prior_note" << YAML::Value
-    << "each axle's dynamic force a Gaussian process with the tyre-force spectrum of a linear quarter car on a road "
-       "of white vertical velocity (amplitudes in proportion to axle_scale), the axles of a vehicle sharing its road; "
-       "its parameters and the noise scale maximise the evidence";
+    << "each vehicle's axle dynamic forces a Gaussian process: the tyre forces of a linear rigid body (bounce and "
+       "pitch) on a suspension, unsprung mass and tyre per axle, its shares in proportion to axle_scale, every axle on "
+       "the same road of white vertical velocity (a single axle: a quarter car); its parameters and the noise scale "
+       "maximise the evidence";
   const QuarterCarSpectrum& q = r.vehicle_spectrum;
   y << YAML::Key << "quarter_car" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "body_hz"
     << YAML::Value << q.body_hz << YAML::Key << "hop_hz" << YAML::Value << q.hop_hz << YAML::Key << "damping"
     << YAML::Value << q.damping << YAML::Key << "mass_ratio" << YAML::Value << q.mass_ratio << YAML::EndMap;
+  y << YAML::Key << "quarter_car_note" << YAML::Value
+    << "per axle: the body's bounce frequency on its suspension, the axle's hop frequency, the suspension's damping "
+       "ratio, the unsprung over the sprung mass";
+  y << YAML::Key << "pitch_ratio" << YAML::Value << r.vehicle_pitch_ratio;
+  y << YAML::Key << "pitch_ratio_note" << YAML::Value
+    << "the rigid body's pitch over its bounce frequency (vehicles of two or more axles; 1 otherwise)";
   y << YAML::Key << "road_coherence" << YAML::Value << r.road_coherence;
   y << YAML::Key << "road_coherence_note" << YAML::Value
-    << "the share of each axle's dynamic force that is the vehicle's common road, delayed by the axle spacing over "
-       "the speed (0 for single-axle vehicles)";
+    << "the share of each axle's dynamic force that the rigid body on the vehicle's common road holds, the rest the "
+       "axle's own (0 for single-axle vehicles)";
   y << YAML::Key << "dynamic_load_coefficient" << YAML::Value << r.dynamic_load_coefficient;
   y << YAML::Key << "dynamic_load_coefficient_note" << YAML::Value
     << "the prior's RMS dynamic force relative to the mean static axle weight (times axle_scale per axle)";
@@ -251,10 +258,11 @@ int RunIdentify(const CommonOptions& common) {
                   setup.method.c_str(), r.unknowns, r.equations, r.line_frequency.size(), r.lines_searched,
                   r.max_frequency, r.noise_scale, r.iterations, r.seconds);
     else if (!moses && r.prior == ForcePrior::kVehicle)
-      std::printf("identify (%s, vehicle prior): %d unknowns, %d equations, quarter car body %.3g Hz, hop %.3g Hz, "
+      std::printf("identify (%s, vehicle prior): %d unknowns, %d equations, body %.3g Hz, pitch x%.3g, hop %.3g Hz, "
                   "damping %.3g, road coherence %.3g, dynamic load coefficient %.3g, noise %.3g x stated, %.2f s\n",
-                  setup.method.c_str(), r.unknowns, r.equations, r.vehicle_spectrum.body_hz, r.vehicle_spectrum.hop_hz,
-                  r.vehicle_spectrum.damping, r.road_coherence, r.dynamic_load_coefficient, r.noise_scale, r.seconds);
+                  setup.method.c_str(), r.unknowns, r.equations, r.vehicle_spectrum.body_hz, r.vehicle_pitch_ratio,
+                  r.vehicle_spectrum.hop_hz, r.vehicle_spectrum.damping, r.road_coherence, r.dynamic_load_coefficient,
+                  r.noise_scale, r.seconds);
     else
       std::printf("identify (%s): %d unknowns, %d equations, weight %.3g (%s), %.2f s\n", setup.method.c_str(),
                   r.unknowns, r.equations, r.lambda, moses ? "none" : RuleName(setup.spec.rule), r.seconds);

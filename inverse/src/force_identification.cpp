@@ -159,9 +159,10 @@ std::vector<std::unique_ptr<Prior>> Candidates(const IdentificationSpec& spec, d
   std::vector<std::unique_ptr<Prior>> priors;
   // The vehicle prior is not among auto's candidates: with it, the evidence
   // picked it on the sinusoidal benchmark at 5% noise, where its forces are
-  // worse than the line spectrum's (front axle 4.63 -> 6.2%), and picked the
-  // line spectrum on real trucks' records, where the vehicle prior is
-  // better (docs/identification.md has the measurements).
+  // worse than the line spectrum's (front axle 4.63 -> 8.86% with the
+  // rigid-body vehicle), and picked the line spectrum on 7 of 24 real
+  // trucks' records, where the vehicle prior is better
+  // (docs/identification.md has the measurements).
   const bool all = spec.prior == ForcePrior::kAuto;
   if (all || spec.prior == ForcePrior::kSpectral) priors.push_back(MakeSpectralPrior(max_frequency));
   if (all || spec.prior == ForcePrior::kSmooth) priors.push_back(MakeSmoothPrior(spec));
@@ -314,11 +315,13 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   NormalEquations ne = Normal(a_mat, r, sigma);
   for (size_t a = 0; a < axles.size(); ++a) {
     const AxleWindow& ax = axles[a];
-    // Road position over speed of the first sample (the vehicle prior's
-    // coherence): the mean speed over the axle's window.
+    // The axle's delay behind its vehicle's first axle over a road point
+    // (the vehicle prior's rigid body): its offset over the mean speed over
+    // its window.
     const double x0 = ax.trajectory.axle(r.time[ax.first], ax.offset), x1 = ax.trajectory.axle(r.time[ax.last], ax.offset);
     const double speed = ax.last > ax.first ? (x1 - x0) / (r.time[ax.last] - r.time[ax.first]) : 0.0;
-    ne.blocks.push_back({ax.column, ax.length(), res.regularization_scale[a], ax.vehicle, speed != 0 ? x0 / speed : 0.0});
+    const double delay = speed != 0 ? std::abs(ax.offset) / std::abs(speed) : 0.0;
+    ne.blocks.push_back({ax.column, ax.length(), res.regularization_scale[a], ax.vehicle, r.time[ax.first], delay});
   }
   double weight_mean = 0;
   for (double w : moses.static_weights) weight_mean += std::abs(w) / moses.static_weights.size();

@@ -94,15 +94,14 @@ Matrix MovingForceOperator(const PreparedBridge& prepared, const Config& config,
 Matrix CausalGram(const Matrix& a, const Vector& w, const Vector& wy, Vector* rhs, int threads);
 
 // One axle's unknowns: its first column, how many samples, and its prior
-// scale s_i (its static weight relative to the mean); its vehicle, and the
-// road position of its first sample over the vehicle's speed (s): two
-// samples of a vehicle's axles pass the same road point road_time_i -
-// road_time_j + (k - l) dt apart (the vehicle prior's coherence).
+// scale s_i (its static weight relative to the mean); its vehicle, the time
+// of its first sample (s), and how long after its vehicle's first axle it
+// meets a point of the road (s): the vehicle prior's rigid-body delays.
 struct AxleBlock {
   int column = 0, length = 0;
   double scale = 1.0;
   int vehicle = 0;
-  double road_time = 0.0;
+  double start = 0.0, delay = 0.0;
 };
 
 // What every prior works from: the normal equations of the weighted problem.
@@ -150,6 +149,6 @@ std::unique_ptr<Prior> MakeVehiclePrior();
 // precision scale. (vehicle_prior.cpp; here for the tests' independent
 // check of the formula.)
 double VehicleLogEvidence(const NormalEquations& ne, double amplitude, const QuarterCarSpectrum& car,
-                          double coherence, Vector* mean, double* beta);
+                          double coherence, double pitch_ratio, Vector* mean, double* beta);
 
 }  // namespace brvean::identification

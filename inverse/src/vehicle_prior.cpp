@@ -1,20 +1,30 @@
 // The vehicle prior (ForcePrior::kVehicle, see force_identification.h): each
 // axle's force f_i = m_i 1 + d_i, the mean m_i free (flat) and the dynamic
-// parts jointly Gaussian, d ~ N(0, C / beta), with
-//   cov(d_i(t), d_j(t')) = (rho w)^2 s_i s_j [kappa R(lag_ij) + (1 - kappa) delta_ij R(t - t')],
-// R the autocorrelation of a linear quarter car's tyre force on a road of
-// white vertical velocity (quarter_car.cpp), w the mean static weight, s_i
-// the axle's scale, beta the noise precision scale, and lag_ij the time
-// between axle i at t and axle j at t' passing the same point of the road
-// (axles of one vehicle; lag_ii = t - t'): the axles of a vehicle ride the
-// same road, so a fraction kappa (the coherence) of each one's dynamic load
-// is the same road's, delayed by the axle spacing over the speed (measured on
-// brvean's trucks: the rear axles' dynamic forces correlate 0.72-0.76 with
-// the front axle's so delayed, 0.06-0.22 without the delay). The car (body
-// and hop frequencies, suspension damping, unsprung mass ratio), rho and
-// kappa maximise the log evidence (Nelder-Mead, the noise scale in closed
-// form); the criterion integrates them out by Laplace's approximation over
-// the hyperpriors below. The forces are the posterior mean.
+// parts jointly Gaussian, d ~ N(0, C / beta), beta the noise precision
+// scale. A vehicle of one axle: cov(d_i(t), d_i(t')) = (rho w s_i)^2 R(t -
+// t'), R the autocorrelation of a linear quarter car's tyre force on a road
+// of white vertical velocity (quarter_car.cpp), w the mean static weight,
+// s_i the axle's scale. A vehicle of several: a linear rigid body with
+// bounce and pitch on a suspension, an unsprung mass and a tyre per axle,
+// every axle on the same road a delay (spacing over speed) behind the first
+// (rigid_vehicle.h), its shares of the body the axles' scales s_i:
+//   cov(d_i(t), d_j(t')) = (rho w)^2 / g0 [kappa G_ij(t - t') + (1 - kappa) delta_ij G_ii(t - t')],
+// G its tyre forces' covariances, g0 the mean of G_ii(0) / s_i^2 (rho the
+// dynamic load coefficient), a fraction 1 - kappa of each axle's dynamic
+// load its own (the two wheel tracks, friction, what the linear body does
+// not hold). Measured on brvean's trucks: the rear axles' dynamic forces
+// correlate 0.72-0.76 with the front axle's delayed by the spacing, 0.06-0.22
+// without the delay; the three-axle truck's tandem axles only 0.30 at their
+// delay and -0.61 at 0.175 s, the body's bounce and pitch (2-5 Hz) carrying
+// half their dynamic power: what a body with pitch can hold and independent
+// quarter cars on one road could not (bench_dynamic_loads, 12 road x speed
+// cases on the 20 m beam: mean dynamic error 0.393 -> 0.331 for the
+// three-axle truck, 0.202 -> 0.189 for the two-axle one). The car (body and
+// hop frequencies, suspension damping, unsprung mass ratio), rho, kappa and
+// the pitch ratio maximise the log evidence (Nelder-Mead, the noise scale
+// in closed form); the criterion integrates them out by Laplace's
+// approximation over the hyperpriors below. The forces are the posterior
+// mean.
 //
 // Evidence (the same constants as the smooth and spectral priors': the
 // means flat with density 1 in N): with M the axles' indicator columns,
@@ -34,6 +44,7 @@
 #include "identification.h"
 #include "nelder_mead.h"
 #include "quarter_car.h"
+#include "rigid_vehicle.h"
 
 namespace brvean {
 namespace identification {
@@ -49,8 +60,10 @@ namespace {
 // benchmark's leaf-spring trucks fitted up to it; with 3, 0.19-3.0, mean
 // dynamic error 0.207 -> 0.202), unsprung mass 3-50% of the sprung,
 // coherence 0-0.95 (1 would make two axles crossing the same road point the
-// same force; 0.99 gained nothing measurable). Searched in
-// the logs of the first five, the coherence itself.
+// same force; 0.99 gained nothing measurable), pitch 0.4-2.5 x the bounce
+// frequency (trucks 1-1.5; an upper bound of 4 instead: mean dynamic error
+// 0.189 / 0.331 -> 0.191 / 0.331, the same). Searched in the logs of all
+// but the coherence.
 struct Range {
   double lo, hi;
   bool log;
@@ -58,23 +71,25 @@ struct Range {
   double coordinate(double v) const { return log ? std::log(v) : v; }
   double value(double x) const { return log ? std::exp(x) : x; }
 };
-constexpr Range kRanges[6] = {{1e-4, 1.0, true}, {0.5, 6.0, true},  {4.0, 40.0, true},
-                              {0.05, 3.0, true}, {0.03, 0.5, true}, {0.0, 0.95, false}};
+constexpr Range kRanges[7] = {{1e-4, 1.0, true}, {0.5, 6.0, true},  {4.0, 40.0, true}, {0.05, 3.0, true},
+                              {0.03, 0.5, true}, {0.0, 0.95, false}, {0.4, 2.5, true}};
 // Starting point: a leaf-spring truck (body 2 Hz, hop 12 Hz, damping 0.2,
-// unsprung 12%), half its dynamic load the road's; the amplitude by a scan.
-constexpr double kStart[6] = {0.05, 2.0, 12.0, 0.2, 0.12, 0.5};
+// unsprung 12%), half its dynamic load the road's, pitch at the bounce
+// frequency; the amplitude by a scan.
+constexpr double kStart[7] = {0.05, 2.0, 12.0, 0.2, 0.12, 0.5, 1.0};
 
 struct Hyper {
   double amplitude;
   QuarterCarSpectrum car;
   double coherence = 0.0;
+  double pitch_ratio = 1.0;
 };
 
-// z: the first z.size() hyperparameters (the coherence left out, 0, when no
-// vehicle has two axles).
+// z: the first z.size() hyperparameters (the coherence and pitch left out,
+// 0 and 1, when no vehicle has two axles).
 Hyper FromCoordinates(const Vector& z) {
-  auto v = [&](int j) { return j < z.size() ? kRanges[j].value(z(j)) : 0.0; };
-  return {v(0), {v(1), v(2), v(3), v(4)}, v(5)};
+  auto v = [&](int j, double absent) { return j < z.size() ? kRanges[j].value(z(j)) : absent; };
+  return {v(0, 0.0), {v(1, 0.0), v(2, 0.0), v(3, 0.0), v(4, 0.0)}, v(5, 0.0), v(6, 1.0)};
 }
 
 bool Inside(const Vector& z) {
@@ -89,23 +104,53 @@ struct Posterior {
   double beta = 1.0, log_evidence = -INFINITY, e = 0.0;
 };
 
-// C / (rho w)^2: the blocks' correlations R((k - l) dt) on the diagonal
-// blocks, kappa R(road_time_i - road_time_j + (k - l) dt) between two axles
-// of a vehicle, each block scaled by s_i s_j; a jitter of 1e-9 x s_i^2 on the
-// diagonal (R is smooth: near-singular at fine steps).
-Matrix PriorCorrelation(const NormalEquations& ne, const QuarterCarCorrelation& corr, double coherence) {
+// C / (rho w)^2. A vehicle with one axle: its correlation R((k - l) dt)
+// scaled by s_i^2. A vehicle with several: the rigid-body vehicle's
+// covariances G (rigid_vehicle.h) over the mean of G_ii(0) / s_i^2, its
+// axles' blocks kappa G_ij + (1 - kappa) delta_ij G_ii (the share 1 - kappa
+// of each axle's dynamic load its own). A jitter of 1e-9 x s_i^2 on the
+// diagonal (R is smooth: near-singular at fine steps). Empty if the
+// vehicle's covariances cannot be formed.
+Matrix PriorCorrelation(const NormalEquations& ne, const QuarterCarCorrelation& corr, const Hyper& h) {
   const int u = static_cast<int>(ne.rhs.size());
   Matrix c = Matrix::Zero(u, u);
-  for (const AxleBlock& bi : ne.blocks)
-    for (const AxleBlock& bj : ne.blocks) {
-      const bool same = &bi == &bj;
-      if (!same && (bi.vehicle != bj.vehicle || coherence == 0)) continue;
-      const double offset = same ? 0.0 : bi.road_time - bj.road_time;
-      const double scale = bi.scale * bj.scale * (same ? 1.0 : coherence);
-      const std::vector<double> r = corr.at(offset, -(bj.length - 1), bi.length - 1);
-      for (int l = 0; l < bj.length; ++l)
-        for (int k = 0; k < bi.length; ++k) c(bi.column + k, bj.column + l) = scale * r[k - l + bj.length - 1];
+  std::vector<bool> done(ne.blocks.size(), false);
+  for (size_t first = 0; first < ne.blocks.size(); ++first) {
+    if (done[first]) continue;
+    std::vector<int> members;
+    std::vector<double> delays, shares;
+    for (size_t b = first; b < ne.blocks.size(); ++b)
+      if (ne.blocks[b].vehicle == ne.blocks[first].vehicle) {
+        members.push_back(static_cast<int>(b));
+        delays.push_back(ne.blocks[b].delay);
+        shares.push_back(ne.blocks[b].scale);
+        done[b] = true;
+      }
+    const int na = static_cast<int>(members.size());
+    if (na == 1) {
+      const AxleBlock& bi = ne.blocks[first];
+      const std::vector<double> r = corr.at(0.0, -(bi.length - 1), bi.length - 1);
+      for (int l = 0; l < bi.length; ++l)
+        for (int k = 0; k < bi.length; ++k)
+          c(bi.column + k, bi.column + l) = bi.scale * bi.scale * r[k - l + bi.length - 1];
+      continue;
     }
+    const RigidVehicleCovariance g(h.car, h.pitch_ratio, delays, shares, ne.dt);
+    if (!g.valid()) return Matrix();
+    double norm = 0;
+    for (int a = 0; a < na; ++a) norm += g.at(a, a, 0.0, 0, 0)[0] / (shares[a] * shares[a]) / na;
+    for (int ia = 0; ia < na; ++ia)
+      for (int ja = 0; ja <= ia; ++ja) {
+        if (ia != ja && h.coherence == 0) continue;
+        const AxleBlock& bi = ne.blocks[members[ia]];
+        const AxleBlock& bj = ne.blocks[members[ja]];
+        const double scale = (ia == ja ? 1.0 : h.coherence) / norm;
+        const std::vector<double> r = g.at(ia, ja, bi.start - bj.start, -(bj.length - 1), bi.length - 1);
+        for (int l = 0; l < bj.length; ++l)
+          for (int k = 0; k < bi.length; ++k) c(bi.column + k, bj.column + l) = scale * r[k - l + bj.length - 1];
+        if (ia != ja) c.block(bj.column, bi.column, bj.length, bi.length) = c.block(bi.column, bj.column, bi.length, bj.length).transpose();
+      }
+  }
   for (const AxleBlock& b : ne.blocks) c.diagonal().segment(b.column, b.length).array() += 1e-9 * b.scale * b.scale;
   return c;
 }
@@ -117,7 +162,9 @@ double LogEvidence(const NormalEquations& ne, const Hyper& h, Posterior* out) {
   if (!corr.valid()) return -INFINITY;
   const int u = static_cast<int>(ne.rhs.size()), n = static_cast<int>(ne.blocks.size());
   const double var = std::pow(h.amplitude * ne.weight_mean, 2);
-  const Eigen::LLT<Matrix> lc(PriorCorrelation(ne, corr, h.coherence));
+  const Matrix c = PriorCorrelation(ne, corr, h);
+  if (c.size() == 0) return -INFINITY;
+  const Eigen::LLT<Matrix> lc(c);
   if (lc.info() != Eigen::Success) return -INFINITY;
   // C^-1 = L^-T L^-1 (a blocked triangular inverse and a symmetric product,
   // 2 u^3 / 3 flops; a solve against the identity took 2 u^3).
@@ -251,9 +298,9 @@ constexpr double kNelderMeadNats = 0.02;
 }  // namespace
 
 double VehicleLogEvidence(const NormalEquations& ne, double amplitude, const QuarterCarSpectrum& car,
-                          double coherence, Vector* mean, double* beta) {
+                          double coherence, double pitch_ratio, Vector* mean, double* beta) {
   Posterior post;
-  const double v = LogEvidence(ne, {amplitude, car, coherence}, mean || beta ? &post : nullptr);
+  const double v = LogEvidence(ne, {amplitude, car, coherence, pitch_ratio}, mean || beta ? &post : nullptr);
   if (mean) *mean = post.f;
   if (beta) *beta = post.beta;
   return v;
@@ -271,7 +318,7 @@ class VehiclePrior : public Prior {
     bool coupled = false;
     for (size_t i = 0; i < ne.blocks.size(); ++i)
       for (size_t j = 0; j < i; ++j) coupled = coupled || ne.blocks[i].vehicle == ne.blocks[j].vehicle;
-    const int dims = coupled ? 6 : 5;
+    const int dims = coupled ? 7 : 5;
     Vector z(dims);
     for (int j = 0; j < dims; ++j) z(j) = kRanges[j].coordinate(kStart[j]);
     // The amplitude first, the rest held: a scan every half decade.
@@ -307,6 +354,7 @@ class VehiclePrior : public Prior {
     res->evidence_vehicle = post.log_evidence;
     res->vehicle_spectrum = h.car;
     res->road_coherence = h.coherence;
+    res->vehicle_pitch_ratio = h.pitch_ratio;
     res->noise_scale = 1 / std::sqrt(post.beta);
     res->dynamic_load_coefficient = h.amplitude / std::sqrt(post.beta);
     res->evidence_evaluations = evals;

@@ -185,6 +185,7 @@ struct IdentificationResult {
   double evidence_vehicle = NAN, criterion_vehicle = NAN;
   QuarterCarSpectrum vehicle_spectrum;
   double road_coherence = 0.0;  // the share of a vehicle's axles' dynamic load that is the same road's
+  double vehicle_pitch_ratio = 1.0;  // the rigid body's pitch over its bounce frequency (vehicles of 2+ axles)
   double dynamic_load_coefficient = 0.0;
   int evidence_evaluations = 0;
 };
