@@ -5,8 +5,9 @@ suspensions with interleaf friction) crosses the 20 m beam of the seed's
 Table 1 at 15 m/s on an ISO 8608 class B road. The "measured" record is made
 by a different model than the one identifying (80 full-FE elements at 0.5 ms
 against 20 elements, modal, 1 ms) with 2% noise on three moment channels;
-the axle forces are identified with the vehicle prior (a quarter car on a
-random road, the axles sharing it, its parameters from the records) and the
+the axle forces are identified with the vehicle prior (a linear rigid-body
+vehicle with bounce and pitch on a random road, its axles on the same road,
+its parameters from the records) and the
 smooth prior, and compared with the simulated truth: static weights, and the
 error and correlation of the dynamic part (force minus its mean while the
 axle is on the span).
@@ -97,7 +98,8 @@ axes[1].set_xlabel("time (s)")
 fig.tight_layout()
 fig.savefig(out, dpi=120)
 q = results["vehicle"]["quarter_car"]
-print("vehicle prior: quarter car", f"body {q['body_hz']:.2f} Hz, hop {q['hop_hz']:.2f} Hz, damping {q['damping']:.2f},",
+print("vehicle prior: rigid body", f"body {q['body_hz']:.2f} Hz, pitch x{results['vehicle']['pitch_ratio']:.2f},",
+      f"hop {q['hop_hz']:.2f} Hz, damping {q['damping']:.2f},",
       f"road coherence {results['vehicle']['road_coherence']:.2f}; gross weight",
       f"{results['vehicle']['gross_weight'] / 1e3:.2f} kN")
 print("wrote", out)
