@@ -1,9 +1,9 @@
 // The rigid-body vehicle's tyre-force covariances (rigid_vehicle.h).
 //
 // States, n axles, b = 2 body freedoms (bounce z, pitch theta; b = 1 and no
-// pitch for one axle): x = (z, theta, z_u,a, z_r,a, v_z / wh, v_theta / wh,
-// v_u,a / wh), the velocities over wh so that F's entries are of the order
-// of the frequencies (its exponentials then need few squarings).
+// pitch for one axle): x = (z, theta, z_u,a; v_z / wh, v_theta / wh, v_u,a /
+// wh; z_r,a), the velocities over wh so that F's entries are of the order of
+// the frequencies (its exponentials then need few squarings).
 //   suspension force S_a = k_a (z + theta x_a - z_u,a) + c_a (v_z + v_theta x_a - v_u,a)
 //   M v_z' = -sum S_a, I v_theta' = -sum x_a S_a,
 //   mu s_a v_u,a' = S_a - kt_a (z_u,a - z_r,a), z_r,a' = -a_r z_r,a + w_a,
