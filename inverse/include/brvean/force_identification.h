@@ -104,6 +104,8 @@ inline bool ParseForcePrior(const std::string& name, ForcePrior* prior) {
 // such that the uncoupled axle-hop frequency sqrt((k_s + k_t) / m_u) / 2 pi
 // is hop_hz, suspension damping ratio `damping` (of the body on the
 // suspension spring); the road's vertical velocity under the tyre white.
+// For a vehicle of several axles the same per axle, its share of a rigid
+// body with bounce and pitch as the body mass (inverse/src/rigid_vehicle.h).
 struct QuarterCarSpectrum {
   double body_hz = 2.0, hop_hz = 12.0, damping = 0.2, mass_ratio = 0.12;
 };
@@ -179,12 +181,14 @@ struct IdentificationResult {
   // larger wins.
   double criterion_smooth = NAN, criterion_spectral = NAN;
   // kVehicle: the evidence (maximised) and criterion (hyperparameters
-  // integrated out by Laplace's approximation), the fitted quarter car and
-  // its dynamic load coefficient (RMS dynamic force / static weight, at the
-  // estimated noise scale), the evidence evaluations.
+  // integrated out by Laplace's approximation), the fitted vehicle (each
+  // axle's quarter car; for vehicles of two or more axles the rigid body's
+  // pitch ratio and the road coherence) and its dynamic load coefficient
+  // (RMS dynamic force / static weight, at the estimated noise scale), the
+  // evidence evaluations.
   double evidence_vehicle = NAN, criterion_vehicle = NAN;
   QuarterCarSpectrum vehicle_spectrum;
-  double road_coherence = 0.0;  // the share of a vehicle's axles' dynamic load that is the same road's
+  double road_coherence = 0.0;  // the share of a vehicle's axles' dynamic load the rigid body on its common road holds
   double vehicle_pitch_ratio = 1.0;  // the rigid body's pitch over its bounce frequency (vehicles of 2+ axles)
   double dynamic_load_coefficient = 0.0;
   int evidence_evaluations = 0;
