@@ -230,7 +230,7 @@ py::dict IdentifyPy(const ConfigHandle& c) {
     out["noise_scale"] = r.noise_scale;
   }
   if (setup.method != "moses" && r.prior == ForcePrior::kVehicle) {
-    py::dict q;  // the quarter car whose tyre-force spectrum the evidence chose (regularization.prior: vehicle)
+    py::dict q;  // each axle's quarter car of the vehicle the evidence chose (regularization.prior: vehicle)
     q["body_hz"] = r.vehicle_spectrum.body_hz;
     q["hop_hz"] = r.vehicle_spectrum.hop_hz;
     q["damping"] = r.vehicle_spectrum.damping;

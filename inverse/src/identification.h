@@ -143,8 +143,9 @@ std::unique_ptr<Prior> MakeSpectralPrior(double max_frequency);
 std::unique_ptr<Prior> MakeVehiclePrior();
 
 // The vehicle prior's log evidence at the given amplitude (of the dynamic
-// part, relative to the mean static weight), quarter car and road coherence
-// between a vehicle's axles, the noise scale maximised: -inf where the car is infeasible or a factorisation fails.
+// part, relative to the mean static weight), quarter car, road coherence
+// and pitch ratio of a vehicle's rigid body, the noise scale maximised:
+// -inf where the car is infeasible or a factorisation fails.
 // With `mean` and `beta`: the posterior mean of the forces and the noise
 // precision scale. (vehicle_prior.cpp; here for the tests' independent
 // check of the formula.)

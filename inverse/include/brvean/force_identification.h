@@ -53,20 +53,23 @@ enum class WeightRule { kGiven, kGcv, kLcurve, kDiscrepancy };
 //             with amplitudes in proportion to the static weights. No weight
 //             to choose: the evidence sets every line's.
 //  kVehicle:  each axle's force its free mean plus a stationary Gaussian
-//             process with the spectrum of the tyre force of a linear
-//             quarter car (body, axle, suspension spring and damper, tyre
-//             spring) driven by a road whose elevation PSD falls as n^-2
-//             (ISO 8608, w = 2: the road's vertical velocity at the tyre is
-//             white); amplitudes in proportion to the static weights (s_i as
-//             in kSmooth); the axles of a vehicle share a fraction (the
-//             coherence) of their dynamic loads, the same road delayed by
-//             the axle spacing over the speed. Its hyperparameters (body and
+//             process, the tyre force of a linear vehicle driven by a road
+//             whose elevation PSD falls as n^-2 (ISO 8608, w = 2: the
+//             road's vertical velocity at a tyre is white): for a vehicle of
+//             several axles a rigid body with bounce and pitch on a
+//             suspension spring and damper, an unsprung mass and a tyre
+//             spring per axle, every axle on the same road delayed by its
+//             spacing over the speed, the axles' shares of the body their
+//             static weights (s_i as in kSmooth); a single axle a quarter
+//             car. A fraction 1 - kappa (kappa the coherence) of each
+//             axle's dynamic load is its own. Its hyperparameters (body and
 //             axle-hop frequencies, suspension damping, unsprung mass ratio,
-//             the dynamic amplitude, the coherence) and the noise scale
-//             maximise the evidence of the records: the physics of a
-//             vehicle on a random road, not a generic smoothness or line
-//             spectrum. See
-//             QuarterCarForceAutocorrelation below and vehicle_prior.cpp.
+//             the pitch over the bounce frequency, the dynamic amplitude,
+//             the coherence) and the noise scale maximise the evidence of
+//             the records: the physics of a vehicle on a random road, not a
+//             generic smoothness or line spectrum. See
+//             QuarterCarForceAutocorrelation below, vehicle_prior.cpp and
+//             rigid_vehicle.h.
 //             Not among kAuto's candidates (measured: the evidence does not
 //             pick it where it is better; docs/identification.md). The prior
 //             to use for a real truck's broadband dynamic loads.
