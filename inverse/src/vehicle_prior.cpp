@@ -114,6 +114,12 @@ struct Posterior {
 Matrix PriorCorrelation(const NormalEquations& ne, const QuarterCarCorrelation& corr, const Hyper& h) {
   const int u = static_cast<int>(ne.rhs.size());
   Matrix c = Matrix::Zero(u, u);
+  // Block (bi, bj) from covariances r at lags (k - l) dt, k - l from
+  // -(bj.length - 1) to bi.length - 1.
+  auto fill = [&](const AxleBlock& bi, const AxleBlock& bj, const std::vector<double>& r, double scale) {
+    for (int l = 0; l < bj.length; ++l)
+      for (int k = 0; k < bi.length; ++k) c(bi.column + k, bj.column + l) = scale * r[k - l + bj.length - 1];
+  };
   std::vector<bool> done(ne.blocks.size(), false);
   for (size_t first = 0; first < ne.blocks.size(); ++first) {
     if (done[first]) continue;
@@ -129,10 +135,7 @@ Matrix PriorCorrelation(const NormalEquations& ne, const QuarterCarCorrelation& 
     const int na = static_cast<int>(members.size());
     if (na == 1) {
       const AxleBlock& bi = ne.blocks[first];
-      const std::vector<double> r = corr.at(0.0, -(bi.length - 1), bi.length - 1);
-      for (int l = 0; l < bi.length; ++l)
-        for (int k = 0; k < bi.length; ++k)
-          c(bi.column + k, bi.column + l) = bi.scale * bi.scale * r[k - l + bi.length - 1];
+      fill(bi, bi, corr.at(0.0, -(bi.length - 1), bi.length - 1), bi.scale * bi.scale);
       continue;
     }
     const RigidVehicleCovariance g(h.car, h.pitch_ratio, delays, shares, ne.dt);
@@ -145,9 +148,7 @@ Matrix PriorCorrelation(const NormalEquations& ne, const QuarterCarCorrelation& 
         const AxleBlock& bi = ne.blocks[members[ia]];
         const AxleBlock& bj = ne.blocks[members[ja]];
         const double scale = (ia == ja ? 1.0 : h.coherence) / norm;
-        const std::vector<double> r = g.at(ia, ja, bi.start - bj.start, -(bj.length - 1), bi.length - 1);
-        for (int l = 0; l < bj.length; ++l)
-          for (int k = 0; k < bi.length; ++k) c(bi.column + k, bj.column + l) = scale * r[k - l + bj.length - 1];
+        fill(bi, bj, g.at(ia, ja, bi.start - bj.start, -(bj.length - 1), bi.length - 1), scale);
         if (ia != ja) c.block(bj.column, bi.column, bj.length, bi.length) = c.block(bi.column, bj.column, bi.length, bj.length).transpose();
       }
   }
