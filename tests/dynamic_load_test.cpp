@@ -82,12 +82,13 @@ TEST(DynamicLoads, BaselineOnTheBeam) {
 // suspension, unsprung mass and tyre per axle, every axle on one road
 // delayed by the spacing over the speed, its parameters by evidence) on the
 // same records, against the smooth prior's on each: measured control truck
-// 0.140 / 0.251 (correlation 0.990 / 0.967), three-axle truck 0.349 / 0.553
-// (0.941 / 0.848): the common road separates the tandem's axles, which reach
+// 0.145 / 0.251 (correlation 0.990 / 0.967), three-axle truck 0.341 / 0.553
+// (0.944 / 0.848): the common road separates the tandem's axles, which reach
 // each point of it at different times. (Independent quarter cars on one
-// road, the prior before the rigid body: 0.151 and 0.313 here.) On the 12
-// road x speed cases of bench_dynamic_loads the vehicle prior's mean is
-// 0.189 / 0.331 against the smooth prior's 0.257 / 0.521
+// road, the prior before the rigid body: 0.151 and 0.313 here; the rigid
+// body searched by Nelder-Mead instead of with the evidence's gradient:
+// 0.140 and 0.349.) On the 12 road x speed cases of bench_dynamic_loads the
+// vehicle prior's mean is 0.166 / 0.328 against the smooth prior's 0.257 / 0.521
 // (docs/identification.md). Asserted: both trucks gain at least 30% on the
 // smooth prior, the two-axle truck's correlation above 0.975.
 TEST(DynamicLoads, VehiclePriorOnTheBeam) {

@@ -12,9 +12,12 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <functional>
 #include <random>
+#include <string>
 
 #include "brvean/force_identification.h"
+#include "bounded_bfgs.h"
 #include "identification.h"
 #include "rigid_vehicle.h"
 
@@ -80,6 +83,37 @@ TEST(VehiclePrior, QuarterCarAutocorrelationMatchesTheSpectrumIntegral) {
   EXPECT_TRUE(QuarterCarForceAutocorrelation({2.0, 12.0, 0.0, 0.12}, dt, 10).empty());
 }
 
+// The evidence tests' problem: 150 equations y = A f + e, A random
+// (entries N(0, 1e-6)), e ~ N(0, 0.25), forces of two axles (40 and 30
+// samples at 20 ms) with means 5 and 12 kN, a sinusoid of 400 N and white
+// noise of `force_noise` N; the normal equations with W = I, the mean
+// weight 8 kN, no blocks yet.
+constexpr int kEquations = 150, kFirstAxle = 40, kSecondAxle = 30;
+struct RandomProblem {
+  Matrix a;
+  Vector y;
+  identification::NormalEquations ne;
+  RandomProblem(unsigned seed, double force_noise) {
+    const int u = kFirstAxle + kSecondAxle;
+    std::mt19937_64 gen(seed);
+    std::normal_distribution<double> normal;
+    a.resize(kEquations, u);
+    for (int i = 0; i < kEquations; ++i)
+      for (int j = 0; j < u; ++j) a(i, j) = normal(gen) * 1e-3;
+    Vector f(u);
+    for (int j = 0; j < u; ++j)
+      f(j) = (j < kFirstAxle ? 5e3 : 12e3) + 400 * std::sin(0.3 * j) + (force_noise > 0 ? force_noise * normal(gen) : 0.0);
+    y = a * f;
+    for (int i = 0; i < kEquations; ++i) y(i) += 0.5 * normal(gen);
+    ne.normal = a.transpose() * a;
+    ne.rhs = a.transpose() * y;
+    ne.wy2 = y.squaredNorm();
+    ne.equations = kEquations;
+    ne.dt = 0.02;
+    ne.weight_mean = 8e3;
+  }
+};
+
 // The evidence. A small problem: two axles, 40 and 30 samples at 20 ms,
 // the second starting 5 steps after the first; 150 equations y = A f + e
 // with a random A (W = I), forces with means 5 and 12 kN. Directly in the
@@ -104,26 +138,13 @@ TEST(VehiclePrior, QuarterCarAutocorrelationMatchesTheSpectrumIntegral) {
 //     there) taken one sample pair at a time, g0 the mean of G_ii(0) / s_i^2.
 TEST(VehiclePrior, LogEvidenceEqualsTheDataSpaceMarginalLikelihood) {
   using identification::AxleBlock;
-  using identification::NormalEquations;
-  const int m = 150, l0 = 40, l1 = 30, u = l0 + l1, late = 5;
+  const int m = kEquations, l0 = kFirstAxle, l1 = kSecondAxle, u = l0 + l1, late = 5;
   const double dt = 0.02, weight_mean = 8e3, amplitude = 0.07, delay = (15 + 1.0 / 3) * dt;
   const QuarterCarSpectrum car{2.2, 11.0, 0.25, 0.14};
-  std::mt19937_64 gen(7);
-  std::normal_distribution<double> normal;
-  Matrix a(m, u);
-  for (int i = 0; i < m; ++i)
-    for (int j = 0; j < u; ++j) a(i, j) = normal(gen) * 1e-3;
-  Vector f(u);
-  for (int j = 0; j < u; ++j) f(j) = (j < l0 ? 5e3 : 12e3) + 400 * std::sin(0.3 * j);
-  Vector y = a * f;
-  for (int i = 0; i < m; ++i) y(i) += 0.5 * normal(gen);
-  NormalEquations ne;
-  ne.normal = a.transpose() * a;
-  ne.rhs = a.transpose() * y;
-  ne.wy2 = y.squaredNorm();
-  ne.equations = m;
-  ne.dt = dt;
-  ne.weight_mean = weight_mean;
+  const RandomProblem problem(7, 0.0);
+  const Matrix& a = problem.a;
+  const Vector& y = problem.y;
+  identification::NormalEquations ne = problem.ne;
   const double scale[2] = {0.6, 1.4}, start[2] = {0.0, late * dt};
   const std::vector<double> r = QuarterCarForceAutocorrelation(car, dt, u + late);
   struct Prior {
@@ -179,6 +200,107 @@ TEST(VehiclePrior, LogEvidenceEqualsTheDataSpaceMarginalLikelihood) {
     const Vector res = a.transpose() * (y - a * mean);
     EXPECT_LT(std::abs(res.head(l0).sum()), 1e-8 * (a.transpose() * y).head(l0).cwiseAbs().sum()) << pr.kappa;
     EXPECT_LT(std::abs(res.tail(l1).sum()), 1e-8 * (a.transpose() * y).tail(l1).cwiseAbs().sum()) << pr.kappa;
+  }
+}
+
+// The gradient of the vehicle prior's log evidence in its search
+// coordinates (the logs of the amplitude, the car's four parameters and the
+// pitch ratio; the coherence itself), computed by the library from the
+// derivative of the Gaussian marginal likelihood in the prior covariance,
+// against central differences of the evidence itself
+// (VehicleLogEvidence, step h = 1e-3 in each coordinate: error h^2 / 6 x
+// the third derivative, measured within 5e-6 of the largest component; the
+// tolerance 1e-4 of it, plus 1e-6 nats; with the sign of Gamma's beta q q^T
+// term flipped the test fails). RandomProblem with white force noise of
+// 150 N: one two-axle vehicle sharing 60% of its road (pitch 1.3 x the
+// bounce), and two single-axle vehicles (no coherence or pitch searched).
+TEST(VehiclePrior, EvidenceGradientEqualsItsFiniteDifferences) {
+  using identification::AxleBlock;
+  const int l0 = kFirstAxle, l1 = kSecondAxle;
+  const double dt = 0.02;
+  identification::NormalEquations ne = RandomProblem(11, 150.0).ne;
+  for (const bool coupled : {true, false}) {
+    ne.blocks = {AxleBlock{0, l0, 0.6, 0, 0.0, 0.0},
+                 AxleBlock{l0, l1, 1.4, coupled ? 0 : 1, 5 * dt, coupled ? (15 + 1.0 / 3) * dt : 0.0}};
+    // The coordinates' values: amplitude, body, hop, damping, mass ratio,
+    // coherence, pitch (logs but for the coherence).
+    const double v[7] = {0.04, 2.2, 11.0, 0.35, 0.14, 0.6, 1.3};
+    const int dims = coupled ? 7 : 5;
+    auto evidence = [&](const double* x) {
+      return identification::VehicleLogEvidence(ne, x[0], {x[1], x[2], x[3], x[4]}, coupled ? x[5] : 0.0,
+                                                coupled ? x[6] : 1.0, nullptr, nullptr);
+    };
+    Vector grad;
+    const double log_p = identification::VehicleLogEvidenceGradient(ne, v[0], {v[1], v[2], v[3], v[4]}, v[5], v[6],
+                                                                    coupled, &grad);
+    ASSERT_EQ(grad.size(), dims);
+    EXPECT_NEAR(log_p, evidence(v), 1e-9 * std::abs(log_p));
+    Vector fd(dims);
+    constexpr double h = 1e-3;
+    for (int j = 0; j < dims; ++j) {
+      double up[7], down[7];
+      std::copy(v, v + 7, up);
+      std::copy(v, v + 7, down);
+      if (j == 5) {
+        up[j] += h, down[j] -= h;
+      } else {
+        up[j] *= std::exp(h), down[j] *= std::exp(-h);
+      }
+      fd(j) = (evidence(up) - evidence(down)) / (2 * h);
+    }
+    const double tol = 1e-4 * fd.cwiseAbs().maxCoeff() + 1e-6;
+    for (int j = 0; j < dims; ++j) {
+      std::printf("%s: d log p / d z_%d = %.8f, central differences %.8f\n", coupled ? "one vehicle" : "two vehicles",
+                  j, grad(j), fd(j));
+      EXPECT_NEAR(grad(j), fd(j), tol) << j;
+    }
+  }
+}
+
+// The vehicle prior's search (BoundedBfgs) on problems with known minima
+// over a box: a quadratic 1/2 (x - c)^T A (x - c), A = [4 1 0; 1 3 1;
+// 0 1 2], c = (0.5, 2, -0.3) on [0, 1]^3: by the KKT conditions x2 = 1 (its
+// gradient there -2.25 < 0, pushing out), x1 = 0.5 + (2 - x2) / 4 = 0.75,
+// x3 = -0.3 + (2 - x2) / 2 = 0.2 (both inside). The Rosenbrock function
+// (1 - x)^2 + 100 (y - x^2)^2 from (-1.2, 1): on [-2, 2]^2 its minimum
+// (1, 1); with x <= 0.5, at x = 0.5 (df/dx = -2 (1 - x) = -1 < 0 there)
+// and y = x^2 = 0.25.
+TEST(VehiclePriorSearch, BoundedBfgsFindsTheMinimaOverABox) {
+  struct Case {
+    const char* name;
+    Vector x0, lo, hi, expected;
+    std::function<double(const Vector&, Vector*)> fg;
+  };
+  Matrix qa(3, 3);
+  qa << 4, 1, 0, 1, 3, 1, 0, 1, 2;
+  const Vector qc = (Vector(3) << 0.5, 2.0, -0.3).finished();
+  auto quadratic = [&](const Vector& x, Vector* g) {
+    *g = qa * (x - qc);
+    return 0.5 * (x - qc).dot(*g);
+  };
+  auto rosenbrock = [](const Vector& x, Vector* g) {
+    g->resize(2);
+    (*g)(0) = -2 * (1 - x(0)) - 400 * x(0) * (x(1) - x(0) * x(0));
+    (*g)(1) = 200 * (x(1) - x(0) * x(0));
+    return std::pow(1 - x(0), 2) + 100 * std::pow(x(1) - x(0) * x(0), 2);
+  };
+  auto v = [](std::initializer_list<double> l) { return Vector(Eigen::Map<const Vector>(l.begin(), l.size())); };
+  const Case cases[] = {
+      {"quadratic", v({0, 0, 1}), v({0, 0, 0}), v({1, 1, 1}), v({0.75, 1, 0.2}), quadratic},
+      {"Rosenbrock", v({-1.2, 1}), v({-2, -2}), v({2, 2}), v({1, 1}), rosenbrock},
+      {"Rosenbrock, x <= 0.5", v({-1.2, 1}), v({-2, -2}), v({0.5, 2}), v({0.5, 0.25}), rosenbrock},
+  };
+  for (const Case& c : cases) {
+    int evals = 0;
+    double f_min = 0;
+    const Vector x = identification::BoundedBfgs(c.fg, c.x0, c.lo, c.hi, 1.0, 1e-14, 500, &evals, &f_min);
+    Vector g;
+    EXPECT_EQ(f_min, c.fg(x, &g)) << c.name;
+    std::printf("%s: minimum at (%s), %d evaluations\n", c.name,
+                [&] { std::string s; for (int i = 0; i < x.size(); ++i) s += (i ? ", " : "") + std::to_string(x(i)); return s; }().c_str(),
+                evals);
+    EXPECT_LT((x - c.expected).cwiseAbs().maxCoeff(), 1e-5) << c.name;
+    EXPECT_LT(evals, 200) << c.name;
   }
 }
 

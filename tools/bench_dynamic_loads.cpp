@@ -185,6 +185,7 @@ std::vector<std::string> Channels(const Config& c) {
 
 int main(int argc, char** argv) {
   bool quick = false, deck = false, known = false;
+  std::string only;  // --case VEHICLE/ROAD/SPEED: that case alone
   // The road calibration's steps with --known: 10 stopped it short (2-axle
   // dynamic error 0.331, 3-axle 0.646); 40 and 100 give the same 0.244 /
   // 0.336 (class B, 15 m/s): converged.
@@ -210,6 +211,7 @@ int main(int argc, char** argv) {
       *value = static_cast<int>(v);
     }
     else if (!std::strcmp(argv[i], "--noise") && i + 1 < argc) noise = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) only = argv[++i];
     else if (!std::strcmp(argv[i], "--prior") && i + 1 < argc) {
       if (!ParseForcePrior(argv[++i], &spec.prior)) {
         std::fprintf(stderr, "bench_dynamic_loads: --prior: auto, smooth, spectral or vehicle\n");
@@ -218,7 +220,7 @@ int main(int argc, char** argv) {
     }
     else {
       std::fprintf(stderr, "usage: bench_dynamic_loads [--quick] [--deck] [--same-mesh] [--gauges] [--known] [--known-iterations N] [--seeds N] [--noise F] "
-                   "[--prior auto|smooth|spectral|vehicle]\n");
+                   "[--prior auto|smooth|spectral|vehicle] [--case VEHICLE/ROAD/SPEED, e.g. rigid_3axle/C/10]\n");
       return 2;
     }
   }
@@ -229,7 +231,9 @@ int main(int argc, char** argv) {
     for (const char* v : {"control_truck", "rigid_3axle"})
       for (const char* road : {"A", "B", "C"})
         for (double speed : {10.0, 15.0, 20.0, 25.0})
-          if (!quick || (std::string(road) == "B" && speed == 15.0)) cases.push_back({b, v, road, speed});
+          if (only.empty() ? !quick || (std::string(road) == "B" && speed == 15.0)
+                           : only == std::string(v) + "/" + road + "/" + std::to_string(static_cast<int>(speed)))
+            cases.push_back({b, v, road, speed});
   std::printf("bench_dynamic_loads: noise %.3g, %d seed(s); per case the means over axles and seeds\n", noise, seeds);
   std::printf("%-11s %-14s %-4s %-6s %-9s %-8s %-8s %-8s %-7s %-7s %-7s %-10s %-6s %s\n", "bridge", "vehicle", "road",
               "speed", "channels", "static%", "RPE%", "dyn_err", "bound", "joint", "corr", "dyn_rms_kN", "id_s",

@@ -151,5 +151,12 @@ std::unique_ptr<Prior> MakeVehiclePrior();
 // check of the formula.)
 double VehicleLogEvidence(const NormalEquations& ne, double amplitude, const QuarterCarSpectrum& car,
                           double coherence, double pitch_ratio, Vector* mean, double* beta);
+// The same and its gradient in the coordinates the hyperparameters are
+// searched in: the logs of the amplitude, the car's body and hop
+// frequencies, damping and mass ratio, the coherence itself, the log of the
+// pitch ratio (the last two only if `coupled`, a vehicle of two or more
+// axles), in that order.
+double VehicleLogEvidenceGradient(const NormalEquations& ne, double amplitude, const QuarterCarSpectrum& car,
+                                  double coherence, double pitch_ratio, bool coupled, Vector* grad);
 
 }  // namespace brvean::identification

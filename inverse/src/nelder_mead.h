@@ -1,6 +1,5 @@
-// Nelder-Mead simplex minimisation, shared by the kinematics estimate
-// (kinematics.cpp) and the vehicle prior's hyperparameters
-// (vehicle_prior.cpp). Internal to inverse/.
+// Nelder-Mead simplex minimisation (the kinematics estimate,
+// kinematics.cpp). Internal to inverse/.
 #pragma once
 
 #include <algorithm>

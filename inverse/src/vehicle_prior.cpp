@@ -21,10 +21,10 @@
 // cases on the 20 m beam: mean dynamic error 0.393 -> 0.331 for the
 // three-axle truck, 0.202 -> 0.189 for the two-axle one). The car (body and
 // hop frequencies, suspension damping, unsprung mass ratio), rho, kappa and
-// the pitch ratio maximise the log evidence (Nelder-Mead, the noise scale
-// in closed form); the criterion integrates them out by Laplace's
-// approximation over the hyperpriors below. The forces are the posterior
-// mean.
+// the pitch ratio maximise the log evidence (a quasi-Newton search with the
+// evidence's gradient, LogEvidenceGradient; the noise scale in closed
+// form); the criterion integrates them out by Laplace's approximation over
+// the hyperpriors below. The forces are the posterior mean.
 //
 // Evidence (the same constants as the smooth and spectral priors': the
 // means flat with density 1 in N): with M the axles' indicator columns,
@@ -34,7 +34,9 @@
 //   log p = -beta E / 2 + (neq - n) log(beta) / 2 - neq log(2 pi) / 2
 //           - log|G| / 2 - log|C| / 2 - log|S| / 2 + n log(2 pi) / 2,
 // maximised by beta = (neq - n) / E. Cost per evaluation: a Cholesky of C
-// and its inverse, and one of G (about 2 unknowns^3 flops).
+// and its inverse, and one of G (about 2 unknowns^3 flops); with the
+// gradient a triangular solve and a symmetric product more (about 2
+// unknowns^3) and C~ at the coordinates' central differences.
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -42,7 +44,7 @@
 #include "brvean/errors.h"
 #include "brvean/thread_pool.h"
 #include "identification.h"
-#include "nelder_mead.h"
+#include "bounded_bfgs.h"
 #include "quarter_car.h"
 #include "rigid_vehicle.h"
 
@@ -102,6 +104,7 @@ bool Inside(const Vector& z) {
 struct Posterior {
   Vector f;
   double beta = 1.0, log_evidence = -INFINITY, e = 0.0;
+  Matrix c, dc;  // with the gradient: C~ and d log p / d C~
 };
 
 // C / (rho w)^2. A vehicle with one axle: its correlation R((k - l) dt)
@@ -158,7 +161,14 @@ Matrix PriorCorrelation(const NormalEquations& ne, const QuarterCarCorrelation& 
 
 // The log evidence at h (the noise scale maximised), and optionally the
 // posterior mean; -inf where the car is infeasible or a factorisation fails.
-double LogEvidence(const NormalEquations& ne, const Hyper& h, Posterior* out) {
+// With `gradient` also C~ = C / (rho w)^2 and d log p / d C~ =
+// (rho w)^2 Gamma / 2, Gamma = beta q q^T - Q + Q G^-1 Q, q = Q f: the
+// derivative of the data-space marginal log N(y; 0, (A P A^T + I) / beta)
+// in P = (rho w)^2 C~ is tr[(beta A^T B y y^T B A - A^T B A) dP] / 2,
+// B = (A P A^T + I)^-1, where A^T B y = P^-1 f and A^T B A = P^-1 -
+// P^-1 G^-1 P^-1 (Woodbury), and P^-1 -> Q as the means' prior widens. The
+// noise scale, at its maximum, moves nothing to first order.
+double LogEvidence(const NormalEquations& ne, const Hyper& h, Posterior* out, bool gradient = false) {
   const QuarterCarCorrelation corr(h.car, ne.dt);
   if (!corr.valid()) return -INFINITY;
   const int u = static_cast<int>(ne.rhs.size()), n = static_cast<int>(ne.blocks.size());
@@ -179,8 +189,8 @@ double LogEvidence(const NormalEquations& ne, const Hyper& h, Posterior* out) {
   for (int i = 0; i < n; ++i) smat.row(i) = cm.middleRows(ne.blocks[i].column, ne.blocks[i].length).colwise().sum();
   const Eigen::LLT<Matrix> ls(smat);
   if (ls.info() != Eigen::Success) return -INFINITY;
-  Matrix g = ne.normal + cinv - cm * ls.solve(cm.transpose());
-  const Eigen::LLT<Matrix> lg(g);
+  const Matrix q = cinv - cm * ls.solve(cm.transpose());
+  const Eigen::LLT<Matrix> lg(ne.normal + q);
   if (lg.info() != Eigen::Success) return -INFINITY;
   Vector f = lg.solve(ne.rhs);
   const double e = ne.wy2 - ne.rhs.dot(f);
@@ -191,47 +201,72 @@ double LogEvidence(const NormalEquations& ne, const Hyper& h, Posterior* out) {
   const double log_det_c = log_det(lc) + u * std::log(var);
   const double log_p = -0.5 * free + 0.5 * free * std::log(beta) - 0.5 * ne.equations * std::log(2 * M_PI) -
                        0.5 * log_det(lg) - 0.5 * log_det_c - 0.5 * log_det(ls) + 0.5 * n * std::log(2 * M_PI);
-  if (out) *out = {std::move(f), beta, log_p, e};
+  if (out) *out = {std::move(f), beta, log_p, e, Matrix(), Matrix()};
+  if (out && gradient) {
+    const Matrix z = lg.matrixL().solve(q);  // L_G^-1 Q
+    Matrix dc = Matrix::Zero(u, u);
+    dc.selfadjointView<Eigen::Lower>().rankUpdate(z.transpose(), 0.5 * var);  // Q G^-1 Q
+    dc = dc.selfadjointView<Eigen::Lower>();
+    const Vector qf = q * out->f;
+    dc += 0.5 * var * (beta * qf * qf.transpose() - q);
+    out->dc = std::move(dc);
+    out->c = c;
+  }
+  return log_p;
+}
+
+// The log evidence at the search coordinates z and its gradient there:
+// d log p / d z_j = sum(d log p / d C~ .* d C~ / d z_j) (LogEvidence), the
+// amplitude's log contributing 2 C~ (P = (rho w)^2 C~), the others by
+// central differences of C~ (step kGradientStep in z: truncation ~1e-8 of
+// the derivative; one-sided where the car on one side is infeasible, 0
+// where on both). -inf where LogEvidence is.
+constexpr double kGradientStep = 1e-4;
+double LogEvidenceGradient(const NormalEquations& ne, const Vector& z, Vector* grad) {
+  Posterior post;
+  const double log_p = LogEvidence(ne, FromCoordinates(z), &post, true);
+  grad->setZero(z.size());
+  if (!std::isfinite(log_p)) return log_p;
+  (*grad)(0) = 2 * post.dc.cwiseProduct(post.c).sum();
+  auto correlation = [&](const Vector& x, Matrix* c) {
+    const Hyper h = FromCoordinates(x);
+    const QuarterCarCorrelation corr(h.car, ne.dt);
+    if (corr.valid()) *c = PriorCorrelation(ne, corr, h);
+    return corr.valid() && c->size() > 0;
+  };
+  for (int j = 1; j < z.size(); ++j) {
+    Vector zp = z, zm = z;
+    zp(j) += kGradientStep;
+    zm(j) -= kGradientStep;
+    Matrix cp, cm;
+    const bool up = correlation(zp, &cp), down = correlation(zm, &cm);
+    if (up || down)
+      (*grad)(j) = post.dc.cwiseProduct((up ? cp : post.c) - (down ? cm : post.c)).sum() /
+                   ((up + down) * kGradientStep);
+  }
   return log_p;
 }
 
 // Laplace's approximation of the log evidence integrated over the
 // hyperpriors: log p* + (d/2) log 2 pi - log|H| / 2 - sum log width_j, H the
-// negative Hessian in the search coordinates by central differences (step
-// 0.05, on the hardware threads). Eigenvalues of H are floored at 2 pi /
-// G^2, G the geometric mean of the widths (a flat direction contributes at
-// most a whole width: hyperparameters the records do not determine cost
-// nothing, and gain nothing).
+// negative Hessian in the search coordinates by central differences of the
+// gradient (step 0.05, symmetrised; on the hardware threads). Eigenvalues
+// of H are floored at 2 pi / G^2, G the geometric mean of the widths (a flat
+// direction contributes at most a whole width: hyperparameters the records
+// do not determine cost nothing, and gain nothing).
 double Laplace(const NormalEquations& ne, const Vector& z, double best) {
   constexpr double h = 0.05;
   const int d = static_cast<int>(z.size());
-  std::vector<Vector> points;
-  for (int i = 0; i < d; ++i)
-    for (int j = i; j < d; ++j)
-      for (int si : {1, -1})
-        for (int sj : {1, -1}) {
-          if (i == j && si != sj) continue;  // the diagonal needs z +- 2h e_i only
-          Vector p = z;
-          p(i) += si * h;
-          p(j) += sj * h;
-          points.push_back(p);
-        }
-  std::vector<double> value(points.size());
-  ParallelFor(points.size(), HardwareThreads(), [&](size_t k) {
-    value[k] = Inside(points[k]) ? LogEvidence(ne, FromCoordinates(points[k]), nullptr) : -INFINITY;
+  std::vector<Vector> grads(2 * d);
+  ParallelFor(grads.size(), HardwareThreads(), [&](size_t k) {
+    Vector p = z;
+    p(k / 2) += k % 2 ? -h : h;
+    if (!Inside(p) || !std::isfinite(LogEvidenceGradient(ne, p, &grads[k])))
+      grads[k] = Vector::Constant(d, NAN);
   });
   Matrix hess(d, d);
-  size_t k = 0;
-  for (int i = 0; i < d; ++i)
-    for (int j = i; j < d; ++j) {
-      if (i == j) {
-        hess(i, i) = -(value[k] - 2 * best + value[k + 1]) / (4 * h * h);
-        k += 2;
-      } else {
-        hess(i, j) = hess(j, i) = -(value[k] - value[k + 1] - value[k + 2] + value[k + 3]) / (4 * h * h);
-        k += 4;
-      }
-    }
+  for (int j = 0; j < d; ++j) hess.col(j) = -(grads[2 * j] - grads[2 * j + 1]) / (2 * h);
+  hess = (0.5 * (hess + hess.transpose())).eval();
   double log_width = 0;
   for (int j = 0; j < d; ++j) log_width += std::log(kRanges[j].width());
   if (!hess.allFinite()) return best - log_width;  // at a bound: no curvature, the point estimate
@@ -292,9 +327,13 @@ int Coarsening(int unknowns, double dt) {
   while (k < by_rate && unknowns > 400 * k) k *= 2;
   return std::min(k, by_rate);
 }
-// ASSUMPTION: the simplex is converged when its log evidences agree within
-// 0.02 nats (the priors auto compares differ by nats to hundreds).
-constexpr double kNelderMeadNats = 0.02;
+// ASSUMPTIONS: the search is converged when a step's predicted and actual
+// gains are both below kNats (the priors auto compares differ by nats to
+// hundreds); a step moves no coordinate by more than kMaxStep (a factor e
+// in the logs: the evidence is -inf beyond feasible cars); at most
+// kMaxEvaluations of the evidence and its gradient.
+constexpr double kNats = 0.002, kMaxStep = 1.0;
+constexpr int kMaxEvaluations = 150;
 
 }  // namespace
 
@@ -305,6 +344,14 @@ double VehicleLogEvidence(const NormalEquations& ne, double amplitude, const Qua
   if (mean) *mean = post.f;
   if (beta) *beta = post.beta;
   return v;
+}
+
+double VehicleLogEvidenceGradient(const NormalEquations& ne, double amplitude, const QuarterCarSpectrum& car,
+                                  double coherence, double pitch_ratio, bool coupled, Vector* grad) {
+  const double v[7] = {amplitude, car.body_hz, car.hop_hz, car.damping, car.mass_ratio, coherence, pitch_ratio};
+  Vector z(coupled ? 7 : 5);
+  for (int j = 0; j < z.size(); ++j) z(j) = kRanges[j].coordinate(v[j]);
+  return LogEvidenceGradient(ne, z, grad);
 }
 
 namespace {
@@ -331,25 +378,45 @@ class VehiclePrior : public Prior {
       if (v > best) best = v, best_amp = la;
     }
     z(0) = best_amp;
-    // Then everything, Nelder-Mead on -log p, to a spread of kNelderMeadNats
-    // (the tolerance is relative to |log p|).
-    auto objective = [&](const Vector& x) {
-      return Inside(x) ? -LogEvidence(ne, FromCoordinates(x), nullptr) : INFINITY;
+    // Then the body frequency and damping on a 3 x 3 grid, the search
+    // starting from the best. ASSUMPTION (measured): the evidence has
+    // several maxima, resonant and overdamped bodies; from the leaf-spring
+    // start alone the search ended 24 nats lower on the Ma Tau Wai record
+    // (body 4.0 Hz, damping 0.44, log evidence -10203.2 against
+    // -10179.4 from the grid's start, 1.7 Hz, 1.7).
+    {
+      Vector start = z;
+      for (double body : {1.0, 2.0, 4.0})
+        for (double damping : {0.2, 0.6, 2.0}) {
+          Vector x = z;
+          x(1) = std::log(body), x(3) = std::log(damping);
+          const double v = LogEvidence(ne, FromCoordinates(x), nullptr);
+          ++evals;
+          if (v > best) best = v, start = x;
+        }
+      z = start;
+    }
+    // Then everything: -log p by a quasi-Newton method within the ranges,
+    // with its gradient.
+    Vector lo(dims), hi(dims);
+    for (int j = 0; j < dims; ++j) lo(j) = kRanges[j].coordinate(kRanges[j].lo), hi(j) = kRanges[j].coordinate(kRanges[j].hi);
+    auto objective = [&](const Vector& x, Vector* g) {
+      const double v = LogEvidenceGradient(ne, x, g);
+      *g = -*g;
+      return std::isfinite(v) ? -v : INFINITY;
     };
-    const double tol = kNelderMeadNats / std::max(1.0, std::abs(best));
-    Vector step = Vector::Constant(dims, 0.3);
-    if (coupled) step(5) = -0.3;  // from 0.5 towards 0.2: the simplex starts inside the range
-    z = NelderMead(objective, z, step, tol, 400, &evals);
-    const double coarse_best = LogEvidence(ne, FromCoordinates(z), nullptr);
+    double coarse_best = 0;
+    z = BoundedBfgs(objective, z, lo, hi, kMaxStep, kNats, kMaxEvaluations, &evals, &coarse_best);
+    coarse_best = -coarse_best;
     Posterior post;
     LogEvidence(fine, FromCoordinates(z), &post);
-    evals += 2;
+    ++evals;
     if (!std::isfinite(post.log_evidence) || !std::isfinite(coarse_best))
       throw RunError("identification: the vehicle prior's evidence could not be evaluated at any hyperparameters");
     // The integration's correction (the Hessian's and the widths' terms)
     // from the coarse problem, added to the whole problem's evidence.
     res->criterion_vehicle = post.log_evidence + Laplace(ne, z, coarse_best) - coarse_best;
-    evals += 2 * dims * dims;
+    evals += 2 * dims;
     const Hyper h = FromCoordinates(z);
     res->prior = ForcePrior::kVehicle;
     res->evidence_vehicle = post.log_evidence;
