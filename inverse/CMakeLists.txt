@@ -14,7 +14,6 @@ add_library(brvean_inverse
   src/spectral_prior.cpp
   src/static_weighing.cpp
   src/synthetic_record.cpp
-  src/quarter_car.cpp
   src/rigid_vehicle.cpp
   src/vehicle_prior.cpp
   src/wim_accuracy.cpp

@@ -27,14 +27,17 @@ namespace {
 // The tyre deflection z_u - z_r of the quarter car of QuarterCarSpectrum
 // (body mass 1, axle mass mu) for a road of vertical velocity w = e^{i w t}:
 // from the equations of motion in the frequency domain, not the state-space
-// form the library uses. With z_r = w / (i omega):
+// form the library uses. The road's displacement follows z_r' = -a_r z_r +
+// w (its corner a_r = 2 pi kRoadCornerHz, rigid_vehicle.h: 0.05 Hz), so
+// z_r = w / (i omega + a_r) (a white velocity without it: the corner moves
+// the autocorrelation by up to 2.9e-4 for these cars):
 //   (-omega^2 + i omega c + k_s) z_s - (i omega c + k_s) z_u = 0
 //   -(i omega c + k_s) z_s + (-mu omega^2 + i omega c + k_s + k_t) z_u = k_t z_r
 std::complex<double> TyreDeflection(const QuarterCarSpectrum& q, double omega) {
   using C = std::complex<double>;
   const double ks = std::pow(2 * M_PI * q.body_hz, 2), mu = q.mass_ratio;
   const double kt = mu * std::pow(2 * M_PI * q.hop_hz, 2) - ks, c = 2 * q.damping * std::sqrt(ks);
-  const C iw(0, omega), zr = 1.0 / iw;
+  const C iw(0, omega), zr = 1.0 / (iw + 2 * M_PI * identification::kRoadCornerHz);
   const C a11 = -omega * omega + iw * c + ks, a12 = -(iw * c + ks);
   const C a22 = -mu * omega * omega + iw * c + ks + kt;
   const C zu = kt * zr * a11 / (a11 * a22 - a12 * a12);

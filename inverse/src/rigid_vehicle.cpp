@@ -185,3 +185,17 @@ std::vector<double> RigidVehicleCovariance::at(int i, int j, double offset, int 
 
 }  // namespace identification
 }  // namespace brvean
+
+namespace brvean {
+
+// The rigid-body vehicle with one axle (share 1) is the quarter car.
+std::vector<double> QuarterCarForceAutocorrelation(const QuarterCarSpectrum& car, double dt, int lags) {
+  const identification::RigidVehicleCovariance g(car, 1.0, {0.0}, {1.0}, dt);
+  if (!g.valid() || lags < 1) return {};
+  std::vector<double> r = g.at(0, 0, 0.0, 0, lags - 1);
+  const double r0 = r[0];
+  for (double& v : r) v /= r0;
+  return r;
+}
+
+}  // namespace brvean

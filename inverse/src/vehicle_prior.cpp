@@ -1,13 +1,11 @@
 // The vehicle prior (ForcePrior::kVehicle, see force_identification.h): each
 // axle's force f_i = m_i 1 + d_i, the mean m_i free (flat) and the dynamic
 // parts jointly Gaussian, d ~ N(0, C / beta), beta the noise precision
-// scale. A vehicle of one axle: cov(d_i(t), d_i(t')) = (rho w s_i)^2 R(t -
-// t'), R the autocorrelation of a linear quarter car's tyre force on a road
-// of white vertical velocity (quarter_car.cpp), w the mean static weight,
-// s_i the axle's scale. A vehicle of several: a linear rigid body with
-// bounce and pitch on a suspension, an unsprung mass and a tyre per axle,
-// every axle on the same road a delay (spacing over speed) behind the first
-// (rigid_vehicle.h), its shares of the body the axles' scales s_i:
+// scale. Each vehicle a linear rigid body with bounce and pitch on a
+// suspension, an unsprung mass and a tyre per axle, every axle on the same
+// road a delay (spacing over speed) behind the first (rigid_vehicle.h; one
+// axle: a quarter car), its shares of the body the axles' scales s_i, w the
+// mean static weight:
 //   cov(d_i(t), d_j(t')) = (rho w)^2 / g0 [kappa G_ij(t - t') + (1 - kappa) delta_ij G_ii(t - t')],
 // G its tyre forces' covariances, g0 the mean of G_ii(0) / s_i^2 (rho the
 // dynamic load coefficient), a fraction 1 - kappa of each axle's dynamic
@@ -45,7 +43,6 @@
 #include "brvean/thread_pool.h"
 #include "identification.h"
 #include "bounded_bfgs.h"
-#include "quarter_car.h"
 #include "rigid_vehicle.h"
 
 namespace brvean {
@@ -107,14 +104,13 @@ struct Posterior {
   Matrix c, dc;  // with the gradient: C~ and d log p / d C~
 };
 
-// C / (rho w)^2. A vehicle with one axle: its correlation R((k - l) dt)
-// scaled by s_i^2. A vehicle with several: the rigid-body vehicle's
-// covariances G (rigid_vehicle.h) over the mean of G_ii(0) / s_i^2, its
-// axles' blocks kappa G_ij + (1 - kappa) delta_ij G_ii (the share 1 - kappa
-// of each axle's dynamic load its own). A jitter of 1e-9 x s_i^2 on the
-// diagonal (R is smooth: near-singular at fine steps). Empty if the
-// vehicle's covariances cannot be formed.
-Matrix PriorCorrelation(const NormalEquations& ne, const QuarterCarCorrelation& corr, const Hyper& h) {
+// C / (rho w)^2: per vehicle the rigid-body vehicle's covariances G
+// (rigid_vehicle.h) over the mean of G_ii(0) / s_i^2, its axles' blocks
+// kappa G_ij + (1 - kappa) delta_ij G_ii (the share 1 - kappa of each
+// axle's dynamic load its own; one axle: s_i^2 G(t - t') / G(0)). A jitter
+// of 1e-9 x s_i^2 on the diagonal (G is smooth: near-singular at fine
+// steps). Empty if a vehicle's covariances cannot be formed.
+Matrix PriorCorrelation(const NormalEquations& ne, const Hyper& h) {
   const int u = static_cast<int>(ne.rhs.size());
   Matrix c = Matrix::Zero(u, u);
   // Block (bi, bj) from covariances r at lags (k - l) dt, k - l from
@@ -136,11 +132,6 @@ Matrix PriorCorrelation(const NormalEquations& ne, const QuarterCarCorrelation& 
         done[b] = true;
       }
     const int na = static_cast<int>(members.size());
-    if (na == 1) {
-      const AxleBlock& bi = ne.blocks[first];
-      fill(bi, bi, corr.at(0.0, -(bi.length - 1), bi.length - 1), bi.scale * bi.scale);
-      continue;
-    }
     const RigidVehicleCovariance g(h.car, h.pitch_ratio, delays, shares, ne.dt);
     if (!g.valid()) return Matrix();
     double norm = 0;
@@ -169,11 +160,9 @@ Matrix PriorCorrelation(const NormalEquations& ne, const QuarterCarCorrelation& 
 // P^-1 G^-1 P^-1 (Woodbury), and P^-1 -> Q as the means' prior widens. The
 // noise scale, at its maximum, moves nothing to first order.
 double LogEvidence(const NormalEquations& ne, const Hyper& h, Posterior* out, bool gradient = false) {
-  const QuarterCarCorrelation corr(h.car, ne.dt);
-  if (!corr.valid()) return -INFINITY;
   const int u = static_cast<int>(ne.rhs.size()), n = static_cast<int>(ne.blocks.size());
   const double var = std::pow(h.amplitude * ne.weight_mean, 2);
-  const Matrix c = PriorCorrelation(ne, corr, h);
+  const Matrix c = PriorCorrelation(ne, h);
   if (c.size() == 0) return -INFINITY;
   const Eigen::LLT<Matrix> lc(c);
   if (lc.info() != Eigen::Success) return -INFINITY;
@@ -229,10 +218,8 @@ double LogEvidenceGradient(const NormalEquations& ne, const Vector& z, Vector* g
   if (!std::isfinite(log_p)) return log_p;
   (*grad)(0) = 2 * post.dc.cwiseProduct(post.c).sum();
   auto correlation = [&](const Vector& x, Matrix* c) {
-    const Hyper h = FromCoordinates(x);
-    const QuarterCarCorrelation corr(h.car, ne.dt);
-    if (corr.valid()) *c = PriorCorrelation(ne, corr, h);
-    return corr.valid() && c->size() > 0;
+    *c = PriorCorrelation(ne, FromCoordinates(x));
+    return c->size() > 0;
   };
   for (int j = 1; j < z.size(); ++j) {
     Vector zp = z, zm = z;

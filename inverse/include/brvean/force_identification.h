@@ -106,16 +106,19 @@ inline bool ParseForcePrior(const std::string& name, ForcePrior* prior) {
 // mass `mass_ratio`, suspension stiffness (2 pi body_hz)^2, tyre stiffness
 // such that the uncoupled axle-hop frequency sqrt((k_s + k_t) / m_u) / 2 pi
 // is hop_hz, suspension damping ratio `damping` (of the body on the
-// suspension spring); the road's vertical velocity under the tyre white.
-// For a vehicle of several axles the same per axle, its share of a rigid
-// body with bounce and pitch as the body mass (inverse/src/rigid_vehicle.h).
+// suspension spring); the road's vertical velocity under the tyre white
+// (above a corner at 0.05 Hz that keeps the road's displacements
+// stationary, inverse/src/rigid_vehicle.h). For a vehicle of several axles
+// the same per axle, its share of a rigid body with bounce and pitch as the
+// body mass (inverse/src/rigid_vehicle.h).
 struct QuarterCarSpectrum {
   double body_hz = 2.0, hop_hz = 12.0, damping = 0.2, mass_ratio = 0.12;
 };
 // The autocorrelation (1 at lag 0) of the quarter car's tyre force at lags
-// k dt, k = 0 .. lags - 1 (from the stationary covariance, a Lyapunov
-// equation, propagated by the exact transition exp(F dt)); empty if the
-// car is not a stable one with a positive tyre stiffness.
+// k dt, k = 0 .. lags - 1 (the one-axle rigid-body vehicle's: from the
+// stationary covariance, a Lyapunov equation, propagated by the exact
+// transition exp(F dt)); empty if the car is not a stable one with a
+// positive tyre stiffness.
 std::vector<double> QuarterCarForceAutocorrelation(const QuarterCarSpectrum& car, double dt, int lags);
 
 struct IdentificationSpec {
