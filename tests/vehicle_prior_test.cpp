@@ -267,7 +267,8 @@ TEST(VehiclePrior, EvidenceGradientEqualsItsFiniteDifferences) {
 // x3 = -0.3 + (2 - x2) / 2 = 0.2 (both inside). The Rosenbrock function
 // (1 - x)^2 + 100 (y - x^2)^2 from (-1.2, 1): on [-2, 2]^2 its minimum
 // (1, 1); with x <= 0.5, at x = 0.5 (df/dx = -2 (1 - x) = -1 < 0 there)
-// and y = x^2 = 0.25.
+// and y = x^2 = 0.25. And a function undefined beyond a point inside the
+// box (below).
 TEST(VehiclePriorSearch, BoundedBfgsFindsTheMinimaOverABox) {
   struct Case {
     const char* name;
@@ -305,6 +306,23 @@ TEST(VehiclePriorSearch, BoundedBfgsFindsTheMinimaOverABox) {
     EXPECT_LT((x - c.expected).cwiseAbs().maxCoeff(), 1e-5) << c.name;
     EXPECT_LT(evals, 200) << c.name;
   }
+  // Where f is undefined (+inf, as the evidence beyond feasible cars): (x -
+  // 1)^2 on x < 0.7 only, over [0, 2] from 0. The infimum is at the edge
+  // 0.7, approached from below: the search must stop there (every longer
+  // step fails; then the gradient step fails too) with a finite value.
+  auto edge = [](const Vector& x, Vector* g) {
+    *g = Vector::Constant(1, 2 * (x(0) - 1));
+    return x(0) < 0.7 ? std::pow(x(0) - 1, 2) : INFINITY;
+  };
+  int evals = 0;
+  double f_min = 0;
+  const Vector x = identification::BoundedBfgs(edge, Vector::Zero(1), Vector::Zero(1), Vector::Constant(1, 2.0), 1.0,
+                                               1e-14, 500, &evals, &f_min);
+  std::printf("edge of the defined region: stopped at %.9f (f %.9f), %d evaluations\n", x(0), f_min, evals);
+  EXPECT_LT(x(0), 0.7);
+  EXPECT_GT(x(0), 0.7 - 1e-4);
+  EXPECT_EQ(f_min, std::pow(x(0) - 1, 2));
+  EXPECT_LT(evals, 500);
 }
 
 // The normal equations of identification by blocks over the started
