@@ -89,7 +89,7 @@ TEST(GoldenLibrary, BenchmarkIdentificationEachPrior) {
 // The vehicle prior (not among auto's candidates) on a leaf-spring truck's
 // record (ISO B road, 15 m/s, 3 moments, 2% noise; brvean's own model): its
 // forces, evidence and the vehicle (quarter car, pitch ratio) it chose. The hyperparameters are a
-// Nelder-Mead optimum converged to 0.02 nats, fixed by it only to ~1e-3:
+// quasi-Newton optimum converged to 0.002 nats, fixed by it only to ~1e-3:
 // held to 1e-6 relative (round-off moves them by far less); the forces,
 // which depend on them smoothly, to the usual 1e-9 of their scale.
 TEST(GoldenLibrary, TruckIdentificationVehiclePrior) {

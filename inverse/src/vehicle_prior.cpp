@@ -17,7 +17,8 @@
 // half their dynamic power: what a body with pitch can hold and independent
 // quarter cars on one road could not (bench_dynamic_loads, 12 road x speed
 // cases on the 20 m beam: mean dynamic error 0.393 -> 0.331 for the
-// three-axle truck, 0.202 -> 0.189 for the two-axle one). The car (body and
+// three-axle truck, 0.202 -> 0.189 for the two-axle one; 0.328 and 0.166
+// with the gradient search below). The car (body and
 // hop frequencies, suspension damping, unsprung mass ratio), rho, kappa and
 // the pitch ratio maximise the log evidence (a quasi-Newton search with the
 // evidence's gradient, LogEvidenceGradient; the noise scale in closed
@@ -41,8 +42,8 @@
 
 #include "brvean/errors.h"
 #include "brvean/thread_pool.h"
-#include "identification.h"
 #include "bounded_bfgs.h"
+#include "identification.h"
 #include "rigid_vehicle.h"
 
 namespace brvean {
@@ -370,7 +371,7 @@ class VehiclePrior : public Prior {
     // several maxima, resonant and overdamped bodies; from the leaf-spring
     // start alone the search ended 24 nats lower on the Ma Tau Wai record
     // (body 4.0 Hz, damping 0.44, log evidence -10203.2 against
-    // -10179.4 from the grid's start, 1.7 Hz, 1.7).
+    // -10179.4 from the grid's start: body 1.7 Hz, damping 1.7).
     {
       Vector start = z;
       for (double body : {1.0, 2.0, 4.0})
