@@ -238,6 +238,7 @@ py::dict IdentifyPy(const ConfigHandle& c) {
     out["quarter_car"] = q;
     out["road_coherence"] = r.road_coherence;
     out["pitch_ratio"] = r.vehicle_pitch_ratio;
+    out["axle_dynamic_scale"] = r.vehicle_axle_scales;
     out["dynamic_load_coefficient"] = r.dynamic_load_coefficient;
   }
   out["warning"] = r.warning;

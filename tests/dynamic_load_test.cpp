@@ -82,15 +82,18 @@ TEST(DynamicLoads, BaselineOnTheBeam) {
 // suspension, unsprung mass and tyre per axle, every axle on one road
 // delayed by the spacing over the speed, its parameters by evidence) on the
 // same records, against the smooth prior's on each: measured control truck
-// 0.145 / 0.251 (correlation 0.990 / 0.967), three-axle truck 0.341 / 0.553
-// (0.944 / 0.848): the common road separates the tandem's axles, which reach
+// 0.137 / 0.251 (correlation 0.991 / 0.967), three-axle truck 0.285 / 0.553
+// (0.959 / 0.848): the common road separates the tandem's axles, which reach
 // each point of it at different times. (Independent quarter cars on one
 // road, the prior before the rigid body: 0.151 and 0.313 here; the rigid
 // body searched by Nelder-Mead instead of with the evidence's gradient:
-// 0.140 and 0.349.) On the 12 road x speed cases of bench_dynamic_loads the
-// vehicle prior's mean is 0.166 / 0.328 against the smooth prior's 0.257 / 0.521
-// (docs/identification.md). Asserted: both trucks gain at least 30% on the
-// smooth prior, the two-axle truck's correlation above 0.975.
+// 0.140 and 0.349; with the gradient but without the axles' dynamic
+// scales: 0.145 and 0.341.) On the 12 road x speed cases of
+// bench_dynamic_loads the vehicle prior's mean is 0.158 / 0.281 against the
+// smooth prior's 0.257 / 0.521
+// (docs/identification.md). Asserted: the two-axle truck gains at least
+// 30% on the smooth prior, its correlation above 0.975; the three-axle
+// truck at least 40%, its correlation above 0.94.
 TEST(DynamicLoads, VehiclePriorOnTheBeam) {
   const Mean two = Score("control_truck", ForcePrior::kVehicle), two_smooth = Score("control_truck", ForcePrior::kSmooth);
   EXPECT_LT(two.static_error, 0.01);
@@ -98,7 +101,8 @@ TEST(DynamicLoads, VehiclePriorOnTheBeam) {
   EXPECT_GT(two.correlation, 0.975);
   const Mean three = Score("rigid_3axle", ForcePrior::kVehicle), three_smooth = Score("rigid_3axle", ForcePrior::kSmooth);
   EXPECT_LT(three.static_error, 0.02);
-  EXPECT_LT(three.dynamic_error, 0.7 * three_smooth.dynamic_error);
+  EXPECT_LT(three.dynamic_error, 0.6 * three_smooth.dynamic_error);
+  EXPECT_GT(three.correlation, 0.94);
 }
 
 // The bound tests' case: the control truck on the beam, its 2% record and

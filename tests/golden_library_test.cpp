@@ -117,6 +117,8 @@ TEST(GoldenLibrary, TruckIdentificationVehiclePrior) {
   d.add_number("vehicle|mass_ratio", r.vehicle_spectrum.mass_ratio, 1e-6);
   d.add_number("vehicle|road_coherence", r.road_coherence, 1e-6);
   d.add_number("vehicle|pitch_ratio", r.vehicle_pitch_ratio, 1e-6);
+  for (size_t a = 0; a < r.vehicle_axle_scales.size(); ++a)
+    d.add_number("vehicle|axle_scale|" + std::to_string(a), r.vehicle_axle_scales[a], 1e-6);
   d.add_number("vehicle|dynamic_load_coefficient", r.dynamic_load_coefficient, 1e-6);
   d.add_text("vehicle|evaluations", std::to_string(r.evidence_evaluations));
   CheckGolden("library_truck_vehicle_prior", d);

@@ -138,7 +138,9 @@ struct RandomProblem {
 //     pitch at 1.3 x the bounce): (rho w)^2 / g0 [kappa G_ij(t - t') +
 //     (1 - kappa) delta_ij G_ii(t - t')], G the rigid-body vehicle's
 //     covariances (rigid_vehicle.h, tested against the spectrum integral
-//     there) taken one sample pair at a time, g0 the mean of G_ii(0) / s_i^2.
+//     there) taken one sample pair at a time, g0 the mean of G_ii(0) / s_i^2;
+//   - the same with the second axle's dynamic scale sigma = 1.3 (its
+//     rows and columns of C times sigma, the first axle's 1).
 TEST(VehiclePrior, LogEvidenceEqualsTheDataSpaceMarginalLikelihood) {
   using identification::AxleBlock;
   const int m = kEquations, l0 = kFirstAxle, l1 = kSecondAxle, u = l0 + l1, late = 5;
@@ -152,9 +154,10 @@ TEST(VehiclePrior, LogEvidenceEqualsTheDataSpaceMarginalLikelihood) {
   const std::vector<double> r = QuarterCarForceAutocorrelation(car, dt, u + late);
   struct Prior {
     bool one_vehicle;
-    double kappa, pitch;
+    double kappa, pitch, sigma;
   };
-  for (const Prior& pr : {Prior{false, 0.0, 1.0}, Prior{true, 0.0, 1.0}, Prior{true, 0.6, 1.3}}) {
+  for (const Prior& pr :
+       {Prior{false, 0.0, 1.0, 1.0}, Prior{true, 0.0, 1.0, 1.0}, Prior{true, 0.6, 1.3, 1.0}, Prior{true, 0.6, 1.3, 1.3}}) {
     ne.blocks = {AxleBlock{0, l0, scale[0], 0, start[0], 0.0},
                  AxleBlock{l0, l1, scale[1], pr.one_vehicle ? 0 : 1, start[1], pr.one_vehicle ? delay : 0.0}};
     const identification::RigidVehicleCovariance g(car, pr.pitch, {0.0, delay}, {scale[0], scale[1]}, dt);
@@ -162,7 +165,8 @@ TEST(VehiclePrior, LogEvidenceEqualsTheDataSpaceMarginalLikelihood) {
     const double g0 = (g.at(0, 0, 0, 0, 0)[0] / (scale[0] * scale[0]) + g.at(1, 1, 0, 0, 0)[0] / (scale[1] * scale[1])) / 2;
     double beta = 0;
     Vector mean;
-    const double log_p = identification::VehicleLogEvidence(ne, amplitude, car, pr.kappa, pr.pitch, &mean, &beta);
+    const double log_p =
+        identification::VehicleLogEvidence(ne, amplitude, car, pr.kappa, pr.pitch, {1.0, pr.sigma}, &mean, &beta);
     ASSERT_TRUE(std::isfinite(log_p));
     auto direct = [&](double b) {
       Matrix c(u, u);
@@ -176,7 +180,8 @@ TEST(VehiclePrior, LogEvidenceEqualsTheDataSpaceMarginalLikelihood) {
             const double lag = start[ai] - start[aj] + (ki - kj) * dt;
             cov = (ai == aj ? 1.0 : pr.kappa) * g.at(ai, aj, lag, 0, 0)[0] / g0;
           }
-          c(i, j) = std::pow(amplitude * weight_mean, 2) * (cov + (i == j ? 1e-9 * scale[ai] * scale[ai] : 0.0));
+          const double si = ai == 1 ? pr.sigma : 1.0, sj = aj == 1 ? pr.sigma : 1.0;
+          c(i, j) = std::pow(amplitude * weight_mean, 2) * si * sj * (cov + (i == j ? 1e-9 * scale[ai] * scale[ai] : 0.0));
         }
       const Matrix s0 = (a * c * a.transpose() + Matrix::Identity(m, m)) / b;
       Matrix bm = Matrix::Zero(m, 2);  // A M: the records of unit means
@@ -192,9 +197,10 @@ TEST(VehiclePrior, LogEvidenceEqualsTheDataSpaceMarginalLikelihood) {
              0.5 * log_det(lm);
     };
     const double d = direct(beta);
-    std::printf("%s, coherence %.1f, pitch x%.1f: vehicle prior log evidence %.10f, data-space %.10f (beta %.4f); "
-                "at 0.9 / 1.1 beta %.4f / %.4f\n", pr.one_vehicle ? "one vehicle" : "two vehicles", pr.kappa, pr.pitch,
-                log_p, d, beta, direct(0.9 * beta), direct(1.1 * beta));
+    std::printf("%s, coherence %.1f, pitch x%.1f, second axle's scale %.1f: vehicle prior log evidence %.10f, "
+                "data-space %.10f (beta %.4f); at 0.9 / 1.1 beta %.4f / %.4f\n",
+                pr.one_vehicle ? "one vehicle" : "two vehicles", pr.kappa, pr.pitch, pr.sigma, log_p, d, beta,
+                direct(0.9 * beta), direct(1.1 * beta));
     EXPECT_NEAR(log_p, d, 1e-9 * std::abs(d)) << pr.kappa;
     EXPECT_LT(direct(0.9 * beta), d) << pr.kappa;
     EXPECT_LT(direct(1.1 * beta), d) << pr.kappa;
@@ -207,8 +213,9 @@ TEST(VehiclePrior, LogEvidenceEqualsTheDataSpaceMarginalLikelihood) {
 }
 
 // The gradient of the vehicle prior's log evidence in its search
-// coordinates (the logs of the amplitude, the car's four parameters and the
-// pitch ratio; the coherence itself), computed by the library from the
+// coordinates (the logs of the amplitude, the car's four parameters, the
+// pitch ratio and the second axle's scale; the coherence itself), computed
+// by the library from the
 // derivative of the Gaussian marginal likelihood in the prior covariance,
 // against central differences of the evidence itself
 // (VehicleLogEvidence, step h = 1e-3 in each coordinate: error h^2 / 6 x
@@ -216,7 +223,8 @@ TEST(VehiclePrior, LogEvidenceEqualsTheDataSpaceMarginalLikelihood) {
 // tolerance 1e-4 of it, plus 1e-6 nats; with the sign of Gamma's beta q q^T
 // term flipped the test fails). RandomProblem with white force noise of
 // 150 N: one two-axle vehicle sharing 60% of its road (pitch 1.3 x the
-// bounce), and two single-axle vehicles (no coherence or pitch searched).
+// bounce, the second axle's dynamic scale 1.25), and two single-axle
+// vehicles (no coherence, pitch or scale searched).
 TEST(VehiclePrior, EvidenceGradientEqualsItsFiniteDifferences) {
   using identification::AxleBlock;
   const int l0 = kFirstAxle, l1 = kSecondAxle;
@@ -226,24 +234,25 @@ TEST(VehiclePrior, EvidenceGradientEqualsItsFiniteDifferences) {
     ne.blocks = {AxleBlock{0, l0, 0.6, 0, 0.0, 0.0},
                  AxleBlock{l0, l1, 1.4, coupled ? 0 : 1, 5 * dt, coupled ? (15 + 1.0 / 3) * dt : 0.0}};
     // The coordinates' values: amplitude, body, hop, damping, mass ratio,
-    // coherence, pitch (logs but for the coherence).
-    const double v[7] = {0.04, 2.2, 11.0, 0.35, 0.14, 0.6, 1.3};
-    const int dims = coupled ? 7 : 5;
+    // coherence, pitch, the second axle's scale (logs but for the
+    // coherence).
+    const double v[8] = {0.04, 2.2, 11.0, 0.35, 0.14, 0.6, 1.3, 1.25};
+    const int dims = coupled ? 8 : 5;
     auto evidence = [&](const double* x) {
       return identification::VehicleLogEvidence(ne, x[0], {x[1], x[2], x[3], x[4]}, coupled ? x[5] : 0.0,
-                                                coupled ? x[6] : 1.0, nullptr, nullptr);
+                                                coupled ? x[6] : 1.0, {1.0, coupled ? x[7] : 1.0}, nullptr, nullptr);
     };
     Vector grad;
     const double log_p = identification::VehicleLogEvidenceGradient(ne, v[0], {v[1], v[2], v[3], v[4]}, v[5], v[6],
-                                                                    coupled, &grad);
+                                                                    {1.0, v[7]}, &grad);
     ASSERT_EQ(grad.size(), dims);
     EXPECT_NEAR(log_p, evidence(v), 1e-9 * std::abs(log_p));
     Vector fd(dims);
     constexpr double h = 1e-3;
     for (int j = 0; j < dims; ++j) {
-      double up[7], down[7];
-      std::copy(v, v + 7, up);
-      std::copy(v, v + 7, down);
+      double up[8], down[8];
+      std::copy(v, v + 8, up);
+      std::copy(v, v + 8, down);
       if (j == 5) {
         up[j] += h, down[j] -= h;
       } else {

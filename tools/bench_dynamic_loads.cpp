@@ -260,12 +260,15 @@ int main(int argc, char** argv) {
       const IdentificationResult id =
           known ? KnownVehicle(c, rec, Channels(model), 0.25, known_iterations, &known_s) : IdentifyForces(model, rec, spec);
       ++chosen[id.prior == ForcePrior::kSpectral ? 1 : id.prior == ForcePrior::kVehicle ? 2 : 0];
-      if (id.prior == ForcePrior::kVehicle)
+      if (id.prior == ForcePrior::kVehicle) {
+        std::string scales;
+        for (double s : id.vehicle_axle_scales) scales += (scales.empty() ? "" : " ") + std::to_string(s).substr(0, 5);
         std::printf("  vehicle prior: body %.2f Hz, hop %.2f Hz, damping %.3f, mass ratio %.3f, coherence %.2f, pitch x%.2f, "
-                    "DLC %.4f, noise x%.3f, %d evaluations, log evidence %.2f\n",
+                    "axle scales %s, DLC %.4f, noise x%.3f, %d evaluations, log evidence %.2f\n",
                     id.vehicle_spectrum.body_hz, id.vehicle_spectrum.hop_hz, id.vehicle_spectrum.damping,
-                    id.vehicle_spectrum.mass_ratio, id.road_coherence, id.vehicle_pitch_ratio, id.dynamic_load_coefficient,
-                    id.noise_scale, id.evidence_evaluations, id.evidence_vehicle);
+                    id.vehicle_spectrum.mass_ratio, id.road_coherence, id.vehicle_pitch_ratio, scales.c_str(),
+                    id.dynamic_load_coefficient, id.noise_scale, id.evidence_evaluations, id.evidence_vehicle);
+      }
       secs += (known ? known_s : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) / seeds;
       for (const AxleScore& s : ScoreIdentification(run, id, loads)) {
         st += std::abs(s.static_error);

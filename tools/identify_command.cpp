@@ -81,6 +81,10 @@ void WriteVehiclePrior(const IdentificationSetup& setup, const IdentificationRes
   y << YAML::Key << "pitch_ratio" << YAML::Value << r.vehicle_pitch_ratio;
   y << YAML::Key << "pitch_ratio_note" << YAML::Value
     << "the rigid body's pitch over its bounce frequency (vehicles of two or more axles; 1 otherwise)";
+  y << YAML::Key << "axle_dynamic_scale" << YAML::Value << YAML::Flow << r.vehicle_axle_scales;
+  y << YAML::Key << "axle_dynamic_scale_note" << YAML::Value
+    << "per axle: its dynamic force's scale relative to its static share of the vehicle's (1 for each vehicle's "
+       "first axle)";
   y << YAML::Key << "road_coherence" << YAML::Value << r.road_coherence;
   y << YAML::Key << "road_coherence_note" << YAML::Value
     << "the share of each axle's dynamic force that the rigid body on the vehicle's common road holds, the rest the "

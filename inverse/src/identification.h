@@ -144,19 +144,24 @@ std::unique_ptr<Prior> MakeVehiclePrior();
 
 // The vehicle prior's log evidence at the given amplitude (of the dynamic
 // part, relative to the mean static weight), quarter car, road coherence
-// and pitch ratio of a vehicle's rigid body, the noise scale maximised:
-// -inf where the car is infeasible or a factorisation fails.
+// and pitch ratio of a vehicle's rigid body and its axles' dynamic scales
+// (per block; each vehicle's first axle's taken as 1; empty: all 1), the
+// noise scale maximised: -inf where the car is infeasible or a
+// factorisation fails.
 // With `mean` and `beta`: the posterior mean of the forces and the noise
 // precision scale. (vehicle_prior.cpp; here for the tests' independent
 // check of the formula.)
 double VehicleLogEvidence(const NormalEquations& ne, double amplitude, const QuarterCarSpectrum& car,
-                          double coherence, double pitch_ratio, Vector* mean, double* beta);
+                          double coherence, double pitch_ratio, const std::vector<double>& axle_scales, Vector* mean,
+                          double* beta);
 // The same and its gradient in the coordinates the hyperparameters are
 // searched in: the logs of the amplitude, the car's body and hop
 // frequencies, damping and mass ratio, the coherence itself, the log of the
-// pitch ratio (the last two only if `coupled`, a vehicle of two or more
-// axles), in that order.
+// pitch ratio, the logs of the axle scales of every block after the first
+// of its vehicle, in that order (the coherence, pitch and scales only where
+// a vehicle has two axles or more).
 double VehicleLogEvidenceGradient(const NormalEquations& ne, double amplitude, const QuarterCarSpectrum& car,
-                                  double coherence, double pitch_ratio, bool coupled, Vector* grad);
+                                  double coherence, double pitch_ratio, const std::vector<double>& axle_scales,
+                                  Vector* grad);
 
 }  // namespace brvean::identification

@@ -62,8 +62,9 @@ namespace {
 // coherence 0-0.95 (1 would make two axles crossing the same road point the
 // same force; 0.99 gained nothing measurable), pitch 0.4-2.5 x the bounce
 // frequency (trucks 1-1.5; an upper bound of 4 instead: mean dynamic error
-// 0.189 / 0.331 -> 0.191 / 0.331, the same). Searched in the logs of all
-// but the coherence.
+// 0.189 / 0.331 -> 0.191 / 0.331, the same); each axle after the first of
+// its vehicle its dynamic scale, 0.3-3 x its static share's (kScaleRange).
+// Searched in the logs of all but the coherence.
 struct Range {
   double lo, hi;
   bool log;
@@ -73,9 +74,12 @@ struct Range {
 };
 constexpr Range kRanges[7] = {{1e-4, 1.0, true}, {0.5, 6.0, true},  {4.0, 40.0, true}, {0.05, 3.0, true},
                               {0.03, 0.5, true}, {0.0, 0.95, false}, {0.4, 2.5, true}};
+constexpr Range kScaleRange{0.3, 3.0, true};
+const Range& RangeOf(int j) { return j < 7 ? kRanges[j] : kScaleRange; }
 // Starting point: a leaf-spring truck (body 2 Hz, hop 12 Hz, damping 0.2,
 // unsprung 12%), half its dynamic load the road's, pitch at the bounce
-// frequency; the amplitude by a scan.
+// frequency, every axle's dynamic load in proportion to its static share;
+// the amplitude by a scan.
 constexpr double kStart[7] = {0.05, 2.0, 12.0, 0.2, 0.12, 0.5, 1.0};
 
 struct Hyper {
@@ -83,18 +87,42 @@ struct Hyper {
   QuarterCarSpectrum car;
   double coherence = 0.0;
   double pitch_ratio = 1.0;
+  std::vector<double> axle_scales;  // per block (1 for each vehicle's first axle); empty: all 1
+  double axle_scale(size_t block) const { return block < axle_scales.size() ? axle_scales[block] : 1.0; }
 };
 
-// z: the first z.size() hyperparameters (the coherence and pitch left out,
-// 0 and 1, when no vehicle has two axles).
-Hyper FromCoordinates(const Vector& z) {
+// The search coordinates of a problem: 0 the amplitude, 1-4 the car, 5 the
+// coherence and 6 the pitch ratio (those two only when a vehicle has two
+// axles or more), then each axle's dynamic scale, the blocks after the
+// first of their vehicle in order.
+struct Layout {
+  int dims = 5;
+  std::vector<int> scale_coordinate;  // per block: its coordinate, -1 for a vehicle's first axle
+};
+Layout LayoutOf(const NormalEquations& ne) {
+  Layout l;
+  l.scale_coordinate.assign(ne.blocks.size(), -1);
+  int extra = 0;
+  for (size_t b = 0; b < ne.blocks.size(); ++b)
+    for (size_t first = 0; first < b; ++first)
+      if (ne.blocks[first].vehicle == ne.blocks[b].vehicle) {
+        l.scale_coordinate[b] = 7 + extra++;
+        break;
+      }
+  l.dims = extra > 0 ? 7 + extra : 5;
+  return l;
+}
+
+Hyper FromCoordinates(const Vector& z, const Layout& layout) {
   auto v = [&](int j, double absent) { return j < z.size() ? kRanges[j].value(z(j)) : absent; };
-  return {v(0, 0.0), {v(1, 0.0), v(2, 0.0), v(3, 0.0), v(4, 0.0)}, v(5, 0.0), v(6, 1.0)};
+  Hyper h{v(0, 0.0), {v(1, 0.0), v(2, 0.0), v(3, 0.0), v(4, 0.0)}, v(5, 0.0), v(6, 1.0), {}};
+  for (int c : layout.scale_coordinate) h.axle_scales.push_back(c >= 0 && c < z.size() ? kScaleRange.value(z(c)) : 1.0);
+  return h;
 }
 
 bool Inside(const Vector& z) {
   for (int j = 0; j < z.size(); ++j)
-    if (!(z(j) >= kRanges[j].coordinate(kRanges[j].lo) && z(j) <= kRanges[j].coordinate(kRanges[j].hi)))
+    if (!(z(j) >= RangeOf(j).coordinate(RangeOf(j).lo) && z(j) <= RangeOf(j).coordinate(RangeOf(j).hi)))
       return false;
   return true;
 }
@@ -107,10 +135,11 @@ struct Posterior {
 
 // C / (rho w)^2: per vehicle the rigid-body vehicle's covariances G
 // (rigid_vehicle.h) over the mean of G_ii(0) / s_i^2, its axles' blocks
-// kappa G_ij + (1 - kappa) delta_ij G_ii (the share 1 - kappa of each
-// axle's dynamic load its own; one axle: s_i^2 G(t - t') / G(0)). A jitter
-// of 1e-9 x s_i^2 on the diagonal (G is smooth: near-singular at fine
-// steps). Empty if a vehicle's covariances cannot be formed.
+// sigma_i sigma_j [kappa G_ij + (1 - kappa) delta_ij G_ii] (the share 1 -
+// kappa of each axle's dynamic load its own, sigma_i its dynamic scale; one
+// axle: s_i^2 G(t - t') / G(0)). A jitter of 1e-9 x (sigma_i s_i)^2 on the
+// diagonal (G is smooth: near-singular at fine steps). Empty if a vehicle's
+// covariances cannot be formed.
 Matrix PriorCorrelation(const NormalEquations& ne, const Hyper& h) {
   const int u = static_cast<int>(ne.rhs.size());
   Matrix c = Matrix::Zero(u, u);
@@ -142,12 +171,16 @@ Matrix PriorCorrelation(const NormalEquations& ne, const Hyper& h) {
         if (ia != ja && h.coherence == 0) continue;
         const AxleBlock& bi = ne.blocks[members[ia]];
         const AxleBlock& bj = ne.blocks[members[ja]];
-        const double scale = (ia == ja ? 1.0 : h.coherence) / norm;
+        const double scale = (ia == ja ? 1.0 : h.coherence) / norm * h.axle_scale(members[ia]) *
+                             h.axle_scale(members[ja]);
         fill(bi, bj, g.at(ia, ja, bi.start - bj.start, -(bj.length - 1), bi.length - 1), scale);
         if (ia != ja) c.block(bj.column, bi.column, bj.length, bi.length) = c.block(bi.column, bj.column, bi.length, bj.length).transpose();
       }
   }
-  for (const AxleBlock& b : ne.blocks) c.diagonal().segment(b.column, b.length).array() += 1e-9 * b.scale * b.scale;
+  for (size_t k = 0; k < ne.blocks.size(); ++k) {
+    const AxleBlock& b = ne.blocks[k];
+    c.diagonal().segment(b.column, b.length).array() += 1e-9 * std::pow(b.scale * h.axle_scale(k), 2);
+  }
   return c;
 }
 
@@ -207,22 +240,30 @@ double LogEvidence(const NormalEquations& ne, const Hyper& h, Posterior* out, bo
 
 // The log evidence at the search coordinates z and its gradient there:
 // d log p / d z_j = sum(d log p / d C~ .* d C~ / d z_j) (LogEvidence), the
-// amplitude's log contributing 2 C~ (P = (rho w)^2 C~), the others by
-// central differences of C~ (step kGradientStep in z: truncation ~1e-8 of
-// the derivative; one-sided where the car on one side is infeasible, 0
-// where on both). -inf where LogEvidence is.
+// amplitude's log contributing 2 C~ (P = (rho w)^2 C~) and axle b's scale's
+// log the rows and columns of C~ in its block (C~ = D C0 D, D the scales),
+// the others by central differences of C~ (step kGradientStep in z:
+// truncation ~1e-8 of the derivative; one-sided where the car on one side
+// is infeasible, 0 where on both). -inf where LogEvidence is.
 constexpr double kGradientStep = 1e-4;
 double LogEvidenceGradient(const NormalEquations& ne, const Vector& z, Vector* grad) {
+  const Layout layout = LayoutOf(ne);
   Posterior post;
-  const double log_p = LogEvidence(ne, FromCoordinates(z), &post, true);
+  const double log_p = LogEvidence(ne, FromCoordinates(z, layout), &post, true);
   grad->setZero(z.size());
   if (!std::isfinite(log_p)) return log_p;
   (*grad)(0) = 2 * post.dc.cwiseProduct(post.c).sum();
+  for (size_t b = 0; b < ne.blocks.size(); ++b) {
+    const int j = layout.scale_coordinate[b];
+    if (j < 0 || j >= z.size()) continue;
+    const AxleBlock& bl = ne.blocks[b];
+    (*grad)(j) = 2 * post.dc.middleRows(bl.column, bl.length).cwiseProduct(post.c.middleRows(bl.column, bl.length)).sum();
+  }
   auto correlation = [&](const Vector& x, Matrix* c) {
-    *c = PriorCorrelation(ne, FromCoordinates(x));
+    *c = PriorCorrelation(ne, FromCoordinates(x, layout));
     return c->size() > 0;
   };
-  for (int j = 1; j < z.size(); ++j) {
+  for (int j = 1; j < std::min<int>(static_cast<int>(z.size()), 7); ++j) {
     Vector zp = z, zm = z;
     zp(j) += kGradientStep;
     zm(j) -= kGradientStep;
@@ -256,7 +297,7 @@ double Laplace(const NormalEquations& ne, const Vector& z, double best) {
   for (int j = 0; j < d; ++j) hess.col(j) = -(grads[2 * j] - grads[2 * j + 1]) / (2 * h);
   hess = (0.5 * (hess + hess.transpose())).eval();
   double log_width = 0;
-  for (int j = 0; j < d; ++j) log_width += std::log(kRanges[j].width());
+  for (int j = 0; j < d; ++j) log_width += std::log(RangeOf(j).width());
   if (!hess.allFinite()) return best - log_width;  // at a bound: no curvature, the point estimate
   const Eigen::SelfAdjointEigenSolver<Matrix> eig(hess);
   const double floor = 2 * M_PI / std::exp(2 * log_width / d);
@@ -325,20 +366,41 @@ constexpr int kMaxEvaluations = 150;
 
 }  // namespace
 
+namespace {
+
+// Hyper with each vehicle's first axle's scale 1 (the layout's).
+Hyper MakeHyper(const NormalEquations& ne, double amplitude, const QuarterCarSpectrum& car, double coherence,
+                double pitch_ratio, const std::vector<double>& axle_scales) {
+  const Layout layout = LayoutOf(ne);
+  Hyper h{amplitude, car, coherence, pitch_ratio, {}};
+  for (size_t b = 0; b < ne.blocks.size(); ++b)
+    h.axle_scales.push_back(layout.scale_coordinate[b] >= 0 && b < axle_scales.size() ? axle_scales[b] : 1.0);
+  return h;
+}
+
+}  // namespace
+
 double VehicleLogEvidence(const NormalEquations& ne, double amplitude, const QuarterCarSpectrum& car,
-                          double coherence, double pitch_ratio, Vector* mean, double* beta) {
+                          double coherence, double pitch_ratio, const std::vector<double>& axle_scales, Vector* mean,
+                          double* beta) {
   Posterior post;
-  const double v = LogEvidence(ne, {amplitude, car, coherence, pitch_ratio}, mean || beta ? &post : nullptr);
+  const double v = LogEvidence(ne, MakeHyper(ne, amplitude, car, coherence, pitch_ratio, axle_scales),
+                               mean || beta ? &post : nullptr);
   if (mean) *mean = post.f;
   if (beta) *beta = post.beta;
   return v;
 }
 
 double VehicleLogEvidenceGradient(const NormalEquations& ne, double amplitude, const QuarterCarSpectrum& car,
-                                  double coherence, double pitch_ratio, bool coupled, Vector* grad) {
+                                  double coherence, double pitch_ratio, const std::vector<double>& axle_scales,
+                                  Vector* grad) {
+  const Layout layout = LayoutOf(ne);
+  const Hyper h = MakeHyper(ne, amplitude, car, coherence, pitch_ratio, axle_scales);
   const double v[7] = {amplitude, car.body_hz, car.hop_hz, car.damping, car.mass_ratio, coherence, pitch_ratio};
-  Vector z(coupled ? 7 : 5);
-  for (int j = 0; j < z.size(); ++j) z(j) = kRanges[j].coordinate(v[j]);
+  Vector z(layout.dims);
+  for (int j = 0; j < std::min(layout.dims, 7); ++j) z(j) = kRanges[j].coordinate(v[j]);
+  for (size_t b = 0; b < ne.blocks.size(); ++b)
+    if (layout.scale_coordinate[b] >= 0) z(layout.scale_coordinate[b]) = kScaleRange.coordinate(h.axle_scales[b]);
   return LogEvidenceGradient(ne, z, grad);
 }
 
@@ -350,18 +412,17 @@ class VehiclePrior : public Prior {
   Vector solve(const NormalEquations& fine, IdentificationResult* res) const override {
     int evals = 0;
     const NormalEquations ne = Coarsen(fine, Coarsening(static_cast<int>(fine.rhs.size()), fine.dt));
-    // The coherence only where a vehicle has two axles or more.
-    bool coupled = false;
-    for (size_t i = 0; i < ne.blocks.size(); ++i)
-      for (size_t j = 0; j < i; ++j) coupled = coupled || ne.blocks[i].vehicle == ne.blocks[j].vehicle;
-    const int dims = coupled ? 7 : 5;
-    Vector z(dims);
-    for (int j = 0; j < dims; ++j) z(j) = kRanges[j].coordinate(kStart[j]);
+    // The coherence, pitch and axle scales only where a vehicle has two axles
+    // or more.
+    const Layout layout = LayoutOf(ne);
+    const int dims = layout.dims;
+    Vector z = Vector::Zero(dims);  // the scales' logs 0
+    for (int j = 0; j < std::min(dims, 7); ++j) z(j) = kRanges[j].coordinate(kStart[j]);
     // The amplitude first, the rest held: a scan every half decade.
     double best = -INFINITY, best_amp = z(0);
     for (double la = std::log(kRanges[0].lo); la <= std::log(kRanges[0].hi) + 1e-9; la += 0.5 * std::log(10.0)) {
       z(0) = la;
-      const double v = LogEvidence(ne, FromCoordinates(z), nullptr);
+      const double v = LogEvidence(ne, FromCoordinates(z, layout), nullptr);
       ++evals;
       if (v > best) best = v, best_amp = la;
     }
@@ -378,7 +439,7 @@ class VehiclePrior : public Prior {
         for (double damping : {0.2, 0.6, 2.0}) {
           Vector x = z;
           x(1) = std::log(body), x(3) = std::log(damping);
-          const double v = LogEvidence(ne, FromCoordinates(x), nullptr);
+          const double v = LogEvidence(ne, FromCoordinates(x, layout), nullptr);
           ++evals;
           if (v > best) best = v, start = x;
         }
@@ -387,7 +448,7 @@ class VehiclePrior : public Prior {
     // Then everything: -log p by a quasi-Newton method within the ranges,
     // with its gradient.
     Vector lo(dims), hi(dims);
-    for (int j = 0; j < dims; ++j) lo(j) = kRanges[j].coordinate(kRanges[j].lo), hi(j) = kRanges[j].coordinate(kRanges[j].hi);
+    for (int j = 0; j < dims; ++j) lo(j) = RangeOf(j).coordinate(RangeOf(j).lo), hi(j) = RangeOf(j).coordinate(RangeOf(j).hi);
     auto objective = [&](const Vector& x, Vector* g) {
       const double v = LogEvidenceGradient(ne, x, g);
       *g = -*g;
@@ -397,7 +458,7 @@ class VehiclePrior : public Prior {
     z = BoundedBfgs(objective, z, lo, hi, kMaxStep, kNats, kMaxEvaluations, &evals, &coarse_best);
     coarse_best = -coarse_best;
     Posterior post;
-    LogEvidence(fine, FromCoordinates(z), &post);
+    LogEvidence(fine, FromCoordinates(z, layout), &post);
     ++evals;
     if (!std::isfinite(post.log_evidence) || !std::isfinite(coarse_best))
       throw RunError("identification: the vehicle prior's evidence could not be evaluated at any hyperparameters");
@@ -405,12 +466,13 @@ class VehiclePrior : public Prior {
     // from the coarse problem, added to the whole problem's evidence.
     res->criterion_vehicle = post.log_evidence + Laplace(ne, z, coarse_best) - coarse_best;
     evals += 2 * dims;
-    const Hyper h = FromCoordinates(z);
+    const Hyper h = FromCoordinates(z, layout);
     res->prior = ForcePrior::kVehicle;
     res->evidence_vehicle = post.log_evidence;
     res->vehicle_spectrum = h.car;
     res->road_coherence = h.coherence;
     res->vehicle_pitch_ratio = h.pitch_ratio;
+    res->vehicle_axle_scales = h.axle_scales;
     res->noise_scale = 1 / std::sqrt(post.beta);
     res->dynamic_load_coefficient = h.amplitude / std::sqrt(post.beta);
     res->evidence_evaluations = evals;

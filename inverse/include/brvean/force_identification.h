@@ -196,6 +196,8 @@ struct IdentificationResult {
   QuarterCarSpectrum vehicle_spectrum;
   double road_coherence = 0.0;  // the share of a vehicle's axles' dynamic load the rigid body on its common road holds
   double vehicle_pitch_ratio = 1.0;  // the rigid body's pitch over its bounce frequency (vehicles of 2+ axles)
+  // Per axle: its dynamic load's scale relative to its static share's (1 for each vehicle's first axle).
+  std::vector<double> vehicle_axle_scales;
   double dynamic_load_coefficient = 0.0;
   int evidence_evaluations = 0;  // the vehicle prior's evidence evaluations (those of the search and of Laplace's Hessian with the gradient)
 };
