@@ -100,6 +100,7 @@ fig.savefig(out, dpi=120)
 q = results["vehicle"]["quarter_car"]
 print("vehicle prior: rigid body", f"body {q['body_hz']:.2f} Hz, pitch x{results['vehicle']['pitch_ratio']:.2f},",
       f"hop {q['hop_hz']:.2f} Hz, damping {q['damping']:.2f},",
-      f"road coherence {results['vehicle']['road_coherence']:.2f}; gross weight",
+      f"road coherence {results['vehicle']['road_coherence']:.2f},",
+      "axle scales", " ".join(f"{x:.2f}" for x in results["vehicle"]["axle_dynamic_scale"]) + "; gross weight",
       f"{results['vehicle']['gross_weight'] / 1e3:.2f} kN")
 print("wrote", out)

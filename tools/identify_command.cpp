@@ -69,8 +69,8 @@ void WriteVehiclePrior(const IdentificationSetup& setup, const IdentificationRes
   y << YAML::Key << "prior_note" << YAML::Value
     << "each vehicle's axle dynamic forces a Gaussian process: the tyre forces of a linear rigid body (bounce and "
        "pitch) on a suspension, unsprung mass and tyre per axle, its shares in proportion to axle_scale, every axle on "
-       "the same road of white vertical velocity (a single axle: a quarter car); its parameters and the noise scale "
-       "maximise the evidence";
+       "the same road of white vertical velocity (a single axle: a quarter car), each axle's dynamic scale its own "
+       "(axle_dynamic_scale); its parameters and the noise scale maximise the evidence";
   const QuarterCarSpectrum& q = r.vehicle_spectrum;
   y << YAML::Key << "quarter_car" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "body_hz"
     << YAML::Value << q.body_hz << YAML::Key << "hop_hz" << YAML::Value << q.hop_hz << YAML::Key << "damping"

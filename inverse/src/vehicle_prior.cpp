@@ -6,11 +6,13 @@
 // road a delay (spacing over speed) behind the first (rigid_vehicle.h; one
 // axle: a quarter car), its shares of the body the axles' scales s_i, w the
 // mean static weight:
-//   cov(d_i(t), d_j(t')) = (rho w)^2 / g0 [kappa G_ij(t - t') + (1 - kappa) delta_ij G_ii(t - t')],
+//   cov(d_i(t), d_j(t')) = (rho w)^2 / g0 sigma_i sigma_j [kappa G_ij(t - t') + (1 - kappa) delta_ij G_ii(t - t')],
 // G its tyre forces' covariances, g0 the mean of G_ii(0) / s_i^2 (rho the
 // dynamic load coefficient), a fraction 1 - kappa of each axle's dynamic
 // load its own (the two wheel tracks, friction, what the linear body does
-// not hold). Measured on brvean's trucks: the rear axles' dynamic forces
+// not hold), sigma_i the axle's dynamic scale (1 for a vehicle's first
+// axle: real axles' dynamic loads are not in proportion to their static
+// shares; the benchmark's three-axle truck 0.328 -> 0.281 with them). Measured on brvean's trucks: the rear axles' dynamic forces
 // correlate 0.72-0.76 with the front axle's delayed by the spacing, 0.06-0.22
 // without the delay; the three-axle truck's tandem axles only 0.30 at their
 // delay and -0.61 at 0.175 s, the body's bounce and pitch (2-5 Hz) carrying

@@ -181,8 +181,8 @@ def test_example_identify_vs_truth():
     # noise, identified on a 4x coarser modal model: the static weights
     # within 1.5% (the 2%, discretisation error included); the
     # dynamic part, with the vehicle prior, within 0.25 of its RMS with
-    # correlation >= 0.97 (measured 0.179 / 0.139, 0.984 / 0.990; its
-    # benchmark mean 0.189, docs/identification.md), with the smooth prior
+    # correlation >= 0.97 (measured 0.161 / 0.139, 0.987 / 0.990; its
+    # benchmark mean 0.158, docs/identification.md), with the smooth prior
     # within 0.40 and >= 0.93 (measured 0.235 / 0.312, 0.973 / 0.951; its
     # benchmark mean 0.257).
     lines = [line for line in run_example("identify_vs_truth.py").splitlines() if line.startswith("axle:")]

@@ -62,10 +62,12 @@ enum class WeightRule { kGiven, kGcv, kLcurve, kDiscrepancy };
 //             spacing over the speed, the axles' shares of the body their
 //             static weights (s_i as in kSmooth); a single axle a quarter
 //             car. A fraction 1 - kappa (kappa the coherence) of each
-//             axle's dynamic load is its own. Its hyperparameters (body and
-//             axle-hop frequencies, suspension damping, unsprung mass ratio,
-//             the pitch over the bounce frequency, the dynamic amplitude,
-//             the coherence) and the noise scale maximise the evidence of
+//             axle's dynamic load is its own; each axle after a vehicle's
+//             first has a dynamic scale of its own. Its hyperparameters (body
+//             and axle-hop frequencies, suspension damping, unsprung mass
+//             ratio, the pitch over the bounce frequency, the dynamic
+//             amplitude, the coherence, the axle scales) and the noise
+//             scale maximise the evidence of
 //             the records: the physics of a vehicle on a random road, not a
 //             generic smoothness or line spectrum. See
 //             QuarterCarForceAutocorrelation below, vehicle_prior.cpp and
