@@ -366,10 +366,6 @@ int Coarsening(int unknowns, double dt) {
 constexpr double kNats = 0.002, kMaxStep = 1.0;
 constexpr int kMaxEvaluations = 150;
 
-}  // namespace
-
-namespace {
-
 // Hyper with each vehicle's first axle's scale 1 (the layout's).
 Hyper MakeHyper(const NormalEquations& ne, double amplitude, const QuarterCarSpectrum& car, double coherence,
                 double pitch_ratio, const std::vector<double>& axle_scales) {
