@@ -12,6 +12,11 @@
 
 namespace brvean::identification {
 
+// A step is halved at most 12 times (to 1/4096): where f is undefined
+// beyond a point the search stops within that of it, not after 30 halvings
+// each.
+constexpr int kHalvings = 12;
+
 // Minimises f over lo <= x <= hi from x0 (clamped into the box). fg(x, &g)
 // returns f(x) (+inf where f is undefined) and its gradient g. Each
 // iteration: the variables at a bound whose gradient points out of the box
@@ -19,16 +24,14 @@ namespace brvean::identification {
 // Hessian (Powell-damped, so it stays positive definite without a Wolfe
 // line search; the first update rescales it from the identity by
 // y^T y / s^T y), the step at most `max_step` in every coordinate and
-// projected onto the box, halved until it decreases f by 1e-4 of the
-// gradient's prediction (Armijo); B starts again from the identity if it
-// stops giving a descent direction or a decrease. Stops when a step's
+// projected onto the box, halved (at most kHalvings times) until it
+// decreases f by 1e-4 of the gradient's prediction (Armijo); B starts again
+// from the identity if it stops giving a descent direction or a decrease.
+// Stops when a step's
 // predicted decrease (g^T B^-1 g / 2 over the free variables) and its
 // actual decrease are both below `ftol`, when no step along the gradient
-// decreases f, or after `max_evals`
-// evaluations (counted in *evals). The minimum's value in *f_min.
-// A step halved at most 12 times (to 1/4096): where f is undefined beyond
-// a point the search stops within that of it, not after 30 halvings each.
-constexpr int kHalvings = 12;
+// decreases f, or after `max_evals` evaluations (counted in *evals). The
+// minimum's value in *f_min.
 template <class FG>
 Vector BoundedBfgs(FG&& fg, Vector x0, const Vector& lo, const Vector& hi, double max_step, double ftol,
                    int max_evals, int* evals, double* f_min) {

@@ -73,6 +73,8 @@ struct Range {
   double width() const { return log ? std::log(hi / lo) : hi - lo; }
   double coordinate(double v) const { return log ? std::log(v) : v; }
   double value(double x) const { return log ? std::exp(x) : x; }
+  double lo_coordinate() const { return coordinate(lo); }
+  double hi_coordinate() const { return coordinate(hi); }
 };
 constexpr Range kRanges[7] = {{1e-4, 1.0, true}, {0.5, 6.0, true},  {4.0, 40.0, true}, {0.05, 3.0, true},
                               {0.03, 0.5, true}, {0.0, 0.95, false}, {0.4, 2.5, true}};
@@ -124,7 +126,7 @@ Hyper FromCoordinates(const Vector& z, const Layout& layout) {
 
 bool Inside(const Vector& z) {
   for (int j = 0; j < z.size(); ++j)
-    if (!(z(j) >= RangeOf(j).coordinate(RangeOf(j).lo) && z(j) <= RangeOf(j).coordinate(RangeOf(j).hi)))
+    if (!(z(j) >= RangeOf(j).lo_coordinate() && z(j) <= RangeOf(j).hi_coordinate()))
       return false;
   return true;
 }
@@ -418,7 +420,7 @@ class VehiclePrior : public Prior {
     for (int j = 0; j < std::min(dims, 7); ++j) z(j) = kRanges[j].coordinate(kStart[j]);
     // The amplitude first, the rest held: a scan every half decade.
     double best = -INFINITY, best_amp = z(0);
-    for (double la = std::log(kRanges[0].lo); la <= std::log(kRanges[0].hi) + 1e-9; la += 0.5 * std::log(10.0)) {
+    for (double la = kRanges[0].lo_coordinate(); la <= kRanges[0].hi_coordinate() + 1e-9; la += 0.5 * std::log(10.0)) {
       z(0) = la;
       const double v = LogEvidence(ne, FromCoordinates(z, layout), nullptr);
       ++evals;
@@ -446,7 +448,7 @@ class VehiclePrior : public Prior {
     // Then everything: -log p by a quasi-Newton method within the ranges,
     // with its gradient.
     Vector lo(dims), hi(dims);
-    for (int j = 0; j < dims; ++j) lo(j) = RangeOf(j).coordinate(RangeOf(j).lo), hi(j) = RangeOf(j).coordinate(RangeOf(j).hi);
+    for (int j = 0; j < dims; ++j) lo(j) = RangeOf(j).lo_coordinate(), hi(j) = RangeOf(j).hi_coordinate();
     auto objective = [&](const Vector& x, Vector* g) {
       const double v = LogEvidenceGradient(ne, x, g);
       *g = -*g;
