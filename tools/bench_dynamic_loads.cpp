@@ -234,6 +234,11 @@ int main(int argc, char** argv) {
           if (only.empty() ? !quick || (std::string(road) == "B" && speed == 15.0)
                            : only == std::string(v) + "/" + road + "/" + std::to_string(static_cast<int>(speed)))
             cases.push_back({b, v, road, speed});
+  if (cases.empty()) {
+    std::fprintf(stderr, "bench_dynamic_loads: --case %s: no such case (VEHICLE/ROAD/SPEED: control_truck or rigid_3axle, "
+                 "A, B or C, 10, 15, 20 or 25)\n", only.c_str());
+    return 2;
+  }
   std::printf("bench_dynamic_loads: noise %.3g, %d seed(s); per case the means over axles and seeds\n", noise, seeds);
   std::printf("%-11s %-14s %-4s %-6s %-9s %-8s %-8s %-8s %-7s %-7s %-7s %-10s %-6s %s\n", "bridge", "vehicle", "road",
               "speed", "channels", "static%", "RPE%", "dyn_err", "bound", "joint", "corr", "dyn_rms_kN", "id_s",
