@@ -2,7 +2,9 @@
 // auto-spectrum against Parseval and a known sine.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "brvean/road_profile.h"
 #include "brvean/spectrum.h"
@@ -105,6 +107,37 @@ TEST(Spectrum, SinePeakAndParseval) {
   const auto peaks = SpectralPeaks(s, 2, 0.5);
   ASSERT_FALSE(peaks.empty());
   EXPECT_NEAR(peaks[0].frequency, 4.25, 0.01);
+}
+
+// ColumnCosineSineSums against the sums written out, term by term in long
+// double: an odd and an even length, rows short of the length (the zero
+// padding), and bins past n / 2 (their aliases: cos(2 pi b k / n) =
+// cos(2 pi (n - b) k / n), the sine's sign flipped). The FFT's error is
+// O(log n) roundings of the column's norm; asserted to 1e-12 of the largest
+// sum (measured ~1e-15).
+TEST(Spectrum, ColumnCosineSineSumsEqualTheSumsWrittenOut) {
+  for (const auto& [n, rows, bins] : {std::tuple{15, 11, 13}, {16, 16, 9}, {1400, 700, 281}}) {
+    Matrix x(rows, 3);
+    for (int k = 0; k < rows; ++k)
+      for (int j = 0; j < 3; ++j) x(k, j) = std::sin(1.3 * k + 0.7 * j) + 0.1 * j;
+    Matrix c, s;
+    ColumnCosineSineSums(x, n, bins, &c, &s);
+    ASSERT_EQ(c.rows(), bins);
+    ASSERT_EQ(s.cols(), 3);
+    double worst = 0, largest = 0;
+    for (int b = 0; b < bins; ++b)
+      for (int j = 0; j < 3; ++j) {
+        long double ce = 0, se = 0;
+        for (int k = 0; k < rows; ++k) {
+          const long double arg = 2 * 3.14159265358979323846264338327950288L * ((b * k) % n) / n;
+          ce += x(k, j) * std::cos(arg);
+          se += x(k, j) * std::sin(arg);
+        }
+        worst = std::max({worst, std::abs(static_cast<double>(ce) - c(b, j)), std::abs(static_cast<double>(se) - s(b, j))});
+        largest = std::max({largest, std::abs(static_cast<double>(ce)), std::abs(static_cast<double>(se))});
+      }
+    EXPECT_LT(worst, 1e-12 * largest) << n;
+  }
 }
 
 }  // namespace

@@ -6,10 +6,20 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <mutex>
 
 #include "brvean/errors.h"
 
 namespace brvean {
+
+namespace {
+// FFTW's planner (plan creation and destruction) is not thread-safe;
+// fftw_execute on distinct arrays is.
+std::mutex& PlannerLock() {
+  static std::mutex lock;
+  return lock;
+}
+}  // namespace
 
 Spectrum AutoSpectrum(const Vector& x, double dt, const SpectrumOptions& o) {
   const int n = static_cast<int>(x.size());
@@ -33,15 +43,20 @@ Spectrum AutoSpectrum(const Vector& x, double dt, const SpectrumOptions& o) {
   }
   int nfft = 1;
   while (nfft < std::max(1, o.pad_factor) * n) nfft *= 2;
-  // FFTW plans are not thread-safe to create; FFTW_ESTIMATE plans are cheap
-  // and this is called outside hot loops.
   std::unique_ptr<double, decltype(&fftw_free)> in(fftw_alloc_real(nfft), fftw_free);
   std::unique_ptr<fftw_complex, decltype(&fftw_free)> out(fftw_alloc_complex(nfft / 2 + 1), fftw_free);
+  fftw_plan plan;
+  {
+    const std::lock_guard<std::mutex> hold(PlannerLock());
+    plan = fftw_plan_dft_r2c_1d(nfft, in.get(), out.get(), FFTW_ESTIMATE);
+  }
   std::fill(in.get(), in.get() + nfft, 0.0);
   std::copy(y.data(), y.data() + n, in.get());
-  fftw_plan plan = fftw_plan_dft_r2c_1d(nfft, in.get(), out.get(), FFTW_ESTIMATE);
   fftw_execute(plan);
-  fftw_destroy_plan(plan);
+  {
+    const std::lock_guard<std::mutex> hold(PlannerLock());
+    fftw_destroy_plan(plan);
+  }
   Spectrum s;
   const int nf = nfft / 2 + 1;
   s.frequency.resize(nf);
@@ -53,6 +68,40 @@ Spectrum AutoSpectrum(const Vector& x, double dt, const SpectrumOptions& o) {
     s.density(k) = c * (re * re + im * im) * dt / wsum2;
   }
   return s;
+}
+
+void ColumnCosineSineSums(const Matrix& x, int n, int bins, Matrix* c, Matrix* s) {
+  BRVEAN_CHECK(n >= 1 && x.rows() <= n && bins >= 0, "ColumnCosineSineSums: rows beyond the transform length");
+  const int cols = static_cast<int>(x.cols()), half = n / 2 + 1;
+  c->resize(bins, cols);
+  s->resize(bins, cols);
+  if (cols == 0 || bins == 0) return;
+  // One plan of length n, executed column by column on one buffer (a plan
+  // of `cols` transforms at once was 10x slower under FFTW_ESTIMATE).
+  std::unique_ptr<double, decltype(&fftw_free)> in(fftw_alloc_real(n), fftw_free);
+  std::unique_ptr<fftw_complex, decltype(&fftw_free)> out(fftw_alloc_complex(half), fftw_free);
+  fftw_plan plan;
+  {
+    const std::lock_guard<std::mutex> hold(PlannerLock());
+    plan = fftw_plan_dft_r2c_1d(n, in.get(), out.get(), FFTW_ESTIMATE);
+  }
+  std::fill(in.get(), in.get() + n, 0.0);
+  for (int j = 0; j < cols; ++j) {
+    for (Eigen::Index k = 0; k < x.rows(); ++k) in.get()[k] = x(k, j);
+    fftw_execute(plan);
+    // X_b = sum_k x_k exp(-2 pi i b k / n) = c_b - i s_b; X_{n-b} = conj(X_b).
+    for (int b = 0; b < bins; ++b) {
+      const int r = b % n;
+      const bool mirrored = r >= half;
+      const fftw_complex& v = out.get()[mirrored ? n - r : r];
+      (*c)(b, j) = v[0];
+      (*s)(b, j) = mirrored ? v[1] : -v[1];
+    }
+  }
+  {
+    const std::lock_guard<std::mutex> hold(PlannerLock());
+    fftw_destroy_plan(plan);
+  }
 }
 
 std::vector<SpectralPeak> SpectralPeaks(const Spectrum& s, int count, double f_min) {

@@ -9,8 +9,12 @@
 //   H = beta X^T X + diag(alpha),  mu = beta H^-1 X^T W y,
 //   gamma_j = 1 - alpha_j (H^-1)_jj,
 //   alpha_b = sum_{j in b} gamma_j / sum_{j in b} mu_j^2,
-//   beta = (neq - sum gamma) / ||W y - X mu||^2,
-// until the log evidence changes by less than 1e-6 of itself. A line whose
+//   beta = (neq - sum gamma) / ||W y - X mu||^2;
+// each iteration first tries, for every kept line at once, the precision
+// that maximises its share of the evidence with the others held (Tipping &
+// Faul 2003), moved by at most a factor e^3, and keeps it when the evidence
+// rises (else MacKay's step); until the log evidence changes by less than
+// 1e-6 of itself. A line whose
 // prior amplitude falls below 1e-6 of the mean axle weight is pruned (its
 // columns leave H), so the later iterations run on the lines kept; at
 // convergence the lines whose Bayes factor is below 1 are pruned too
@@ -20,6 +24,7 @@
 #include <cmath>
 
 #include "brvean/errors.h"
+#include "brvean/spectrum.h"
 #include "identification.h"
 
 namespace brvean::identification {
@@ -83,14 +88,31 @@ LineBasis MakeLineBasis(const NormalEquations& ne, double max_frequency) {
       }
     }
   }
+  // N Phi (unknowns x cols) and X^T X = Phi^T (N Phi), axle by axle, by
+  // the FFT: Phi_a's columns are the cosines and sines of 2 pi b k / (2 longest)
+  // (N Phi_a = (Phi_a^T N_a)^T, N symmetric).
+  const auto basis_rows = [&](const Matrix& rows, int a, Matrix* out) {
+    Matrix c, s;
+    ColumnCosineSineSums(rows, 2 * longest, nb + 1, &c, &s);
+    out->row(0) = c.row(0);
+    for (int b = 1; b <= nb; ++b) {
+      out->row(2 * b - 1) = blocks[a].scale * c.row(b);
+      out->row(2 * b) = blocks[a].scale * s.row(b);
+    }
+  };
   Matrix n_phi(unknowns, lb.cols);
-  for (int a = 0; a < na; ++a)
-    n_phi.middleCols(a * per, per).noalias() = ne.normal.middleCols(blocks[a].column, blocks[a].length) * lb.phi[a];
+  Matrix part(per, 0);
+  for (int a = 0; a < na; ++a) {
+    part.resize(per, unknowns);
+    basis_rows(ne.normal.middleRows(blocks[a].column, blocks[a].length), a, &part);
+    n_phi.middleCols(a * per, per) = part.transpose();
+  }
   lb.xtx.resize(lb.cols, lb.cols);
   lb.xty.resize(lb.cols);
   for (int a = 0; a < na; ++a) {
-    lb.xtx.middleRows(a * per, per).noalias() =
-        lb.phi[a].transpose() * n_phi.middleRows(blocks[a].column, blocks[a].length);
+    part.resize(per, lb.cols);
+    basis_rows(n_phi.middleRows(blocks[a].column, blocks[a].length), a, &part);
+    lb.xtx.middleRows(a * per, per) = part;
     lb.xty.segment(a * per, per).noalias() = lb.phi[a].transpose() * ne.rhs.segment(blocks[a].column, blocks[a].length);
   }
   lb.xtx = 0.5 * (lb.xtx + lb.xtx.transpose()).eval();
@@ -112,12 +134,43 @@ double LineShare(const Vector& sk, const Vector& qk, double x) {
   return l;
 }
 
+// The x that maximises LineShare, the other lines held (Tipping & Faul 2003
+// for one coefficient: alpha = s^2 / (q^2 - s)): walked uphill from x0 in
+// steps of 0.25 while dl_b/dx keeps its sign, then bisected on it;
+//   dl_b/dx = sum_k [s_k / (e^x + s_k) - q_k^2 e^x / (e^x + s_k)^2] / 2.
+// Returns x_hi when l_b rises to the top of [x_lo, x_hi] (the line absent).
+double BestLineShare(const Vector& sk, const Vector& qk, double x0, double x_lo, double x_hi) {
+  const auto slope = [&](double x) {
+    const double a = std::exp(x);
+    double d = 0;
+    for (int k = 0; k < sk.size(); ++k) d += sk(k) / (a + sk(k)) - qk(k) * qk(k) * a / ((a + sk(k)) * (a + sk(k)));
+    return d;
+  };
+  double x = std::clamp(x0, x_lo, x_hi);
+  const double up = slope(x) > 0 ? 1.0 : -1.0;
+  double lo = x, hi = x;
+  for (;;) {
+    const double next = std::clamp(x + 0.25 * up, x_lo, x_hi);
+    if (next == x) return x;
+    if (slope(next) * up <= 0) {
+      lo = std::min(x, next), hi = std::max(x, next);
+      break;
+    }
+    x = next;
+  }
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (slope(mid) > 0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 // The evidence iteration: the line precisions alpha, the noise precision
 // beta, the posterior over the kept lines' coefficients.
 class SparseLineLearning {
  public:
   SparseLineLearning(const NormalEquations& ne, const LineBasis& lb)
-      : ne_(ne), lb_(lb), weight_mean_(ne.weight_mean) {
+      : ne_(&ne), lb_(&lb), weight_mean_(ne.weight_mean) {
     groups_ = lb.lines;
     alpha_.assign(groups_ + 1, 1.0 / std::pow(0.1 * weight_mean_, 2));  // start: lines of 10% of the weight
     active_.assign(groups_ + 1, 1);
@@ -134,10 +187,13 @@ class SparseLineLearning {
   bool prune_by_bayes_factor(double* marginal);
   void line_factors(int line, const std::vector<std::vector<int>>& members, Vector* sk, Vector* qk) const;
   double integrated(const Vector& sk, const Vector& qk) const;
-  void update_hyperparameters();
+  void update_hyperparameters(bool exact);
 
-  const NormalEquations& ne_;
-  const LineBasis& lb_;
+  std::vector<std::vector<int>> members() const;
+
+  // Pointers, not references: run() keeps a copy of the iteration to go back to.
+  const NormalEquations* ne_;
+  const LineBasis* lb_;
   double weight_mean_, prune_;
   int groups_ = 0;
   std::vector<double> alpha_;
@@ -153,18 +209,18 @@ class SparseLineLearning {
 // the residual and the log evidence at the current hyperparameters.
 void SparseLineLearning::posterior() {
   idx_.clear();
-  for (int j = 0; j < lb_.cols; ++j)
-    if (active_[lb_.line_of(j)]) idx_.push_back(j);
-  const int m = static_cast<int>(idx_.size()), na = static_cast<int>(ne_.blocks.size());
+  for (int j = 0; j < lb_->cols; ++j)
+    if (active_[lb_->line_of(j)]) idx_.push_back(j);
+  const int m = static_cast<int>(idx_.size()), na = static_cast<int>(ne_->blocks.size());
   Matrix h(m, m);
   Vector b(m);
   prec_.resize(m);
   for (int q = 0; q < m; ++q) {
-    for (int p = 0; p < m; ++p) h(p, q) = beta_ * lb_.xtx(idx_[p], idx_[q]);
-    const int line = lb_.line_of(idx_[q]);
+    for (int p = 0; p < m; ++p) h(p, q) = beta_ * lb_->xtx(idx_[p], idx_[q]);
+    const int line = lb_->line_of(idx_[q]);
     // the free means get a vanishing precision (1e-12 of their data term)
     prec_(q) = line == 0 ? 1e-12 * h(q, q) : alpha_[line];
-    b(q) = lb_.xty(idx_[q]);
+    b(q) = lb_->xty(idx_[q]);
   }
   h.diagonal() += prec_;
   const Eigen::LLT<Matrix> llt(h);
@@ -174,14 +230,21 @@ void SparseLineLearning::posterior() {
   sigma_diag_ = linv_.colwise().squaredNorm().transpose();
   // ||W y - X mu||^2, with X_a^T X_a mu = (H mu - prec .* mu) / beta
   const Vector xtx_mu = (h * mu_ - prec_.cwiseProduct(mu_)) / beta_;
-  r2_ = std::max(1e-300, ne_.wy2 - 2 * b.dot(mu_) + mu_.dot(xtx_mu));
+  r2_ = std::max(1e-300, ne_->wy2 - 2 * b.dot(mu_) + mu_.dot(xtx_mu));
   double log_det = 0, log_prec = 0, penalty = 0;
   for (int q = 0; q < m; ++q) {
     log_det += 2 * std::log(llt.matrixLLT()(q, q));
-    if (lb_.line_of(idx_[q]) > 0) log_prec += std::log(prec_(q)), penalty += prec_(q) * mu_(q) * mu_(q);
+    if (lb_->line_of(idx_[q]) > 0) log_prec += std::log(prec_(q)), penalty += prec_(q) * mu_(q) * mu_(q);
   }
-  log_evidence_ = 0.5 * (-beta_ * r2_ - penalty - log_det + log_prec + ne_.equations * std::log(beta_ / (2 * M_PI)) +
+  log_evidence_ = 0.5 * (-beta_ * r2_ - penalty - log_det + log_prec + ne_->equations * std::log(beta_ / (2 * M_PI)) +
                          na * std::log(2 * M_PI));
+}
+
+// The kept columns' positions in the posterior, by line (0: the means).
+std::vector<std::vector<int>> SparseLineLearning::members() const {
+  std::vector<std::vector<int>> by_line(groups_ + 1);
+  for (int q = 0; q < static_cast<int>(idx_.size()); ++q) by_line[lb_->line_of(idx_[q])].push_back(q);
+  return by_line;
 }
 
 // s_k, q_k of a line (LineShare). Kept lines: Sigma_bb = (alpha_b I +
@@ -207,16 +270,16 @@ void SparseLineLearning::line_factors(int line, const std::vector<std::vector<in
     qb = sbb_inv * mub;
   } else {
     std::vector<int> cols_b;
-    for (int j = 0; j < lb_.cols; ++j)
-      if (lb_.line_of(j) == line) cols_b.push_back(j);
+    for (int j = 0; j < lb_->cols; ++j)
+      if (lb_->line_of(j) == line) cols_b.push_back(j);
     const int gsize = static_cast<int>(cols_b.size());
     Matrix xab(m, gsize);
     sb.resize(gsize, gsize);
     qb.resize(gsize);
     for (int p = 0; p < gsize; ++p) {
-      for (int q = 0; q < m; ++q) xab(q, p) = lb_.xtx(idx_[q], cols_b[p]);
-      for (int r = 0; r < gsize; ++r) sb(p, r) = beta_ * lb_.xtx(cols_b[p], cols_b[r]);
-      qb(p) = beta_ * (lb_.xty(cols_b[p]) - xab.col(p).dot(mu_));
+      for (int q = 0; q < m; ++q) xab(q, p) = lb_->xtx(idx_[q], cols_b[p]);
+      for (int r = 0; r < gsize; ++r) sb(p, r) = beta_ * lb_->xtx(cols_b[p], cols_b[r]);
+      qb(p) = beta_ * (lb_->xty(cols_b[p]) - xab.col(p).dot(mu_));
     }
     const Matrix t = linv_.triangularView<Eigen::Lower>() * xab;
     sb -= beta_ * beta_ * t.transpose() * t;
@@ -251,9 +314,7 @@ double SparseLineLearning::integrated(const Vector& sk, const Vector& qk) const 
 // the evidence with every line's precision integrated out, for the
 // comparison with the other priors.
 bool SparseLineLearning::prune_by_bayes_factor(double* marginal) {
-  const int m = static_cast<int>(idx_.size());
-  std::vector<std::vector<int>> members(groups_ + 1);
-  for (int q = 0; q < m; ++q) members[lb_.line_of(idx_[q])].push_back(q);
+  const std::vector<std::vector<int>> members = this->members();
   bool pruned = false;
   *marginal = log_evidence_;
   for (int line = 1; line <= groups_; ++line) {
@@ -269,60 +330,98 @@ bool SparseLineLearning::prune_by_bayes_factor(double* marginal) {
   return pruned;
 }
 
-// MacKay's evidence updates of the line precisions and the noise scale.
-void SparseLineLearning::update_hyperparameters() {
+// The evidence updates of the line precisions and the noise scale: MacKay's
+// (alpha_b = sum gamma / sum mu^2) or, `exact`, each line's maximum of its
+// share of the evidence with the others held (BestLineShare), log alpha_b
+// moved by at most kStep; the noise scale by MacKay's in both.
+//
+// kStep = 3 (a factor 20 in a line's precision per iteration) is an
+// ASSUMPTION chosen by measurement on the sinusoidal and broadband
+// benchmarks and Ma Tau Wai Test 3 (0.5, 1, 2.3, 3, 4.6 and unbounded
+// tried): unbounded, the updates prune at once lines that MacKay's keep
+// (the benchmark's front axle 1.84 -> 3.65% at 1% noise); at 1 they are
+// rejected so often that the iteration is no faster than MacKay's alone.
+constexpr double kStep = 3.0;
+
+void SparseLineLearning::update_hyperparameters(bool exact) {
   const int m = static_cast<int>(idx_.size());
   std::vector<double> g(groups_ + 1, 0.0), mu2(groups_ + 1, 0.0);
   gamma_sum_ = 0;
   for (int q = 0; q < m; ++q) {
     const double gamma = 1 - prec_(q) * sigma_diag_(q);
     gamma_sum_ += gamma;
-    const int line = lb_.line_of(idx_[q]);
+    const int line = lb_->line_of(idx_[q]);
     g[line] += gamma;
     mu2[line] += mu_(q) * mu_(q);
   }
-  for (int line = 1; line <= groups_; ++line) {
+  const std::vector<std::vector<int>> members = this->members();
+  const double x_lo = -2 * std::log(10 * weight_mean_), x_hi = std::log(prune_);
+  for (int line = 1; line <= groups_ && !exact; ++line) {
     if (!active_[line]) continue;
     alpha_[line] = std::max(g[line], 1e-300) / std::max(mu2[line], 1e-300);
     if (alpha_[line] > prune_) active_[line] = 0;
   }
+  for (int line = 1; line <= groups_ && exact; ++line) {
+    if (!active_[line]) continue;
+    Vector sk, qk;
+    line_factors(line, members, &sk, &qk);
+    const double x0 = std::log(alpha_[line]);
+    const double x = std::clamp(BestLineShare(sk, qk, x0, x_lo, x_hi), x0 - kStep, x0 + kStep);
+    alpha_[line] = std::exp(x);
+    if (x >= x_hi) active_[line] = 0;
+  }
   // beta: the stated noise's scale, bounded to [0.01, 100] x the stated noise
-  beta_ = std::clamp((ne_.equations - gamma_sum_) / r2_, 1e-4, 1e4);
+  beta_ = std::clamp((ne_->equations - gamma_sum_) / r2_, 1e-4, 1e4);
 }
 
+// Each iteration tries the exact updates first and keeps them when they
+// raise the evidence, else takes MacKay's from the same posterior (the
+// exact ones, all lines at once, can overshoot: from the start, where every
+// line's 10% amplitude over-explains the records, they prune them all).
+// Converged when the evidence changes by less than 1e-6 of itself.
 int SparseLineLearning::run(IdentificationResult* res) {
-  r2_ = ne_.wy2;
+  r2_ = ne_->wy2;
+  posterior();
   int it = 0;
   for (; it < 1000; ++it) {
     const double previous = log_evidence_;
+    // MacKay's updates need the posterior but not its inverse factor: the
+    // copy leaves that out (10 MB at 1122 columns).
+    Matrix linv = std::move(linv_);
+    SparseLineLearning before = *this;
+    linv_ = std::move(linv);
+    update_hyperparameters(true);
     posterior();
+    if (log_evidence_ < previous) {
+      *this = std::move(before);
+      update_hyperparameters(false);
+      posterior();
+    }
     if (std::abs(log_evidence_ - previous) < 1e-6 * std::max(1.0, std::abs(log_evidence_))) {
       double marginal = 0;
       if (!prune_by_bayes_factor(&marginal)) {
         res->criterion_spectral = marginal;
         break;
       }
-      log_evidence_ = -INFINITY;  // the iteration goes on without them
-      continue;
+      posterior();  // the iteration goes on without them
     }
-    update_hyperparameters();
   }
   return it;
 }
 
 Vector SparseLineLearning::finish(int it, double max_frequency, IdentificationResult* res) const {
-  const std::vector<AxleBlock>& blocks = ne_.blocks;
-  const int na = static_cast<int>(blocks.size()), per = lb_.per, nb = lb_.lines;
-  Vector z = Vector::Zero(lb_.cols);
+  const std::vector<AxleBlock>& blocks = ne_->blocks;
+  const int na = static_cast<int>(blocks.size()), per = lb_->per, nb = lb_->lines;
+  Vector z = Vector::Zero(lb_->cols);
   for (size_t q = 0; q < idx_.size(); ++q) z(idx_[q]) = mu_(static_cast<int>(q));
-  Vector f = Vector::Zero(ne_.rhs.size());
+  Vector f = Vector::Zero(ne_->rhs.size());
   double dynamic2 = 0;
   for (int a = 0; a < na; ++a) {
-    f.segment(blocks[a].column, blocks[a].length) = lb_.phi[a] * z.segment(a * per, per);
-    dynamic2 += (lb_.phi[a].rightCols(per - 1) * z.segment(a * per + 1, per - 1)).squaredNorm();
+    f.segment(blocks[a].column, blocks[a].length) = lb_->phi[a] * z.segment(a * per, per);
+    dynamic2 += (lb_->phi[a].rightCols(per - 1) * z.segment(a * per + 1, per - 1)).squaredNorm();
   }
   res->prior = ForcePrior::kSpectral;
-  res->frequency_step = lb_.dnu;
+  res->frequency_step = lb_->dnu;
   res->max_frequency = max_frequency;
   res->lines_searched = nb;
   res->iterations = it + 1;
@@ -338,7 +437,7 @@ Vector SparseLineLearning::finish(int it, double max_frequency, IdentificationRe
   res->line_frequency.clear();
   res->line_amplitude.resize(static_cast<int>(kept.size()), na);
   for (size_t r = 0; r < kept.size(); ++r) {
-    res->line_frequency.push_back(kept[r] * lb_.dnu);
+    res->line_frequency.push_back(kept[r] * lb_->dnu);
     for (int a = 0; a < na; ++a)
       res->line_amplitude(static_cast<int>(r), a) =
           blocks[a].scale * std::hypot(z(a * per + 2 * kept[r] - 1), z(a * per + 2 * kept[r]));

@@ -36,4 +36,12 @@ struct SpectralPeak {
 // The `count` highest local maxima above f_min, highest first.
 std::vector<SpectralPeak> SpectralPeaks(const Spectrum& s, int count, double f_min);
 
+// The cosine and sine sums of each column of x over its rows k, by FFTW:
+//   c(b, j) = sum_k x(k, j) cos(2 pi b k / n),  s(b, j) = sum_k x(k, j) sin(2 pi b k / n),
+// b = 0 .. bins - 1 (x.rows() <= n; bins above n / 2 are the aliases). The
+// dense products they replace cost rows x bins x columns; these
+// columns x n log n. Thread-safe (FFTW's planner is not: one lock for
+// every plan made here and in AutoSpectrum).
+void ColumnCosineSineSums(const Matrix& x, int n, int bins, Matrix* c, Matrix* s);
+
 }  // namespace brvean
