@@ -1,18 +1,27 @@
 // Benchmark (prints numbers; not a pass/fail test): identification time for
 // (1) a 2-axle, 3-channel, 2 s record at 200 Hz on the 40 m benchmark beam
 // (REFERENCES.md) and (2) the 7-channel Ma Tau Wai Test 3 record at 1 kHz.
+// With the command line's allocator settings (KeepFreedMemory), unless
+// --system-allocator: what `brvean identify` spends.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "brvean/force_identification.h"
 #include "brvean/interaction_solver.h"
 #include "brvean/synthetic_record.h"
 #include "config/calibration_config.h"
+#include "process_memory.h"
 
 using namespace brvean;
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc > 2 || (argc == 2 && std::strcmp(argv[1], "--system-allocator") != 0)) {
+    std::fprintf(stderr, "usage: bench_identify [--system-allocator]\n");
+    return 2;
+  }
+  if (argc == 1) KeepFreedMemory();
   // (1) Benchmark beam: a 2 s record of two constant forces, 3 moments.
   Config c;
   c.bridge.type = BridgeType::kBeam;

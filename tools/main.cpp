@@ -5,15 +5,13 @@
 
 #include <iostream>
 #include <string>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 
 #include "brvean/calibration.h"
 #include "brvean/errors.h"
 #include "commands.h"
 #include "distributed.h"
 #include "output_set.h"
+#include "process_memory.h"
 
 namespace {
 
@@ -31,13 +29,7 @@ void AddCommon(CLI::App* cmd, brvean::CommonOptions* common, const std::string& 
 }  // namespace
 
 int main(int argc, char** argv) {
-#ifdef __GLIBC__
-  // Keep freed memory in the process: calibration and sweeps build and drop
-  // models of tens of MB hundreds of times, and on this class of machine
-  // fresh pages (mmap + first-touch faults) cost more than the assembly.
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-#endif
+  brvean::KeepFreedMemory();
   brvean::RanksSession ranks(&argc, &argv);  // MPI, when started by mpirun
   const bool first_rank = brvean::CurrentRanks().rank == 0;
   brvean::QuietCeresLogging();  // brvean reports rank deficiency and failures itself
