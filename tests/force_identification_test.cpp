@@ -244,10 +244,11 @@ TEST(ForceIdentification, BenchmarkRpeAtOneFiveTenPercentNoise) {
 // phases (fixed seed), scaled to 8% RMS of the static weight (front 5 kN and
 // rear 20 kN; a different phase draw per axle). Not periodic in the window
 // and not on the identification's line grid. Measured (mean of 2 noise
-// seeds, 1% / 5% noise): spectral prior forced front 6.46 / 7.51%, rear
-// 2.92 / 4.52%; smooth prior (GCV) front 4.65 / 6.60%, rear 2.06 / 3.02%.
-// The maximised evidence prefers the spectral prior (by 14-46 nats); with
-// the hyperparameters integrated out the smooth prior wins by 22-42 nats in
+// seeds, 1% / 5% noise): spectral prior forced front 6.14 / 8.24%, rear
+// 2.80 / 4.34% (with MacKay's updates alone 6.46 / 7.51%, 2.92 / 4.52%);
+// smooth prior (GCV) front 4.65 / 6.60%, rear 2.06 / 3.02%. The maximised
+// evidence prefers the spectral prior (by 14-47 nats); with the
+// hyperparameters integrated out the smooth prior wins by 24-42 nats in
 // all four cases. Asserted: the default's RPE of each axle within 1.1 x the
 // better of the two priors.
 TEST(ForceIdentification, BroadbandLoadsEvidencePicksTheSmoothPrior) {
