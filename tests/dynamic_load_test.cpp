@@ -24,13 +24,13 @@
 namespace brvean {
 namespace {
 
-Config Beam(const std::string& vehicle, bool truth) {
+Config Beam(const std::string& vehicle, bool truth, const std::string& road = "B", double speed = 15.0) {
   const std::string text =
       std::string("bridge: {type: beam, span: 20.0, flexural_rigidity: 14.45e9, mass_per_length: 8613.5, ") +
       "mesh: {longitudinal: " + (truth ? "80" : "20") + "}, damping: {ratio: 0.02, modes: [1, 2]}}\n" +
       "outputs: {sections: [{name: q1, x: 5.0}, {name: mid, x: 10.0}, {name: q3, x: 15.0}]}\n" +
-      "vehicles: [{include: vehicles/" + vehicle + ".yaml, speed: 15.0}]\n" +
-      "road: {approach: 20.0, roughness: {model: iso8608, class: B, seed: 7, tyre_patch: 0.24}}\n" +
+      "vehicles: [{include: vehicles/" + vehicle + ".yaml, speed: " + std::to_string(speed) + "}]\n" +
+      "road: {approach: 20.0, roughness: {model: iso8608, class: " + road + ", seed: 7, tyre_patch: 0.24}}\n" +
       "analysis: {time_step: " + (truth ? "0.0005, method: full" : "0.001, method: modal") +
       ", modes: 30, free_vibration: 0.3}\n";
   ConfigDocument doc = ConfigDocumentFromString(text, std::string(BRVEAN_SOURCE_DIR) + "/configs/dynamic_load.yaml");
@@ -42,13 +42,15 @@ struct Mean {
   double static_error = 0, dynamic_error = 0, correlation = 0;
 };
 
-Mean Score(const std::string& vehicle, ForcePrior prior = ForcePrior::kAuto) {
-  const Config truth = Beam(vehicle, true), model = Beam(vehicle, false);
+Mean Score(const std::string& vehicle, ForcePrior prior = ForcePrior::kAuto, const std::string& road = "B",
+           double speed = 15.0, IdentificationResult* out = nullptr) {
+  const Config truth = Beam(vehicle, true, road, speed), model = Beam(vehicle, false, road, speed);
   const SimulationResult run = Simulate(truth);
   const MeasuredRecord rec = MakeSyntheticRecord(run, {"moment:q1", "moment:mid", "moment:q3"}, 1000, 0.02, 1);
   IdentificationSpec spec;
   spec.prior = prior;
   const IdentificationResult id = IdentifyForces(model, rec, spec);
+  if (out) *out = id;
   std::vector<double> loads;
   for (const auto& a : AxleLayoutOf(model.vehicles[0], model.bridge).axles) loads.push_back(a.load);
   Mean m;
@@ -76,6 +78,31 @@ TEST(DynamicLoads, BaselineOnTheBeam) {
   EXPECT_LT(three.static_error, 0.03);
   EXPECT_LT(three.dynamic_error, 1.0);  // measured 0.849: the tandem's split is not identified
   EXPECT_GT(three.correlation, 0.6);    // measured 0.702
+}
+
+// The spectral prior where it failed worst on bench_dynamic_loads' cases:
+// the three-axle truck on a class C road at 25 m/s. Its iteration prunes a
+// line for good when the line's amplitude falls below 1e-6 of the weight;
+// the lines left can make a dropped one wanted again, and its Bayes factor
+// was then credited to the criterion (the evidence with the precisions
+// integrated out) while its forces were not in the posterior: criterion
+// +3237 against a maximised evidence of -2192, auto picked the line
+// spectrum, dynamic error 3.44, RPE 40%. With the hyperpriors normalised,
+// the integrated evidence cannot exceed the maximised one by more than
+// what the lines left out are allowed (1 nat each below the readmission
+// threshold, kReadmit): asserted, with lines_searched nats. Measured with
+// the readmission: spectral 0.421 (RPE 4.9%), auto (now the smooth prior)
+// 0.440; asserted below 0.6 (the smooth prior on this case: 0.440).
+TEST(DynamicLoads, SpectralPriorKeepsTheLinesItsCriterionCounts) {
+  IdentificationResult spectral, automatic;
+  const Mean lines = Score("rigid_3axle", ForcePrior::kSpectral, "C", 25.0, &spectral);
+  EXPECT_LE(spectral.criterion_spectral, spectral.evidence_spectral + spectral.lines_searched);
+  EXPECT_LT(lines.dynamic_error, 0.6);
+  const Mean chosen = Score("rigid_3axle", ForcePrior::kAuto, "C", 25.0, &automatic);
+  EXPECT_LT(chosen.dynamic_error, 0.6);
+  std::printf("three-axle truck, class C, 25 m/s: spectral criterion %.2f, maximised evidence %.2f, %zu of %d lines; "
+              "auto chose %s\n", spectral.criterion_spectral, spectral.evidence_spectral, spectral.line_frequency.size(),
+              spectral.lines_searched, ForcePriorName(automatic.prior));
 }
 
 // The vehicle prior (a linear rigid body with bounce and pitch on a

@@ -17,8 +17,9 @@
 // 1e-6 of itself. A line whose
 // prior amplitude falls below 1e-6 of the mean axle weight is pruned (its
 // columns leave H), so the later iterations run on the lines kept; at
-// convergence the lines whose Bayes factor is below 1 are pruned too
-// (BayesFactors) and the iteration resumes.
+// convergence the lines whose Bayes factor is below 1 are pruned too, the
+// pruned ones whose factor is above e put back (revise_by_bayes_factor),
+// and the iteration resumes.
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -184,9 +185,9 @@ class SparseLineLearning {
 
  private:
   void posterior();
-  bool prune_by_bayes_factor(double* marginal);
+  bool revise_by_bayes_factor(bool readmit, double* marginal);
   void line_factors(int line, const std::vector<std::vector<int>>& members, Vector* sk, Vector* qk) const;
-  double integrated(const Vector& sk, const Vector& qk) const;
+  double integrated(const Vector& sk, const Vector& qk, double* x_top) const;
   void update_hyperparameters(bool exact);
 
   std::vector<std::vector<int>> members() const;
@@ -292,14 +293,16 @@ void SparseLineLearning::line_factors(int line, const std::vector<std::vector<in
 // With a log-uniform hyperprior on alpha_b (line amplitudes from 1e-6 to 10 x
 // the mean axle weight), exp(M_b) = mean of exp(l_b) over it (quadrature) is
 // the Bayes factor of the line present (its precision free) against absent.
-double SparseLineLearning::integrated(const Vector& sk, const Vector& qk) const {
+// `x_top`: the quadrature point where l_b is largest.
+double SparseLineLearning::integrated(const Vector& sk, const Vector& qk, double* x_top) const {
   constexpr int kQuadrature = 600;
   const double x_lo = -2 * std::log(10 * weight_mean_), x_hi = -2 * std::log(1e-6 * weight_mean_);
   double top = -INFINITY;
   std::vector<double> values(kQuadrature);
   for (int i = 0; i < kQuadrature; ++i) {
-    values[i] = LineShare(sk, qk, x_lo + (x_hi - x_lo) * (i + 0.5) / kQuadrature);
-    top = std::max(top, values[i]);
+    const double x = x_lo + (x_hi - x_lo) * (i + 0.5) / kQuadrature;
+    values[i] = LineShare(sk, qk, x);
+    if (values[i] > top) top = values[i], *x_top = x;
   }
   double sum = 0;
   for (double v : values) sum += std::exp(v - top);
@@ -309,25 +312,43 @@ double SparseLineLearning::integrated(const Vector& sk, const Vector& qk) const 
 // At convergence: a kept line with a Bayes factor below 1 (M_b < 0) is
 // pruned and the iteration goes on (the maximised evidence keeps lines that
 // fit the noise by a little; the Bayes factor charges them for their
-// hyperparameter). `marginal`:
+// hyperparameter); with `readmit`, a pruned line whose Bayes factor is
+// above e^kReadmit is put back at the maximum of its share (the iteration
+// prunes a line for good when its amplitude falls below the threshold, and
+// the lines it leaves can make it wanted again: with the others adjusted a
+// dropped line had M_b in the thousands on the three-axle truck at 25 m/s,
+// credited to the criterion below although its forces were not in the
+// posterior). `marginal`:
 //   log p(y) ~ L(alpha^) - sum_kept l_b(x^_b) + sum_all M_b,
 // the evidence with every line's precision integrated out, for the
 // comparison with the other priors.
-bool SparseLineLearning::prune_by_bayes_factor(double* marginal) {
+//
+// kReadmit = 1 nat above the pruning's 0 (hysteresis, so that one line is
+// not put back and pruned in turn) and kRevisions = 10 rounds with
+// readmission, then pruning only (it ends: the lines are finite): ASSUMPTIONS.
+constexpr double kReadmit = 1.0;
+constexpr int kRevisions = 10;
+
+bool SparseLineLearning::revise_by_bayes_factor(bool readmit, double* marginal) {
   const std::vector<std::vector<int>> members = this->members();
-  bool pruned = false;
+  const double x_lo = -2 * std::log(10 * weight_mean_), x_hi = std::log(prune_);
+  bool changed = false;
   *marginal = log_evidence_;
   for (int line = 1; line <= groups_; ++line) {
     Vector sk, qk;
     line_factors(line, members, &sk, &qk);
-    const double m_b = integrated(sk, qk);
+    double x_top = x_hi;
+    const double m_b = integrated(sk, qk, &x_top);
     if (active_[line]) {
-      if (m_b < 0) active_[line] = 0, pruned = true;
+      if (m_b < 0) active_[line] = 0, changed = true;
       *marginal -= LineShare(sk, qk, std::log(prec_(members[line][0])));
+    } else if (readmit && m_b > kReadmit) {
+      active_[line] = 1, changed = true;
+      alpha_[line] = std::exp(std::min(BestLineShare(sk, qk, x_top, x_lo, x_hi), x_hi - 1.0));
     }
     *marginal += m_b;
   }
-  return pruned;
+  return changed;
 }
 
 // The evidence updates of the line precisions and the noise scale: MacKay's
@@ -382,7 +403,7 @@ void SparseLineLearning::update_hyperparameters(bool exact) {
 int SparseLineLearning::run(IdentificationResult* res) {
   r2_ = ne_->wy2;
   posterior();
-  int it = 0;
+  int it = 0, revisions = 0;
   for (; it < 1000; ++it) {
     const double previous = log_evidence_;
     // MacKay's updates need the posterior but not its inverse factor: the
@@ -399,11 +420,11 @@ int SparseLineLearning::run(IdentificationResult* res) {
     }
     if (std::abs(log_evidence_ - previous) < 1e-6 * std::max(1.0, std::abs(log_evidence_))) {
       double marginal = 0;
-      if (!prune_by_bayes_factor(&marginal)) {
+      if (!revise_by_bayes_factor(revisions++ < kRevisions, &marginal)) {
         res->criterion_spectral = marginal;
         break;
       }
-      posterior();  // the iteration goes on without them
+      posterior();  // the iteration goes on with the lines revised
     }
   }
   return it;
