@@ -158,13 +158,13 @@ NormalEquations Normal(const Matrix& a_mat, const ResampledRecord& r, const std:
 std::vector<std::unique_ptr<Prior>> Candidates(const IdentificationSpec& spec, double max_frequency) {
   std::vector<std::unique_ptr<Prior>> priors;
   // The vehicle prior is not among auto's candidates: with it, the evidence
-  // picked it on the sinusoidal benchmark at 5% noise, where its forces are
-  // worse than the line spectrum's (front axle 4.63 -> 8.86% with the
-  // rigid-body vehicle; 4.63 -> 4.68% with its axle scales and the spectral
-  // prior's exact updates), and picked the line spectrum on 6-7 of 24 real
-  // trucks' records, where the vehicle prior is better (the three-axle
-  // truck's mean dynamic error 0.708 against the vehicle prior's 0.281;
-  // docs/identification.md has the measurements).
+  // picks it on the sinusoidal benchmark at 5% noise for one seed of four,
+  // where its forces are worse than the line spectrum's (front axle mean
+  // 4.63 -> 4.67%; 8.86% before its axle scales), and the 7-channel record
+  // takes ~1.45x as long (three priors on two cores): the conditions
+  // on auto. On real trucks it would be better (the beam benchmark's mean
+  // dynamic error 0.256 / 0.570 -> 0.173 / 0.350, the vehicle prior picked
+  // in 22 of 24; docs/identification.md has the measurements).
   const bool all = spec.prior == ForcePrior::kAuto;
   if (all || spec.prior == ForcePrior::kSpectral) priors.push_back(MakeSpectralPrior(max_frequency));
   if (all || spec.prior == ForcePrior::kSmooth) priors.push_back(MakeSmoothPrior(spec));
