@@ -81,28 +81,32 @@ TEST(DynamicLoads, BaselineOnTheBeam) {
 }
 
 // The spectral prior where it failed worst on bench_dynamic_loads' cases:
-// the three-axle truck on a class C road at 25 m/s. Its iteration prunes a
-// line for good when the line's amplitude falls below 1e-6 of the weight;
-// the lines left can make a dropped one wanted again, and its Bayes factor
-// was then credited to the criterion (the evidence with the precisions
-// integrated out) while its forces were not in the posterior: criterion
-// +3237 against a maximised evidence of -2192, auto picked the line
-// spectrum, dynamic error 3.44, RPE 40%. With the hyperpriors normalised,
-// the integrated evidence cannot exceed the maximised one by more than
-// what the lines left out are allowed (1 nat each below the readmission
-// threshold, kReadmit): asserted, with lines_searched nats. Measured with
-// the readmission: spectral 0.421 (RPE 4.9%), auto (now the smooth prior)
-// 0.440; asserted below 0.6 (the smooth prior on this case: 0.440).
+// the three-axle truck at 25 m/s on class C and B roads. Its iteration
+// prunes a line for good when the line's amplitude falls below 1e-6 of the
+// weight; the lines left can make a dropped one wanted again, and its Bayes
+// factor was then credited to the criterion (the evidence with the
+// precisions integrated out) while its forces were not in the posterior:
+// class C criterion +3237 against a maximised evidence of -2192, auto
+// picked the line spectrum, dynamic error 3.44, RPE 40%; class B, where
+// lines alternated in and out until the rounds ran out, +202 nats over it,
+// 1.07. With the hyperpriors normalised, the integrated evidence cannot
+// exceed the maximised one by more than what the lines left out are
+// allowed (1 nat each below the readmission threshold, kReadmit):
+// asserted, with lines_searched nats. Measured with the readmission:
+// spectral 0.421 / 0.440 (C / B), auto 0.440 / 0.440 (the smooth prior
+// on C); asserted below 0.6 (the smooth prior on C: 0.440).
 TEST(DynamicLoads, SpectralPriorKeepsTheLinesItsCriterionCounts) {
-  IdentificationResult spectral, automatic;
-  const Mean lines = Score("rigid_3axle", ForcePrior::kSpectral, "C", 25.0, &spectral);
-  EXPECT_LE(spectral.criterion_spectral, spectral.evidence_spectral + spectral.lines_searched);
-  EXPECT_LT(lines.dynamic_error, 0.6);
-  const Mean chosen = Score("rigid_3axle", ForcePrior::kAuto, "C", 25.0, &automatic);
-  EXPECT_LT(chosen.dynamic_error, 0.6);
-  std::printf("three-axle truck, class C, 25 m/s: spectral criterion %.2f, maximised evidence %.2f, %zu of %d lines; "
-              "auto chose %s\n", spectral.criterion_spectral, spectral.evidence_spectral, spectral.line_frequency.size(),
-              spectral.lines_searched, ForcePriorName(automatic.prior));
+  for (const char* road : {"C", "B"}) {
+    IdentificationResult spectral, automatic;
+    const Mean lines = Score("rigid_3axle", ForcePrior::kSpectral, road, 25.0, &spectral);
+    EXPECT_LE(spectral.criterion_spectral, spectral.evidence_spectral + spectral.lines_searched) << road;
+    EXPECT_LT(lines.dynamic_error, 0.6) << road;
+    const Mean chosen = Score("rigid_3axle", ForcePrior::kAuto, road, 25.0, &automatic);
+    EXPECT_LT(chosen.dynamic_error, 0.6) << road;
+    std::printf("three-axle truck, class %s, 25 m/s: spectral criterion %.2f, maximised evidence %.2f, %zu of %d "
+                "lines; auto chose %s\n", road, spectral.criterion_spectral, spectral.evidence_spectral,
+                spectral.line_frequency.size(), spectral.lines_searched, ForcePriorName(automatic.prior));
+  }
 }
 
 // The vehicle prior (a linear rigid body with bounce and pitch on a

@@ -18,8 +18,8 @@
 // prior amplitude falls below 1e-6 of the mean axle weight is pruned (its
 // columns leave H), so the later iterations run on the lines kept; at
 // convergence the lines whose Bayes factor is below 1 are pruned too, the
-// pruned ones whose factor is above e put back (revise_by_bayes_factor),
-// and the iteration resumes.
+// pruned ones whose factor is above e put back (revise_by_bayes_factor;
+// after 10 rounds only the latter), and the iteration resumes.
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -185,7 +185,7 @@ class SparseLineLearning {
 
  private:
   void posterior();
-  bool revise_by_bayes_factor(bool readmit, double* marginal);
+  bool revise_by_bayes_factor(bool prune, double* marginal);
   void line_factors(int line, const std::vector<std::vector<int>>& members, Vector* sk, Vector* qk) const;
   double integrated(const Vector& sk, const Vector& qk, double* x_top) const;
   void update_hyperparameters(bool exact);
@@ -312,8 +312,8 @@ double SparseLineLearning::integrated(const Vector& sk, const Vector& qk, double
 // At convergence: a kept line with a Bayes factor below 1 (M_b < 0) is
 // pruned and the iteration goes on (the maximised evidence keeps lines that
 // fit the noise by a little; the Bayes factor charges them for their
-// hyperparameter); with `readmit`, a pruned line whose Bayes factor is
-// above e^kReadmit is put back at the maximum of its share (the iteration
+// hyperparameter), if `prune`; a pruned line whose Bayes factor is above
+// e^kReadmit is put back at the maximum of its share (the iteration
 // prunes a line for good when its amplitude falls below the threshold, and
 // the lines it leaves can make it wanted again: with the others adjusted a
 // dropped line had M_b in the thousands on the three-axle truck at 25 m/s,
@@ -324,12 +324,17 @@ double SparseLineLearning::integrated(const Vector& sk, const Vector& qk, double
 // comparison with the other priors.
 //
 // kReadmit = 1 nat above the pruning's 0 (hysteresis, so that one line is
-// not put back and pruned in turn) and kRevisions = 10 rounds with
-// readmission, then pruning only (it ends: the lines are finite): ASSUMPTIONS.
+// not put back and pruned in turn) and kRevisions = 10 rounds of both, then
+// readmission only: ASSUMPTIONS. Lines can still alternate (the tandem's
+// at 25 m/s on class B did, 10 rounds), and stopping with the pruning
+// left lines out that the criterion credited (+202 nats over the maximised
+// evidence, dynamic error 1.07); stopping with the readmission keeps lines
+// whose factor is below 1, which the criterion charges for (0.44). It
+// ends: readmission only adds lines, and they are finite.
 constexpr double kReadmit = 1.0;
 constexpr int kRevisions = 10;
 
-bool SparseLineLearning::revise_by_bayes_factor(bool readmit, double* marginal) {
+bool SparseLineLearning::revise_by_bayes_factor(bool prune, double* marginal) {
   const std::vector<std::vector<int>> members = this->members();
   const double x_lo = -2 * std::log(10 * weight_mean_), x_hi = std::log(prune_);
   bool changed = false;
@@ -340,9 +345,9 @@ bool SparseLineLearning::revise_by_bayes_factor(bool readmit, double* marginal) 
     double x_top = x_hi;
     const double m_b = integrated(sk, qk, &x_top);
     if (active_[line]) {
-      if (m_b < 0) active_[line] = 0, changed = true;
+      if (prune && m_b < 0) active_[line] = 0, changed = true;
       *marginal -= LineShare(sk, qk, std::log(prec_(members[line][0])));
-    } else if (readmit && m_b > kReadmit) {
+    } else if (m_b > kReadmit) {
       active_[line] = 1, changed = true;
       alpha_[line] = std::exp(std::min(BestLineShare(sk, qk, x_top, x_lo, x_hi), x_hi - 1.0));
     }
