@@ -325,7 +325,9 @@ double SparseLineLearning::integrated(const Vector& sk, const Vector& qk, double
 //
 // kReadmit = 1 nat above the pruning's 0 (hysteresis, so that one line is
 // not put back and pruned in turn) and kRevisions = 10 rounds of both, then
-// readmission only: ASSUMPTIONS. Lines can still alternate (the tandem's
+// readmission only (at once when a round leaves a set of lines an earlier
+// one did: Ma Tau Wai's alternated between two from its second round, and
+// the ten rounds cost 0.2 s): ASSUMPTIONS. Lines can still alternate (the tandem's
 // at 25 m/s on class B did, 10 rounds), and stopping with the pruning
 // left lines out that the criterion credited (+202 nats over the maximised
 // evidence, dynamic error 1.07); stopping with the readmission keeps lines
@@ -409,6 +411,7 @@ int SparseLineLearning::run(IdentificationResult* res) {
   r2_ = ne_->wy2;
   posterior();
   int it = 0, revisions = 0;
+  std::vector<std::vector<char>> seen;  // the sets of lines the revisions left
   for (; it < 1000; ++it) {
     const double previous = log_evidence_;
     // MacKay's updates need the posterior but not its inverse factor: the
@@ -429,6 +432,9 @@ int SparseLineLearning::run(IdentificationResult* res) {
         res->criterion_spectral = marginal;
         break;
       }
+      // A set of lines seen before: they alternate; readmission only from here.
+      if (std::find(seen.begin(), seen.end(), active_) != seen.end()) revisions = kRevisions;
+      seen.push_back(active_);
       posterior();  // the iteration goes on with the lines revised
     }
   }
