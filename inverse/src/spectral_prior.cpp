@@ -14,12 +14,12 @@
 // that maximises its share of the evidence with the others held (Tipping &
 // Faul 2003), moved by at most a factor e^3, and keeps it when the evidence
 // rises (else MacKay's step); until the log evidence changes by less than
-// 1e-6 of itself. A line whose
-// prior amplitude falls below 1e-6 of the mean axle weight is pruned (its
-// columns leave H), so the later iterations run on the lines kept; at
-// convergence the lines whose Bayes factor is below 1 are pruned too, the
-// pruned ones whose factor is above e put back (revise_by_bayes_factor;
-// after 10 rounds only the latter), and the iteration resumes.
+// 1e-6 of itself. A line whose prior amplitude falls below 1e-6 of the mean
+// axle weight is pruned (its columns leave H), so the later iterations run
+// on the lines kept; at convergence the lines whose Bayes factor is below 1
+// are pruned too, the pruned ones whose factor is above e put back
+// (revise_by_bayes_factor; after 10 rounds, or once a set of lines repeats,
+// only the latter), and the iteration resumes.
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
