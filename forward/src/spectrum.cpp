@@ -13,12 +13,30 @@
 namespace brvean {
 
 namespace {
-// FFTW's planner (plan creation and destruction) is not thread-safe;
-// fftw_execute on distinct arrays is.
-std::mutex& PlannerLock() {
-  static std::mutex lock;
-  return lock;
-}
+// A real-to-complex plan of length n on `in` / `out`. FFTW's planner (plan
+// creation and destruction) is not thread-safe, fftw_execute on distinct
+// arrays is: one lock for every plan made here.
+class RealPlan {
+ public:
+  RealPlan(int n, double* in, fftw_complex* out) {
+    const std::lock_guard<std::mutex> hold(Lock());
+    plan_ = fftw_plan_dft_r2c_1d(n, in, out, FFTW_ESTIMATE);
+  }
+  ~RealPlan() {
+    const std::lock_guard<std::mutex> hold(Lock());
+    fftw_destroy_plan(plan_);
+  }
+  RealPlan(const RealPlan&) = delete;
+  RealPlan& operator=(const RealPlan&) = delete;
+  void execute() const { fftw_execute(plan_); }
+
+ private:
+  static std::mutex& Lock() {
+    static std::mutex lock;
+    return lock;
+  }
+  fftw_plan plan_;
+};
 }  // namespace
 
 Spectrum AutoSpectrum(const Vector& x, double dt, const SpectrumOptions& o) {
@@ -45,18 +63,10 @@ Spectrum AutoSpectrum(const Vector& x, double dt, const SpectrumOptions& o) {
   while (nfft < std::max(1, o.pad_factor) * n) nfft *= 2;
   std::unique_ptr<double, decltype(&fftw_free)> in(fftw_alloc_real(nfft), fftw_free);
   std::unique_ptr<fftw_complex, decltype(&fftw_free)> out(fftw_alloc_complex(nfft / 2 + 1), fftw_free);
-  fftw_plan plan;
-  {
-    const std::lock_guard<std::mutex> hold(PlannerLock());
-    plan = fftw_plan_dft_r2c_1d(nfft, in.get(), out.get(), FFTW_ESTIMATE);
-  }
+  const RealPlan plan(nfft, in.get(), out.get());
   std::fill(in.get(), in.get() + nfft, 0.0);
   std::copy(y.data(), y.data() + n, in.get());
-  fftw_execute(plan);
-  {
-    const std::lock_guard<std::mutex> hold(PlannerLock());
-    fftw_destroy_plan(plan);
-  }
+  plan.execute();
   Spectrum s;
   const int nf = nfft / 2 + 1;
   s.frequency.resize(nf);
@@ -80,15 +90,11 @@ void ColumnCosineSineSums(const Matrix& x, int n, int bins, Matrix* c, Matrix* s
   // of `cols` transforms at once was 10x slower under FFTW_ESTIMATE).
   std::unique_ptr<double, decltype(&fftw_free)> in(fftw_alloc_real(n), fftw_free);
   std::unique_ptr<fftw_complex, decltype(&fftw_free)> out(fftw_alloc_complex(half), fftw_free);
-  fftw_plan plan;
-  {
-    const std::lock_guard<std::mutex> hold(PlannerLock());
-    plan = fftw_plan_dft_r2c_1d(n, in.get(), out.get(), FFTW_ESTIMATE);
-  }
+  const RealPlan plan(n, in.get(), out.get());
   std::fill(in.get(), in.get() + n, 0.0);
   for (int j = 0; j < cols; ++j) {
     for (Eigen::Index k = 0; k < x.rows(); ++k) in.get()[k] = x(k, j);
-    fftw_execute(plan);
+    plan.execute();
     // X_b = sum_k x_k exp(-2 pi i b k / n) = c_b - i s_b; X_{n-b} = conj(X_b).
     for (int b = 0; b < bins; ++b) {
       const int r = b % n;
@@ -97,10 +103,6 @@ void ColumnCosineSineSums(const Matrix& x, int n, int bins, Matrix* c, Matrix* s
       (*c)(b, j) = v[0];
       (*s)(b, j) = mirrored ? v[1] : -v[1];
     }
-  }
-  {
-    const std::lock_guard<std::mutex> hold(PlannerLock());
-    fftw_destroy_plan(plan);
   }
 }
 

@@ -92,28 +92,23 @@ LineBasis MakeLineBasis(const NormalEquations& ne, double max_frequency) {
   // N Phi (unknowns x cols) and X^T X = Phi^T (N Phi), axle by axle, by
   // the FFT: Phi_a's columns are the cosines and sines of 2 pi b k / (2 longest)
   // (N Phi_a = (Phi_a^T N_a)^T, N symmetric).
-  const auto basis_rows = [&](const Matrix& rows, int a, Matrix* out) {
-    Matrix c, s;
+  const auto basis_rows = [&](const Matrix& rows, int a) {  // Phi_a^T rows
+    Matrix c, s, out(per, rows.cols());
     ColumnCosineSineSums(rows, 2 * longest, nb + 1, &c, &s);
-    out->row(0) = c.row(0);
+    out.row(0) = c.row(0);
     for (int b = 1; b <= nb; ++b) {
-      out->row(2 * b - 1) = blocks[a].scale * c.row(b);
-      out->row(2 * b) = blocks[a].scale * s.row(b);
+      out.row(2 * b - 1) = blocks[a].scale * c.row(b);
+      out.row(2 * b) = blocks[a].scale * s.row(b);
     }
+    return out;
   };
   Matrix n_phi(unknowns, lb.cols);
-  Matrix part(per, 0);
-  for (int a = 0; a < na; ++a) {
-    part.resize(per, unknowns);
-    basis_rows(ne.normal.middleRows(blocks[a].column, blocks[a].length), a, &part);
-    n_phi.middleCols(a * per, per) = part.transpose();
-  }
+  for (int a = 0; a < na; ++a)
+    n_phi.middleCols(a * per, per) = basis_rows(ne.normal.middleRows(blocks[a].column, blocks[a].length), a).transpose();
   lb.xtx.resize(lb.cols, lb.cols);
   lb.xty.resize(lb.cols);
   for (int a = 0; a < na; ++a) {
-    part.resize(per, lb.cols);
-    basis_rows(n_phi.middleRows(blocks[a].column, blocks[a].length), a, &part);
-    lb.xtx.middleRows(a * per, per) = part;
+    lb.xtx.middleRows(a * per, per) = basis_rows(n_phi.middleRows(blocks[a].column, blocks[a].length), a);
     lb.xty.segment(a * per, per).noalias() = lb.phi[a].transpose() * ne.rhs.segment(blocks[a].column, blocks[a].length);
   }
   lb.xtx = 0.5 * (lb.xtx + lb.xtx.transpose()).eval();
@@ -176,6 +171,8 @@ class SparseLineLearning {
     alpha_.assign(groups_ + 1, 1.0 / std::pow(0.1 * weight_mean_, 2));  // start: lines of 10% of the weight
     active_.assign(groups_ + 1, 1);
     prune_ = 1e12 / (weight_mean_ * weight_mean_);
+    x_lo_ = -2 * std::log(10 * weight_mean_);
+    x_hi_ = std::log(prune_);
   }
 
   // Runs to convergence; returns the iterations.
@@ -196,6 +193,9 @@ class SparseLineLearning {
   const NormalEquations* ne_;
   const LineBasis* lb_;
   double weight_mean_, prune_;
+  // log alpha_b's range: line amplitudes 10 x the mean weight (x_lo_) to the
+  // pruning threshold, 1e-6 of it (x_hi_ = log prune_).
+  double x_lo_ = 0.0, x_hi_ = 0.0;
   int groups_ = 0;
   std::vector<double> alpha_;
   std::vector<char> active_;
@@ -296,11 +296,10 @@ void SparseLineLearning::line_factors(int line, const std::vector<std::vector<in
 // `x_top`: the quadrature point where l_b is largest.
 double SparseLineLearning::integrated(const Vector& sk, const Vector& qk, double* x_top) const {
   constexpr int kQuadrature = 600;
-  const double x_lo = -2 * std::log(10 * weight_mean_), x_hi = -2 * std::log(1e-6 * weight_mean_);
   double top = -INFINITY;
   std::vector<double> values(kQuadrature);
   for (int i = 0; i < kQuadrature; ++i) {
-    const double x = x_lo + (x_hi - x_lo) * (i + 0.5) / kQuadrature;
+    const double x = x_lo_ + (x_hi_ - x_lo_) * (i + 0.5) / kQuadrature;
     values[i] = LineShare(sk, qk, x);
     if (values[i] > top) top = values[i], *x_top = x;
   }
@@ -327,31 +326,30 @@ double SparseLineLearning::integrated(const Vector& sk, const Vector& qk, double
 // not put back and pruned in turn) and kRevisions = 10 rounds of both, then
 // readmission only (at once when a round leaves a set of lines an earlier
 // one did: Ma Tau Wai's alternated between two from its second round, and
-// the ten rounds cost 0.2 s): ASSUMPTIONS. Lines can still alternate (the tandem's
-// at 25 m/s on class B did, 10 rounds), and stopping with the pruning
-// left lines out that the criterion credited (+202 nats over the maximised
-// evidence, dynamic error 1.07); stopping with the readmission keeps lines
-// whose factor is below 1, which the criterion charges for (0.44). It
-// ends: readmission only adds lines, and they are finite.
+// the ten rounds cost 0.2 s): ASSUMPTIONS. Lines can still alternate (the
+// tandem's at 25 m/s on class B did, 10 rounds), and stopping with the
+// pruning left lines out that the criterion credited (+202 nats over the
+// maximised evidence, dynamic error 1.07); stopping with the readmission
+// keeps lines whose factor is below 1, which the criterion charges for
+// (0.44). It ends: readmission only adds lines, and they are finite.
 constexpr double kReadmit = 1.0;
 constexpr int kRevisions = 10;
 
 bool SparseLineLearning::revise_by_bayes_factor(bool prune, double* marginal) {
   const std::vector<std::vector<int>> members = this->members();
-  const double x_lo = -2 * std::log(10 * weight_mean_), x_hi = std::log(prune_);
   bool changed = false;
   *marginal = log_evidence_;
   for (int line = 1; line <= groups_; ++line) {
     Vector sk, qk;
     line_factors(line, members, &sk, &qk);
-    double x_top = x_hi;
+    double x_top = x_hi_;
     const double m_b = integrated(sk, qk, &x_top);
     if (active_[line]) {
       if (prune && m_b < 0) active_[line] = 0, changed = true;
       *marginal -= LineShare(sk, qk, std::log(prec_(members[line][0])));
     } else if (m_b > kReadmit) {
       active_[line] = 1, changed = true;
-      alpha_[line] = std::exp(std::min(BestLineShare(sk, qk, x_top, x_lo, x_hi), x_hi - 1.0));
+      alpha_[line] = std::exp(std::min(BestLineShare(sk, qk, x_top, x_lo_, x_hi_), x_hi_ - 1.0));
     }
     *marginal += m_b;
   }
@@ -382,21 +380,23 @@ void SparseLineLearning::update_hyperparameters(bool exact) {
     g[line] += gamma;
     mu2[line] += mu_(q) * mu_(q);
   }
-  const std::vector<std::vector<int>> members = this->members();
-  const double x_lo = -2 * std::log(10 * weight_mean_), x_hi = std::log(prune_);
-  for (int line = 1; line <= groups_ && !exact; ++line) {
-    if (!active_[line]) continue;
-    alpha_[line] = std::max(g[line], 1e-300) / std::max(mu2[line], 1e-300);
-    if (alpha_[line] > prune_) active_[line] = 0;
-  }
-  for (int line = 1; line <= groups_ && exact; ++line) {
-    if (!active_[line]) continue;
-    Vector sk, qk;
-    line_factors(line, members, &sk, &qk);
-    const double x0 = std::log(alpha_[line]);
-    const double x = std::clamp(BestLineShare(sk, qk, x0, x_lo, x_hi), x0 - kStep, x0 + kStep);
-    alpha_[line] = std::exp(x);
-    if (x >= x_hi) active_[line] = 0;
+  if (exact) {
+    const std::vector<std::vector<int>> members = this->members();
+    for (int line = 1; line <= groups_; ++line) {
+      if (!active_[line]) continue;
+      Vector sk, qk;
+      line_factors(line, members, &sk, &qk);
+      const double x0 = std::log(alpha_[line]);
+      const double x = std::clamp(BestLineShare(sk, qk, x0, x_lo_, x_hi_), x0 - kStep, x0 + kStep);
+      alpha_[line] = std::exp(x);
+      if (x >= x_hi_) active_[line] = 0;
+    }
+  } else {
+    for (int line = 1; line <= groups_; ++line) {
+      if (!active_[line]) continue;
+      alpha_[line] = std::max(g[line], 1e-300) / std::max(mu2[line], 1e-300);
+      if (alpha_[line] > prune_) active_[line] = 0;
+    }
   }
   // beta: the stated noise's scale, bounded to [0.01, 100] x the stated noise
   beta_ = std::clamp((ne_->equations - gamma_sum_) / r2_, 1e-4, 1e4);
