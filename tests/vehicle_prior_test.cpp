@@ -374,25 +374,29 @@ TEST(IdentificationNormalEquations, CausalGramEqualsTheDenseProduct) {
 // The smooth prior's spectrum without eigenvectors
 // (identification::GeneralisedSpectrum) on a problem shaped like the real
 // one: N = X^T X from a random 500 x 300 X with columns scaled over 4
-// decades (ill-conditioned), B = a second-difference penalty plus 1e-6 I
-// (condition ~1e7). Its eigenvalues are Eigen's
-// GeneralizedSelfAdjointEigenSolver's to the bit (the same steps). c enters
-// only through sums over the spectrum: S1(l) = sum c_i^2 / (lam_i + l) and
-// S2(l) = sum c_i^2 / (lam_i + l)^2, equal to rhs . u and u^T B u for
-// (N + l B) u = rhs. Checked against
-//  - the same sums from Eigen's eigenvectors (c = V^T rhs): 1e-12 relative
-//    (the same algorithm but for the accumulation of Z: measured 1e-14);
-//  - an independent reference, u from a long-double Cholesky of
-//    N + l B: 1e-6 relative (the decomposition of an ill-conditioned
-//    pencil through B's Cholesky factor loses digits at small weights:
-//    measured 1.2e-7 at l = 1e-6 trace(N) / trace(B), 1e-11 at 1).
+// decades (ill-conditioned), B = T - U U^T as the smooth prior builds it for
+// two axles of 180 and 120 samples: a second-difference penalty, its
+// mean reversion kappa (I - 1 1^T / len) per axle and 1e-6 I (condition
+// ~1e7); the function factors T (banded) and corrects for U, instead of a
+// dense Cholesky of B. Checked against independent references:
+//  - the eigenvalues against Eigen's GeneralizedSelfAdjointEigenSolver in
+//    long double on the dense B: within 2e-9 of the largest and 1e-6 of
+//    each (measured 5.1e-10 and 3.7e-8, the worst at an eigenvalue 1e-11 of
+//    the largest; Eigen's double solver through B's dense Cholesky, the
+//    former path: 5.9e-10 and 6.6e-10; the largest eigenvalue, the axles'
+//    means, rests on B's 1e-6 left after the mean reversion's cancellation);
+//  - c enters only through sums over the spectrum: S1(l) = sum c_i^2 /
+//    (lam_i + l) and S2(l) = sum c_i^2 / (lam_i + l)^2, equal to rhs . u and
+//    u^T B u for (N + l B) u = rhs, u from a long-double Cholesky of
+//    N + l B: 1e-8 relative (measured 3.4e-10 / 9.2e-10 at l = 1e-6 x
+//    trace(N) / trace(B), 1.4e-11 / 1.8e-11 at 1e-2, at most 2.5e-10 at
+//    1 and 1e2), and the same sums from Eigen's double eigenvectors
+//    (c = V^T rhs): 1e-6 relative.
 // The forces at the chosen weight come from a double Cholesky solve of
-// (N + l B) f = rhs (SmoothPrior::solve), not from V c / (lam + l). Against
-// the long-double solution of the same (N, B): measured 1.6e-15, 3.2e-14,
-// 2.6e-12, 5.9e-11, 3.5e-10 relative at the five weights (asserted < 1e-9),
-// V c / (lam + l) 4.1e-7, 1.6e-8, 1.9e-9, 9.2e-12, 1.2e-11 (the direct
-// solve asserted nearer at the weights up to 1e-2, where GCV picks on the
-// records: 0.04 on the 7-channel one).
+// (N + l B) f = rhs (SmoothPrior::solve), not from V c / (lam + l): against
+// the long-double solution asserted < 1e-9 relative, and nearer than
+// V c / (lam + l) at the weights up to 1e-2, where GCV picks on the records
+// (0.04 on the 7-channel one).
 TEST(IdentificationSmoothPrior, SpectrumWithoutEigenvectors) {
   using MatL = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
   using VecL = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
@@ -403,34 +407,67 @@ TEST(IdentificationSmoothPrior, SpectrumWithoutEigenvectors) {
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < m; ++i) x(i, j) = normal(gen) * std::pow(10.0, -4.0 * j / n);
   const Matrix nmat = x.transpose() * x;
-  Matrix b = 1e-6 * Matrix::Identity(n, n);
-  for (int r = 0; r + 2 < n; ++r) {
-    const double st[3] = {1, -2, 1};
-    for (int p = 0; p < 3; ++p)
-      for (int q = 0; q < 3; ++q) b(r + p, r + q) += st[p] * st[q];
+  identification::BandedMinusLowRank bs;
+  {
+    std::vector<Eigen::Triplet<double>> t;
+    bs.u = Matrix::Zero(n, 2);
+    const int starts[2] = {0, 180}, lens[2] = {180, 120};
+    const double kappa = 0.03;
+    for (int a = 0; a < 2; ++a) {
+      for (int r = starts[a]; r + 2 < starts[a] + lens[a]; ++r) {
+        const double st[3] = {1, -2, 1};
+        for (int p = 0; p < 3; ++p)
+          for (int q = 0; q < 3; ++q) t.emplace_back(r + p, r + q, st[p] * st[q]);
+      }
+      for (int r = starts[a]; r < starts[a] + lens[a]; ++r) t.emplace_back(r, r, kappa + 1e-6);
+      bs.u.col(a).segment(starts[a], lens[a]).setConstant(std::sqrt(kappa / lens[a]));
+    }
+    bs.t.resize(n, n);
+    bs.t.setFromTriplets(t.begin(), t.end());
   }
+  // The dense B written out entry by entry, not from bs.dense().
+  Matrix b = 1e-6 * Matrix::Identity(n, n);
+  for (int a = 0, o = 0; a < 2; o += (a == 0 ? 180 : 120), ++a) {
+    const int len = a == 0 ? 180 : 120;
+    for (int r = o; r + 2 < o + len; ++r) {
+      const double st[3] = {1, -2, 1};
+      for (int p = 0; p < 3; ++p)
+        for (int q = 0; q < 3; ++q) b(r + p, r + q) += st[p] * st[q];
+    }
+    for (int i = o; i < o + len; ++i)
+      for (int j = o; j < o + len; ++j) b(i, j) += 0.03 * ((i == j) - 1.0 / len);
+  }
+  ASSERT_LT((bs.dense() - b).cwiseAbs().maxCoeff(), 1e-15);
   Vector rhs(n);
   for (int i = 0; i < n; ++i) rhs(i) = normal(gen);
   Vector lam, c;
-  identification::GeneralisedSpectrum(nmat, b, rhs, &lam, &c);
-  const Eigen::GeneralizedSelfAdjointEigenSolver<Matrix> ges(nmat, b);
-  ASSERT_EQ(lam.size(), n);
-  for (int i = 0; i < n; ++i) EXPECT_EQ(lam(i), ges.eigenvalues()(i)) << i;
-  const Vector ce = ges.eigenvectors().transpose() * rhs;
+  identification::GeneralisedSpectrum(nmat, bs, rhs, &lam, &c);
   const MatL nl = nmat.cast<long double>(), bl = b.cast<long double>();
+  const Eigen::GeneralizedSelfAdjointEigenSolver<MatL> gesl(nl, bl, Eigen::EigenvaluesOnly);
+  ASSERT_EQ(lam.size(), n);
+  const Vector ref = gesl.eigenvalues().cast<double>();
+  const double lam_err = (lam - ref).cwiseAbs().maxCoeff() / ref.maxCoeff();
+  const double lam_rel = ((lam - ref).array() / ref.array()).abs().maxCoeff();
+  std::printf("eigenvalues: largest error %.2e of the largest, %.2e of its own\n", lam_err, lam_rel);
+  EXPECT_LT(lam_err, 2e-9);
+  EXPECT_LT(lam_rel, 1e-6);
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Matrix> ges(nmat, b);
+  const Vector ce = ges.eigenvectors().transpose() * rhs;
   const VecL rhsl = rhs.cast<long double>();
   const double scale = nmat.trace() / b.trace();
   for (double rel : {1e-6, 1e-4, 1e-2, 1.0, 1e2}) {
     const double l = rel * scale;
     const Vector d = (lam.array() + l).inverse();
     const double s1 = (c.array().square() * d.array()).sum(), s2 = (c.array().square() * d.array().square()).sum();
-    EXPECT_NEAR(s1, (ce.array().square() * d.array()).sum(), 1e-12 * s1) << rel;
-    EXPECT_NEAR(s2, (ce.array().square() * d.array().square()).sum(), 1e-12 * s2) << rel;
     const MatL hl = nl + static_cast<long double>(l) * bl;
     const VecL ul = hl.llt().solve(rhsl);
     const double r1 = static_cast<double>(rhsl.dot(ul)), r2 = static_cast<double>(ul.dot(bl * ul));
-    EXPECT_NEAR(s1, r1, 1e-6 * r1) << rel;
-    EXPECT_NEAR(s2, r2, 1e-6 * r2) << rel;
+    std::printf("l = %g: S1 %.2e, S2 %.2e relative to the long-double reference\n", rel, std::abs(s1 - r1) / r1,
+                std::abs(s2 - r2) / r2);
+    EXPECT_NEAR(s1, r1, 1e-8 * r1) << rel;
+    EXPECT_NEAR(s2, r2, 1e-8 * r2) << rel;
+    EXPECT_NEAR(s1, (ce.array().square() * d.array()).sum(), 1e-6 * s1) << rel;
+    EXPECT_NEAR(s2, (ce.array().square() * d.array().square()).sum(), 1e-6 * s2) << rel;
     const Vector u_direct = (nmat + l * b).llt().solve(rhs);
     const Vector u_spectral = ges.eigenvectors() * ce.cwiseProduct(d);
     const Vector u_ref = ul.cast<double>();
