@@ -334,6 +334,99 @@ TEST(VehiclePriorSearch, BoundedBfgsFindsTheMinimaOverABox) {
   EXPECT_LT(evals, 500);
 }
 
+// Laplace's approximation over a box with the maximum on its faces
+// (identification::LogBoxLaplace, the vehicle prior's criterion where a
+// hyperparameter ends at a bound of its range). l(x) = g^T d - d^T H d / 2,
+// d = x - x*, over a box far wider than the peak; the reference is the
+// integral by quadrature written here: a 121-point trapezoid rule per free
+// coordinate over x* +- 9 sigma (spectrally accurate for a Gaussian's tails),
+// 20-point Gauss-Legendre panels of 0.5 into the box along a bound
+// coordinate (the integrand's cut at the face) out to 9 sigma, normalised by
+// the box's volume.
+//  - every coordinate inside: the Gaussian integral, asserted to 1e-6 nats;
+//  - one coordinate at its upper bound with an outward slope, H coupled: exact
+//    for a quadratic (the Schur complement, then the half-line integral), to
+//    1e-6 nats; the same with a zero slope (half the Gaussian) and with a
+//    steep one (the integral ~1/a);
+//  - two coordinates at bounds, coupled: their couplings are dropped, so
+//    approximate; asserted within 0.1 nats (measured 0.086), where the
+//    former point estimate (l* - sum log width, as if each coordinate held
+//    one unit) was off by 1.14.
+TEST(VehiclePriorSearch, BoxLaplaceEqualsTheIntegralOfAQuadratic) {
+  Matrix h(3, 3);
+  h << 4, 1, 0.5, 1, 3, 0.8, 0.5, 0.8, 2;
+  const Matrix hinv = h.inverse();
+  const Vector lo = Vector::Constant(3, -10.0), hi = Vector::Constant(3, 10.0);
+  // Gauss-Legendre nodes on [-1, 1] (20 points) by Newton on P_20.
+  std::vector<double> gl_x(20), gl_w(20);
+  for (int i = 0; i < 20; ++i) {
+    double x = std::cos(M_PI * (i + 0.75) / 20.5), dp = 0;
+    for (int it = 0; it < 50; ++it) {
+      double p0 = 1, p1 = x;
+      for (int k = 2; k <= 20; ++k) {
+        const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+        p0 = p1, p1 = p2;
+      }
+      dp = 20 * (x * p1 - p0) / (x * x - 1);
+      x -= p1 / dp;
+    }
+    gl_x[i] = x, gl_w[i] = 2 / ((1 - x * x) * dp * dp);
+  }
+  // Nodes and weights along one coordinate: into the box from x*(j) when it
+  // is at a bound (panels of 0.25 out to 9 widths of the half-line), else the
+  // trapezoid over +- 9 sigma.
+  auto nodes = [&](const Vector& xs, int j, bool at_bound, std::vector<double>* x, std::vector<double>* w) {
+    const double sigma = std::sqrt(hinv(j, j));
+    x->clear(), w->clear();
+    if (at_bound) {
+      const double dir = xs(j) >= hi(j) ? -1 : 1;
+      for (double a = 0; a < 9 * sigma; a += 0.5)
+        for (int i = 0; i < 20; ++i) {
+          x->push_back(xs(j) + dir * (a + 0.25 * (1 + gl_x[i])));
+          w->push_back(0.25 * gl_w[i]);
+        }
+    } else {
+      const int m = 121;
+      const double span = 9 * sigma, step = 2 * span / (m - 1);
+      for (int i = 0; i < m; ++i) x->push_back(xs(j) - span + i * step), w->push_back(step);
+    }
+  };
+  auto quadrature = [&](const Vector& xs, const Vector& g, const std::vector<bool>& at_bound) {
+    std::vector<double> x[3], w[3];
+    for (int j = 0; j < 3; ++j) nodes(xs, j, at_bound[j], &x[j], &w[j]);
+    long double sum = 0;
+    Vector d(3);
+    for (size_t a = 0; a < x[0].size(); ++a)
+      for (size_t b = 0; b < x[1].size(); ++b)
+        for (size_t c = 0; c < x[2].size(); ++c) {
+          d << x[0][a] - xs(0), x[1][b] - xs(1), x[2][c] - xs(2);
+          sum += w[0][a] * w[1][b] * w[2][c] * std::exp(g.dot(d) - 0.5 * d.dot(h * d));
+        }
+    return std::log(static_cast<double>(sum)) - 3 * std::log(20.0);
+  };
+  struct Case {
+    const char* name;
+    Vector xs, g;
+    std::vector<bool> at_bound;
+    double tolerance;
+  };
+  auto v = [](double a, double b, double c) { return Vector((Vector(3) << a, b, c).finished()); };
+  const Case cases[] = {
+      {"interior", v(1, -2, 0.5), v(0, 0, 0), {false, false, false}, 1e-6},
+      {"upper bound, slope 2", v(10, 1, -2), v(2, 0, 0), {true, false, false}, 1e-6},
+      {"lower bound, slope 0", v(1, -10, -2), v(0, 0, 0), {false, true, false}, 1e-6},
+      {"upper bound, slope 40", v(1, -2, 10), v(0, 0, 40), {false, false, true}, 1e-6},
+      {"two bounds, slopes 2 and 1", v(10, -10, 0.5), v(2, -1, 0), {true, true, false}, 0.1},
+  };
+  for (const Case& c : cases) {
+    const double got = identification::LogBoxLaplace(0.0, c.xs, c.g, h, lo, hi, 1e-12);
+    const double want = quadrature(c.xs, c.g, c.at_bound);
+    std::printf("%s: LogBoxLaplace %.7f, quadrature %.7f (difference %.2e); the point estimate %.4f\n", c.name, got,
+                want, got - want, -3 * std::log(20.0));
+    EXPECT_NEAR(got, want, c.tolerance) << c.name;
+  }
+}
+
 // The normal equations of identification by blocks over the started
 // columns (identification::CausalGram) against the dense product A^T W^2 A
 // and (W A)^T W y: a random 1300 x 300 matrix whose columns start at random

@@ -103,4 +103,68 @@ Vector BoundedBfgs(FG&& fg, Vector x0, const Vector& lo, const Vector& hi, doubl
   return x;
 }
 
+// exp(x^2) erfc(x) for x >= 0, without the overflow of the product: the
+// asymptotic series beyond x = 20 (its first omitted term 105 / (16 x^8),
+// below 3e-10 there).
+inline double ScaledErfc(double x) {
+  if (x < 20) return std::exp(x * x) * std::erfc(x);
+  const double r = 1 / (x * x);
+  return (1 - r / 2 + 3 * r * r / 4 - 15 * r * r * r / 8) / (x * std::sqrt(M_PI));
+}
+
+// Laplace's approximation of log( integral over the box lo <= x <= hi of
+// exp(l(x)) dx / prod(hi - lo) ), l's maximum over the box at x (value
+// `best`, gradient g, negative Hessian h). The variables strictly inside
+// the box (F) are Gaussian about x; those at a bound (A: within 1e-9 of
+// the box's width) are integrated over the half-line into the box, where l
+// falls as -a t - s t^2 / 2 with a >= 0 the outward slope at the bound and
+// s the diagonal of the Schur complement h_AA - h_AF h_FF^-1 h_FA (the
+// variables of F integrated out first):
+//   log I = best + |F|/2 log(2 pi) - log|h_FF| / 2
+//           + sum_A log( sqrt(pi / (2 s)) ScaledErfc(a / sqrt(2 s)) ) - sum log(hi - lo).
+// Exact for a quadratic l with at most one variable at a bound (and the box
+// far wider than the peak); with several at bounds their couplings in S are
+// dropped. A variable at a bound with a steep slope contributes about 1/a
+// instead of the Gaussian's sqrt(2 pi / s) it would at an interior
+// maximum. The eigenvalues of h_FF and the entries of s are floored at
+// `floor` (a direction the data do not determine contributes at most
+// sqrt(2 pi / floor)).
+inline double LogBoxLaplace(double best, const Vector& x, const Vector& g, const Matrix& h, const Vector& lo,
+                            const Vector& hi, double floor) {
+  const int n = static_cast<int>(x.size());
+  std::vector<int> free, bound;
+  Vector slope(n);
+  double log_width = 0;
+  for (int i = 0; i < n; ++i) {
+    const double width = hi(i) - lo(i), tol = 1e-9 * width;
+    log_width += std::log(width);
+    if (x(i) <= lo(i) + tol) {
+      bound.push_back(i), slope(i) = std::max(0.0, -g(i));
+    } else if (x(i) >= hi(i) - tol) {
+      bound.push_back(i), slope(i) = std::max(0.0, g(i));
+    } else {
+      free.push_back(i);
+    }
+  }
+  const int nf = static_cast<int>(free.size()), na = static_cast<int>(bound.size());
+  Matrix hff(nf, nf), hfa(nf, na);
+  for (int i = 0; i < nf; ++i) {
+    for (int j = 0; j < nf; ++j) hff(i, j) = h(free[i], free[j]);
+    for (int j = 0; j < na; ++j) hfa(i, j) = h(free[i], bound[j]);
+  }
+  double log_i = best + 0.5 * nf * std::log(2 * M_PI) - log_width;
+  Matrix hff_inv_hfa = Matrix::Zero(nf, na);
+  if (nf > 0) {
+    const Eigen::SelfAdjointEigenSolver<Matrix> eig(hff);
+    const Vector lam = eig.eigenvalues().cwiseMax(floor);
+    log_i -= 0.5 * lam.array().log().sum();
+    hff_inv_hfa = eig.eigenvectors() * lam.cwiseInverse().asDiagonal() * (eig.eigenvectors().transpose() * hfa);
+  }
+  for (int j = 0; j < na; ++j) {
+    const double s = std::max(floor, h(bound[j], bound[j]) - hfa.col(j).dot(hff_inv_hfa.col(j)));
+    log_i += std::log(std::sqrt(M_PI / (2 * s)) * ScaledErfc(slope(bound[j]) / std::sqrt(2 * s)));
+  }
+  return log_i;
+}
+
 }  // namespace brvean::identification

@@ -281,32 +281,47 @@ double LogEvidenceGradient(const NormalEquations& ne, const Vector& z, Vector* g
 }
 
 // Laplace's approximation of the log evidence integrated over the
-// hyperpriors: log p* + (d/2) log 2 pi - log|H| / 2 - sum log width_j, H the
-// negative Hessian in the search coordinates by central differences of the
-// gradient (step 0.05, symmetrised; on the hardware threads). Eigenvalues
-// of H are floored at 2 pi / G^2, G the geometric mean of the widths (a flat
-// direction contributes at most a whole width: hyperparameters the records
-// do not determine cost nothing, and gain nothing).
+// hyperpriors (LogBoxLaplace, bounded_bfgs.h), H the negative Hessian in the
+// search coordinates by differences of the gradient (step 0.05, central;
+// one-sided from z where a step leaves the box or the evidence is -inf
+// there; symmetrised; on the hardware threads). The hyperparameters at a
+// bound of their range (the search's maximum on the box's face, as on loads
+// that are not a vehicle's: body, damping, unsprung mass and coherence at
+// their upper bounds on the sinusoidal benchmark) are integrated over the
+// half-line into the box; before, any coordinate within a step of a bound
+// gave the point estimate log p* - sum log width_j, as though each
+// coordinate held a whole unit of its log range: 9-12 nats too high on that
+// benchmark at 5 and 10% noise, where it made the evidence pick this prior
+// for the line spectrum's loads. Eigenvalues of H are floored at 2 pi / G^2, G the
+// geometric mean of the widths (a flat direction contributes at most a
+// whole width: hyperparameters the records do not determine cost nothing,
+// and gain nothing).
 double Laplace(const NormalEquations& ne, const Vector& z, double best) {
   constexpr double h = 0.05;
   const int d = static_cast<int>(z.size());
-  std::vector<Vector> grads(2 * d);
+  std::vector<Vector> grads(2 * d + 1);
+  std::vector<char> ok(grads.size(), 0);
   ParallelFor(grads.size(), HardwareThreads(), [&](size_t k) {
     Vector p = z;
-    p(k / 2) += k % 2 ? -h : h;
-    if (!Inside(p) || !std::isfinite(LogEvidenceGradient(ne, p, &grads[k])))
-      grads[k] = Vector::Constant(d, NAN);
+    if (k < 2 * static_cast<size_t>(d)) p(k / 2) += k % 2 ? -h : h;
+    ok[k] = Inside(p) && std::isfinite(LogEvidenceGradient(ne, p, &grads[k])) && grads[k].allFinite();
   });
-  Matrix hess(d, d);
-  for (int j = 0; j < d; ++j) hess.col(j) = -(grads[2 * j] - grads[2 * j + 1]) / (2 * h);
-  hess = (0.5 * (hess + hess.transpose())).eval();
+  const Vector& g0 = grads[2 * d];
+  Vector lo(d), hi(d);
   double log_width = 0;
-  for (int j = 0; j < d; ++j) log_width += std::log(RangeOf(j).width());
-  if (!hess.allFinite()) return best - log_width;  // at a bound: no curvature, the point estimate
-  const Eigen::SelfAdjointEigenSolver<Matrix> eig(hess);
-  const double floor = 2 * M_PI / std::exp(2 * log_width / d);
-  const double log_det = eig.eigenvalues().cwiseMax(floor).array().log().sum();
-  return best + 0.5 * d * std::log(2 * M_PI) - 0.5 * log_det - log_width;
+  for (int j = 0; j < d; ++j) {
+    lo(j) = RangeOf(j).lo_coordinate(), hi(j) = RangeOf(j).hi_coordinate();
+    log_width += std::log(RangeOf(j).width());
+  }
+  if (!ok[2 * d]) return best - log_width;  // no gradient at the maximum: the point estimate
+  Matrix hess(d, d);
+  for (int j = 0; j < d; ++j) {
+    const bool up = ok[2 * j], down = ok[2 * j + 1];
+    if (!up && !down) return best - log_width;
+    hess.col(j) = -((up ? grads[2 * j] : g0) - (down ? grads[2 * j + 1] : g0)) / ((up + down) * h);
+  }
+  hess = (0.5 * (hess + hess.transpose())).eval();
+  return LogBoxLaplace(best, z, g0, hess, lo, hi, 2 * M_PI / std::exp(2 * log_width / d));
 }
 
 // The problem restricted to forces linear between every `factor`-th sample
@@ -465,7 +480,7 @@ class VehiclePrior : public Prior {
     // The integration's correction (the Hessian's and the widths' terms)
     // from the coarse problem, added to the whole problem's evidence.
     res->criterion_vehicle = post.log_evidence + Laplace(ne, z, coarse_best) - coarse_best;
-    evals += 2 * dims;
+    evals += 2 * dims + 1;
     const Hyper h = FromCoordinates(z, layout);
     res->prior = ForcePrior::kVehicle;
     res->evidence_vehicle = post.log_evidence;
