@@ -66,5 +66,5 @@ identification:
     units: microstrain
     channels: [ch1, ch2, ch3, ch4, ch5, ch6, ch7]
   method: tikhonov
-  regularization: {prior: auto}   # smooth and spectral priors, the larger evidence wins (docs/identification.md)
+  regularization: {prior: auto}   # smooth, spectral and vehicle priors, the largest evidence wins (docs/identification.md)
   rate_hz: 200          # the record is block-averaged to this rate

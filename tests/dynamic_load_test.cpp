@@ -93,8 +93,10 @@ TEST(DynamicLoads, BaselineOnTheBeam) {
 // exceed the maximised one by more than what the lines left out are
 // allowed (1 nat each below the readmission threshold, kReadmit):
 // asserted, with lines_searched nats. Measured with the readmission:
-// spectral 0.421 / 0.440 (C / B), auto 0.440 / 0.440 (the smooth prior
-// on C); asserted below 0.6 (the smooth prior on C: 0.440).
+// spectral 0.421 / 0.440 (C / B), asserted below 0.6 (the smooth prior on
+// C: 0.440). Auto picks the vehicle prior on both: 0.250 / 0.240 (before it
+// was among the candidates, the smooth prior: 0.440 / 0.440); asserted
+// below 0.35.
 TEST(DynamicLoads, SpectralPriorKeepsTheLinesItsCriterionCounts) {
   for (const char* road : {"C", "B"}) {
     IdentificationResult spectral, automatic;
@@ -102,7 +104,7 @@ TEST(DynamicLoads, SpectralPriorKeepsTheLinesItsCriterionCounts) {
     EXPECT_LE(spectral.criterion_spectral, spectral.evidence_spectral + spectral.lines_searched) << road;
     EXPECT_LT(lines.dynamic_error, 0.6) << road;
     const Mean chosen = Score("rigid_3axle", ForcePrior::kAuto, road, 25.0, &automatic);
-    EXPECT_LT(chosen.dynamic_error, 0.6) << road;
+    EXPECT_LT(chosen.dynamic_error, 0.35) << road;
     std::printf("three-axle truck, class %s, 25 m/s: spectral criterion %.2f, maximised evidence %.2f, %zu of %d "
                 "lines; auto chose %s\n", road, spectral.criterion_spectral, spectral.evidence_spectral,
                 spectral.line_frequency.size(), spectral.lines_searched, ForcePriorName(automatic.prior));

@@ -154,17 +154,20 @@ IdentificationSpec SmoothPrior(double correlation_time = 0.03) {
 
 // The target is an RPE of each force <= 3% / 8% / 15% at 1% / 5% /
 // 10% noise. The default prior (IdentificationSpec::prior = kAuto) computes
-// both the smooth prior (difference penalty, GCV) and the spectral prior
-// (sparse Bayesian learning of a line spectrum shared by the axles,
-// amplitudes in proportion to Moses' static weights) and keeps the one with
-// the larger evidence (hyperparameters integrated out). Measured, mean (max)
-// of four noise seeds:
-//   default     front 1.84 (2.56) / 4.63 (5.44) / 10.09 (15.28)%
-//               rear  0.54 (0.77) / 2.11 (3.06) / 5.61 (6.29)%
-//               (spectral chosen at 1% and 5%, by 89-102 and 7-18 nats;
-//               at 10% the smooth prior by 7-12 nats: the records no longer
-//               pay for the lines searched; spectral forced there: front
-//               7.49 (8.38)%, rear 4.07 (5.08)%)
+// the smooth prior (difference penalty, GCV), the spectral prior (sparse
+// Bayesian learning of a line spectrum shared by the axles, amplitudes in
+// proportion to Moses' static weights) and the vehicle prior (a rigid-body
+// vehicle on a random road) and keeps the one with the largest evidence
+// (hyperparameters integrated out). Measured, mean (max) of four noise seeds:
+//   default     front 1.84 (2.56) / 4.63 (5.43) / 7.89 (9.55)%
+//               rear  0.54 (0.77) / 2.15 (3.06) / 4.71 (5.67)%
+//               (spectral chosen at 1% and 5%, by 83-98 and 5.7-17 nats
+//               over the next; at 10% the vehicle prior in 3 seeds of 4 by
+//               0.1-6.0 nats, the smooth prior in one by 0.15: the records
+//               no longer pay for the lines searched; spectral forced there:
+//               front 7.49 (8.38)%, rear 4.07 (5.08)%. Without the vehicle
+//               prior among the candidates 10.09 (15.28)% / 5.61 (6.29)% at
+//               10%)
 //   smooth      front 6.03 (6.32) / 8.42 (10.89) / 10.09 (15.28)%
 //   (GCV)       rear  2.86 (2.91) / 4.34 (4.51) / 5.61 (6.29)%
 //   tau = 0     front 6.43 / 9.53 / 11.70%
@@ -177,11 +180,10 @@ IdentificationSpec SmoothPrior(double correlation_time = 0.03) {
 // computed offline from this A). The spectral prior learns from the records
 // that these loads are narrow-band. Asserted: the targets on the mean of
 // the seeds for both axles, every seed within 1.25 x the target (measured:
-// every seed within the target at 1% and 5%; at 10% one seed's front axle
-// at 15.28%), the gross
+// every seed within the target), the gross
 // weight within 2%, the spectral prior chosen at 1% and 5%, the default
-// better than the smooth prior for the front axle at 1% and 5% (at 10% they
-// are the same choice); for the smooth prior (offered with GCV / L-curve /
+// better than the smooth prior for the front axle at every noise level; for
+// the smooth prior (offered with GCV / L-curve /
 // discrepancy) its regression bounds (front below 7 / 10 / 15%) and that
 // mean reversion beats the random walk. Whether the spectral prior only
 // suits sinusoidal loads: see BroadbandLoadsEvidencePicksTheSmoothPrior.
@@ -206,10 +208,10 @@ TEST(ForceIdentification, BenchmarkRpeAtOneFiveTenPercentNoise) {
       for (int k = 0; k < r.line_amplitude.rows(); ++k)
         if (r.line_amplitude.row(k).maxCoeff() > 200) lines += " " + std::to_string(r.line_frequency[k]).substr(0, 5);
       std::printf("benchmark noise %2.0f%% seed %2u: RPE axle 1 %.2f%%, axle 2 %.2f%% (between gauges %.2f%%, "
-                  "%.2f%%), prior %s (log evidence, hyperparameters integrated: smooth %.2f, spectral %.2f); "
-                  "%zu of %d lines kept, > 200 N at%s Hz; noise x %.3f; gross %.1f N\n",
-                  100 * noise, seed, e1, e2, g1, g2, r.prior == ForcePrior::kSpectral ? "spectral" : "smooth",
-                  r.criterion_smooth, r.criterion_spectral, r.line_frequency.size(), r.lines_searched,
+                  "%.2f%%), prior %s (log evidence, hyperparameters integrated: smooth %.2f, spectral %.2f, "
+                  "vehicle %.2f); %zu of %d lines kept, > 200 N at%s Hz; noise x %.3f; gross %.1f N\n",
+                  100 * noise, seed, e1, e2, g1, g2, ForcePriorName(r.prior), r.criterion_smooth,
+                  r.criterion_spectral, r.criterion_vehicle, r.line_frequency.size(), r.lines_searched,
                   lines.c_str(), r.noise_scale, r.gross_weight);
       EXPECT_NEAR(r.gross_weight / 25000, 1.0, 0.02) << noise;
       EXPECT_LT(std::max(e1, e2), 1.25 * bound) << noise << " " << seed;
@@ -228,9 +230,7 @@ TEST(ForceIdentification, BenchmarkRpeAtOneFiveTenPercentNoise) {
                 "%.2f%%\n", 100 * noise, seeds.size(), mean1, max1, mean2, max2, bound, smooth1, smooth2, walk1);
     EXPECT_LT(mean1, bound) << noise;
     EXPECT_LT(mean2, bound) << noise;
-    if (noise < 0.07) {
-      EXPECT_LT(mean1, smooth1) << noise;
-    }
+    EXPECT_LT(mean1, smooth1) << noise;
     EXPECT_LT(smooth1, noise < 0.02 ? 7.0 : noise < 0.07 ? 10.0 : bound) << noise;
     EXPECT_LT(smooth1, walk1) << noise;
   }
@@ -246,12 +246,15 @@ TEST(ForceIdentification, BenchmarkRpeAtOneFiveTenPercentNoise) {
 // and not on the identification's line grid. Measured (mean of 2 noise
 // seeds, 1% / 5% noise): spectral prior forced front 6.14 / 8.24%, rear
 // 2.80 / 4.34% (with MacKay's updates alone 6.46 / 7.51%, 2.92 / 4.52%);
-// smooth prior (GCV) front 4.65 / 6.60%, rear 2.06 / 3.02%. The maximised
-// evidence prefers the spectral prior (by 14-47 nats); with the
-// hyperparameters integrated out the smooth prior wins by 24-42 nats in
-// all four cases. Asserted: the default's RPE of each axle within 1.1 x the
-// better of the two priors.
-TEST(ForceIdentification, BroadbandLoadsEvidencePicksTheSmoothPrior) {
+// smooth prior (GCV) front 4.65 / 6.60%, rear 2.06 / 3.02%; vehicle prior
+// forced front 4.86 / 7.13%, rear 2.03 / 3.24%. The maximised evidence
+// prefers the spectral prior (by 14-47 nats); with the hyperparameters
+// integrated out the line spectrum loses by 24-42 nats in all four cases
+// (chosen: the vehicle prior at 1%, by 3.0 nats over the smooth; the smooth
+// prior at 5%, by 0.7-2.9 over the vehicle). Asserted:
+// the spectral prior never chosen, and the default's RPE of each axle within
+// 1.1 x the best of the three priors.
+TEST(ForceIdentification, BroadbandLoadsEvidenceLeavesTheLineSpectrum) {
   std::vector<double> nu, amp, phase_front, phase_rear;
   std::mt19937_64 gen(20261215);
   std::uniform_real_distribution<double> uniform(0.0, 2 * M_PI);
@@ -282,7 +285,7 @@ TEST(ForceIdentification, BroadbandLoadsEvidencePicksTheSmoothPrior) {
   IdentificationSpec spectral_only;
   spectral_only.prior = ForcePrior::kSpectral;
   for (double noise : {0.01, 0.05}) {
-    double au1 = 0, au2 = 0, sp1 = 0, sp2 = 0, sm1 = 0, sm2 = 0;
+    double au1 = 0, au2 = 0, sp1 = 0, sp2 = 0, sm1 = 0, sm2 = 0, ve1 = 0, ve2 = 0;
     for (unsigned seed : {3u, 4u}) {
       MeasuredRecord rec = clean;
       AddRecordNoise(&rec, noise, seed);
@@ -291,16 +294,22 @@ TEST(ForceIdentification, BroadbandLoadsEvidencePicksTheSmoothPrior) {
       const auto [c1, c2] = Rpe(automatic, false, front, rear);
       const auto [a1, a2] = Rpe(IdentifyForces(config, rec, spectral_only), false, front, rear);
       const auto [b1, b2] = Rpe(IdentifyForces(config, rec, SmoothPrior()), false, front, rear);
+      IdentificationSpec vehicle_only;
+      vehicle_only.prior = ForcePrior::kVehicle;
+      const auto [v1, v2] = Rpe(IdentifyForces(config, rec, vehicle_only), false, front, rear);
       std::printf("broadband loads, noise %2.0f%% seed %u: log evidence smooth %.2f, spectral %.2f; criterion smooth "
-                  "%.2f, spectral %.2f -> %s\n", 100 * noise, seed, automatic.evidence_smooth,
+                  "%.2f, spectral %.2f, vehicle %.2f -> %s\n", 100 * noise, seed, automatic.evidence_smooth,
                   automatic.evidence_spectral, automatic.criterion_smooth, automatic.criterion_spectral,
-                  automatic.prior == ForcePrior::kSpectral ? "spectral" : "smooth");
-      au1 += c1 / 2, au2 += c2 / 2, sp1 += a1 / 2, sp2 += a2 / 2, sm1 += b1 / 2, sm2 += b2 / 2;
+                  automatic.criterion_vehicle, ForcePriorName(automatic.prior));
+      EXPECT_NE(automatic.prior, ForcePrior::kSpectral) << noise << " " << seed;
+      au1 += c1 / 2, au2 += c2 / 2, sp1 += a1 / 2, sp2 += a2 / 2, sm1 += b1 / 2, sm2 += b2 / 2, ve1 += v1 / 2,
+          ve2 += v2 / 2;
     }
     std::printf("broadband loads, noise %2.0f%%: RPE auto front %.2f%%, rear %.2f%%; spectral prior front %.2f%%, "
-                "rear %.2f%%; smooth prior front %.2f%%, rear %.2f%%\n", 100 * noise, au1, au2, sp1, sp2, sm1, sm2);
-    EXPECT_LT(au1, 1.1 * std::min(sm1, sp1)) << noise;
-    EXPECT_LT(au2, 1.1 * std::min(sm2, sp2)) << noise;
+                "rear %.2f%%; smooth prior front %.2f%%, rear %.2f%%; vehicle prior front %.2f%%, rear %.2f%%\n",
+                100 * noise, au1, au2, sp1, sp2, sm1, sm2, ve1, ve2);
+    EXPECT_LT(au1, 1.1 * std::min({sm1, sp1, ve1})) << noise;
+    EXPECT_LT(au2, 1.1 * std::min({sm2, sp2, ve2})) << noise;
   }
 }
 

@@ -60,6 +60,7 @@ void AddIdentification(Digest* d, const std::string& label, const Identification
   d->add_text(label + "|lines_kept", std::to_string(r.line_frequency.size()));
   if (!std::isnan(r.criterion_smooth)) d->add_number(label + "|criterion_smooth", r.criterion_smooth);
   if (!std::isnan(r.criterion_spectral)) d->add_number(label + "|criterion_spectral", r.criterion_spectral);
+  if (!std::isnan(r.criterion_vehicle)) d->add_number(label + "|criterion_vehicle", r.criterion_vehicle);
 }
 
 TEST(GoldenLibrary, BenchmarkIdentificationEachPrior) {
@@ -86,7 +87,7 @@ TEST(GoldenLibrary, BenchmarkIdentificationEachPrior) {
   CheckGolden("library_benchmark_identification", d);
 }
 
-// The vehicle prior (not among auto's candidates) on a leaf-spring truck's
+// The vehicle prior (also among auto's candidates) on a leaf-spring truck's
 // record (ISO B road, 15 m/s, 3 moments, 2% noise; brvean's own model): its
 // forces, evidence and the vehicle (quarter car, pitch ratio) it chose. The hyperparameters are a
 // quasi-Newton optimum converged to 0.002 nats, fixed by it only to ~1e-3:

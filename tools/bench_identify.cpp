@@ -40,8 +40,8 @@ int main(int argc, char** argv) {
   c.analysis.free_vibration = 2.0 - 44.0 / 40;
   c.outputs.sections = {{"q1", 10}, {"mid", 20}, {"q3", 30}};
   const MeasuredRecord rec = MakeSyntheticRecord(Simulate(c), {"q1", "mid", "q3"}, 200, 0.01, 1);
-  // Each prior alone and the default (auto: smooth and spectral on two
-  // threads, the larger evidence kept).
+  // Each prior alone and the default (auto: smooth, spectral and vehicle on
+  // the hardware threads, the largest evidence kept).
   auto timed = [](const Config& config, const MeasuredRecord& record, IdentificationSpec spec, ForcePrior prior,
                   IdentificationResult* out) {
     spec.prior = prior;

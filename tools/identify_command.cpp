@@ -111,15 +111,17 @@ void WriteSmoothPrior(const IdentificationSetup& setup, const IdentificationResu
 }
 
 
-// prior: auto's comparison, both priors' criteria.
+// prior: auto's comparison, every prior's criterion.
 void WritePriorComparison(const IdentificationResult& r, YAML::Emitter& y) {
   y << YAML::Key << "prior_comparison" << YAML::Value << YAML::BeginMap;
   y << YAML::Key << "chosen" << YAML::Value << ForcePriorName(r.prior);
   y << YAML::Key << "log_evidence_smooth" << YAML::Value << r.criterion_smooth;
   y << YAML::Key << "log_evidence_spectral" << YAML::Value << r.criterion_spectral;
+  y << YAML::Key << "log_evidence_vehicle" << YAML::Value << r.criterion_vehicle;
   y << YAML::Key << "note" << YAML::Value
-    << "each prior's log evidence with its hyperparameters integrated out (log-uniform hyperpriors), the noise "
-       "scale maximised; the larger wins (regularization.prior: auto)";
+    << "each prior's log evidence with its hyperparameters integrated out (log-uniform hyperpriors; the vehicle "
+       "prior's by Laplace's approximation), the noise scale maximised; the largest wins (regularization.prior: "
+       "auto)";
   y << YAML::EndMap;
 }
 

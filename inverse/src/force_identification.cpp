@@ -155,26 +155,29 @@ NormalEquations Normal(const Matrix& a_mat, const ResampledRecord& r, const std:
 // The priors to run: the one asked for, or (kAuto) every prior, of which
 // the largest criterion (log evidence with the hyperparameters integrated
 // out) wins; on ties and where no criterion could be computed, the earlier.
+// The vehicle prior joined auto's candidates once its criterion integrated
+// hyperparameters at a bound of their range (vehicle_prior.cpp, Laplace):
+// before, the point estimate there made the evidence pick it for the
+// sinusoidal benchmark's line-spectrum loads at 5% noise. Measured with it:
+// that benchmark's front axle 1.84 / 4.63 / 10.09 -> 1.84 / 4.63 / 7.89% at
+// 1 / 5 / 10% noise (the vehicle prior chosen in 3 of 4 seeds at 10%); the
+// beam benchmark of real trucks, mean dynamic error 0.251 / 0.526 -> 0.158 /
+// 0.281 (the vehicle prior chosen in 24 of 24); the 7-channel record 1.39 ->
+// 1.82 s (bench_identify; three priors on two cores). docs/identification.md.
 std::vector<std::unique_ptr<Prior>> Candidates(const IdentificationSpec& spec, double max_frequency) {
   std::vector<std::unique_ptr<Prior>> priors;
-  // The vehicle prior is not among auto's candidates: with it, the evidence
-  // picks it on the sinusoidal benchmark at 5% noise for one seed of four,
-  // where its forces are worse than the line spectrum's (front axle mean
-  // 4.63 -> 4.67%; 8.86% before its axle scales), and the 7-channel record
-  // takes ~1.45x as long (three priors on two cores): the conditions
-  // on auto. On real trucks it would be better (the beam benchmark's mean
-  // dynamic error 0.256 / 0.570 -> 0.173 / 0.350, the vehicle prior picked
-  // in 22 of 24; docs/identification.md has the measurements).
   const bool all = spec.prior == ForcePrior::kAuto;
   if (all || spec.prior == ForcePrior::kSpectral) priors.push_back(MakeSpectralPrior(max_frequency));
   if (all || spec.prior == ForcePrior::kSmooth) priors.push_back(MakeSmoothPrior(spec));
-  if (spec.prior == ForcePrior::kVehicle) priors.push_back(MakeVehiclePrior());
+  if (all || spec.prior == ForcePrior::kVehicle) priors.push_back(MakeVehiclePrior());
   return priors;
 }
 
 // The comparison (kAuto): each prior's evidence with its hyperparameters
 // integrated out over log-uniform hyperpriors (the spectral prior's line
-// precisions, the smooth prior's weight; the noise scale maximised in both),
+// precisions, the smooth prior's weight, the vehicle prior's car, amplitude,
+// coherence, pitch and axle scales by Laplace's approximation; the noise
+// scale maximised in all three),
 // i.e. Bayesian model comparison. The maximised evidences are optimistic in
 // proportion to the hyperparameters: with them the spectral prior won on
 // broadband loads where its error was 1.3-1.6 x the smooth prior's. A prior

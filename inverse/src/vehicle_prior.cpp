@@ -41,6 +41,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "brvean/errors.h"
 #include "brvean/thread_pool.h"
@@ -296,12 +297,16 @@ double LogEvidenceGradient(const NormalEquations& ne, const Vector& z, Vector* g
 // geometric mean of the widths (a flat direction contributes at most a
 // whole width: hyperparameters the records do not determine cost nothing,
 // and gain nothing).
-double Laplace(const NormalEquations& ne, const Vector& z, double best) {
+// `beside` runs as the first of the same jobs (the whole problem's
+// posterior, 0.3 s on the 7-channel record against the gradients' 0.19).
+double Laplace(const NormalEquations& ne, const Vector& z, double best, const std::function<void()>& beside) {
   constexpr double h = 0.05;
   const int d = static_cast<int>(z.size());
   std::vector<Vector> grads(2 * d + 1);
   std::vector<char> ok(grads.size(), 0);
-  ParallelFor(grads.size(), HardwareThreads(), [&](size_t k) {
+  ParallelFor(grads.size() + 1, HardwareThreads(), [&](size_t job) {
+    if (job == 0) return beside();
+    const size_t k = job - 1;
     Vector p = z;
     if (k < 2 * static_cast<size_t>(d)) p(k / 2) += k % 2 ? -h : h;
     ok[k] = Inside(p) && std::isfinite(LogEvidenceGradient(ne, p, &grads[k])) && grads[k].allFinite();
@@ -472,14 +477,15 @@ class VehiclePrior : public Prior {
     double coarse_best = 0;
     z = BoundedBfgs(objective, z, lo, hi, kMaxStep, kNats, kMaxEvaluations, &evals, &coarse_best);
     coarse_best = -coarse_best;
+    // The whole problem's posterior at the hyperparameters found, beside the
+    // integration's correction (the Hessian's and the widths' terms) from
+    // the coarse problem, which is added to its evidence.
     Posterior post;
-    LogEvidence(fine, FromCoordinates(z, layout), &post);
+    const double laplace = Laplace(ne, z, coarse_best, [&] { LogEvidence(fine, FromCoordinates(z, layout), &post); });
     ++evals;
     if (!std::isfinite(post.log_evidence) || !std::isfinite(coarse_best))
       throw RunError("identification: the vehicle prior's evidence could not be evaluated at any hyperparameters");
-    // The integration's correction (the Hessian's and the widths' terms)
-    // from the coarse problem, added to the whole problem's evidence.
-    res->criterion_vehicle = post.log_evidence + Laplace(ne, z, coarse_best) - coarse_best;
+    res->criterion_vehicle = post.log_evidence + laplace - coarse_best;
     evals += 2 * dims + 1;
     const Hyper h = FromCoordinates(z, layout);
     res->prior = ForcePrior::kVehicle;

@@ -71,13 +71,12 @@ enum class WeightRule { kGiven, kGcv, kLcurve, kDiscrepancy };
 //             the records: the physics of a vehicle on a random road, not a
 //             generic smoothness or line spectrum. See
 //             QuarterCarForceAutocorrelation below, vehicle_prior.cpp and
-//             rigid_vehicle.h.
-//             Not among kAuto's candidates (measured: the evidence does not
-//             pick it where it is better; docs/identification.md). The prior
-//             to use for a real truck's broadband dynamic loads.
-//  kAuto:     kSmooth and kSpectral; the one with the larger evidence
-//             (Bayesian model comparison, each prior's hyperparameters
-//             integrated out over log-uniform hyperpriors) gives the forces.
+//             rigid_vehicle.h. The prior for a real truck's broadband
+//             dynamic loads.
+//  kAuto:     kSmooth, kSpectral and kVehicle; the one with the largest
+//             evidence (Bayesian model comparison, each prior's
+//             hyperparameters integrated out over log-uniform hyperpriors)
+//             gives the forces.
 enum class ForcePrior { kAuto, kSmooth, kSpectral, kVehicle };
 // The config's names of the priors ("auto", "smooth", "spectral",
 // "vehicle"), both ways; ParseForcePrior returns false for another name.
