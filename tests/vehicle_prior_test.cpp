@@ -467,24 +467,24 @@ TEST(IdentificationNormalEquations, CausalGramEqualsTheDenseProduct) {
 // The smooth prior's spectrum without eigenvectors
 // (identification::GeneralisedSpectrum) on a problem shaped like the real
 // one: N = X^T X from a random 500 x 300 X with columns scaled over 4
-// decades (ill-conditioned), B = T - U U^T as the smooth prior builds it for
-// two axles of 180 and 120 samples: a second-difference penalty, its
+// decades (ill-conditioned), B block-diagonal as the smooth prior builds it
+// for two axles of 180 and 120 samples: a second-difference penalty, its
 // mean reversion kappa (I - 1 1^T / len) per axle and 1e-6 I (condition
-// ~1e7); the function factors T (banded) and corrects for U, instead of a
-// dense Cholesky of B. Checked against independent references:
+// ~1e7; the axles' means, where B is 1e-6, give the largest eigenvalues);
+// the function factors B block by block. Checked against independent
+// references:
 //  - the eigenvalues against Eigen's GeneralizedSelfAdjointEigenSolver in
-//    long double on the dense B: within 2e-9 of the largest and 1e-6 of
-//    each (measured 5.1e-10 and 3.7e-8, the worst at an eigenvalue 1e-11 of
-//    the largest; Eigen's double solver through B's dense Cholesky, the
-//    former path: 5.9e-10 and 6.6e-10; the largest eigenvalue, the axles'
-//    means, rests on B's 1e-6 left after the mean reversion's cancellation);
+//    long double on the dense B: within 5e-9 of the largest and 1e-8 of
+//    each (measured 1.5e-9 and 1.7e-9). Factoring B's banded part and
+//    correcting for the mean reversion's rank one afterwards fails this
+//    (3.7e-8 of its own: the correction spreads the means' huge
+//    eigenvalues over all of C);
 //  - c enters only through sums over the spectrum: S1(l) = sum c_i^2 /
 //    (lam_i + l) and S2(l) = sum c_i^2 / (lam_i + l)^2, equal to rhs . u and
 //    u^T B u for (N + l B) u = rhs, u from a long-double Cholesky of
-//    N + l B: 1e-8 relative (measured 3.4e-10 / 9.2e-10 at l = 1e-6 x
-//    trace(N) / trace(B), 1.4e-11 / 1.8e-11 at 1e-2, at most 2.5e-10 at
-//    1 and 1e2), and the same sums from Eigen's double eigenvectors
-//    (c = V^T rhs): 1e-6 relative.
+//    N + l B: 1e-8 relative (measured at most 9.0e-10 at l = 1e-6, 1e-4,
+//    1e-2, 1, 1e2 x trace(N) / trace(B)), and the same sums from Eigen's
+//    double eigenvectors (c = V^T rhs): 1e-6 relative.
 // The forces at the chosen weight come from a double Cholesky solve of
 // (N + l B) f = rhs (SmoothPrior::solve), not from V c / (lam + l): against
 // the long-double solution asserted < 1e-9 relative, and nearer than
@@ -500,26 +500,10 @@ TEST(IdentificationSmoothPrior, SpectrumWithoutEigenvectors) {
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < m; ++i) x(i, j) = normal(gen) * std::pow(10.0, -4.0 * j / n);
   const Matrix nmat = x.transpose() * x;
-  identification::BandedMinusLowRank bs;
-  {
-    std::vector<Eigen::Triplet<double>> t;
-    bs.u = Matrix::Zero(n, 2);
-    const int starts[2] = {0, 180}, lens[2] = {180, 120};
-    const double kappa = 0.03;
-    for (int a = 0; a < 2; ++a) {
-      for (int r = starts[a]; r + 2 < starts[a] + lens[a]; ++r) {
-        const double st[3] = {1, -2, 1};
-        for (int p = 0; p < 3; ++p)
-          for (int q = 0; q < 3; ++q) t.emplace_back(r + p, r + q, st[p] * st[q]);
-      }
-      for (int r = starts[a]; r < starts[a] + lens[a]; ++r) t.emplace_back(r, r, kappa + 1e-6);
-      bs.u.col(a).segment(starts[a], lens[a]).setConstant(std::sqrt(kappa / lens[a]));
-    }
-    bs.t.resize(n, n);
-    bs.t.setFromTriplets(t.begin(), t.end());
-  }
-  // The dense B written out entry by entry, not from bs.dense().
+  // B written out entry by entry, and the same as the two blocks the
+  // function takes.
   Matrix b = 1e-6 * Matrix::Identity(n, n);
+  identification::BlockDiagonal bs;
   for (int a = 0, o = 0; a < 2; o += (a == 0 ? 180 : 120), ++a) {
     const int len = a == 0 ? 180 : 120;
     for (int r = o; r + 2 < o + len; ++r) {
@@ -529,8 +513,10 @@ TEST(IdentificationSmoothPrior, SpectrumWithoutEigenvectors) {
     }
     for (int i = o; i < o + len; ++i)
       for (int j = o; j < o + len; ++j) b(i, j) += 0.03 * ((i == j) - 1.0 / len);
+    bs.start.push_back(o);
+    bs.block.push_back(b.block(o, o, len, len));
   }
-  ASSERT_LT((bs.dense() - b).cwiseAbs().maxCoeff(), 1e-15);
+  ASSERT_EQ((bs.dense() - b).cwiseAbs().maxCoeff(), 0.0);
   Vector rhs(n);
   for (int i = 0; i < n; ++i) rhs(i) = normal(gen);
   Vector lam, c;
@@ -542,8 +528,8 @@ TEST(IdentificationSmoothPrior, SpectrumWithoutEigenvectors) {
   const double lam_err = (lam - ref).cwiseAbs().maxCoeff() / ref.maxCoeff();
   const double lam_rel = ((lam - ref).array() / ref.array()).abs().maxCoeff();
   std::printf("eigenvalues: largest error %.2e of the largest, %.2e of its own\n", lam_err, lam_rel);
-  EXPECT_LT(lam_err, 2e-9);
-  EXPECT_LT(lam_rel, 1e-6);
+  EXPECT_LT(lam_err, 5e-9);
+  EXPECT_LT(lam_rel, 1e-8);
   const Eigen::GeneralizedSelfAdjointEigenSolver<Matrix> ges(nmat, b);
   const Vector ce = ges.eigenvectors().transpose() * rhs;
   const VecL rhsl = rhs.cast<long double>();

@@ -12,7 +12,6 @@
 //   - Moses' static fit shared by identify and its gross-weight check.
 #pragma once
 
-#include <Eigen/SparseCore>
 #include <memory>
 #include <string>
 #include <vector>
@@ -132,17 +131,18 @@ class Prior {
   virtual void copy_evidence(const IdentificationResult& from, IdentificationResult* to) const = 0;
 };
 std::unique_ptr<Prior> MakeSmoothPrior(const IdentificationSpec& spec);
-// A positive definite B = T - U U^T: T banded (sparse; the smooth prior's
-// difference penalty, its jitter and the mean reversion's diagonal), U a few
-// columns (the mean reversion's rank one per axle).
-struct BandedMinusLowRank {
-  Eigen::SparseMatrix<double> t;
-  Matrix u;
+// A positive definite block-diagonal B: block k covers the rows and columns
+// start[k] .. start[k] + block[k].rows() - 1, the blocks in order and
+// together all of them (the smooth prior's penalty: one block per axle,
+// dense because of the mean reversion).
+struct BlockDiagonal {
+  std::vector<int> start;
+  std::vector<Matrix> block;
   Matrix dense() const;
 };
 // The generalised eigenvalues of N v = lam B v (ascending) and c = V^T rhs
 // for the B-orthonormal eigenvectors V, without forming V (smooth_prior.cpp).
-void GeneralisedSpectrum(const Matrix& normal, const BandedMinusLowRank& b, const Vector& rhs, Vector* lam, Vector* c);
+void GeneralisedSpectrum(const Matrix& normal, const BlockDiagonal& b, const Vector& rhs, Vector* lam, Vector* c);
 // The inverse of the lower triangle of `l` (its upper part ignored), by
 // blocks at matrix-product speed (spectral_prior.cpp; the spectral and
 // vehicle priors' inverses from their Cholesky factors).

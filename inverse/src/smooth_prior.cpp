@@ -5,7 +5,6 @@
 // the prior's log evidence, maximised over the weight and the noise scale,
 // and integrated over a log-uniform prior on the weight, for prior: auto.
 #include <Eigen/Dense>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -22,47 +21,38 @@ namespace {
 constexpr double kLogWeightMin = -14.0, kLogWeightMax = 6.0, kLogWeightStep = 0.1;
 
 // L^T L of the chosen order, block-diagonal over axles, each axle's block
-// divided by its scale s_i^2: banded (T) but for the mean reversion's rank
-// one per axle (U).
-BandedMinusLowRank DifferencePenalty(const std::vector<AxleBlock>& blocks, int unknowns, double dt,
-                                     const IdentificationSpec& spec) {
-  std::vector<Eigen::Triplet<double>> entries;
-  std::vector<std::pair<const AxleBlock*, double>> reverting;  // block, kappa
+// divided by its scale s_i^2; dense blocks (the mean reversion's rank one).
+BlockDiagonal DifferencePenalty(const std::vector<AxleBlock>& blocks, double dt, const IdentificationSpec& spec) {
+  BlockDiagonal ltl;
   for (const AxleBlock& ax : blocks) {
-    const int len = ax.length, o = ax.column;
+    const int len = ax.length;
     const double s2 = 1.0 / (ax.scale * ax.scale);
+    Matrix block = Matrix::Zero(len, len);
+    ltl.start.push_back(ax.column);
     if (spec.order == 0) {
-      for (int r = 0; r < len; ++r) entries.emplace_back(o + r, o + r, s2);
+      block.diagonal().array() += s2;
+      ltl.block.push_back(std::move(block));
       continue;
     }
     const int rows_l = len - spec.order;
     const std::vector<double> stencil = spec.order == 1 ? std::vector<double>{-1, 1} : std::vector<double>{1, -2, 1};
     for (int r = 0; r < rows_l; ++r)
       for (size_t p = 0; p < stencil.size(); ++p)
-        for (size_t q = 0; q < stencil.size(); ++q)
-          entries.emplace_back(o + r + static_cast<int>(p), o + r + static_cast<int>(q), s2 * stencil[p] * stencil[q]);
+        for (size_t q = 0; q < stencil.size(); ++q) block(r + p, r + q) += s2 * stencil[p] * stencil[q];
     // Mean reversion: + (dt / tau)^(2 order) ||f - mean(f)||^2. With order 1
     // this is the action of an Ornstein-Uhlenbeck process of correlation time
     // tau about the axle's (free, unpenalised) mean: where the records hardly
     // see the axle (entering, leaving, beside a heavier axle) its force
     // returns to its mean instead of wandering like the random walk that
-    // ||D f||^2 alone encodes. kappa (I - 1 1^T / len): kappa on T's
-    // diagonal, sqrt(kappa / len) 1 a column of U.
+    // ||D f||^2 alone encodes.
     if (spec.correlation_time > 0) {
       const double kappa = s2 * std::pow(dt / spec.correlation_time, 2 * spec.order);
-      for (int r = 0; r < len; ++r) entries.emplace_back(o + r, o + r, kappa);
-      reverting.emplace_back(&ax, kappa);
+      block.array() -= kappa / len;
+      block.diagonal().array() += kappa;
     }
+    ltl.block.push_back(std::move(block));
   }
-  BandedMinusLowRank b;
-  b.t.resize(unknowns, unknowns);
-  b.t.setFromTriplets(entries.begin(), entries.end());
-  b.u = Matrix::Zero(unknowns, static_cast<int>(reverting.size()));
-  for (size_t k = 0; k < reverting.size(); ++k) {
-    const AxleBlock& ax = *reverting[k].first;
-    b.u.col(static_cast<int>(k)).segment(ax.column, ax.length).setConstant(std::sqrt(reverting[k].second / ax.length));
-  }
-  return b;
+  return ltl;
 }
 
 // The eigenvalues of the symmetric tridiagonal (diag, sub), ascending, into
@@ -135,7 +125,7 @@ void TridiagonalQr(Vector* diag_p, Vector* sub_p, Vector* g_p) {
 // eigenvectors are never formed (GeneralisedSpectrum).
 struct Spectrum {
   Vector lam, c;
-  BandedMinusLowRank b;  // B
+  BlockDiagonal b;  // B
   double scale = 0.0, delta = 0.0;  // trace(N) / trace(B); the jitter
   double wy2 = 0.0;
   double residual2(double l) const {
@@ -144,16 +134,15 @@ struct Spectrum {
   double solution2(double l) const { return (c.array().square() / (lam.array() + l).square()).sum(); }
 };
 
-Spectrum Decompose(const NormalEquations& ne, BandedMinusLowRank ltl) {
+Spectrum Decompose(const NormalEquations& ne, BlockDiagonal ltl) {
   const int unknowns = static_cast<int>(ne.rhs.size());
   Spectrum s;
   s.wy2 = ne.wy2;
-  const double trace = ltl.t.diagonal().sum() - ltl.u.squaredNorm();
+  double trace = 0;
+  for (const Matrix& block : ltl.block) trace += block.trace();
   s.delta = 1e-10 * trace / unknowns;  // jitter: B = L^T L + delta I
   s.b = std::move(ltl);
-  Eigen::SparseMatrix<double> jitter(unknowns, unknowns);
-  jitter.setIdentity();
-  s.b.t += s.delta * jitter;
+  for (Matrix& block : s.b.block) block.diagonal().array() += s.delta;
   s.scale = ne.normal.trace() / (trace + s.delta * unknowns);
   GeneralisedSpectrum(ne.normal, s.b, ne.rhs, &s.lam, &s.c);
   s.lam = s.lam.cwiseMax(0.0);
@@ -264,7 +253,7 @@ class SmoothPrior : public Prior {
   ForcePrior kind() const override { return ForcePrior::kSmooth; }
   Vector solve(const NormalEquations& ne, IdentificationResult* res) const override {
     const int unknowns = static_cast<int>(ne.rhs.size());
-    const Spectrum s = Decompose(ne, DifferencePenalty(ne.blocks, unknowns, ne.dt, spec_));
+    const Spectrum s = Decompose(ne, DifferencePenalty(ne.blocks, ne.dt, spec_));
     WeightGrid(s, ne, spec_.order, res);
     const double gcv_weight = res->lambdas[std::min_element(res->gcv.begin(), res->gcv.end()) - res->gcv.begin()];
     switch (spec_.rule) {
@@ -283,10 +272,11 @@ class SmoothPrior : public Prior {
     }
     const double l = res->lambda * s.scale;
     // (N + l B) f = rhs: f = V c / (lam + l)
-    Matrix h = ne.normal;  // its lower triangle: N + l (T - U U^T)
-    for (int k = 0; k < s.b.t.outerSize(); ++k)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(s.b.t, k); it; ++it) h(it.row(), it.col()) += l * it.value();
-    if (s.b.u.cols() > 0) h.selfadjointView<Eigen::Lower>().rankUpdate(s.b.u, -l);
+    Matrix h = ne.normal;  // N + l B
+    for (size_t k = 0; k < s.b.block.size(); ++k) {
+      const Eigen::Index o = s.b.start[k], len = s.b.block[k].rows();
+      h.block(o, o, len, len) += l * s.b.block[k];
+    }
     const Eigen::LLT<Matrix> llt(h);
     if (llt.info() != Eigen::Success) throw RunError("identification: the smooth prior's system is not positive definite");
     const Vector f = llt.solve(ne.rhs);
@@ -307,60 +297,59 @@ class SmoothPrior : public Prior {
 
 }  // namespace
 
-Matrix BandedMinusLowRank::dense() const {
-  Matrix b = Matrix(t);
-  b -= u * u.transpose();
-  return b;
+Matrix BlockDiagonal::dense() const {
+  Eigen::Index n = 0;
+  for (const Matrix& b : block) n += b.rows();
+  Matrix d = Matrix::Zero(n, n);
+  for (size_t k = 0; k < block.size(); ++k) d.block(start[k], start[k], block[k].rows(), block[k].rows()) = block[k];
+  return d;
 }
 
 // GeneralisedSpectrum (identification.h): lam and c without the
-// eigenvectors. With B = F F^T, C = F^-1 N F^-T = Q T Q^T (Householder
-// tridiagonalisation) and T = Z Lam Z^T (implicit QR with Wilkinson
-// shifts), V = F^-T Q Z, so c = Z^T Q^T F^-1 rhs: the QR sweeps' Givens
-// rotations applied to one vector instead of accumulated into Z, and Q^T
-// applied to it as reflections. The steps after C are Eigen's
-// (GeneralizedSelfAdjointEigenSolver: C's scaling to [-1, 1], the
+// eigenvectors. With B = G G^T (Cholesky), C = G^-1 N G^-T = Q T Q^T
+// (Householder tridiagonalisation) and T = Z Lam Z^T (implicit QR with
+// Wilkinson shifts), V = G^-T Q Z, so c = Z^T Q^T G^-1 rhs: the QR sweeps'
+// Givens rotations applied to one vector instead of accumulated into Z, and
+// Q^T applied to it as reflections. The steps are Eigen's
+// (GeneralizedSelfAdjointEigenSolver: C, its scaling to [-1, 1], the
 // tridiagonalisation, the deflation test, the shift, the final sort);
 // accumulating Z and forming V took 0.7-0.9 s of the 1.6 s on the 1400
 // unknowns of the 7-channel record.
-// F from B's structure, not a dense Cholesky: T = L L^T (banded, natural
-// order, so L is banded), W = L^-1 U and W W^T = Y diag(mu) Y^T (Y
-// orthonormal, r columns), so B = L (I - W W^T) L^T = F F^T with
-// F = L G, G = I - Y diag(1 - sqrt(1 - mu)) Y^T, and
-// G^-1 = I - Y diag(1 - 1 / sqrt(1 - mu)) Y^T. C = G^-1 (L^-1 N L^-T) G^-1:
-// two banded solves and rank-r corrections, O(n^2) instead of the dense
-// Cholesky and its two triangular solves' n^3 / 3 + 2 n^3 (0.39 of the
-// smooth prior's 0.78 s on the 7-channel record).
-void GeneralisedSpectrum(const Matrix& normal, const BandedMinusLowRank& b, const Vector& rhs, Vector* lam, Vector* c) {
-  const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> chol(b.t);
-  if (chol.info() != Eigen::Success) throw RunError("identification: the smoothness penalty is not positive definite");
-  Matrix y = b.u;
-  chol.matrixL().solveInPlace(y);
-  Vector ginv;  // G^-1 = I - Y diag(ginv) Y^T
-  if (y.cols() > 0) {
-    const Eigen::SelfAdjointEigenSolver<Matrix> e(y.transpose() * y);
-    const Vector mu = e.eigenvalues();
-    if (!(mu.maxCoeff() < 1)) throw RunError("identification: the smoothness penalty is not positive definite");
-    y = y * e.eigenvectors() * mu.cwiseMax(1e-300).cwiseSqrt().cwiseInverse().asDiagonal();
-    ginv = Vector::Ones(mu.size()) - (Vector::Ones(mu.size()) - mu).cwiseSqrt().cwiseInverse();
-    for (int k = 0; k < mu.size(); ++k)
-      if (!(mu(k) > 0)) ginv(k) = 0;  // a direction U does not reach: no correction
+// G by B's blocks (B is block-diagonal over the axles): each block's
+// Cholesky, and C's lower block triangle by blocks of triangular solves
+// (two axles of equal length L: 6 L^3 flops, against the whole Cholesky's
+// and its two solves' 8 L^3 / 3 + 16 L^3; the same factor: G's
+// off-diagonal blocks are zero).
+// (Factoring B's banded part alone and correcting for the mean reversion's
+// rank one was tried: as fast again, but the correction spreads the axle
+// means' huge eigenvalues over every entry of C, and the small eigenvalues
+// lost their digits: the Ma Tau Wai deck's three-axle truck at 10 m/s on a
+// class B road, dynamic error 2.0 -> 25 with the smooth prior.)
+void GeneralisedSpectrum(const Matrix& normal, const BlockDiagonal& b, const Vector& rhs, Vector* lam, Vector* c) {
+  const Eigen::Index n = normal.rows();
+  std::vector<Eigen::LLT<Matrix>> chol;
+  Eigen::Index covered = 0;
+  for (size_t k = 0; k < b.block.size(); ++k) {
+    if (b.start[k] != covered) throw RunError("identification: the smoothness penalty's blocks do not tile it");
+    chol.emplace_back(b.block[k]);
+    if (chol.back().info() != Eigen::Success)
+      throw RunError("identification: the smoothness penalty is not positive definite");
+    covered += b.block[k].rows();
   }
+  if (covered != n) throw RunError("identification: the smoothness penalty's blocks do not tile it");
+  // C's blocks on and below the diagonal only (what the tridiagonalisation
+  // reads): row block k's solve over the columns up to its own block's end,
+  // column block k's over the rows from its own block on.
   Matrix cmat = normal.selfadjointView<Eigen::Lower>();
-  chol.matrixL().solveInPlace(cmat);
-  cmat.transposeInPlace();
-  chol.matrixL().solveInPlace(cmat);
   *c = rhs;
-  chol.matrixL().solveInPlace(*c);
-  if (y.cols() > 0) {
-    const Matrix p = cmat.selfadjointView<Eigen::Lower>() * y;  // C0 Y
-    const Matrix dyt = ginv.asDiagonal() * y.transpose();
-    const Matrix ytp = y.transpose() * p;
-    // (I - Y D Y^T) C0 (I - Y D Y^T) = C0 - Y D P^T - P D Y^T + Y (D Y^T P D) Y^T
-    cmat.noalias() -= y * (ginv.asDiagonal() * p.transpose());
-    cmat.noalias() -= p * dyt;
-    cmat.noalias() += y * (ginv.asDiagonal() * ytp * ginv.asDiagonal()) * y.transpose();
-    *c -= y * (ginv.asDiagonal() * (y.transpose() * *c));
+  for (size_t k = 0; k < chol.size(); ++k) {
+    const Eigen::Index o = b.start[k], len = b.block[k].rows();
+    chol[k].matrixL().solveInPlace<Eigen::OnTheLeft>(cmat.block(o, 0, len, o + len));
+    chol[k].matrixL().solveInPlace(c->segment(o, len));
+  }
+  for (size_t k = 0; k < chol.size(); ++k) {
+    const Eigen::Index o = b.start[k], len = b.block[k].rows();
+    chol[k].matrixU().solveInPlace<Eigen::OnTheRight>(cmat.block(o, o, n - o, len));
   }
   double cscale = cmat.triangularView<Eigen::Lower>().toDenseMatrix().cwiseAbs().maxCoeff();
   if (cscale == 0) cscale = 1;
