@@ -108,10 +108,9 @@ Matrix CausalGram(const Matrix& a, const Vector& w, const Vector& wy, Vector* rh
   }
   rhs->resize(n);
   for (Eigen::Index k = 0; k < n; ++k) (*rhs)(order[k]) = b(k);
-  Matrix out(n, n);
-  const Matrix full = gram.selfadjointView<Eigen::Lower>();
+  Matrix out(n, n);  // the lower triangle mirrored, in the columns' own order
   for (Eigen::Index q = 0; q < n; ++q)
-    for (Eigen::Index p = 0; p < n; ++p) out(order[p], order[q]) = full(p, q);
+    for (Eigen::Index p = 0; p < n; ++p) out(order[p], order[q]) = p >= q ? gram(p, q) : gram(q, p);
   return out;
 }
 
@@ -161,9 +160,10 @@ NormalEquations Normal(const Matrix& a_mat, const ResampledRecord& r, const std:
 // sinusoidal benchmark's line-spectrum loads at 5% noise. Measured with it:
 // that benchmark's front axle 1.84 / 4.63 / 10.09 -> 1.84 / 4.63 / 7.89% at
 // 1 / 5 / 10% noise (the vehicle prior chosen in 3 of 4 seeds at 10%); the
-// beam benchmark of real trucks, mean dynamic error 0.251 / 0.526 -> 0.158 /
-// 0.281 (the vehicle prior chosen in 24 of 24); the 7-channel record 1.39 ->
-// 1.82 s (bench_identify; three priors on two cores). docs/identification.md.
+// beam benchmark of real trucks (3 seeds), mean dynamic error 0.251 / 0.526
+// -> 0.158 / 0.292 (the vehicle prior chosen in 72 of 72); the 7-channel
+// record 1.39 -> 1.82 s (bench_identify; three priors on two cores).
+// docs/identification.md.
 std::vector<std::unique_ptr<Prior>> Candidates(const IdentificationSpec& spec, double max_frequency) {
   std::vector<std::unique_ptr<Prior>> priors;
   const bool all = spec.prior == ForcePrior::kAuto;
