@@ -252,7 +252,6 @@ class SmoothPrior : public Prior {
   explicit SmoothPrior(const IdentificationSpec& spec) : spec_(spec) {}
   ForcePrior kind() const override { return ForcePrior::kSmooth; }
   Vector solve(const NormalEquations& ne, IdentificationResult* res) const override {
-    const int unknowns = static_cast<int>(ne.rhs.size());
     const Spectrum s = Decompose(ne, DifferencePenalty(ne.blocks, ne.dt, spec_));
     WeightGrid(s, ne, spec_.order, res);
     const double gcv_weight = res->lambdas[std::min_element(res->gcv.begin(), res->gcv.end()) - res->gcv.begin()];
