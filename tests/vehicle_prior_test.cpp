@@ -395,12 +395,17 @@ TEST(VehiclePriorSearch, BoxLaplaceEqualsTheIntegralOfAQuadratic) {
     std::vector<double> x[3], w[3];
     for (int j = 0; j < 3; ++j) nodes(xs, j, at_bound[j], &x[j], &w[j]);
     long double sum = 0;
-    Vector d(3);
+    double d[3];  // x - x*, written out (no Eigen 3-vectors in the 2.6 million points)
     for (size_t a = 0; a < x[0].size(); ++a)
       for (size_t b = 0; b < x[1].size(); ++b)
         for (size_t c = 0; c < x[2].size(); ++c) {
-          d << x[0][a] - xs(0), x[1][b] - xs(1), x[2][c] - xs(2);
-          sum += w[0][a] * w[1][b] * w[2][c] * std::exp(g.dot(d) - 0.5 * d.dot(h * d));
+          d[0] = x[0][a] - xs(0), d[1] = x[1][b] - xs(1), d[2] = x[2][c] - xs(2);
+          double l = 0;
+          for (int i = 0; i < 3; ++i) {
+            l += g(i) * d[i];
+            for (int j = 0; j < 3; ++j) l -= 0.5 * h(i, j) * d[i] * d[j];
+          }
+          sum += w[0][a] * w[1][b] * w[2][c] * std::exp(l);
         }
     return std::log(static_cast<double>(sum)) - 3 * std::log(20.0);
   };
