@@ -132,6 +132,12 @@ bool Inside(const Vector& z) {
   return true;
 }
 
+// The search box of `dims` coordinates: each one's range in its coordinate.
+void SearchBox(int dims, Vector* lo, Vector* hi) {
+  lo->resize(dims), hi->resize(dims);
+  for (int j = 0; j < dims; ++j) (*lo)(j) = RangeOf(j).lo_coordinate(), (*hi)(j) = RangeOf(j).hi_coordinate();
+}
+
 struct Posterior {
   Vector f;
   double beta = 1.0, log_evidence = -INFINITY, e = 0.0;
@@ -312,12 +318,10 @@ double Laplace(const NormalEquations& ne, const Vector& z, double best, const st
     ok[k] = Inside(p) && std::isfinite(LogEvidenceGradient(ne, p, &grads[k])) && grads[k].allFinite();
   });
   const Vector& g0 = grads[2 * d];
-  Vector lo(d), hi(d);
+  Vector lo, hi;
+  SearchBox(d, &lo, &hi);
   double log_width = 0;
-  for (int j = 0; j < d; ++j) {
-    lo(j) = RangeOf(j).lo_coordinate(), hi(j) = RangeOf(j).hi_coordinate();
-    log_width += std::log(RangeOf(j).width());
-  }
+  for (int j = 0; j < d; ++j) log_width += std::log(RangeOf(j).width());
   if (!ok[2 * d]) return best - log_width;  // no gradient at the maximum: the point estimate
   Matrix hess(d, d);
   for (int j = 0; j < d; ++j) {
@@ -467,8 +471,8 @@ class VehiclePrior : public Prior {
     }
     // Then everything: -log p by a quasi-Newton method within the ranges,
     // with its gradient.
-    Vector lo(dims), hi(dims);
-    for (int j = 0; j < dims; ++j) lo(j) = RangeOf(j).lo_coordinate(), hi(j) = RangeOf(j).hi_coordinate();
+    Vector lo, hi;
+    SearchBox(dims, &lo, &hi);
     auto objective = [&](const Vector& x, Vector* g) {
       const double v = LogEvidenceGradient(ne, x, g);
       *g = -*g;
