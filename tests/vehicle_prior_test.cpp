@@ -4,7 +4,7 @@
 // evidence (computed in the unknowns' space, with the means integrated out
 // in closed form) against the marginal likelihood of the records computed
 // directly in the records' space. Also the normal equations every prior
-// works from, by blocks over a causal operator's started columns, against
+// works from, from the moving-force operator's state-space form, against
 // the dense product.
 #include <gtest/gtest.h>
 
@@ -17,6 +17,7 @@
 #include <string>
 
 #include "brvean/force_identification.h"
+#include "brvean/impulse_response.h"
 #include "bounded_bfgs.h"
 #include "identification.h"
 #include "rigid_vehicle.h"
@@ -432,41 +433,124 @@ TEST(VehiclePriorSearch, BoxLaplaceEqualsTheIntegralOfAQuadratic) {
   }
 }
 
-// The normal equations of identification by blocks over the started
-// columns (identification::CausalGram) against the dense product A^T W^2 A
-// and (W A)^T W y: a random 1300 x 300 matrix whose columns start at random
-// rows (a causal operator's staircase, columns out of order, two never
-// started, one starting at row 0), rows in more than two of its 512-row
-// blocks, prefixes long enough (>= 256) to be split into column tiles.
-// Exact in exact arithmetic: equal to 1e-13 of the largest entry (the sums'
-// order differs). And the same bits on 1, 2, 3 and 5 threads (the tiles
-// differ, every element's sum must not).
-TEST(IdentificationNormalEquations, CausalGramEqualsTheDenseProduct) {
-  const int m = 1300, n = 300;
-  std::mt19937_64 gen(11);
-  std::normal_distribution<double> normal;
-  std::uniform_int_distribution<int> row(0, m - 1);
-  Matrix a = Matrix::Zero(m, n);
-  for (int j = 0; j < n; ++j) {
-    const int start = j == 5 ? 0 : j == 7 || j == 8 ? m : row(gen);
-    for (int i = start; i < m; ++i) a(i, j) = normal(gen);
+// The modal oscillators' state-space form (forward/impulse_response.h)
+// against the impulse responses marched step by step with the crossing's
+// Newmark bank (as the modal crossing steps: the unit load in step 0, then
+// free steps): q, q' and q'' of three modes (a slow lightly damped one, a
+// fast heavily damped one, Rayleigh damping) after 0 .. 3000 steps from the
+// powers of the step, to 1e-10 of each component's largest value (exact in
+// exact arithmetic: the step is linear; round-off grows with the power, most
+// for the slow mode, whose step mixes q ~ 1e-5 with a0 q ~ 40: measured
+// 1.7e-11 there, 5e-14 and 2e-15 for the others).
+// The coarse step S^5 of StepPowers against five products of the step.
+TEST(IdentificationNormalEquations, ModalStateSpaceEqualsTheMarchedImpulseResponse) {
+  NaturalModes modes;
+  modes.omega = Vector(3);
+  modes.omega << 2 * M_PI * 2.1, 2 * M_PI * 17.0, 2 * M_PI * 140.0;
+  const RayleighCoefficients damping = RayleighDamping(0.02, modes.omega(0), modes.omega(1));
+  const NewmarkParameters newmark{1e-3, 0.25, 0.5};
+  const ModalStateSpace ss = ModalImpulseStateSpace(modes, 3, damping, newmark);
+  Vector two_zeta_omega(3);
+  for (int m = 0; m < 3; ++m) two_zeta_omega(m) = damping.alpha + damping.beta * modes.omega(m) * modes.omega(m);
+  const ModalNewmark bank(newmark, modes.omega, two_zeta_omega);
+  Vector q = Vector::Zero(3), qd = Vector::Zero(3), qdd = Vector::Zero(3), next(3), work(3);
+  next = bank.effective_stiffness().cwiseInverse();
+  bank.commit(next, q, qd, qdd, work);
+  const int steps = 3000;
+  Matrix marched(steps, 9), powered(steps, 9);
+  Vector x = ss.initial;
+  for (int l = 0; l < steps; ++l) {
+    if (l > 0) {
+      bank.history(q, qd, qdd, next);
+      bank.commit(next, q, qd, qdd, work);
+      x = AdvanceModes(ss.step, x);
+    }
+    for (int m = 0; m < 3; ++m) marched.row(l).segment<3>(3 * m) << q(m), qd(m), qdd(m);
+    powered.row(l) = x.transpose();
   }
-  Vector w(m), wy(m);
-  for (int i = 0; i < m; ++i) w(i) = 0.5 + std::abs(normal(gen)), wy(i) = normal(gen);
+  for (int c = 0; c < 9; ++c) {
+    const double err = (marched.col(c) - powered.col(c)).cwiseAbs().maxCoeff() / marched.col(c).cwiseAbs().maxCoeff();
+    std::printf("mode %d component %d: relative difference %.2e\n", c / 3, c % 3, err);
+    EXPECT_LT(err, 1e-10) << "mode " << c / 3 << " component " << c % 3;
+  }
+  // The slow mode is still ringing after 3 s (2% damping: e^-0.8), the test is not of zeros.
+  EXPECT_GT(marched.col(0).tail(200).cwiseAbs().maxCoeff(), 0.2 * marched.col(0).cwiseAbs().maxCoeff());
+  const std::vector<Matrix> powers = StepPowers(ss.step, 5);
+  Vector y5 = ss.initial, x5 = AdvanceModes(powers[5], Vector(ss.initial));
+  for (int k = 0; k < 5; ++k) y5 = AdvanceModes(ss.step, y5);
+  EXPECT_LT((x5 - y5).cwiseAbs().maxCoeff(), 1e-14 * y5.cwiseAbs().maxCoeff());
+}
+
+// The normal equations from the moving-force operator's state-space form
+// (identification::MovingForceGram) against the dense product A^T W^2 A
+// and A^T W^2 y of the same operator expanded (MovingForceOperator::dense,
+// itself checked against A's definition here: zero before its step, `near`
+// in it, output S^(k-j-1) state after): 5 modes of real Newmark steps with
+// the coarse step S = s^4, 4 channels, 170 steps (six of the Gram's 32-step
+// blocks, the last one partial), 130 columns of three axles whose samples
+// overlap in time, several columns in one step, one in step 0 and one in the
+// last step. Exact in exact arithmetic: equal to 1e-12 of the largest entry
+// (measured 1.5e-15; shifting one power of S for the last steps of a block
+// fails it by 1e10).
+// The same bits on 1, 2 and 3 threads. And A f by the state recursion
+// (MovingForceOperator::apply) against dense() f.
+TEST(IdentificationNormalEquations, StateSpaceGramEqualsTheDenseProduct) {
+  const int nm = 5, nc = 4, nt = 170;
+  NaturalModes modes;
+  modes.omega = Vector(nm);
+  modes.omega << 9, 30, 75, 160, 400;
+  const ModalStateSpace fine =
+      ModalImpulseStateSpace(modes, nm, RayleighDamping(0.03, modes.omega(0), modes.omega(1)), {1.25e-3, 0.25, 0.5});
+  std::mt19937_64 gen(7);
+  std::normal_distribution<double> normal;
+  identification::MovingForceOperator a;
+  a.steps = nt;
+  a.channels = nc;
+  a.step = StepPowers(fine.step, 4).back();
+  a.output = Matrix::NullaryExpr(nc, 3 * nm, [&] { return normal(gen); });
+  for (int j = 0; j < 60; ++j) a.sample.push_back(j);             // axle 1, steps 0 .. 59
+  for (int j = 25; j < 95; ++j) a.sample.push_back(j);            // axle 2, overlapping
+  a.sample.push_back(nt - 1);                                     // a sample in the last step
+  const int n = a.columns();
+  a.near = Matrix::NullaryExpr(nc, n, [&] { return normal(gen); });
+  a.state = Matrix::NullaryExpr(3 * nm, n, [&] { return normal(gen); });
+  // A by its definition, step by step.
+  const Matrix dense = a.dense();
+  ASSERT_EQ(dense.rows(), nt * nc);
+  for (int i : {0, 40, 100, n - 1}) {
+    const int j = a.sample[i];
+    EXPECT_EQ(dense.col(i).head(j * nc).squaredNorm(), 0.0);
+    EXPECT_EQ((dense.col(i).segment(j * nc, nc) - a.near.col(i)).squaredNorm(), 0.0);
+    Vector x = a.state.col(i);
+    for (int k = j + 1; k < nt; ++k, x = AdvanceModes(a.step, x))
+      ASSERT_LT((dense.col(i).segment(k * nc, nc) - a.output * x).cwiseAbs().maxCoeff(), 1e-13);
+  }
+  Vector weight(nc);
+  for (int c = 0; c < nc; ++c) weight(c) = 0.5 + c;
+  const Matrix values = Matrix::NullaryExpr(nt, nc, [&] { return normal(gen); });
+  Vector wvec(nt * nc), wy(nt * nc);
+  for (int k = 0; k < nt; ++k)
+    for (int c = 0; c < nc; ++c) wvec(k * nc + c) = weight(c), wy(k * nc + c) = weight(c) * values(k, c);
+  const Matrix wa = wvec.asDiagonal() * dense;
+  const Matrix expect = wa.transpose() * wa;
+  const Vector expect_rhs = wa.transpose() * wy;
   Vector rhs;
-  const Matrix g = identification::CausalGram(a, w, wy, &rhs, 1);
-  const Matrix wa = w.asDiagonal() * a;
-  const Matrix dense = wa.transpose() * wa;
-  const Vector b = wa.transpose() * wy;
-  EXPECT_LT((g - dense).cwiseAbs().maxCoeff(), 1e-13 * dense.cwiseAbs().maxCoeff());
-  EXPECT_LT((rhs - b).cwiseAbs().maxCoeff(), 1e-13 * b.cwiseAbs().maxCoeff());
-  EXPECT_EQ(g.col(7).squaredNorm(), 0.0);
-  for (int threads : {2, 3, 5}) {
+  const Matrix g = identification::MovingForceGram(a, weight, values, &rhs, 1);
+  std::printf("Gram: %.2e of the largest entry, rhs %.2e\n",
+              (g - expect).cwiseAbs().maxCoeff() / expect.cwiseAbs().maxCoeff(),
+              (rhs - expect_rhs).cwiseAbs().maxCoeff() / expect_rhs.cwiseAbs().maxCoeff());
+  EXPECT_LT((g - expect).cwiseAbs().maxCoeff(), 1e-12 * expect.cwiseAbs().maxCoeff());
+  EXPECT_LT((rhs - expect_rhs).cwiseAbs().maxCoeff(), 1e-12 * expect_rhs.cwiseAbs().maxCoeff());
+  EXPECT_EQ((g - g.transpose()).cwiseAbs().maxCoeff(), 0.0);
+  for (int threads : {2, 3}) {
     Vector rhs_t;
-    const Matrix g_t = identification::CausalGram(a, w, wy, &rhs_t, threads);
+    const Matrix g_t = identification::MovingForceGram(a, weight, values, &rhs_t, threads);
     EXPECT_EQ((g_t - g).cwiseAbs().maxCoeff(), 0.0) << threads;
     EXPECT_EQ((rhs_t - rhs).cwiseAbs().maxCoeff(), 0.0) << threads;
   }
+  const Vector f = Vector::NullaryExpr(n, [&] { return normal(gen); });
+  const Vector af = dense * f;
+  EXPECT_LT((a.apply(f) - af).cwiseAbs().maxCoeff(), 1e-12 * af.cwiseAbs().maxCoeff());
 }
 
 // The smooth prior's spectrum without eigenvectors

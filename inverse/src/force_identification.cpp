@@ -17,105 +17,6 @@
 
 namespace brvean {
 
-namespace identification {
-
-// CausalGram (identification.h): A^T W^2 A for a causal A: a force sample moves the records only from its
-// own time on, so column j is zero above its first nonzero row r_j. With the
-// columns ordered by r_j and the rows in blocks of 512, a block's rows see
-// only the columns that have started by its end: a prefix, whose symmetric
-// rank update is all the block adds (the zero rows of the prefix's late
-// starters inside the block are included; exact). Flops: sum over blocks of
-// rows x prefix^2 / 2 instead of rows x columns^2 / 2. A block of W A at a
-// time (not the whole of it: its 120 MB's page faults cost more than the
-// product on the 7-channel record), its update by column tiles on the
-// threads; bit-identical for every thread count (unit test).
-// Also b = (W A)^T (W y) into *rhs.
-namespace {
-
-// Column tiles [edge_t, edge_t+1) of a p x p lower triangle, of about equal
-// area, two per thread; the edges are multiples of 16. The tiles are
-// independent (each writes its own columns) and every element's sum is the
-// one a single rank update of the prefix forms: Eigen's kernels sum a
-// product's inner dimension in the same panels whatever the output's shape,
-// and with the edges on its register blocks (4 columns; 16 here) the same
-// micro-kernel forms each element (measured: edges on multiples of 1, 5 or
-// 13 moved the Ma Tau Wai forces by round-off, multiples of 4 did not).
-std::vector<Eigen::Index> TileEdges(Eigen::Index p, int threads) {
-  const int tiles = p >= 256 ? 2 * threads : 1;
-  std::vector<Eigen::Index> edge{0};
-  for (int t = 1; t < tiles; ++t) {
-    const double area = static_cast<double>(t) / tiles;  // p c - c^2 / 2 = area p^2 / 2
-    const auto c = static_cast<Eigen::Index>(std::lround(p * (1 - std::sqrt(1 - area)) / 16.0)) * 16;
-    edge.push_back(std::clamp(c, edge.back(), p));
-  }
-  edge.push_back(p);
-  return edge;
-}
-
-}  // namespace
-
-Matrix CausalGram(const Matrix& a, const Vector& w, const Vector& wy, Vector* rhs, int threads) {
-  const Eigen::Index m = a.rows(), n = a.cols();
-  std::vector<Eigen::Index> start(n, m);
-  for (Eigen::Index j = 0; j < n; ++j)
-    for (Eigen::Index i = 0; i < m; ++i)
-      if (a(i, j) != 0) {
-        start[j] = i;
-        break;
-      }
-  std::vector<Eigen::Index> order(n);
-  for (Eigen::Index j = 0; j < n; ++j) order[j] = j;
-  std::stable_sort(order.begin(), order.end(), [&](Eigen::Index p, Eigen::Index q) { return start[p] < start[q]; });
-  constexpr Eigen::Index kRows = 512;
-  // the prefix of every row block
-  std::vector<Eigen::Index> prefix_of;
-  {
-    Eigen::Index prefix = 0;
-    for (Eigen::Index r0 = 0; r0 < m; r0 += kRows) {
-      const Eigen::Index rows = std::min(kRows, m - r0);
-      while (prefix < n && start[order[prefix]] < r0 + rows) ++prefix;
-      prefix_of.push_back(prefix);
-    }
-  }
-  Matrix gram = Matrix::Zero(n, n);
-  Matrix wa(kRows, n);  // a row block of W A, columns in start order
-  for (size_t blk = 0; blk < prefix_of.size(); ++blk) {
-    const Eigen::Index r0 = static_cast<Eigen::Index>(blk) * kRows, rows = std::min(kRows, m - r0), p = prefix_of[blk];
-    if (p == 0) continue;
-    for (Eigen::Index k = 0; k < p; ++k)
-      wa.col(k).head(rows) = w.segment(r0, rows).cwiseProduct(a.col(order[k]).segment(r0, rows));
-    const std::vector<Eigen::Index> edge = TileEdges(p, threads);
-    ParallelFor(edge.size() - 1, threads, [&](size_t t) {
-      const Eigen::Index c0 = edge[t], c1 = edge[t + 1];
-      if (c1 <= c0) return;
-      gram.block(c0, c0, c1 - c0, c1 - c0).selfadjointView<Eigen::Lower>().rankUpdate(
-          wa.block(0, c0, rows, c1 - c0).transpose());
-      if (p > c1)
-        gram.block(c1, c0, p - c1, c1 - c0).noalias() +=
-            wa.block(0, c1, rows, p - c1).transpose() * wa.block(0, c0, rows, c1 - c0);
-    });
-  }
-  // b = (W A)^T (W y), by chunks of whole columns (the same sums as one product)
-  Vector b(n);
-  {
-    constexpr Eigen::Index kChunk = 64;
-    Matrix chunk(m, kChunk);
-    for (Eigen::Index k0 = 0; k0 < n; k0 += kChunk) {
-      const Eigen::Index cols = std::min(kChunk, n - k0);
-      for (Eigen::Index k = 0; k < cols; ++k) chunk.col(k) = w.cwiseProduct(a.col(order[k0 + k]));
-      b.segment(k0, cols).noalias() = chunk.leftCols(cols).transpose() * wy;
-    }
-  }
-  rhs->resize(n);
-  for (Eigen::Index k = 0; k < n; ++k) (*rhs)(order[k]) = b(k);
-  Matrix out(n, n);  // the lower triangle mirrored, in the columns' own order
-  for (Eigen::Index q = 0; q < n; ++q)
-    for (Eigen::Index p = 0; p < n; ++p) out(order[p], order[q]) = p >= q ? gram(p, q) : gram(q, p);
-  return out;
-}
-
-}  // namespace identification
-
 namespace {
 
 using namespace identification;
@@ -134,19 +35,16 @@ std::vector<double> RegularizationScale(const IdentificationResult& moses, size_
 }
 
 // N = A^T W^2 A, b = A^T W^2 y over the resampled record.
-NormalEquations Normal(const Matrix& a_mat, const ResampledRecord& r, const std::vector<double>& sigma) {
-  const int nt = static_cast<int>(r.time.size()), nc = static_cast<int>(sigma.size()), neq = nt * nc;
-  Vector y(neq), wvec(neq);
+NormalEquations Normal(const MovingForceOperator& a, const ResampledRecord& r, const std::vector<double>& sigma) {
+  const int nt = static_cast<int>(r.time.size()), nc = static_cast<int>(sigma.size());
+  Vector weight(nc), wy(nt * nc);
+  for (int c = 0; c < nc; ++c) weight(c) = 1.0 / sigma[c];
   for (int k = 0; k < nt; ++k)
-    for (int c = 0; c < nc; ++c) {
-      y(k * nc + c) = r.values(k, c);
-      wvec(k * nc + c) = 1.0 / sigma[c];
-    }
-  const Vector wy = wvec.cwiseProduct(y);
+    for (int c = 0; c < nc; ++c) wy(k * nc + c) = weight(c) * r.values(k, c);
   NormalEquations ne;
-  ne.normal = CausalGram(a_mat, wvec, wy, &ne.rhs, HardwareThreads());
+  ne.normal = MovingForceGram(a, weight, r.values, &ne.rhs, HardwareThreads());
   ne.wy2 = wy.squaredNorm();
-  ne.equations = neq;
+  ne.equations = nt * nc;
   ne.dt = r.dt;
   return ne;
 }
@@ -310,7 +208,7 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
     res.warning = "fewer channels (" + std::to_string(nc) + ") than axles (" + std::to_string(axles.size()) +
                   "): the problem is ill-posed and the forces rest on the regularisation";
   CheckSystemSize(record, r, nc, unknowns, spec.rate_hz);
-  const Matrix a_mat = MovingForceOperator(*prepared, config, rows, axles, r.time, r.dt, unknowns);
+  const MovingForceOperator a_mat = BuildMovingForceOperator(*prepared, config, rows, axles, r.time, r.dt, unknowns);
   // Moses' fit of the same record (the channels with a static response): the
   // axles' prior scales, and the check on the gross weight.
   const IdentificationResult moses = StaticWeights(config, static_record, nullptr, prepared.get());
@@ -351,7 +249,7 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   res.equations = ne.equations;
   StoreForces(axles, f, nt, &res);
   CheckForces(moses, unknowns, &res);
-  const Vector fit = a_mat * f;
+  const Vector fit = a_mat.apply(f);
   res.fit.resize(nt, nc);
   for (int k = 0; k < nt; ++k)
     for (int c = 0; c < nc; ++c) res.fit(k, c) = fit(k * nc + c);

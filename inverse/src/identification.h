@@ -78,20 +78,43 @@ struct AxleWindow : AxleLine {
 // InputError for an axle never on the bridge during the record.
 std::vector<AxleWindow> AxleWindows(const Config& config, const std::vector<double>& time, int* unknowns);
 
-// A: rows step-major, channel-minor over the resampled record; columns the
-// axles' force samples (piecewise linear between samples, moving with the
-// axle inside a step on fine sub-steps of at most 1 ms and T1/100), through
-// the retained modes plus the quasi-static response of the truncated ones.
-Matrix MovingForceOperator(const PreparedBridge& prepared, const Config& config,
-                           const std::vector<const ResponseFunctional*>& rows, const std::vector<AxleWindow>& axles,
-                           const std::vector<double>& time, double dt, int unknowns);
+// The moving-force operator A, in state-space form. A's rows are
+// step-major, channel-minor over the resampled record (`steps` steps of
+// `channels` channels); its columns the axles' force samples (piecewise
+// linear between samples, moving with the axle inside a step on fine
+// sub-steps of at most 1 ms and T1/100), through the retained modes plus the
+// quasi-static response of the truncated ones. Column i, the sample of step
+// j = sample[i], is zero before step j (its load has not begun); in step j
+// its rows are near.col(i) (its impulses up to that instant, and the
+// truncated modes' static response); from step j + 1 on its load is over,
+// and they are the free vibration of the modal states it has left:
+//   A(step k, i) = output S^(k - j - 1) state.col(i),   k > j,
+// S = step, each mode's fine Newmark step to the power of the sub-steps (3
+// x 3 per mode: q, q', q''). Storage O(columns x modes) where the dense A is
+// O(columns x steps x channels).
+struct MovingForceOperator {
+  int steps = 0, channels = 0;
+  std::vector<int> sample;  // each column's step
+  Matrix near;              // channels x columns
+  Matrix state;             // 3 modes x columns: the states at sample + 1
+  Matrix output;            // channels x 3 modes: the channels on the modal states
+  Matrix step;              // 3 x 3 modes: S, mode m in columns 3m .. 3m + 2
+  int columns() const { return static_cast<int>(sample.size()); }
+  Matrix dense() const;                 // A itself
+  Vector apply(const Vector& f) const;  // A f (O(steps x modes))
+};
+MovingForceOperator BuildMovingForceOperator(const PreparedBridge& prepared, const Config& config,
+                                             const std::vector<const ResponseFunctional*>& rows,
+                                             const std::vector<AxleWindow>& axles, const std::vector<double>& time,
+                                             double dt, int unknowns);
 
-// A^T W^2 A (w the diagonal of W) by symmetric rank updates of row blocks
-// over the columns that have started (their first nonzero row) by the
-// block's end: exact for any A, fast for a causal one (the moving-force
-// operator). Also b = (W A)^T wy into *rhs. On `threads` threads, the same
-// bits for every count. (force_identification.cpp.)
-Matrix CausalGram(const Matrix& a, const Vector& w, const Vector& wy, Vector* rhs, int threads);
+// A^T W^2 A and b = A^T W^2 y from A's state-space form, W = diag of 1 /
+// sigma_c per row of channel c (`weight`: each channel's 1 / sigma), y the
+// record (steps x channels): O(columns^2 x modes) where the dense product
+// is O(columns^2 x steps x channels) (moving_force_gram.cpp). On `threads`
+// threads, the same bits for every count.
+Matrix MovingForceGram(const MovingForceOperator& a, const Vector& weight, const Matrix& values, Vector* rhs,
+                       int threads);
 
 // One axle's unknowns: its first column, how many samples, and its prior
 // scale s_i (its static weight relative to the mean); its vehicle, the time

@@ -6,6 +6,7 @@
 
 #include "brvean/errors.h"
 #include "brvean/identification_score.h"
+#include "brvean/thread_pool.h"
 #include "brvean/validation.h"
 #include "identification.h"
 
@@ -85,18 +86,14 @@ std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredR
   const std::vector<const ResponseFunctional*> rows = ChannelFunctionals(*prepared, record, false);
   const int nc = static_cast<int>(rows.size());
   const ResampledRecord r = Resample(record, spec.rate_hz);
-  const int nt = static_cast<int>(r.time.size());
   const std::vector<double> sigma = ChannelNoise(record, r.block);
   int unknowns = 0;
   const std::vector<AxleWindow> axles = AxleWindows(config, r.time, &unknowns);
-  const Matrix a_mat = MovingForceOperator(*prepared, config, rows, axles, r.time, r.dt, unknowns);
   // N = A^T W^2 A.
-  Matrix wa = a_mat;
-  for (int k = 0; k < nt; ++k)
-    for (int c = 0; c < nc; ++c) wa.row(k * nc + c) /= sigma[c];
-  Matrix normal = Matrix::Zero(unknowns, unknowns);
-  normal.selfadjointView<Eigen::Lower>().rankUpdate(wa.transpose());
-  normal = normal.selfadjointView<Eigen::Lower>();
+  const MovingForceOperator a_mat = BuildMovingForceOperator(*prepared, config, rows, axles, r.time, r.dt, unknowns);
+  Vector weight(nc), unused;
+  for (int c = 0; c < nc; ++c) weight(c) = 1.0 / sigma[c];
+  const Matrix normal = MovingForceGram(a_mat, weight, r.values, &unused, HardwareThreads());
   // The prior covariance S^2 (block-diagonal over axles) by its square root
   // S, and the posterior covariance S (I + S N S)^-1 S (no inverse of the
   // prior, which a smooth process makes near-singular).
