@@ -331,13 +331,12 @@ std::vector<Case> Catalogue() {
                     "0.0150,1,1\n");
   // Issue 15, item 3: a dense system of the whole record (a 1000 s record at
   // 1 kHz reached 15.7 GB and was killed). Here 40 s at 1 kHz and a truck at
-  // 1 m/s: each axle is 12 s on the 12 m span, so about 2 x 12000 unknowns
-  // and 2 x 40000 equations: 8 B x (2 x 80000 x 24000 + 5 x 24000^2) = 54 GB,
-  // over the 8 GB limit.
+  // 1 m/s: each axle is 12 s on the 12 m span, so about 2 x 12000 unknowns:
+  // 8 B x 15 x 24000^2 = 69 GB, over the 8 GB limit.
   std::string long_record = "time,moment:mid,g1\n";
   for (int k = 0; k <= 40000; ++k) long_record += std::to_string(0.001 * k) + ",1,2\n";
   k.push_back({"identify_system_too_large", "identify", {{"c.yaml", id}, {"rec.csv", long_record}},
-               "--set vehicles[0].speed=1 --set identification.rate_hz=1000", "would hold a dense system",
+               "--set vehicles[0].speed=1 --set identification.rate_hz=1000", "would hold dense matrices",
                "rec.csv"});
   k.push_back({"identify_accelerometers_only", "identify",
                {{"c.yaml", Replace(Replace(id, "channels: [moment:mid, g1]", "channels: [acc]"),

@@ -137,22 +137,25 @@ void StoreForces(const std::vector<AxleWindow>& axles, const Vector& f, int nt, 
   }
 }
 
-// The dense system in memory: A and W A (equations x unknowns), the normal
-// matrix and the generalised eigen decomposition's (about five of unknowns^2),
-// 8 bytes each. Refused above 8 GB with the estimate (a 1000 s record at
-// 1 kHz reached 15.7 GB and was killed by the system: issue 15, item 3).
-void CheckSystemSize(const MeasuredRecord& record, const ResampledRecord& r, int channels, int unknowns,
+// The dense matrices in memory: the normal matrix and the priors' factors
+// and inverses, unknowns^2 each (three priors on the threads: the maximum
+// resident set on the Ma Tau Wai record is 231 MB = 14.7 x 8 B x 1400^2),
+// the Gram's powers of the modal step (9 modes a step) and the operator's
+// state-space form ((3 modes + channels) a column), 8 bytes each. Refused
+// above 8 GB with the estimate (a 1000 s record at 1 kHz reached 15.7 GB and
+// was killed by the system: issue 15, item 3).
+void CheckSystemSize(const MeasuredRecord& record, const ResampledRecord& r, int channels, int modes, int unknowns,
                      double rate_hz) {
   constexpr double kMaxSystemBytes = 8e9;
-  const double equations = static_cast<double>(r.time.size()) * channels;
-  const double bytes = 8 * (2 * equations * unknowns + 5.0 * unknowns * unknowns);
+  const double n = unknowns, steps = static_cast<double>(r.time.size());
+  const double bytes = 8 * (15 * n * n + 9.0 * modes * steps + (3.0 * modes + channels) * n);
   if (bytes > kMaxSystemBytes) {
     char what[320];
     std::snprintf(what, sizeof what,
-                  ": identification at %.4g Hz would hold a dense system of %.3g equations x %d unknowns, about %.1f "
-                  "GB (limit %.0f GB): cut the record to the crossing (the axles on the bridge and a few seconds "
-                  "after) or lower rate_hz",
-                  rate_hz, equations, unknowns, bytes / 1e9, kMaxSystemBytes / 1e9);
+                  ": identification at %.4g Hz would hold dense matrices of %d x %d unknowns, about %.1f GB (limit "
+                  "%.0f GB): cut the record to the crossing (the axles on the bridge and a few seconds after) or "
+                  "lower rate_hz",
+                  rate_hz, unknowns, unknowns, bytes / 1e9, kMaxSystemBytes / 1e9);
     throw InputError(record.file + what);
   }
 }
@@ -207,7 +210,7 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   if (nc < static_cast<int>(axles.size()))
     res.warning = "fewer channels (" + std::to_string(nc) + ") than axles (" + std::to_string(axles.size()) +
                   "): the problem is ill-posed and the forces rest on the regularisation";
-  CheckSystemSize(record, r, nc, unknowns, spec.rate_hz);
+  CheckSystemSize(record, r, nc, config.analysis.modes, unknowns, spec.rate_hz);
   const MovingForceOperator a_mat = BuildMovingForceOperator(*prepared, config, rows, axles, r.time, r.dt, unknowns);
   // Moses' fit of the same record (the channels with a static response): the
   // axles' prior scales, and the check on the gross weight.
