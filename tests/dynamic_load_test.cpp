@@ -230,7 +230,10 @@ TEST(DynamicLoads, CramerRaoBoundLimits) {
 // c_aa(i - j) from the whole record's block-averaged force (computed here
 // from the run); the mean's wide prior drops out of the centred error. With
 // noise 1e-7 the bound goes to zero. At 2% the common road lowers it below
-// the independent axles' bound for the two-axle truck (printed).
+// the independent axles' bound for the two-axle truck (printed). And the
+// posterior mean's own error on the record (DynamicBound::estimate_error):
+// 1 without information, near the bound at 2% (measured 0.097 / 0.083
+// against the bound's 0.139 / 0.115).
 TEST(DynamicLoads, JointAxleBoundLimits) {
   const BoundCase bc;
   const Config& model = bc.model;
@@ -278,6 +281,16 @@ TEST(DynamicLoads, JointAxleBoundLimits) {
     EXPECT_NEAR(none[a].relative_error, prior_only, 2e-3);
     EXPECT_LT(exact[a].relative_error, 0.02);
     EXPECT_LT(two[a].relative_error, none[a].relative_error);
+    // The posterior mean on this record: without information the prior's
+    // mean, a dynamic part of zero (error 1); at the record's own 2% the
+    // linear MMSE estimate, whose error on one realisation scatters about
+    // its expectation, the bound (within 2x: a wrong sign or scale of the
+    // estimate would put it at or above 1).
+    std::printf("  its estimate on this record: noise 1e3 %.4f, 2%% %.4f\n", none[a].estimate_error,
+                two[a].estimate_error);
+    EXPECT_NEAR(none[a].estimate_error, 1.0, 1e-2);
+    EXPECT_LT(two[a].estimate_error, 2 * two[a].relative_error);
+    EXPECT_GT(two[a].estimate_error, 0.5 * two[a].relative_error);
   }
 }
 

@@ -240,15 +240,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::printf("bench_dynamic_loads: noise %.3g, %d seed(s); per case the means over axles and seeds\n", noise, seeds);
-  std::printf("%-11s %-14s %-4s %-6s %-9s %-8s %-8s %-8s %-7s %-7s %-7s %-10s %-6s %s\n", "bridge", "vehicle", "road",
+  std::printf("%-11s %-14s %-4s %-6s %-9s %-8s %-8s %-8s %-7s %-7s %-7s %-10s %-6s %s %s\n", "bridge", "vehicle", "road",
               "speed", "channels", "static%", "RPE%", "dyn_err", "bound", "joint", "corr", "dyn_rms_kN", "id_s",
-              "priors chosen (smooth spectral vehicle)");
+              "priors chosen (smooth spectral vehicle)", "joint_estimate");
   for (const Case& c : cases) {
     const Config truth = Make(c, true, 0.0005), model = Make(c, false, 0.001);
     const SimulationResult run = Simulate(truth);
     std::vector<double> loads;
     for (const auto& a : AxleLayoutOf(model.vehicles[0], model.bridge).axles) loads.push_back(a.load);
-    double st = 0, rpe = 0, de = 0, corr = 0, rms = 0, secs = 0, bound = 0, joint_bound = 0;
+    double st = 0, rpe = 0, de = 0, corr = 0, rms = 0, secs = 0, bound = 0, joint_bound = 0, joint_estimate = 0;
     int n = 0, nb = 0, chosen[3] = {0, 0, 0};
     for (int seed = 1; seed <= seeds; ++seed) {
       const MeasuredRecord rec = MakeSyntheticRecord(run, Channels(model), 1000, noise, seed);
@@ -258,7 +258,7 @@ int main(int argc, char** argv) {
         stated.noise = RecordNoiseLevels(clean, noise);
         for (const DynamicBound& b : DynamicLoadBound(model, stated, spec, run)) bound += b.relative_error, ++nb;
         for (const DynamicBound& b : DynamicLoadBound(model, stated, spec, run, BoundPrior::kJointAxles))
-          joint_bound += b.relative_error;
+          joint_bound += b.relative_error, joint_estimate += b.estimate_error;
       }
       const auto t0 = std::chrono::steady_clock::now();
       double known_s = 0;
@@ -284,9 +284,10 @@ int main(int argc, char** argv) {
         ++n;
       }
     }
-    std::printf("%-11s %-14s %-4s %-6.0f %-9zu %-8.2f %-8.2f %-8.3f %-7.3f %-7.3f %-7.3f %-10.2f %-6.2f %d %d %d\n",
+    std::printf("%-11s %-14s %-4s %-6.0f %-9zu %-8.2f %-8.2f %-8.3f %-7.3f %-7.3f %-7.3f %-10.2f %-6.2f %d %d %d %.3f\n",
                 c.bridge.c_str(), c.vehicle.c_str(), c.road.c_str(), c.speed, Channels(model).size(), 100 * st / n,
-                100 * rpe / n, de / n, bound / nb, joint_bound / nb, corr / n, rms / n / 1e3, secs, chosen[0], chosen[1], chosen[2]);
+                100 * rpe / n, de / n, bound / nb, joint_bound / nb, corr / n, rms / n / 1e3, secs, chosen[0], chosen[1],
+                chosen[2], joint_estimate / nb);
     std::fflush(stdout);
   }
   return 0;

@@ -91,9 +91,9 @@ std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredR
   const std::vector<AxleWindow> axles = AxleWindows(config, r.time, &unknowns);
   // N = A^T W^2 A.
   const MovingForceOperator a_mat = BuildMovingForceOperator(*prepared, config, rows, axles, r.time, r.dt, unknowns);
-  Vector weight(nc), unused;
+  Vector weight(nc), rhs;
   for (int c = 0; c < nc; ++c) weight(c) = 1.0 / sigma[c];
-  const Matrix normal = MovingForceGram(a_mat, weight, r.values, &unused, HardwareThreads());
+  const Matrix normal = MovingForceGram(a_mat, weight, r.values, &rhs, HardwareThreads());
   // The prior covariance S^2 (block-diagonal over axles) by its square root
   // S, and the posterior covariance S (I + S N S)^-1 S (no inverse of the
   // prior, which a smooth process makes near-singular).
@@ -124,6 +124,7 @@ std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredR
   const Matrix qs = es.eigenvectors().transpose() * s_half;
   const Vector inv = (1.0 + es.eigenvalues().cwiseMax(0.0).array()).inverse().matrix();
   const Matrix posterior = qs.transpose() * inv.asDiagonal() * qs;
+  const Vector estimate = posterior * rhs;  // the posterior mean (prior mean 0, each axle's mean free)
   std::vector<DynamicBound> out;
   for (size_t a = 0; a < axles.size(); ++a) {
     const AxleWindow& ax = axles[a];
@@ -136,6 +137,9 @@ std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredR
     b.samples = len;
     const double rms = std::sqrt(dynamic[a].squaredNorm() / len);
     b.relative_error = rms > 0 ? std::sqrt(e2 / len) / rms : NAN;
+    const Vector f = estimate.segment(ax.column, len);
+    const Vector d = f.array() - f.mean();
+    b.estimate_error = rms > 0 ? (d - dynamic[a]).norm() / dynamic[a].norm() : NAN;
     out.push_back(b);
   }
   return out;

@@ -54,9 +54,18 @@ std::vector<AxleScore> ScoreIdentification(const SimulationResult& truth, const 
 // statistics of a known vehicle on a Gaussian road (a linear vehicle's forces
 // are exactly that), the best case of "known vehicle, unknown road" for
 // linear-Gaussian estimators (an ASSUMPTION for the hysteretic trucks).
+//
+// estimate_error: what that best estimator (the posterior mean under the
+// same prior, the linear MMSE estimate) scores on this record: the error of
+// its dynamic part against the truth's, a fraction of the truth's RMS. The
+// bound is its expectation over Gaussian loads with the truth's statistics;
+// on the benchmark's non-Gaussian loads of hysteretic suspensions the
+// estimate's own error says whether a linear-Gaussian estimator that knew
+// those statistics would do better on these very records.
 struct DynamicBound {
   std::string axle;
   double relative_error = 0;  // of the dynamic part, fraction of its RMS
+  double estimate_error = 0;  // the posterior mean's on this record, same units
   int samples = 0;
 };
 enum class BoundPrior { kIndependentAxles, kJointAxles };
