@@ -292,6 +292,25 @@ TEST(DynamicLoads, JointAxleBoundLimits) {
     EXPECT_LT(two[a].estimate_error, 2 * two[a].relative_error);
     EXPECT_GT(two[a].estimate_error, 0.5 * two[a].relative_error);
   }
+  // The statistics from given runs: the truth's own run twice averages to
+  // its own covariance (the same numbers); a run on another road of the
+  // class (seed 8) gives another prior, an estimate still informative
+  // (error below 0.5; the prior alone's is 1): measured 0.157 / 0.145
+  // against the truth's own statistics' 0.097 / 0.083 (one road's
+  // statistics; bench_dynamic_loads --vehicle-statistics averages several).
+  const std::vector<SimulationResult> same = {run, run};
+  const std::vector<DynamicBound> two_same = DynamicLoadBound(model, bc.with_noise(0.02), spec, run, joint, &same);
+  Config other_road = Beam("control_truck", false);
+  other_road.road.roughness.seed = 8;
+  const std::vector<SimulationResult> other = {Simulate(other_road)};
+  const std::vector<DynamicBound> two_other = DynamicLoadBound(model, bc.with_noise(0.02), spec, run, joint, &other);
+  for (size_t a = 0; a < two.size(); ++a) {
+    EXPECT_NEAR(two_same[a].estimate_error, two[a].estimate_error, 1e-9 * two[a].estimate_error);
+    EXPECT_NEAR(two_same[a].relative_error, two[a].relative_error, 1e-9 * two[a].relative_error);
+    std::printf("  with the statistics of another road: %.4f (its own: %.4f)\n", two_other[a].estimate_error,
+                two[a].estimate_error);
+    EXPECT_LT(two_other[a].estimate_error, 0.5);
+  }
 }
 
 // A perfect identification scores 0 / 0 / 1: the truth itself, averaged

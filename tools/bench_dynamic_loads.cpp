@@ -68,7 +68,7 @@ struct Case {
   double speed;
 };
 
-ConfigDocument MakeDocument(const Case& c, bool truth, double dt, const std::string& extra = "") {
+ConfigDocument MakeDocument(const Case& c, bool truth, double dt, const std::string& extra = "", int road_seed = 7) {
   std::string text;
   std::vector<std::string> set;
   if (c.bridge == "beam") {
@@ -87,7 +87,8 @@ ConfigDocument MakeDocument(const Case& c, bool truth, double dt, const std::str
   }
   const std::string lane = c.bridge == "beam" ? "" : ", centreline_y: 2.648";
   text += "vehicles: [{include: vehicles/" + c.vehicle + ".yaml, speed: " + std::to_string(c.speed) + lane + "}]\n";
-  text += "road: {approach: 20.0, roughness: {model: iso8608, class: " + c.road + ", seed: 7, tyre_patch: 0.24}}\n";
+  text += "road: {approach: 20.0, roughness: {model: iso8608, class: " + c.road + ", seed: " + std::to_string(road_seed) +
+          ", tyre_patch: 0.24}}\n";
   text += "analysis: {time_step: " + std::to_string(dt) + ", method: " + (truth ? "full" : "modal") +
           ", modes: 30, free_vibration: 0.3}\n";
   ConfigDocument doc = ConfigDocumentFromString(text + extra, kSource + "/configs/bench_dynamic_loads.yaml");
@@ -186,6 +187,7 @@ std::vector<std::string> Channels(const Config& c) {
 int main(int argc, char** argv) {
   bool quick = false, deck = false, known = false;
   std::string only;  // --case VEHICLE/ROAD/SPEED: that case alone
+  int statistics = 0;  // --vehicle-statistics K: the known vehicle's force statistics from K other roads
   // The road calibration's steps with --known: 10 stopped it short (2-axle
   // dynamic error 0.331, 3-axle 0.646); 40 and 100 give the same 0.244 /
   // 0.336 (class B, 15 m/s): converged.
@@ -199,6 +201,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--known")) known = true;
     else if (!std::strcmp(argv[i], "--same-mesh")) g_same_mesh = true;
     else if (!std::strcmp(argv[i], "--gauges")) g_gauges_only = true;
+    else if (!std::strcmp(argv[i], "--vehicle-statistics") && i + 1 < argc) statistics = std::atoi(argv[++i]);
     else if ((!std::strcmp(argv[i], "--known-iterations") || !std::strcmp(argv[i], "--seeds")) && i + 1 < argc) {
       const char* flag = argv[i];
       int* value = !std::strcmp(flag, "--seeds") ? &seeds : &known_iterations;
@@ -220,7 +223,8 @@ int main(int argc, char** argv) {
     }
     else {
       std::fprintf(stderr, "usage: bench_dynamic_loads [--quick] [--deck] [--same-mesh] [--gauges] [--known] [--known-iterations N] [--seeds N] [--noise F] "
-                   "[--prior auto|smooth|spectral|vehicle] [--case VEHICLE/ROAD/SPEED, e.g. rigid_3axle/C/10]\n");
+                   "[--prior auto|smooth|spectral|vehicle] [--case VEHICLE/ROAD/SPEED, e.g. rigid_3axle/C/10] "
+                   "[--vehicle-statistics K]\n");
       return 2;
     }
   }
@@ -242,10 +246,16 @@ int main(int argc, char** argv) {
   std::printf("bench_dynamic_loads: noise %.3g, %d seed(s); per case the means over axles and seeds\n", noise, seeds);
   std::printf("%-11s %-14s %-4s %-6s %-9s %-8s %-8s %-8s %-7s %-7s %-7s %-10s %-6s %s %s\n", "bridge", "vehicle", "road",
               "speed", "channels", "static%", "RPE%", "dyn_err", "bound", "joint", "corr", "dyn_rms_kN", "id_s",
-              "priors chosen (smooth spectral vehicle)", "joint_estimate");
+              "priors chosen (smooth spectral vehicle)", statistics > 0 ? "joint_estimate statistics_estimate" : "joint_estimate");
   for (const Case& c : cases) {
     const Config truth = Make(c, true, 0.0005), model = Make(c, false, 0.001);
     const SimulationResult run = Simulate(truth);
+    // --vehicle-statistics: the known vehicle on K other roads of the class
+    // (seeds 101 ..), on the identification's model.
+    std::vector<SimulationResult> others;
+    for (int k = 0; k < statistics; ++k)
+      others.push_back(Simulate(ParseConfig(MakeDocument(c, false, 0.001, "", 101 + k))));
+    double statistics_estimate = 0;
     std::vector<double> loads;
     for (const auto& a : AxleLayoutOf(model.vehicles[0], model.bridge).axles) loads.push_back(a.load);
     double st = 0, rpe = 0, de = 0, corr = 0, rms = 0, secs = 0, bound = 0, joint_bound = 0, joint_estimate = 0;
@@ -259,6 +269,9 @@ int main(int argc, char** argv) {
         for (const DynamicBound& b : DynamicLoadBound(model, stated, spec, run)) bound += b.relative_error, ++nb;
         for (const DynamicBound& b : DynamicLoadBound(model, stated, spec, run, BoundPrior::kJointAxles))
           joint_bound += b.relative_error, joint_estimate += b.estimate_error;
+        if (statistics > 0)
+          for (const DynamicBound& b : DynamicLoadBound(model, stated, spec, run, BoundPrior::kJointAxles, &others))
+            statistics_estimate += b.estimate_error;
       }
       const auto t0 = std::chrono::steady_clock::now();
       double known_s = 0;
@@ -288,6 +301,7 @@ int main(int argc, char** argv) {
                 c.bridge.c_str(), c.vehicle.c_str(), c.road.c_str(), c.speed, Channels(model).size(), 100 * st / n,
                 100 * rpe / n, de / n, bound / nb, joint_bound / nb, corr / n, rms / n / 1e3, secs, chosen[0], chosen[1],
                 chosen[2], joint_estimate / nb);
+    if (statistics > 0) std::printf("  statistics_estimate %.3f\n", statistics_estimate / nb);
     std::fflush(stdout);
   }
   return 0;

@@ -45,26 +45,29 @@ Matrix SymmetricRoot(const Matrix& cov) {
 
 // The joint prior's root: cov((a, i), (b, j)) = c_ab(t_i - t_j) from the
 // whole record's block-averaged forces g (mean removed), c_ab(tau) =
-// sum_k g_a(k + tau) g_b(k) / nt, plus the free mean on each axle's block.
-Matrix JointPriorRoot(const SimulationResult& truth, const std::vector<AxleWindow>& axles, const ResampledRecord& r,
-                      int unknowns) {
+// sum_k g_a(k + tau) g_b(k) / nt (averaged over the runs), plus the free
+// mean on each axle's block.
+Matrix JointPriorRoot(const std::vector<const SimulationResult*>& runs, const std::vector<AxleWindow>& axles,
+                      const ResampledRecord& r, int unknowns) {
   const int nt = static_cast<int>(r.time.size()), na = static_cast<int>(axles.size());
-  std::vector<Vector> g(na);
-  std::vector<double> wide(na);
-  for (int a = 0; a < na; ++a) {
-    const Vector f = BlockAveraged(truth, AxleColumn(truth, axles[a]), r.time, 0, nt - 1, r.dt);
-    g[a] = f.array() - f.mean();
-    wide[a] = 10 * f.cwiseAbs().maxCoeff();
-  }
+  std::vector<std::vector<Vector>> g(runs.size(), std::vector<Vector>(na));
+  std::vector<double> wide(na, 0.0);
+  for (size_t q = 0; q < runs.size(); ++q)
+    for (int a = 0; a < na; ++a) {
+      const Vector f = BlockAveraged(*runs[q], AxleColumn(*runs[q], axles[a]), r.time, 0, nt - 1, r.dt);
+      g[q][a] = f.array() - f.mean();
+      wide[a] = std::max(wide[a], 10 * f.cwiseAbs().maxCoeff());
+    }
   Matrix cov(unknowns, unknowns);
   for (int a = 0; a < na; ++a)
     for (int b = 0; b < na; ++b) {
       // c_ab(tau) for tau = -(nt-1) ... nt-1, at index tau + nt - 1.
-      Vector c(2 * nt - 1);
-      for (int tau = -(nt - 1); tau < nt; ++tau) {
-        const int k0 = std::max(0, -tau), k1 = std::min(nt, nt - tau);
-        c(tau + nt - 1) = k1 > k0 ? g[a].segment(k0 + tau, k1 - k0).dot(g[b].segment(k0, k1 - k0)) / nt : 0.0;
-      }
+      Vector c = Vector::Zero(2 * nt - 1);
+      for (const std::vector<Vector>& gq : g)
+        for (int tau = -(nt - 1); tau < nt; ++tau) {
+          const int k0 = std::max(0, -tau), k1 = std::min(nt, nt - tau);
+          if (k1 > k0) c(tau + nt - 1) += gq[a].segment(k0 + tau, k1 - k0).dot(gq[b].segment(k0, k1 - k0)) / nt / g.size();
+        }
       const AxleWindow &wa = axles[a], &wb = axles[b];
       for (int i = 0; i < wa.length(); ++i)
         for (int j = 0; j < wb.length(); ++j)
@@ -78,7 +81,7 @@ Matrix JointPriorRoot(const SimulationResult& truth, const std::vector<AxleWindo
 
 std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredRecord& record,
                                            const IdentificationSpec& spec, const SimulationResult& truth,
-                                           BoundPrior prior) {
+                                           BoundPrior prior, const std::vector<SimulationResult>* statistics) {
   ValidateConfig(config);
   if (record.noise.size() != record.channels.size())
     throw InputError(record.file + ": the dynamic load bound needs each channel's noise (MeasuredRecord::noise)");
@@ -114,7 +117,13 @@ std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredR
       for (int j = 0; j < len; ++j) cov(i, j) = acov(std::abs(i - j)) + wide * wide;
     s_half.block(ax.column, ax.column, len, len) = SymmetricRoot(cov);
   }
-  if (prior == BoundPrior::kJointAxles) s_half = JointPriorRoot(truth, axles, r, unknowns);
+  if (prior == BoundPrior::kJointAxles) {
+    std::vector<const SimulationResult*> runs;
+    if (statistics)
+      for (const SimulationResult& run : *statistics) runs.push_back(&run);
+    if (runs.empty()) runs.push_back(&truth);
+    s_half = JointPriorRoot(runs, axles, r, unknowns);
+  }
   // (I + S N S)^-1 by the eigen decomposition of S N S (eigenvalues clipped
   // at 0): its range spans 1 to ~1e20 between no noise and none at all, past
   // what a Cholesky of the sum keeps positive.

@@ -68,9 +68,16 @@ struct DynamicBound {
   double estimate_error = 0;  // the posterior mean's on this record, same units
   int samples = 0;
 };
+//
+// `statistics` (kJointAxles only; empty or null: the truth itself): the runs
+// whose forces give the joint prior's covariances, averaged, while the
+// error is still scored against `truth`: a known vehicle's statistics from
+// simulations on other roads of the class (other seeds), the posterior mean
+// then an estimator one could run, and estimate_error its score.
 enum class BoundPrior { kIndependentAxles, kJointAxles };
 std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredRecord& record,
                                            const IdentificationSpec& spec, const SimulationResult& truth,
-                                           BoundPrior prior = BoundPrior::kIndependentAxles);
+                                           BoundPrior prior = BoundPrior::kIndependentAxles,
+                                           const std::vector<SimulationResult>* statistics = nullptr);
 
 }  // namespace brvean
