@@ -338,6 +338,20 @@ std::vector<Case> Catalogue() {
   k.push_back({"identify_system_too_large", "identify", {{"c.yaml", id}, {"rec.csv", long_record}},
                "--set vehicles[0].speed=1 --set identification.rate_hz=1000", "would hold dense matrices",
                "rec.csv"});
+  // The known-vehicle prior simulates the vehicle on other roads of the
+  // config's roughness: a road without one (the small deck has none) is
+  // refused, and `roads` belongs to that prior alone.
+  const std::string known = Replace(id, "regularization: {order: 1, weight: gcv}", "regularization: {prior: known_vehicle}");
+  k.push_back({"identify_known_vehicle_without_roughness", "identify", {{"c.yaml", known}, {"rec.csv", rec}}, "",
+               "the known-vehicle prior simulates the vehicle on other roads", "c.yaml"});
+  k.push_back({"identify_roads_for_another_prior", "identify",
+               {{"c.yaml", Replace(id, "regularization: {order: 1, weight: gcv}", "regularization: {prior: vehicle, roads: 4}")},
+                {"rec.csv", rec}},
+               "", "applies to prior: known_vehicle", "c.yaml"});
+  k.push_back({"identify_known_vehicle_roads_zero", "identify",
+               {{"c.yaml", Replace(id, "regularization: {order: 1, weight: gcv}", "regularization: {prior: known_vehicle, roads: 0}")},
+                {"rec.csv", rec}},
+               "", "roads", "c.yaml"});
   k.push_back({"identify_accelerometers_only", "identify",
                {{"c.yaml", Replace(Replace(id, "channels: [moment:mid, g1]", "channels: [acc]"),
                                    "gauges:", "accelerations: [{name: acc, x: 6.0, y: 3.0}]\n  gauges:")},

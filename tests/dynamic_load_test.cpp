@@ -138,6 +138,29 @@ TEST(DynamicLoads, VehiclePriorOnTheBeam) {
   EXPECT_GT(three.correlation, 0.94);
 }
 
+// The known-vehicle prior (the truck known, the road not: its joint force
+// covariances from the truck simulated on 8 other roads of class B, seeds 8
+// .. 15; the record's road is seed 7) on the same records, against the
+// vehicle prior's, which knows neither. Measured: control truck 0.114
+// (correlation 0.994) against 0.137 (the joint bound, what a
+// linear-Gaussian estimator that knew the truth's own statistics could
+// expect: 0.127); three-axle truck 0.317 (0.946) against 0.285 — on this
+// case worse; over bench_dynamic_loads' 12 road x speed cases better, 0.245
+// against 0.280 (docs/identification.md). Asserted: the control truck at
+// least 10% better than the vehicle prior, correlation above 0.99, static
+// error below 1%; the three-axle truck below 0.35, correlation above 0.93.
+TEST(DynamicLoads, KnownVehiclePriorOnTheBeam) {
+  const Mean two = Score("control_truck", ForcePrior::kKnownVehicle);
+  const Mean two_vehicle = Score("control_truck", ForcePrior::kVehicle);
+  EXPECT_LT(two.static_error, 0.01);
+  EXPECT_LT(two.dynamic_error, 0.9 * two_vehicle.dynamic_error);
+  EXPECT_GT(two.correlation, 0.99);
+  const Mean three = Score("rigid_3axle", ForcePrior::kKnownVehicle);
+  EXPECT_LT(three.static_error, 0.02);
+  EXPECT_LT(three.dynamic_error, 0.35);
+  EXPECT_GT(three.correlation, 0.93);
+}
+
 // The bound tests' case: the control truck on the beam, its 2% record and
 // the record's channel noise at any stated fraction.
 struct BoundCase {

@@ -16,6 +16,7 @@
 #include <random>
 #include <string>
 
+#include "brvean/errors.h"
 #include "brvean/force_identification.h"
 #include "brvean/impulse_response.h"
 #include "bounded_bfgs.h"
@@ -551,6 +552,92 @@ TEST(IdentificationNormalEquations, StateSpaceGramEqualsTheDenseProduct) {
   const Vector f = Vector::NullaryExpr(n, [&] { return normal(gen); });
   const Vector af = dense * f;
   EXPECT_LT((a.apply(f) - af).cwiseAbs().maxCoeff(), 1e-12 * af.cwiseAbs().maxCoeff());
+}
+
+// The known-vehicle prior's arithmetic (identification::MakeKnownVehiclePrior)
+// against the formulas evaluated directly: N = A^T A from a random 300 x 60
+// A, b = A^T y, a smooth covariance C (squared-exponential, 8 samples long,
+// on two axles of 30 samples with a cross-covariance of 0.5 between them,
+// 1% white, plus a wide mean per axle: positive definite, so the prior adds
+// no jitter). The forces must be the posterior mean s^2 C (I + s^2 N C)^-1 b
+// at the scale it reports (LU in the test, not its Cholesky of L^T N L and
+// spectrum: to 1e-6); its log
+// evidence the profile -(m/2) log E - log|I + s^2 N C| / 2, E = ||y||^2 -
+// b^T f, evaluated here the same way (to 1e-8), and that profile no higher
+// 5% either side of its scale (its maximum); the noise scale sqrt(E / m).
+TEST(IdentificationKnownVehicle, PosteriorMeanAndEvidenceEqualTheFormulas) {
+  const int m = 300, len = 30, n = 2 * len;
+  std::mt19937_64 gen(5);
+  std::normal_distribution<double> normal;
+  const Matrix a = Matrix::NullaryExpr(m, n, [&] { return normal(gen); });
+  Vector f_true(n);
+  for (int i = 0; i < n; ++i) f_true(i) = 3.0 * std::sin(0.2 * (i % len)) + (i < len ? 10 : 20);
+  const Vector y = a * f_true + 2.0 * Vector::NullaryExpr(m, [&] { return normal(gen); });
+  identification::NormalEquations ne;
+  ne.normal = a.transpose() * a;
+  ne.rhs = a.transpose() * y;
+  ne.wy2 = y.squaredNorm();
+  ne.equations = m;
+  ne.dt = 0.005;
+  Matrix c(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double d = (i % len) - (j % len);
+      c(i, j) = (i / len == j / len ? 1.0 : 0.5) * std::exp(-0.5 * d * d / 64.0) + (i / len == j / len ? 1e4 : 0.0) +
+                (i == j ? 0.01 : 0.0);
+    }
+  IdentificationResult res;
+  const Vector f = identification::MakeKnownVehiclePrior(c, 4)->solve(ne, &res);
+  const double s = res.known_vehicle_scale;
+  ASSERT_GT(s, 0.01);
+  ASSERT_LT(s, 100);
+  auto direct = [&](double scale, Vector* fs) {
+    const Matrix h = Matrix::Identity(n, n) + scale * scale * ne.normal * c;
+    const Eigen::FullPivLU<Matrix> lu(h);
+    *fs = scale * scale * c * lu.solve(ne.rhs);
+    const double e = ne.wy2 - ne.rhs.dot(*fs);
+    return -0.5 * m * std::log(e) - 0.5 * std::log(std::abs(lu.determinant()));
+  };
+  Vector fd;
+  const double at = direct(s, &fd);
+  EXPECT_LT((f - fd).norm(), 1e-6 * fd.norm());
+  EXPECT_NEAR(res.evidence_known_vehicle, at, 1e-8 * std::abs(at));
+  Vector unused;
+  EXPECT_LE(direct(1.05 * s, &unused), at);
+  EXPECT_LE(direct(s / 1.05, &unused), at);
+  EXPECT_NEAR(res.noise_scale, std::sqrt((ne.wy2 - ne.rhs.dot(fd)) / m), 1e-8);
+  EXPECT_EQ(res.prior, ForcePrior::kKnownVehicle);
+  EXPECT_EQ(res.known_vehicle_roads, 4);
+}
+
+// The known-vehicle prior's bad input, as a C++ caller meets it (the
+// InputErrors IdentifyForces throws before any work): no roads, too many, a
+// road without a random roughness, a vehicle without dynamics.
+TEST(IdentificationKnownVehicle, RefusesWhatItCannotSimulate) {
+  Config c;
+  c.source_file = "c.yaml";
+  c.road.roughness.model = RoughnessModel::kIso8608;
+  VehicleConfig v;
+  v.model = "two_axle_3d";
+  c.vehicles = {v};
+  EXPECT_NO_THROW(identification::CheckKnownVehicle(c, 8));
+  EXPECT_THROW(identification::CheckKnownVehicle(c, 0), InputError);
+  EXPECT_THROW(identification::CheckKnownVehicle(c, 65), InputError);
+  c.road.roughness.model = RoughnessModel::kNone;
+  try {
+    identification::CheckKnownVehicle(c, 8);
+    ADD_FAILURE() << "a road without roughness accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("road.roughness"), std::string::npos) << e.what();
+  }
+  c.road.roughness.model = RoughnessModel::kPsd;
+  c.vehicles[0].model = "moving_force";
+  try {
+    identification::CheckKnownVehicle(c, 8);
+    ADD_FAILURE() << "a moving_force vehicle accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("dynamics"), std::string::npos) << e.what();
+  }
 }
 
 // The smooth prior's spectrum without eigenvectors

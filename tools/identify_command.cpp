@@ -100,6 +100,23 @@ void WriteVehiclePrior(const IdentificationSetup& setup, const IdentificationRes
   y << YAML::EndMap;
 }
 
+void WriteKnownVehiclePrior(const IdentificationResult& r, YAML::Emitter& y) {
+  y << YAML::Key << "regularization" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "prior" << YAML::Value << "known_vehicle";
+  y << YAML::Key << "prior_note" << YAML::Value
+    << "the config's vehicle simulated on other roads of its road.roughness (seeds road.roughness.seed + 1 ..): its "
+       "axle forces' joint auto- and cross-covariances, each axle's mean free; their scale and the noise scale "
+       "maximise the evidence";
+  y << YAML::Key << "roads" << YAML::Value << r.known_vehicle_roads;
+  y << YAML::Key << "dynamic_scale" << YAML::Value << r.known_vehicle_scale;
+  y << YAML::Key << "dynamic_scale_note" << YAML::Value
+    << "the dynamic forces' scale relative to the simulated roads' (their roughness amplitude ratio, were the vehicle "
+       "linear)";
+  y << YAML::Key << "noise_scale" << YAML::Value << r.noise_scale;
+  y << YAML::Key << "log_evidence" << YAML::Value << r.evidence_known_vehicle;
+  y << YAML::EndMap;
+}
+
 void WriteSmoothPrior(const IdentificationSetup& setup, const IdentificationResult& r, YAML::Emitter& y) {
   y << YAML::Key << "regularization" << YAML::Value << YAML::BeginMap << YAML::Key << "prior" << YAML::Value
     << "smooth" << YAML::Key << "order" << YAML::Value << setup.spec.order << YAML::Key << "rule" << YAML::Value
@@ -208,6 +225,8 @@ void WriteIdentifyFiles(const IdentificationSetup& setup, const IdentifyRun& run
     WriteSpectralPrior(setup, r, y);
   else if (!moses && r.prior == ForcePrior::kVehicle)
     WriteVehiclePrior(setup, r, y);
+  else if (!moses && r.prior == ForcePrior::kKnownVehicle)
+    WriteKnownVehiclePrior(r, y);
   else if (!moses)
     WriteSmoothPrior(setup, r, y);
   if (moses)
@@ -268,6 +287,11 @@ int RunIdentify(const CommonOptions& common) {
                   "damping %.3g, road coherence %.3g, dynamic load coefficient %.3g, noise %.3g x stated, %.2f s\n",
                   setup.method.c_str(), r.unknowns, r.equations, r.vehicle_spectrum.body_hz, r.vehicle_pitch_ratio,
                   r.vehicle_spectrum.hop_hz, r.vehicle_spectrum.damping, r.road_coherence, r.dynamic_load_coefficient,
+                  r.noise_scale, r.seconds);
+    else if (!moses && r.prior == ForcePrior::kKnownVehicle)
+      std::printf("identify (%s, known-vehicle prior): %d unknowns, %d equations, %d simulated roads, dynamic scale "
+                  "%.3g, noise %.3g x stated, %.2f s\n",
+                  setup.method.c_str(), r.unknowns, r.equations, r.known_vehicle_roads, r.known_vehicle_scale,
                   r.noise_scale, r.seconds);
     else
       std::printf("identify (%s): %d unknowns, %d equations, weight %.3g (%s), %.2f s\n", setup.method.c_str(),

@@ -176,6 +176,7 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
     throw InputError(record.file + ": the discrepancy principle (IdentificationSpec::rule) needs the records' noise "
                      "(MeasuredRecord::noise)");
   ValidateConfig(config);
+  if (spec.prior == ForcePrior::kKnownVehicle) CheckKnownVehicle(config, spec.known_vehicle_roads);
   const auto prepared = PrepareBridge(config);
   const std::vector<const ResponseFunctional*> rows = ChannelFunctionals(*prepared, record, false);
   const int nc = static_cast<int>(rows.size());
@@ -238,7 +239,11 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
                      " Hz) is not below the Nyquist frequency of the identification rate (" +
                      std::to_string(0.5 / r.dt) + " Hz)");
   // Every candidate prior, on the cores (independent, each deterministic).
-  const std::vector<std::unique_ptr<Prior>> priors = Candidates(spec, fmax);
+  std::vector<std::unique_ptr<Prior>> priors = Candidates(spec, fmax);
+  if (spec.prior == ForcePrior::kKnownVehicle)
+    priors.push_back(MakeKnownVehiclePrior(
+        KnownVehicleCovariance(config, *prepared, axles, r.time, r.dt, unknowns, spec.known_vehicle_roads),
+        spec.known_vehicle_roads));
   std::vector<IdentificationResult> results(priors.size(), res);
   std::vector<Vector> forces(priors.size());
   ParallelFor(priors.size(), HardwareThreads(),

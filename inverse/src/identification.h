@@ -172,6 +172,26 @@ void GeneralisedSpectrum(const Matrix& normal, const BlockDiagonal& b, const Vec
 Matrix LowerInverse(const Matrix& l);
 std::unique_ptr<Prior> MakeSpectralPrior(double max_frequency);
 std::unique_ptr<Prior> MakeVehiclePrior();
+// The known-vehicle prior (known_vehicle_prior.cpp): the joint covariance
+// of the axles' forces (unknowns x unknowns, each axle's mean free) from the
+// config's vehicle simulated on `roads` other roads of its roughness (InputError
+// for a vehicle without dynamics or a road without a random roughness), and
+// the prior on it.
+// The runs' axle force column of `ax` ("axle:<v>:<n>"; InternalError if
+// none), and the axles' joint force covariance over the identification grid
+// `time` (step dt): each run's block means (TruthBlockMean) over the samples
+// every axle of it covers from the first, their means removed, the biased
+// auto- and cross-covariances c_ab(tau) = sum_k g_a(k + tau) g_b(k) / K
+// averaged over the runs, at each pair of unknowns' lag, plus a wide mean
+// per axle (10 x its largest force) on its block (known_vehicle_prior.cpp;
+// the joint bound's prior too, identification_bound.cpp).
+int RunAxleColumn(const SimulationResult& run, const AxleWindow& ax);
+Matrix JointForceCovariance(const std::vector<const SimulationResult*>& runs, const std::vector<AxleWindow>& axles,
+                            const std::vector<double>& time, double dt, int unknowns);
+void CheckKnownVehicle(const Config& config, int roads);  // the InputErrors alone
+Matrix KnownVehicleCovariance(const Config& config, const PreparedBridge& prepared, const std::vector<AxleWindow>& axles,
+                              const std::vector<double>& time, double dt, int unknowns, int roads);
+std::unique_ptr<Prior> MakeKnownVehiclePrior(Matrix covariance, int roads);
 
 // The vehicle prior's log evidence at the given amplitude (of the dynamic
 // part, relative to the mean static weight), quarter car, road coherence

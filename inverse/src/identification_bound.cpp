@@ -28,13 +28,6 @@ Vector BlockAveraged(const SimulationResult& truth, int col, const std::vector<d
   return f;
 }
 
-int AxleColumn(const SimulationResult& truth, const AxleWindow& ax) {
-  const std::string name = "axle:" + std::to_string(ax.vehicle) + ":" + std::to_string(ax.number);
-  for (size_t c = 0; c < truth.axle_columns.size(); ++c)
-    if (truth.axle_columns[c] == name) return static_cast<int>(c);
-  BRVEAN_CHECK(false, "the run has the axle " + name);
-  return -1;
-}
 
 // The square root of a positive semi-definite matrix (eigenvalues clipped at 0).
 Matrix SymmetricRoot(const Matrix& cov) {
@@ -43,37 +36,11 @@ Matrix SymmetricRoot(const Matrix& cov) {
   return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
 }
 
-// The joint prior's root: cov((a, i), (b, j)) = c_ab(t_i - t_j) from the
-// whole record's block-averaged forces g (mean removed), c_ab(tau) =
-// sum_k g_a(k + tau) g_b(k) / nt (averaged over the runs), plus the free
-// mean on each axle's block.
+// The joint prior's root: the runs' joint force covariance
+// (JointForceCovariance, identification.h), symmetrised.
 Matrix JointPriorRoot(const std::vector<const SimulationResult*>& runs, const std::vector<AxleWindow>& axles,
                       const ResampledRecord& r, int unknowns) {
-  const int nt = static_cast<int>(r.time.size()), na = static_cast<int>(axles.size());
-  std::vector<std::vector<Vector>> g(runs.size(), std::vector<Vector>(na));
-  std::vector<double> wide(na, 0.0);
-  for (size_t q = 0; q < runs.size(); ++q)
-    for (int a = 0; a < na; ++a) {
-      const Vector f = BlockAveraged(*runs[q], AxleColumn(*runs[q], axles[a]), r.time, 0, nt - 1, r.dt);
-      g[q][a] = f.array() - f.mean();
-      wide[a] = std::max(wide[a], 10 * f.cwiseAbs().maxCoeff());
-    }
-  Matrix cov(unknowns, unknowns);
-  for (int a = 0; a < na; ++a)
-    for (int b = 0; b < na; ++b) {
-      // c_ab(tau) for tau = -(nt-1) ... nt-1, at index tau + nt - 1.
-      Vector c = Vector::Zero(2 * nt - 1);
-      for (const std::vector<Vector>& gq : g)
-        for (int tau = -(nt - 1); tau < nt; ++tau) {
-          const int k0 = std::max(0, -tau), k1 = std::min(nt, nt - tau);
-          if (k1 > k0) c(tau + nt - 1) += gq[a].segment(k0 + tau, k1 - k0).dot(gq[b].segment(k0, k1 - k0)) / nt / g.size();
-        }
-      const AxleWindow &wa = axles[a], &wb = axles[b];
-      for (int i = 0; i < wa.length(); ++i)
-        for (int j = 0; j < wb.length(); ++j)
-          cov(wa.column + i, wb.column + j) =
-              c((wa.first + i) - (wb.first + j) + nt - 1) + (a == b ? wide[a] * wide[a] : 0.0);
-    }
+  const Matrix cov = JointForceCovariance(runs, axles, r.time, r.dt, unknowns);
   return SymmetricRoot(0.5 * (cov + cov.transpose()));
 }
 
@@ -105,7 +72,7 @@ std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredR
   for (size_t a = 0; a < axles.size(); ++a) {
     const AxleWindow& ax = axles[a];
     const int len = ax.length();
-    const Vector f = BlockAveraged(truth, AxleColumn(truth, ax), r.time, ax.first, ax.last, r.dt);
+    const Vector f = BlockAveraged(truth, RunAxleColumn(truth, ax), r.time, ax.first, ax.last, r.dt);
     dynamic[a] = f.array() - f.mean();
     if (prior == BoundPrior::kJointAxles) continue;  // the joint root below
     Vector acov(len);  // biased autocovariance: a positive semi-definite Toeplitz matrix

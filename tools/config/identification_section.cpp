@@ -15,8 +15,8 @@
 namespace brvean {
 
 IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
-  const std::vector<std::string> kRegularizationKeys = {"prior", "max_frequency", "order",
-                                                        "weight", "scale",         "correlation_time"};
+  const std::vector<std::string> kRegularizationKeys = {"prior", "max_frequency",   "order", "weight",
+                                                        "scale", "correlation_time", "roads"};
   const Context ctx{&doc.file, &doc.overridden};
   const MapReader top(ctx, doc.root, "", TopLevelKeys());
   IdentificationSetup setup;
@@ -31,13 +31,19 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
     // unless a key of the smooth prior (order, weight, correlation_time) is
     // given: SPEC.md's example `{order: 1, weight: gcv}` keeps its meaning.
     const bool smooth_keys = r.has("order") || r.has("weight") || r.has("correlation_time");
-    const std::string prior = r.choice("prior", {"auto", "smooth", "spectral", "vehicle"}, smooth_keys ? "smooth" : "auto");
+    const std::string prior = r.choice("prior", {"auto", "smooth", "spectral", "vehicle", "known_vehicle"},
+                                       smooth_keys ? "smooth" : "auto");
     ParseForcePrior(prior, &setup.spec.prior);  // one of the choices
-    if (setup.spec.prior == ForcePrior::kSpectral || setup.spec.prior == ForcePrior::kVehicle)
+    const bool evidence_only = setup.spec.prior == ForcePrior::kSpectral || setup.spec.prior == ForcePrior::kVehicle ||
+                               setup.spec.prior == ForcePrior::kKnownVehicle;
+    if (evidence_only)
       for (const char* key : {"order", "weight", "correlation_time"})
         if (r.has(key)) r.fail(key, "applies to prior: smooth or auto (the " + prior + " prior's hyperparameters come from the evidence)");
-    if ((setup.spec.prior == ForcePrior::kSmooth || setup.spec.prior == ForcePrior::kVehicle) && r.has("max_frequency"))
+    if (setup.spec.prior != ForcePrior::kSpectral && setup.spec.prior != ForcePrior::kAuto && r.has("max_frequency"))
       r.fail("max_frequency", "applies to prior: spectral or auto");
+    if (setup.spec.prior != ForcePrior::kKnownVehicle && r.has("roads"))
+      r.fail("roads", "applies to prior: known_vehicle (the roads its vehicle is simulated on)");
+    setup.spec.known_vehicle_roads = r.integer("roads", 1, 64, setup.spec.known_vehicle_roads);
     setup.spec.max_frequency = r.number("max_frequency", Positive("Hz"), 0.0);
     setup.spec.order = r.integer("order", 0, 2, 1);
     if (r.has("weight")) {

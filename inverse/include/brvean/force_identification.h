@@ -77,9 +77,15 @@ enum class WeightRule { kGiven, kGcv, kLcurve, kDiscrepancy };
 //             evidence (Bayesian model comparison, each prior's
 //             hyperparameters integrated out over log-uniform hyperpriors)
 //             gives the forces.
-enum class ForcePrior { kAuto, kSmooth, kSpectral, kVehicle };
+// kKnownVehicle: the config's vehicle is known (its masses, springs and
+// friction), the road is not: the dynamic loads' joint covariances from the
+// vehicle simulated on other roads of the config's roughness
+// (IdentificationSpec::known_vehicle_roads of them), scaled by the evidence.
+// Not among kAuto's candidates (it needs a known vehicle).
+enum class ForcePrior { kAuto, kSmooth, kSpectral, kVehicle, kKnownVehicle };
 // The config's names of the priors ("auto", "smooth", "spectral",
-// "vehicle"), both ways; ParseForcePrior returns false for another name.
+// "vehicle", "known_vehicle"), both ways; ParseForcePrior returns false for
+// another name.
 // (Inline: the config reader uses them without linking the inverse library.)
 inline const char* ForcePriorName(ForcePrior prior) {
   switch (prior) {
@@ -91,11 +97,14 @@ inline const char* ForcePriorName(ForcePrior prior) {
       return "spectral";
     case ForcePrior::kVehicle:
       return "vehicle";
+    case ForcePrior::kKnownVehicle:
+      return "known_vehicle";
   }
   return "auto";
 }
 inline bool ParseForcePrior(const std::string& name, ForcePrior* prior) {
-  for (ForcePrior p : {ForcePrior::kAuto, ForcePrior::kSmooth, ForcePrior::kSpectral, ForcePrior::kVehicle})
+  for (ForcePrior p :
+       {ForcePrior::kAuto, ForcePrior::kSmooth, ForcePrior::kSpectral, ForcePrior::kVehicle, ForcePrior::kKnownVehicle})
     if (name == ForcePriorName(p)) {
       *prior = p;
       return true;
@@ -145,6 +154,9 @@ struct IdentificationSpec {
   // the benchmark (docs/identification.md): front-axle RPE 6.4 -> 6.0% at 1%
   // noise; where the records hardly see an axle it returns to its mean.
   double correlation_time = 0.03;
+  // kKnownVehicle: the simulated roads (seeds road.roughness.seed + 1 ..),
+  // 1 - 64.
+  int known_vehicle_roads = 8;
 };
 
 struct IdentificationResult {
@@ -200,6 +212,11 @@ struct IdentificationResult {
   // Per axle: its dynamic load's scale relative to its static share's (1 for each vehicle's first axle).
   std::vector<double> vehicle_axle_scales;
   double dynamic_load_coefficient = 0.0;
+  // kKnownVehicle: the roads simulated, the dynamic loads' scale the
+  // evidence chose (relative to the simulated roads': their roughness
+  // amplitude if the vehicle were linear) and the log evidence there.
+  int known_vehicle_roads = 0;
+  double known_vehicle_scale = 0.0, evidence_known_vehicle = NAN;
   int evidence_evaluations = 0;  // the vehicle prior's evidence evaluations (those of the search and of Laplace's Hessian with the gradient)
 };
 
