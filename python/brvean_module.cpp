@@ -241,6 +241,10 @@ py::dict IdentifyPy(const ConfigHandle& c) {
     out["axle_dynamic_scale"] = r.vehicle_axle_scales;
     out["dynamic_load_coefficient"] = r.dynamic_load_coefficient;
   }
+  if (setup.method != "moses" && r.prior == ForcePrior::kKnownVehicle) {
+    out["roads"] = r.known_vehicle_roads;  // regularization.prior: known_vehicle
+    out["dynamic_scale"] = r.known_vehicle_scale;
+  }
   out["warning"] = r.warning;
   if (run.estimated) {
     py::dict k;

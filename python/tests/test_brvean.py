@@ -209,12 +209,12 @@ def test_example_calibrate_and_predict():
     assert abs(float(design.split(",")[-1].split("%")[0])) > 10.0, design
 
 
-@pytest.mark.parametrize("method", ["moses", "smooth"])
+@pytest.mark.parametrize("method", ["moses", "smooth", "known_vehicle"])
 def test_identify_equals_the_cli(method):
     import yaml
     path = os.path.join(SOURCE, "configs", "ma_tau_wai_identify.yaml")
     overrides = (["identification.method=moses"] if method == "moses"
-                 else ["identification.regularization.prior=smooth"])
+                 else ["identification.regularization.prior=" + method])
     with tempfile.TemporaryDirectory() as out:
         args = ["identify", path, "-q", "-o", out]
         for o in overrides:
@@ -230,6 +230,9 @@ def test_identify_equals_the_cli(method):
             assert abs(r["static_axle_weights"][axle] / weight - 1) < 1e-9  # the YAML's 10 digits
         assert abs(r["gross_weight"] / summary["gross_weight"] - 1) < 1e-9
         assert r["axle_group_weights"].keys() == summary["axle_group_weights"].keys()
+        if method == "known_vehicle":  # its simulated roads on the threads: the same forces as the CLI's, bit for bit
+            assert r["prior"] == "known_vehicle" and r["roads"] == summary["regularization"]["roads"] == 8
+            assert abs(r["dynamic_scale"] / summary["regularization"]["dynamic_scale"] - 1) < 1e-9
 
 
 def test_calibrate_equals_the_cli():
