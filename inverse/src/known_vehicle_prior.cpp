@@ -83,10 +83,10 @@ Vector KnownVehiclePrior::solve(const NormalEquations& ne, IdentificationResult*
   constexpr double kLo = -4.605170185988091, kHi = 4.605170185988091;  // log 0.01, log 100
   constexpr int kGrid = 41;
   int best = 0;
-  std::vector<double> value(kGrid);
+  double best_grid = -INFINITY;
   for (int g = 0; g < kGrid; ++g) {
-    value[g] = profile(kLo + (kHi - kLo) * g / (kGrid - 1), nullptr);
-    if (value[g] > value[best]) best = g;
+    const double v = profile(kLo + (kHi - kLo) * g / (kGrid - 1), nullptr);
+    if (v > best_grid) best = g, best_grid = v;
   }
   double a = kLo + (kHi - kLo) * std::max(0, best - 1) / (kGrid - 1);
   double b = kLo + (kHi - kLo) * std::min(kGrid - 1, best + 1) / (kGrid - 1);
@@ -103,7 +103,7 @@ Vector KnownVehiclePrior::solve(const NormalEquations& ne, IdentificationResult*
   const double best_value = profile(log_s, &e);
   if (!std::isfinite(best_value))
     throw RunError("known-vehicle prior: the evidence has no maximum in the scale");
-  const double s2 = std::exp(2 * log_s), beta = (neq - 0) / e;
+  const double s2 = std::exp(2 * log_s), beta = neq / e;  // the means are in the prior, not integrated out
   // The posterior mean s^2 L (I + s^2 M)^-1 u.
   Matrix h = s2 * m;
   h.diagonal().array() += 1.0;
