@@ -314,6 +314,21 @@ TEST(DynamicLoads, JointAxleBoundLimits) {
     EXPECT_NEAR(none[a].estimate_error, 1.0, 1e-2);
     EXPECT_LT(two[a].estimate_error, 2 * two[a].relative_error);
     EXPECT_GT(two[a].estimate_error, 0.5 * two[a].relative_error);
+    // The whole force's (relative_rpe, estimate_rpe). Its expected squared
+    // error is the dynamic part's plus L times the mean's, so relative_rpe
+    // >= relative_error x rms(d) / rms(f), rms(f)^2 = mean^2 + rms(d)^2;
+    // without information the mean's prior (10 x the largest force wide)
+    // makes it > 1; with 1e-7 of the signal it goes to zero. At 2% the
+    // posterior mean's RPE on the record scatters about it (within 2x;
+    // measured 1.07 / 0.85% expected, 0.75 / 0.61% on the record).
+    const double frms = std::sqrt(wmean * wmean + wrms);
+    std::printf("  whole force: expected RPE noise 1e3 %.3f, 2%% %.5f, 1e-7 %.2e; the estimate's at 2%% %.5f\n",
+                none[a].relative_rpe, two[a].relative_rpe, exact[a].relative_rpe, two[a].estimate_rpe);
+    EXPECT_GT(none[a].relative_rpe, 1.0);
+    EXPECT_LT(exact[a].relative_rpe, 1e-3);
+    EXPECT_GE(two[a].relative_rpe, two[a].relative_error * std::sqrt(wrms) / frms * (1 - 1e-9));
+    EXPECT_LT(two[a].estimate_rpe, 2 * two[a].relative_rpe);
+    EXPECT_GT(two[a].estimate_rpe, 0.5 * two[a].relative_rpe);
   }
   // The statistics from given runs: the truth's own run twice averages to
   // its own covariance (the same numbers); a run on another road of the

@@ -14,6 +14,14 @@
 // stationary - an assumption; model error not included); `joint` the same
 // with the axles' joint auto- and cross-covariances known (BoundPrior::
 // kJointAxles: the second-order statistics of a known vehicle).
+// --vehicle-statistics K adds a line per case: the same estimator with the
+// joint statistics of the vehicle on K other roads of the class (seeds
+// 101 ..; statistics_estimate, its error on the record) and the expected
+// error of that estimator when the record's road is one more of the class
+// (statistics_bound: the posterior variance under the ensemble's
+// covariances, Gaussian - an assumption): the bound of the known vehicle on
+// an unknown road, where `joint` assumes the record's own road known; the
+// same two for the whole force (statistics_rpe%, statistics_estimate_rpe%).
 // Usage: bench_dynamic_loads [--quick] [--deck] [--same-mesh] [--gauges] [--known] [--known-iterations N] [--seeds N] [--noise F] [--prior P]
 //   --same-mesh: the record from the identification's own mesh (full FE,
 //   0.5 ms): no discretisation error, the method and time step still other.
@@ -246,7 +254,7 @@ int main(int argc, char** argv) {
   std::printf("bench_dynamic_loads: noise %.3g, %d seed(s); per case the means over axles and seeds\n", noise, seeds);
   std::printf("%-11s %-14s %-4s %-6s %-9s %-8s %-8s %-8s %-7s %-7s %-7s %-10s %-6s %s %s\n", "bridge", "vehicle", "road",
               "speed", "channels", "static%", "RPE%", "dyn_err", "bound", "joint", "corr", "dyn_rms_kN", "id_s",
-              "priors chosen (smooth spectral vehicle)", statistics > 0 ? "joint_estimate statistics_estimate" : "joint_estimate");
+              "priors chosen (smooth spectral vehicle)", "joint_estimate");
   for (const Case& c : cases) {
     const Config truth = Make(c, true, 0.0005), model = Make(c, false, 0.001);
     const SimulationResult run = Simulate(truth);
@@ -255,7 +263,7 @@ int main(int argc, char** argv) {
     std::vector<SimulationResult> others;
     for (int k = 0; k < statistics; ++k)
       others.push_back(Simulate(ParseConfig(MakeDocument(c, false, 0.001, "", 101 + k))));
-    double statistics_estimate = 0;
+    double statistics_estimate = 0, statistics_bound = 0, statistics_rpe = 0, statistics_estimate_rpe = 0;
     std::vector<double> loads;
     for (const auto& a : AxleLayoutOf(model.vehicles[0], model.bridge).axles) loads.push_back(a.load);
     double st = 0, rpe = 0, de = 0, corr = 0, rms = 0, secs = 0, bound = 0, joint_bound = 0, joint_estimate = 0;
@@ -270,8 +278,10 @@ int main(int argc, char** argv) {
         for (const DynamicBound& b : DynamicLoadBound(model, stated, spec, run, BoundPrior::kJointAxles))
           joint_bound += b.relative_error, joint_estimate += b.estimate_error;
         if (statistics > 0)
-          for (const DynamicBound& b : DynamicLoadBound(model, stated, spec, run, BoundPrior::kJointAxles, &others))
-            statistics_estimate += b.estimate_error;
+          for (const DynamicBound& b : DynamicLoadBound(model, stated, spec, run, BoundPrior::kJointAxles, &others)) {
+            statistics_estimate += b.estimate_error, statistics_bound += b.relative_error;
+            statistics_rpe += b.relative_rpe, statistics_estimate_rpe += b.estimate_rpe;
+          }
       }
       const auto t0 = std::chrono::steady_clock::now();
       double known_s = 0;
@@ -301,7 +311,10 @@ int main(int argc, char** argv) {
                 c.bridge.c_str(), c.vehicle.c_str(), c.road.c_str(), c.speed, Channels(model).size(), 100 * st / n,
                 100 * rpe / n, de / n, bound / nb, joint_bound / nb, corr / n, rms / n / 1e3, secs, chosen[0], chosen[1],
                 chosen[2], joint_estimate / nb);
-    if (statistics > 0) std::printf("  statistics_estimate %.3f\n", statistics_estimate / nb);
+    if (statistics > 0)
+      std::printf("  statistics_estimate %.3f statistics_bound %.3f statistics_rpe%% %.2f statistics_estimate_rpe%% %.2f\n",
+                  statistics_estimate / nb, statistics_bound / nb, 100 * statistics_rpe / nb,
+                  100 * statistics_estimate_rpe / nb);
     std::fflush(stdout);
   }
   return 0;

@@ -68,11 +68,12 @@ std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredR
   // S, and the posterior covariance S (I + S N S)^-1 S (no inverse of the
   // prior, which a smooth process makes near-singular).
   Matrix s_half = Matrix::Zero(unknowns, unknowns);
-  std::vector<Vector> dynamic(axles.size());
+  std::vector<Vector> dynamic(axles.size()), whole(axles.size());
   for (size_t a = 0; a < axles.size(); ++a) {
     const AxleWindow& ax = axles[a];
     const int len = ax.length();
     const Vector f = BlockAveraged(truth, RunAxleColumn(truth, ax), r.time, ax.first, ax.last, r.dt);
+    whole[a] = f;
     dynamic[a] = f.array() - f.mean();
     if (prior == BoundPrior::kJointAxles) continue;  // the joint root below
     Vector acov(len);  // biased autocovariance: a positive semi-definite Toeplitz matrix
@@ -116,6 +117,10 @@ std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredR
     const Vector f = estimate.segment(ax.column, len);
     const Vector d = f.array() - f.mean();
     b.estimate_error = rms > 0 ? (d - dynamic[a]).norm() / dynamic[a].norm() : NAN;
+    // The whole force's error, its mean's included: E ||e||^2 = tr(P) (the
+    // mean's prior is flat in effect).
+    b.relative_rpe = std::sqrt(std::max(0.0, p.trace())) / whole[a].norm();
+    b.estimate_rpe = (f - whole[a]).norm() / whole[a].norm();
     out.push_back(b);
   }
   return out;

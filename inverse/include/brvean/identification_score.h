@@ -52,8 +52,11 @@ std::vector<AxleScore> ScoreIdentification(const SimulationResult& truth, const 
 // block-averaged forces, each mean removed: a positive semi-definite
 // multichannel Toeplitz form), each axle's mean free. The second-order
 // statistics of a known vehicle on a Gaussian road (a linear vehicle's forces
-// are exactly that), the best case of "known vehicle, unknown road" for
-// linear-Gaussian estimators (an ASSUMPTION for the hysteretic trucks).
+// are exactly that; an ASSUMPTION for the hysteretic trucks) - of this very
+// road's realisation, its sample spectrum over the crossing known: better
+// than an estimator that does not know the road can expect (measured: the
+// three-axle truck on the deck 0.128 against 0.180 with 32 other roads'
+// statistics, docs/identification.md).
 //
 // estimate_error: what that best estimator (the posterior mean under the
 // same prior, the linear MMSE estimate) scores on this record: the error of
@@ -66,6 +69,9 @@ struct DynamicBound {
   std::string axle;
   double relative_error = 0;  // of the dynamic part, fraction of its RMS
   double estimate_error = 0;  // the posterior mean's on this record, same units
+  // The same for the whole force (mean included): the expected RPE,
+  // sqrt(E ||f_hat - f||^2 / sum f^2), and the posterior mean's on this record.
+  double relative_rpe = 0, estimate_rpe = 0;
   int samples = 0;
 };
 //
@@ -73,7 +79,10 @@ struct DynamicBound {
 // whose forces give the joint prior's covariances, averaged, while the
 // error is still scored against `truth`: a known vehicle's statistics from
 // simulations on other roads of the class (other seeds), the posterior mean
-// then an estimator one could run, and estimate_error its score.
+// then an estimator one could run, and estimate_error its score. Then
+// relative_error (and relative_rpe) is the Bayesian bound of "known vehicle,
+// unknown road": the expected error of the best estimator when the record's
+// road is one more road of the class (Gaussian, as above).
 enum class BoundPrior { kIndependentAxles, kJointAxles };
 std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredRecord& record,
                                            const IdentificationSpec& spec, const SimulationResult& truth,
