@@ -22,7 +22,7 @@
 // covariances, Gaussian - an assumption): the bound of the known vehicle on
 // an unknown road, where `joint` assumes the record's own road known; the
 // same two for the whole force (statistics_rpe%, statistics_estimate_rpe%).
-// Usage: bench_dynamic_loads [--quick] [--deck] [--same-mesh] [--gauges] [--known] [--known-iterations N] [--seeds N] [--noise F] [--prior P]
+// Usage: bench_dynamic_loads [--quick] [--deck] [--same-mesh] [--gauges] [--known] [--known-iterations N] [--seeds N] [--noise F] [--prior P] [--case V/R/S] [--vehicle-statistics K]
 //   --same-mesh: the record from the identification's own mesh (full FE,
 //   0.5 ms): no discretisation error, the method and time step still other.
 //   --gauges: the deck's 7 strain gauges only (default: its 9 outputs).
@@ -225,13 +225,13 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) only = argv[++i];
     else if (!std::strcmp(argv[i], "--prior") && i + 1 < argc) {
       if (!ParseForcePrior(argv[++i], &spec.prior)) {
-        std::fprintf(stderr, "bench_dynamic_loads: --prior: auto, smooth, spectral or vehicle\n");
+        std::fprintf(stderr, "bench_dynamic_loads: --prior: auto, smooth, spectral, vehicle or known_vehicle\n");
         return 2;
       }
     }
     else {
       std::fprintf(stderr, "usage: bench_dynamic_loads [--quick] [--deck] [--same-mesh] [--gauges] [--known] [--known-iterations N] [--seeds N] [--noise F] "
-                   "[--prior auto|smooth|spectral|vehicle] [--case VEHICLE/ROAD/SPEED, e.g. rigid_3axle/C/10] "
+                   "[--prior auto|smooth|spectral|vehicle|known_vehicle] [--case VEHICLE/ROAD/SPEED, e.g. rigid_3axle/C/10] "
                    "[--vehicle-statistics K]\n");
       return 2;
     }
