@@ -244,6 +244,11 @@ py::dict IdentifyPy(const ConfigHandle& c) {
   if (setup.method != "moses" && r.prior == ForcePrior::kKnownVehicle) {
     out["roads"] = r.known_vehicle_roads;  // regularization.prior: known_vehicle
     out["dynamic_scale"] = r.known_vehicle_scale;
+    out["road_class"] = r.known_vehicle_class;  // "" for a PSD road or a given G_d(n0)
+    py::dict classes;  // with road_classes of two or more, as identification.yaml's
+    if (r.known_vehicle_class_evidence.size() > 1)
+      for (const auto& [c, e] : r.known_vehicle_class_evidence) classes[py::str(c)] = e;
+    out["road_class_evidence"] = classes;
   }
   out["warning"] = r.warning;
   if (run.estimated) {

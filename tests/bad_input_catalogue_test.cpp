@@ -352,6 +352,30 @@ std::vector<Case> Catalogue() {
                {{"c.yaml", Replace(id, "regularization: {order: 1, weight: gcv}", "regularization: {prior: known_vehicle, roads: 0}")},
                 {"rec.csv", rec}},
                "", "roads", "c.yaml"});
+  // road_classes: ISO 8608 classes, for that prior, on an ISO 8608 road
+  // (the small deck has none: the loader says so before any work).
+  k.push_back({"identify_road_classes_for_another_prior", "identify",
+               {{"c.yaml", Replace(id, "regularization: {order: 1, weight: gcv}",
+                                   "regularization: {prior: vehicle, road_classes: [A, B]}")},
+                {"rec.csv", rec}},
+               "", "road_classes: applies to prior: known_vehicle", "c.yaml"});
+  k.push_back({"identify_road_classes_without_iso_road", "identify",
+               {{"c.yaml", Replace(id, "regularization: {order: 1, weight: gcv}",
+                                   "regularization: {prior: known_vehicle, road_classes: [A, B]}")},
+                {"rec.csv", rec}},
+               "", "needs road.roughness.model: iso8608", "c.yaml"});
+  k.push_back({"identify_road_classes_not_a_class", "identify",
+               {{"c.yaml", Replace(Replace(id, "regularization: {order: 1, weight: gcv}",
+                                           "regularization: {prior: known_vehicle, road_classes: [B, Z]}"),
+                                   "vehicles:", "road: {roughness: {model: iso8608, class: B}}\nvehicles:")},
+                {"rec.csv", rec}},
+               "", "'Z' is not an ISO 8608 class", "c.yaml"});
+  k.push_back({"identify_road_classes_twice", "identify",
+               {{"c.yaml", Replace(Replace(id, "regularization: {order: 1, weight: gcv}",
+                                           "regularization: {prior: known_vehicle, road_classes: [B, C, B]}"),
+                                   "vehicles:", "road: {roughness: {model: iso8608, class: B}}\nvehicles:")},
+                {"rec.csv", rec}},
+               "", "class B is given twice", "c.yaml"});
   k.push_back({"identify_accelerometers_only", "identify",
                {{"c.yaml", Replace(Replace(id, "channels: [moment:mid, g1]", "channels: [acc]"),
                                    "gauges:", "accelerations: [{name: acc, x: 6.0, y: 3.0}]\n  gauges:")},

@@ -42,13 +42,13 @@ struct Mean {
   double static_error = 0, dynamic_error = 0, correlation = 0;
 };
 
-Mean Score(const std::string& vehicle, ForcePrior prior = ForcePrior::kAuto, const std::string& road = "B",
-           double speed = 15.0, IdentificationResult* out = nullptr) {
-  const Config truth = Beam(vehicle, true, road, speed), model = Beam(vehicle, false, road, speed);
+// The record's road of class `road`; the identification's config states
+// `stated` (a known-vehicle prior simulates that class).
+Mean ScoreSpec(const std::string& vehicle, const IdentificationSpec& spec, const std::string& road,
+               const std::string& stated, double speed, IdentificationResult* out) {
+  const Config truth = Beam(vehicle, true, road, speed), model = Beam(vehicle, false, stated, speed);
   const SimulationResult run = Simulate(truth);
   const MeasuredRecord rec = MakeSyntheticRecord(run, {"moment:q1", "moment:mid", "moment:q3"}, 1000, 0.02, 1);
-  IdentificationSpec spec;
-  spec.prior = prior;
   const IdentificationResult id = IdentifyForces(model, rec, spec);
   if (out) *out = id;
   std::vector<double> loads;
@@ -64,6 +64,13 @@ Mean Score(const std::string& vehicle, ForcePrior prior = ForcePrior::kAuto, con
     m.correlation += s.dynamic_correlation / scores.size();
   }
   return m;
+}
+
+Mean Score(const std::string& vehicle, ForcePrior prior = ForcePrior::kAuto, const std::string& road = "B",
+           double speed = 15.0, IdentificationResult* out = nullptr) {
+  IdentificationSpec spec;
+  spec.prior = prior;
+  return ScoreSpec(vehicle, spec, road, road, speed, out);
 }
 
 // Measured (mean over axles): control truck static errors <= 0.44%, dynamic
@@ -159,6 +166,44 @@ TEST(DynamicLoads, KnownVehiclePriorOnTheBeam) {
   EXPECT_LT(three.static_error, 0.02);
   EXPECT_LT(three.dynamic_error, 0.35);
   EXPECT_GT(three.correlation, 0.93);
+}
+
+// The known-vehicle prior's road class by evidence: the record's road is of
+// class C (the three-axle truck at 10 m/s), the config states B, and the
+// candidates are A - D. The prior's covariances at the record's class
+// predict the record best, so the evidence should choose C (measured: by
+// 9.4 nats over D, 19.7 over B, 35.6 over A); with the same seeds at each
+// class, the chosen candidate is the prior of class C itself: its forces
+// equal, bit for bit, those of the config that states C. And the class
+// stated wrongly costs: measured 0.419 with B alone against 0.277 with C
+// (asserted: the choice at least 15% better than B alone).
+TEST(DynamicLoads, KnownVehicleRoadClassByEvidence) {
+  IdentificationSpec spec;
+  spec.prior = ForcePrior::kKnownVehicle;
+  IdentificationResult stated_b, stated_c, chosen;
+  const Mean b = ScoreSpec("rigid_3axle", spec, "C", "B", 10.0, &stated_b);
+  const Mean c = ScoreSpec("rigid_3axle", spec, "C", "C", 10.0, &stated_c);
+  spec.known_vehicle_classes = {"A", "B", "C", "D"};
+  const Mean by_evidence = ScoreSpec("rigid_3axle", spec, "C", "B", 10.0, &chosen);
+  EXPECT_EQ(stated_b.known_vehicle_class, "B");
+  ASSERT_EQ(stated_b.known_vehicle_class_evidence.size(), 1u);
+  EXPECT_EQ(chosen.known_vehicle_class, "C");
+  ASSERT_EQ(chosen.known_vehicle_class_evidence.size(), 4u);
+  for (size_t k = 0; k < 4; ++k) {
+    const auto& [cls, evidence] = chosen.known_vehicle_class_evidence[k];
+    std::printf("class %s: log evidence %.2f\n", cls.c_str(), evidence);
+    EXPECT_EQ(cls, std::string(1, static_cast<char>('A' + k)));  // class order
+    EXPECT_LE(evidence, chosen.evidence_known_vehicle);
+  }
+  EXPECT_EQ(chosen.known_vehicle_class_evidence[1].second, stated_b.evidence_known_vehicle);
+  EXPECT_EQ(chosen.evidence_known_vehicle, stated_c.evidence_known_vehicle);
+  ASSERT_EQ(chosen.forces.rows(), stated_c.forces.rows());
+  for (Eigen::Index k = 0; k < chosen.forces.size(); ++k)
+    if (!std::isnan(stated_c.forces(k))) ASSERT_EQ(chosen.forces(k), stated_c.forces(k)) << k;
+  std::printf("dynamic error: class B stated %.3f, C stated %.3f, chosen by evidence %.3f\n", b.dynamic_error,
+              c.dynamic_error, by_evidence.dynamic_error);
+  EXPECT_EQ(by_evidence.dynamic_error, c.dynamic_error);
+  EXPECT_LT(by_evidence.dynamic_error, 0.85 * b.dynamic_error);
 }
 
 // The bound tests' case: the control truck on the beam, its 2% record and

@@ -608,6 +608,20 @@ TEST(IdentificationKnownVehicle, PosteriorMeanAndEvidenceEqualTheFormulas) {
   EXPECT_NEAR(res.noise_scale, std::sqrt((ne.wy2 - ne.rhs.dot(fd)) / m), 1e-8);
   EXPECT_EQ(res.prior, ForcePrior::kKnownVehicle);
   EXPECT_EQ(res.known_vehicle_roads, 4);
+  EXPECT_TRUE(res.warning.empty()) << res.warning;
+  // A record of noise alone (no force at all): the evidence wants the
+  // smallest prior, the scale ends at the lower end of its range, and the
+  // result says so.
+  const Vector noise_only = 2.0 * Vector::NullaryExpr(m, [&] { return normal(gen); });
+  ne.rhs = a.transpose() * noise_only;
+  ne.wy2 = noise_only.squaredNorm();
+  IdentificationResult quiet;
+  identification::MakeKnownVehiclePrior(c, 4, "B")->solve(ne, &quiet);
+  EXPECT_LT(quiet.known_vehicle_scale, 0.0101);
+  EXPECT_NE(quiet.warning.find("at the lower end of its range"), std::string::npos) << quiet.warning;
+  EXPECT_EQ(quiet.known_vehicle_class, "B");
+  ASSERT_EQ(quiet.known_vehicle_class_evidence.size(), 1u);
+  EXPECT_EQ(quiet.known_vehicle_class_evidence[0].second, quiet.evidence_known_vehicle);
 }
 
 // The known-vehicle prior's bad input, as a C++ caller meets it (the
@@ -623,6 +637,13 @@ TEST(IdentificationKnownVehicle, RefusesWhatItCannotSimulate) {
   EXPECT_NO_THROW(identification::CheckKnownVehicle(c, 8));
   EXPECT_THROW(identification::CheckKnownVehicle(c, 0), InputError);
   EXPECT_THROW(identification::CheckKnownVehicle(c, 65), InputError);
+  // Road classes: ISO 8608's, each once, on an ISO 8608 road.
+  EXPECT_NO_THROW(identification::CheckKnownVehicle(c, 8, {"A", "B", "H"}));
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"I"}, {"b"}, {"AB"}, {""}, {"B", "C", "B"}})
+    EXPECT_THROW(identification::CheckKnownVehicle(c, 8, bad), InputError) << bad.back();
+  c.road.roughness.model = RoughnessModel::kPsd;
+  EXPECT_THROW(identification::CheckKnownVehicle(c, 8, {"B"}), InputError);
   c.road.roughness.model = RoughnessModel::kNone;
   try {
     identification::CheckKnownVehicle(c, 8);

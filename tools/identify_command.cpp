@@ -108,6 +108,15 @@ void WriteKnownVehiclePrior(const IdentificationResult& r, YAML::Emitter& y) {
        "axle forces' joint auto- and cross-covariances, each axle's mean free; their scale and the noise scale "
        "maximise the evidence";
   y << YAML::Key << "roads" << YAML::Value << r.known_vehicle_roads;
+  if (!r.known_vehicle_class.empty()) y << YAML::Key << "road_class" << YAML::Value << r.known_vehicle_class;
+  if (r.known_vehicle_class_evidence.size() > 1) {
+    y << YAML::Key << "road_class_evidence" << YAML::Value << YAML::BeginMap;
+    for (const auto& [c, e] : r.known_vehicle_class_evidence) y << YAML::Key << c << YAML::Value << e;
+    y << YAML::EndMap;
+    y << YAML::Key << "road_class_note" << YAML::Value
+      << "the road_classes' log evidences (the same seeds at each class's level, the dynamic scale maximised in "
+         "each): the largest chosen";
+  }
   y << YAML::Key << "dynamic_scale" << YAML::Value << r.known_vehicle_scale;
   y << YAML::Key << "dynamic_scale_note" << YAML::Value
     << "the dynamic forces' scale relative to the simulated roads' (their roughness amplitude ratio, were the vehicle "
@@ -289,10 +298,11 @@ int RunIdentify(const CommonOptions& common) {
                   r.vehicle_spectrum.hop_hz, r.vehicle_spectrum.damping, r.road_coherence, r.dynamic_load_coefficient,
                   r.noise_scale, r.seconds);
     else if (!moses && r.prior == ForcePrior::kKnownVehicle)
-      std::printf("identify (%s, known-vehicle prior): %d unknowns, %d equations, %d simulated roads, dynamic scale "
-                  "%.3g, noise %.3g x stated, %.2f s\n",
-                  setup.method.c_str(), r.unknowns, r.equations, r.known_vehicle_roads, r.known_vehicle_scale,
-                  r.noise_scale, r.seconds);
+      std::printf("identify (%s, known-vehicle prior): %d unknowns, %d equations, %d simulated roads%s%s, dynamic "
+                  "scale %.3g, noise %.3g x stated, %.2f s\n",
+                  setup.method.c_str(), r.unknowns, r.equations, r.known_vehicle_roads,
+                  r.known_vehicle_class.empty() ? "" : " of class ", r.known_vehicle_class.c_str(),
+                  r.known_vehicle_scale, r.noise_scale, r.seconds);
     else
       std::printf("identify (%s): %d unknowns, %d equations, weight %.3g (%s), %.2f s\n", setup.method.c_str(),
                   r.unknowns, r.equations, r.lambda, moses ? "none" : RuleName(setup.spec.rule), r.seconds);

@@ -176,7 +176,10 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
     throw InputError(record.file + ": the discrepancy principle (IdentificationSpec::rule) needs the records' noise "
                      "(MeasuredRecord::noise)");
   ValidateConfig(config);
-  if (spec.prior == ForcePrior::kKnownVehicle) CheckKnownVehicle(config, spec.known_vehicle_roads);
+  if (spec.prior == ForcePrior::kKnownVehicle)
+    CheckKnownVehicle(config, spec.known_vehicle_roads, spec.known_vehicle_classes);
+  else if (!spec.known_vehicle_classes.empty())
+    throw InputError("IdentificationSpec::known_vehicle_classes applies to the known-vehicle prior");
   const auto prepared = PrepareBridge(config);
   const std::vector<const ResponseFunctional*> rows = ChannelFunctionals(*prepared, record, false);
   const int nc = static_cast<int>(rows.size());
@@ -241,9 +244,9 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   // Every candidate prior, on the cores (independent, each deterministic).
   std::vector<std::unique_ptr<Prior>> priors = Candidates(spec, fmax);
   if (spec.prior == ForcePrior::kKnownVehicle)
-    priors.push_back(MakeKnownVehiclePrior(
-        KnownVehicleCovariance(config, *prepared, axles, r.time, r.dt, unknowns, spec.known_vehicle_roads),
-        spec.known_vehicle_roads));
+    for (auto& p : KnownVehiclePriors(config, *prepared, axles, r.time, r.dt, unknowns, spec.known_vehicle_roads,
+                                      spec.known_vehicle_classes))
+      priors.push_back(std::move(p));
   std::vector<IdentificationResult> results(priors.size(), res);
   std::vector<Vector> forces(priors.size());
   ParallelFor(priors.size(), HardwareThreads(),

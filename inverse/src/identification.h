@@ -188,10 +188,19 @@ std::unique_ptr<Prior> MakeVehiclePrior();
 int RunAxleColumn(const SimulationResult& run, const AxleWindow& ax);
 Matrix JointForceCovariance(const std::vector<const SimulationResult*>& runs, const std::vector<AxleWindow>& axles,
                             const std::vector<double>& time, double dt, int unknowns);
-void CheckKnownVehicle(const Config& config, int roads);  // the InputErrors alone
+// The InputErrors alone (roads 1 - 64; classes A - H, each once, an ISO 8608
+// road; a random road; a vehicle with dynamics).
+void CheckKnownVehicle(const Config& config, int roads, const std::vector<std::string>& classes = {});
+// The known-vehicle prior's candidates: one per class of `classes` (the
+// config's road.roughness at that ISO 8608 class), or the config's road
+// alone when it is empty; each with its roads' covariance.
+std::vector<std::unique_ptr<Prior>> KnownVehiclePriors(const Config& config, const PreparedBridge& prepared,
+                                                       const std::vector<AxleWindow>& axles,
+                                                       const std::vector<double>& time, double dt, int unknowns,
+                                                       int roads, const std::vector<std::string>& classes);
 Matrix KnownVehicleCovariance(const Config& config, const PreparedBridge& prepared, const std::vector<AxleWindow>& axles,
                               const std::vector<double>& time, double dt, int unknowns, int roads);
-std::unique_ptr<Prior> MakeKnownVehiclePrior(Matrix covariance, int roads);
+std::unique_ptr<Prior> MakeKnownVehiclePrior(Matrix covariance, int roads, std::string road_class = "");
 
 // The vehicle prior's log evidence at the given amplitude (of the dynamic
 // part, relative to the mean static weight), quarter car, road coherence

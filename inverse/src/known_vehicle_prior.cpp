@@ -32,19 +32,24 @@ namespace {
 
 class KnownVehiclePrior : public Prior {
  public:
-  KnownVehiclePrior(Matrix covariance, int roads) : c_(std::move(covariance)), roads_(roads) {}
+  KnownVehiclePrior(Matrix covariance, int roads, std::string road_class)
+      : c_(std::move(covariance)), roads_(roads), class_(std::move(road_class)) {}
   ForcePrior kind() const override { return ForcePrior::kKnownVehicle; }
   double criterion(const IdentificationResult& res) const override {
     return res.evidence_known_vehicle;
   }
+  // Another class's candidate: its evidence joins the list (class order).
   void copy_evidence(const IdentificationResult& from, IdentificationResult* to) const override {
-    to->evidence_known_vehicle = from.evidence_known_vehicle;
+    auto& list = to->known_vehicle_class_evidence;
+    list.insert(list.end(), from.known_vehicle_class_evidence.begin(), from.known_vehicle_class_evidence.end());
+    std::sort(list.begin(), list.end());
   }
   Vector solve(const NormalEquations& ne, IdentificationResult* res) const override;
 
  private:
   Matrix c_;
   int roads_;
+  std::string class_;
 };
 
 Vector KnownVehiclePrior::solve(const NormalEquations& ne, IdentificationResult* res) const {
@@ -116,6 +121,15 @@ Vector KnownVehiclePrior::solve(const NormalEquations& ne, IdentificationResult*
   res->known_vehicle_scale = std::sqrt(s2);
   res->noise_scale = 1 / std::sqrt(beta);
   res->evidence_known_vehicle = best_value;
+  res->known_vehicle_class = class_;
+  if (log_s < kLo + 1e-3 || log_s > kHi - 1e-3) {
+    const std::string what = std::string("known-vehicle prior: the dynamic scale is at ") +
+                             (log_s < 0 ? "the lower" : "the upper") +
+                             " end of its range (0.01 - 100 x the simulated roads'): the vehicle or the road class "
+                             "is not the record's, or its noise is far from the stated";
+    res->warning = res->warning.empty() ? what : res->warning + "; " + what;
+  }
+  res->known_vehicle_class_evidence = {{class_, best_value}};
   const Vector r = ne.normal.selfadjointView<Eigen::Lower>() * f;
   res->residual_norm = std::sqrt(std::max(0.0, ne.wy2 - 2 * f.dot(ne.rhs) + f.dot(r)));
   res->solution_norm = f.norm();
@@ -185,11 +199,22 @@ Matrix JointForceCovariance(const std::vector<const SimulationResult*>& runs,
   return cov;
 }
 
-void CheckKnownVehicle(const Config& config, int roads) {
+void CheckKnownVehicle(const Config& config, int roads, const std::vector<std::string>& classes) {
   if (roads < 1 || roads > 64)
     throw InputError("IdentificationSpec::known_vehicle_roads (" + std::to_string(roads) +
                      ") must be 1 - 64");
   const RoughnessModel model = config.road.roughness.model;
+  for (size_t k = 0; k < classes.size(); ++k) {
+    const std::string& c = classes[k];
+    if (c.size() != 1 || c[0] < 'A' || c[0] > 'H')
+      throw InputError("IdentificationSpec::known_vehicle_classes: '" + c + "' is not an ISO 8608 class (A - H)");
+    if (std::find(classes.begin(), classes.begin() + k, c) != classes.begin() + k)
+      throw InputError("IdentificationSpec::known_vehicle_classes: class " + c + " is given twice");
+  }
+  if (!classes.empty() && model != RoughnessModel::kIso8608)
+    throw InputError(config.source_file +
+                     ": road.roughness: the known-vehicle prior's road classes are ISO 8608's: give model "
+                     "iso8608 (the classes' roads share its seed, tyre patch and random_level)");
   if (model != RoughnessModel::kIso8608 && model != RoughnessModel::kPsd)
     throw InputError(config.source_file +
                      ": road.roughness: the known-vehicle prior simulates the vehicle on other "
@@ -219,8 +244,31 @@ Matrix KnownVehicleCovariance(const Config& config, const PreparedBridge& prepar
   return JointForceCovariance(pointers, axles, time, dt, unknowns);
 }
 
-std::unique_ptr<Prior> MakeKnownVehiclePrior(Matrix covariance, int roads) {
-  return std::make_unique<KnownVehiclePrior>(std::move(covariance), roads);
+std::unique_ptr<Prior> MakeKnownVehiclePrior(Matrix covariance, int roads, std::string road_class) {
+  return std::make_unique<KnownVehiclePrior>(std::move(covariance), roads, std::move(road_class));
+}
+
+std::vector<std::unique_ptr<Prior>> KnownVehiclePriors(const Config& config, const PreparedBridge& prepared,
+                                                       const std::vector<AxleWindow>& axles,
+                                                       const std::vector<double>& time, double dt, int unknowns,
+                                                       int roads, const std::vector<std::string>& classes) {
+  CheckKnownVehicle(config, roads, classes);
+  std::vector<std::unique_ptr<Prior>> priors;
+  const bool iso = config.road.roughness.model == RoughnessModel::kIso8608;
+  if (classes.empty()) {
+    const std::string stated = iso && !config.road.roughness.gd0 ? config.road.roughness.iso_class : "";
+    priors.push_back(MakeKnownVehiclePrior(
+        KnownVehicleCovariance(config, prepared, axles, time, dt, unknowns, roads), roads, stated));
+    return priors;
+  }
+  for (const std::string& c : classes) {
+    Config at = config;
+    at.road.roughness.iso_class = c;
+    at.road.roughness.gd0.reset();  // the class's level, not a given one
+    priors.push_back(MakeKnownVehiclePrior(KnownVehicleCovariance(at, prepared, axles, time, dt, unknowns, roads),
+                                           roads, c));
+  }
+  return priors;
 }
 
 }  // namespace brvean::identification

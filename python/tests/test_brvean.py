@@ -233,6 +233,9 @@ def test_identify_equals_the_cli(method):
         if method == "known_vehicle":  # its simulated roads on the threads: the same forces as the CLI's, bit for bit
             assert r["prior"] == "known_vehicle" and r["roads"] == summary["regularization"]["roads"] == 8
             assert abs(r["dynamic_scale"] / summary["regularization"]["dynamic_scale"] - 1) < 1e-9
+            # A PSD road has no ISO class: none reported, no candidates.
+            assert r["road_class"] == "" and r["road_class_evidence"] == {}
+            assert "road_class" not in summary["regularization"]
 
 
 def test_calibrate_equals_the_cli():

@@ -16,7 +16,7 @@ namespace brvean {
 
 IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
   const std::vector<std::string> kRegularizationKeys = {"prior", "max_frequency",   "order", "weight",
-                                                        "scale", "correlation_time", "roads"};
+                                                        "scale", "correlation_time", "roads", "road_classes"};
   const Context ctx{&doc.file, &doc.overridden};
   const MapReader top(ctx, doc.root, "", TopLevelKeys());
   IdentificationSetup setup;
@@ -44,6 +44,23 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
     if (setup.spec.prior != ForcePrior::kKnownVehicle && r.has("roads"))
       r.fail("roads", "applies to prior: known_vehicle (the roads its vehicle is simulated on)");
     setup.spec.known_vehicle_roads = r.integer("roads", 1, 64, setup.spec.known_vehicle_roads);
+    if (r.has("road_classes")) {
+      if (setup.spec.prior != ForcePrior::kKnownVehicle)
+        r.fail("road_classes", "applies to prior: known_vehicle (the ISO 8608 classes its vehicle is simulated on)");
+      if (setup.config.road.roughness.model != RoughnessModel::kIso8608)
+        r.fail("road_classes", "needs road.roughness.model: iso8608 (the classes are ISO 8608's)");
+      const YAML::Node list = r.get("road_classes");
+      if (!list.IsSequence() || list.size() == 0 || list.size() > 8)
+        r.fail("road_classes", "expected a list of 1 - 8 ISO 8608 classes, e.g. [A, B, C, D]");
+      for (const YAML::Node& c : list) {
+        const std::string k = c.IsScalar() ? c.Scalar() : "";
+        if (k.size() != 1 || k[0] < 'A' || k[0] > 'H')
+          r.fail("road_classes", "'" + k + "' is not an ISO 8608 class (A - H)");
+        for (const std::string& seen : setup.spec.known_vehicle_classes)
+          if (seen == k) r.fail("road_classes", "class " + k + " is given twice");
+        setup.spec.known_vehicle_classes.push_back(k);
+      }
+    }
     setup.spec.max_frequency = r.number("max_frequency", Positive("Hz"), 0.0);
     setup.spec.order = r.integer("order", 0, 2, 1);
     if (r.has("weight")) {

@@ -24,6 +24,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "brvean/record.h"
@@ -157,6 +158,11 @@ struct IdentificationSpec {
   // kKnownVehicle: the simulated roads (seeds road.roughness.seed + 1 ..),
   // 1 - 64.
   int known_vehicle_roads = 8;
+  // kKnownVehicle with an ISO 8608 road: the classes (A - H, each once)
+  // whose roads are simulated, the one of largest evidence chosen (the same
+  // seeds for each: the same road shapes at each class's level); empty: the
+  // config's road.roughness alone.
+  std::vector<std::string> known_vehicle_classes;
 };
 
 struct IdentificationResult {
@@ -217,6 +223,12 @@ struct IdentificationResult {
   // amplitude if the vehicle were linear) and the log evidence there.
   int known_vehicle_roads = 0;
   double known_vehicle_scale = 0.0, evidence_known_vehicle = NAN;
+  // The road class simulated (the config's, or the one of known_vehicle_
+  // classes the evidence chose; empty for a PSD road or a given G_d(n0))
+  // and each candidate class's log evidence (class order; one entry
+  // without candidates).
+  std::string known_vehicle_class;
+  std::vector<std::pair<std::string, double>> known_vehicle_class_evidence;
   int evidence_evaluations = 0;  // the vehicle prior's evidence evaluations (those of the search and of Laplace's Hessian with the gradient)
 };
 
