@@ -41,7 +41,8 @@ class KnownVehiclePrior : public Prior {
   // Another class's candidate: its evidence joins the list (class order).
   void copy_evidence(const IdentificationResult& from, IdentificationResult* to) const override {
     auto& list = to->known_vehicle_class_evidence;
-    list.insert(list.end(), from.known_vehicle_class_evidence.begin(), from.known_vehicle_class_evidence.end());
+    list.insert(list.end(), from.known_vehicle_class_evidence.begin(),
+                from.known_vehicle_class_evidence.end());
     std::sort(list.begin(), list.end());
   }
   Vector solve(const NormalEquations& ne, IdentificationResult* res) const override;
@@ -108,7 +109,8 @@ Vector KnownVehiclePrior::solve(const NormalEquations& ne, IdentificationResult*
   const double best_value = profile(log_s, &e);
   if (!std::isfinite(best_value))
     throw RunError("known-vehicle prior: the evidence has no maximum in the scale");
-  const double s2 = std::exp(2 * log_s), beta = neq / e;  // the means are in the prior, not integrated out
+  const double s2 = std::exp(2 * log_s),
+               beta = neq / e;  // the means are in the prior, not integrated out
   // The posterior mean s^2 L (I + s^2 M)^-1 u.
   Matrix h = s2 * m;
   h.diagonal().array() += 1.0;
@@ -123,10 +125,11 @@ Vector KnownVehiclePrior::solve(const NormalEquations& ne, IdentificationResult*
   res->evidence_known_vehicle = best_value;
   res->known_vehicle_class = class_;
   if (log_s < kLo + 1e-3 || log_s > kHi - 1e-3) {
-    const std::string what = std::string("known-vehicle prior: the dynamic scale is at ") +
-                             (log_s < 0 ? "the lower" : "the upper") +
-                             " end of its range (0.01 - 100 x the simulated roads'): the vehicle or the road class "
-                             "is not the record's, or its noise is far from the stated";
+    const std::string what =
+        std::string("known-vehicle prior: the dynamic scale is at ") +
+        (log_s < 0 ? "the lower" : "the upper") +
+        " end of its range (0.01 - 100 x the simulated roads'): the vehicle or the road class "
+        "is not the record's, or its noise is far from the stated";
     res->warning = res->warning.empty() ? what : res->warning + "; " + what;
   }
   res->known_vehicle_class_evidence = {{class_, best_value}};
@@ -207,14 +210,16 @@ void CheckKnownVehicle(const Config& config, int roads, const std::vector<std::s
   for (size_t k = 0; k < classes.size(); ++k) {
     const std::string& c = classes[k];
     if (c.size() != 1 || c[0] < 'A' || c[0] > 'H')
-      throw InputError("IdentificationSpec::known_vehicle_classes: '" + c + "' is not an ISO 8608 class (A - H)");
+      throw InputError("IdentificationSpec::known_vehicle_classes: '" + c +
+                       "' is not an ISO 8608 class (A - H)");
     if (std::find(classes.begin(), classes.begin() + k, c) != classes.begin() + k)
       throw InputError("IdentificationSpec::known_vehicle_classes: class " + c + " is given twice");
   }
   if (!classes.empty() && model != RoughnessModel::kIso8608)
-    throw InputError(config.source_file +
-                     ": road.roughness: the known-vehicle prior's road classes are ISO 8608's: give model "
-                     "iso8608 (the classes' roads share its seed, tyre patch and random_level)");
+    throw InputError(
+        config.source_file +
+        ": road.roughness: the known-vehicle prior's road classes are ISO 8608's: give model "
+        "iso8608 (the classes' roads share its seed, tyre patch and random_level)");
   if (model != RoughnessModel::kIso8608 && model != RoughnessModel::kPsd)
     throw InputError(config.source_file +
                      ": road.roughness: the known-vehicle prior simulates the vehicle on other "
@@ -248,15 +253,18 @@ std::unique_ptr<Prior> MakeKnownVehiclePrior(Matrix covariance, int roads, std::
   return std::make_unique<KnownVehiclePrior>(std::move(covariance), roads, std::move(road_class));
 }
 
-std::vector<std::unique_ptr<Prior>> KnownVehiclePriors(const Config& config, const PreparedBridge& prepared,
+std::vector<std::unique_ptr<Prior>> KnownVehiclePriors(const Config& config,
+                                                       const PreparedBridge& prepared,
                                                        const std::vector<AxleWindow>& axles,
-                                                       const std::vector<double>& time, double dt, int unknowns,
-                                                       int roads, const std::vector<std::string>& classes) {
+                                                       const std::vector<double>& time, double dt,
+                                                       int unknowns, int roads,
+                                                       const std::vector<std::string>& classes) {
   CheckKnownVehicle(config, roads, classes);
   std::vector<std::unique_ptr<Prior>> priors;
   const bool iso = config.road.roughness.model == RoughnessModel::kIso8608;
   if (classes.empty()) {
-    const std::string stated = iso && !config.road.roughness.gd0 ? config.road.roughness.iso_class : "";
+    const std::string stated =
+        iso && !config.road.roughness.gd0 ? config.road.roughness.iso_class : "";
     priors.push_back(MakeKnownVehiclePrior(
         KnownVehicleCovariance(config, prepared, axles, time, dt, unknowns, roads), roads, stated));
     return priors;
@@ -265,8 +273,8 @@ std::vector<std::unique_ptr<Prior>> KnownVehiclePriors(const Config& config, con
     Config at = config;
     at.road.roughness.iso_class = c;
     at.road.roughness.gd0.reset();  // the class's level, not a given one
-    priors.push_back(MakeKnownVehiclePrior(KnownVehicleCovariance(at, prepared, axles, time, dt, unknowns, roads),
-                                           roads, c));
+    priors.push_back(MakeKnownVehiclePrior(
+        KnownVehicleCovariance(at, prepared, axles, time, dt, unknowns, roads), roads, c));
   }
   return priors;
 }
