@@ -14,6 +14,9 @@
 // stationary - an assumption; model error not included); `joint` the same
 // with the axles' joint auto- and cross-covariances known (BoundPrior::
 // kJointAxles: the second-order statistics of a known vehicle).
+// --stated-class K: the identification's config states road class K;
+// --road-classes A,B,C,D: the known-vehicle prior's candidate classes (a
+// line per case with the class chosen and each one's log evidence).
 // --vehicle-statistics K adds a line per case: the same estimator with the
 // joint statistics of the vehicle on K other roads of the class (seeds
 // 101 ..; statistics_estimate, its error on the record) and the expected
@@ -22,7 +25,7 @@
 // covariances, Gaussian - an assumption): the bound of the known vehicle on
 // an unknown road, where `joint` assumes the record's own road known; the
 // same two for the whole force (statistics_rpe%, statistics_estimate_rpe%).
-// Usage: bench_dynamic_loads [--quick] [--deck] [--same-mesh] [--gauges] [--known] [--known-iterations N] [--seeds N] [--noise F] [--prior P] [--case V/R/S] [--vehicle-statistics K]
+// Usage: bench_dynamic_loads [--quick] [--deck] [--same-mesh] [--gauges] [--known] [--known-iterations N] [--seeds N] [--noise F] [--prior P] [--case V/R/S] [--vehicle-statistics K] [--stated-class K] [--road-classes A,B,..]
 //   --same-mesh: the record from the identification's own mesh (full FE,
 //   0.5 ms): no discretisation error, the method and time step still other.
 //   --gauges: the deck's 7 strain gauges only (default: its 9 outputs).
@@ -62,6 +65,9 @@ bool g_same_mesh = false;
 // --gauges: on the deck only its 7 strain gauges (not the midspan moment
 // and deflection), the sensor layout.
 bool g_gauges_only = false;
+// --stated-class K: the identification's config states road class K (the
+// record's road keeps the case's): what a known-vehicle prior simulates.
+std::string g_stated_class;
 
 // The 20 m beam of the seed's Table 1 (configs/table1_20m_beam.yaml: EI,
 // mass), 2% damping; moments at the quarter points and midspan.
@@ -95,7 +101,8 @@ ConfigDocument MakeDocument(const Case& c, bool truth, double dt, const std::str
   }
   const std::string lane = c.bridge == "beam" ? "" : ", centreline_y: 2.648";
   text += "vehicles: [{include: vehicles/" + c.vehicle + ".yaml, speed: " + std::to_string(c.speed) + lane + "}]\n";
-  text += "road: {approach: 20.0, roughness: {model: iso8608, class: " + c.road + ", seed: " + std::to_string(road_seed) +
+  const std::string road_class = !truth && !g_stated_class.empty() ? g_stated_class : c.road;
+  text += "road: {approach: 20.0, roughness: {model: iso8608, class: " + road_class + ", seed: " + std::to_string(road_seed) +
           ", tyre_patch: 0.24}}\n";
   text += "analysis: {time_step: " + std::to_string(dt) + ", method: " + (truth ? "full" : "modal") +
           ", modes: 30, free_vibration: 0.3}\n";
@@ -221,6 +228,16 @@ int main(int argc, char** argv) {
       }
       *value = static_cast<int>(v);
     }
+    else if (!std::strcmp(argv[i], "--stated-class") && i + 1 < argc) g_stated_class = argv[++i];
+    else if (!std::strcmp(argv[i], "--road-classes") && i + 1 < argc) {
+      // A, B, C, D: the known-vehicle prior's candidates (IdentificationSpec::known_vehicle_classes).
+      std::string list = argv[++i];
+      for (size_t from = 0; from <= list.size();) {
+        const size_t comma = std::min(list.find(',', from), list.size());
+        spec.known_vehicle_classes.push_back(list.substr(from, comma - from));
+        from = comma + 1;
+      }
+    }
     else if (!std::strcmp(argv[i], "--noise") && i + 1 < argc) noise = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) only = argv[++i];
     else if (!std::strcmp(argv[i], "--prior") && i + 1 < argc) {
@@ -232,7 +249,7 @@ int main(int argc, char** argv) {
     else {
       std::fprintf(stderr, "usage: bench_dynamic_loads [--quick] [--deck] [--same-mesh] [--gauges] [--known] [--known-iterations N] [--seeds N] [--noise F] "
                    "[--prior auto|smooth|spectral|vehicle|known_vehicle] [--case VEHICLE/ROAD/SPEED, e.g. rigid_3axle/C/10] "
-                   "[--vehicle-statistics K]\n");
+                   "[--vehicle-statistics K] [--stated-class K] [--road-classes A,B,C,D]\n");
       return 2;
     }
   }
@@ -288,6 +305,11 @@ int main(int argc, char** argv) {
       const IdentificationResult id =
           known ? KnownVehicle(c, rec, Channels(model), 0.25, known_iterations, &known_s) : IdentifyForces(model, rec, spec);
       ++chosen[id.prior == ForcePrior::kSpectral ? 1 : id.prior == ForcePrior::kVehicle ? 2 : 0];
+      if (id.known_vehicle_class_evidence.size() > 1) {
+        std::string list;
+        for (const auto& [k, e] : id.known_vehicle_class_evidence) list += " " + k + " " + std::to_string(e);
+        std::printf("  road class chosen %s; log evidence%s\n", id.known_vehicle_class.c_str(), list.c_str());
+      }
       if (id.prior == ForcePrior::kVehicle) {
         std::string scales;
         for (double s : id.vehicle_axle_scales) scales += (scales.empty() ? "" : " ") + std::to_string(s).substr(0, 5);
