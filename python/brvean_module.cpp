@@ -249,6 +249,13 @@ py::dict IdentifyPy(const ConfigHandle& c) {
     if (r.known_vehicle_class_evidence.size() > 1)
       for (const auto& [c, e] : r.known_vehicle_class_evidence) classes[py::str(c)] = e;
     out["road_class_evidence"] = classes;
+    py::dict std_dev, dynamic;  // identification.yaml's regularization.expected_errors
+    for (size_t a = 0; a < r.axle_columns.size() && a < r.static_weight_std.size(); ++a) {
+      std_dev[py::str(r.axle_columns[a])] = r.static_weight_std[a];
+      dynamic[py::str(r.axle_columns[a])] = r.dynamic_error_expected[a];
+    }
+    out["static_weight_std"] = std_dev;
+    out["dynamic_error_expected"] = dynamic;
   }
   out["warning"] = r.warning;
   if (run.estimated) {

@@ -609,6 +609,23 @@ TEST(IdentificationKnownVehicle, PosteriorMeanAndEvidenceEqualTheFormulas) {
   EXPECT_EQ(res.prior, ForcePrior::kKnownVehicle);
   EXPECT_EQ(res.known_vehicle_roads, 4);
   EXPECT_TRUE(res.warning.empty()) << res.warning;
+  // Without axle blocks no expected errors; with them (below) the
+  // posterior's, against the dense inverse (beta (N + (s^2 C)^-1))^-1.
+  EXPECT_TRUE(res.static_weight_std.empty());
+  ne.blocks = {{0, len}, {len, len}};
+  IdentificationResult with_blocks;
+  const Vector fb = identification::MakeKnownVehiclePrior(c, 4)->solve(ne, &with_blocks);
+  ASSERT_EQ(with_blocks.static_weight_std.size(), 2u);
+  const double beta = 1 / (with_blocks.noise_scale * with_blocks.noise_scale);
+  const Matrix post = (beta * (ne.normal + (s * s * c).inverse())).inverse();
+  for (int ax = 0; ax < 2; ++ax) {
+    const Matrix p = post.block(ax * len, ax * len, len, len);
+    const Vector d = fb.segment(ax * len, len).array() - fb.segment(ax * len, len).mean();
+    const double e2 = (p.trace() - p.sum() / len) / len;
+    EXPECT_NEAR(with_blocks.static_weight_std[ax], std::sqrt(p.sum()) / len, 1e-6 * std::sqrt(p.sum()) / len);
+    const double rel = std::sqrt(e2 / (d.squaredNorm() / len + e2));
+    EXPECT_NEAR(with_blocks.dynamic_error_expected[ax], rel, 1e-6 * rel);
+  }
   // A record of noise alone (no force at all): the evidence wants the
   // smallest prior, the scale ends at the lower end of its range, and the
   // result says so.
@@ -622,6 +639,63 @@ TEST(IdentificationKnownVehicle, PosteriorMeanAndEvidenceEqualTheFormulas) {
   EXPECT_EQ(quiet.known_vehicle_class, "B");
   ASSERT_EQ(quiet.known_vehicle_class_evidence.size(), 1u);
   EXPECT_EQ(quiet.known_vehicle_class_evidence[0].second, quiet.evidence_known_vehicle);
+}
+
+// The known-vehicle prior's expected errors are honest where its
+// assumptions hold: 300 problems with forces drawn from N(0, s0^2 C) (C as
+// above: two axles, cross-correlated, each mean wide) and Gaussian noise;
+// each solved with its own scale and noise fitted by the evidence. The mean
+// squared error of the dynamic parts over the draws should equal the mean
+// of the predicted e2 (ratio 1; its sampling spread over 600 axle draws of
+// ~20 effective degrees of freedom each is ~1-2%, the fitted scale's
+// scatter adds more: asserted within 10%), and the static weights' errors
+// in units of their std dev should have mean square 1 (a chi-square mean of
+// 600: spread 0.06; asserted within 0.2). Measured: printed.
+TEST(IdentificationKnownVehicle, ExpectedErrorsAreHonest) {
+  const int m = 200, len = 30, n = 2 * len;
+  std::mt19937_64 gen(11);
+  std::normal_distribution<double> normal;
+  const Matrix a = Matrix::NullaryExpr(m, n, [&] { return normal(gen); });
+  Matrix c(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double d = (i % len) - (j % len);
+      c(i, j) = (i / len == j / len ? 1.0 : 0.5) * std::exp(-0.5 * d * d / 16.0) + (i / len == j / len ? 1e2 : 0.0) +
+                (i == j ? 0.01 : 0.0);
+    }
+  const Matrix root = Eigen::LLT<Matrix>(c).matrixL();
+  identification::NormalEquations ne;
+  ne.normal = a.transpose() * a;
+  ne.equations = m;
+  ne.dt = 0.005;
+  ne.blocks = {{0, len}, {len, len}};
+  const auto prior = identification::MakeKnownVehiclePrior(c, 4);
+  double actual = 0, predicted = 0, z2 = 0;
+  int draws = 0;
+  for (int k = 0; k < 300; ++k) {
+    const Vector f = 1.5 * (root * Vector::NullaryExpr(n, [&] { return normal(gen); }));
+    const Vector y = a * f + 3.0 * Vector::NullaryExpr(m, [&] { return normal(gen); });
+    ne.rhs = a.transpose() * y;
+    ne.wy2 = y.squaredNorm();
+    IdentificationResult res;
+    const Vector fh = prior->solve(ne, &res);
+    for (int ax = 0; ax < 2; ++ax) {
+      const Vector t = f.segment(ax * len, len), e = fh.segment(ax * len, len) - t;
+      const Vector de = e.array() - e.mean();
+      const Vector dh = fh.segment(ax * len, len).array() - fh.segment(ax * len, len).mean();
+      const double rel = res.dynamic_error_expected[ax];
+      // e2 from the relative error: rel^2 = e2 / (rms_hat^2 + e2).
+      const double rms2 = dh.squaredNorm() / len;
+      predicted += rel * rel * rms2 / (1 - rel * rel);
+      actual += de.squaredNorm() / len;
+      z2 += std::pow(e.mean() / res.static_weight_std[ax], 2);
+      ++draws;
+    }
+  }
+  std::printf("dynamic parts: mean squared error %.4f, predicted %.4f (ratio %.3f); static z^2 %.3f\n",
+              actual / draws, predicted / draws, actual / predicted, z2 / draws);
+  EXPECT_NEAR(actual / predicted, 1.0, 0.10);
+  EXPECT_NEAR(z2 / draws, 1.0, 0.2);
 }
 
 // The known-vehicle prior's bad input, as a C++ caller meets it (the

@@ -305,6 +305,11 @@ int main(int argc, char** argv) {
       const IdentificationResult id =
           known ? KnownVehicle(c, rec, Channels(model), 0.25, known_iterations, &known_s) : IdentifyForces(model, rec, spec);
       ++chosen[id.prior == ForcePrior::kSpectral ? 1 : id.prior == ForcePrior::kVehicle ? 2 : 0];
+      if (!id.dynamic_error_expected.empty()) {
+        double expected = 0;
+        for (double v : id.dynamic_error_expected) expected += v / id.dynamic_error_expected.size();
+        std::printf("  known-vehicle prior: expected dynamic error %.3f (the posterior's, mean over axles)\n", expected);
+      }
       if (id.known_vehicle_class_evidence.size() > 1) {
         std::string list;
         for (const auto& [k, e] : id.known_vehicle_class_evidence) list += " " + k + " " + std::to_string(e);

@@ -123,6 +123,18 @@ void WriteKnownVehiclePrior(const IdentificationResult& r, YAML::Emitter& y) {
        "linear)";
   y << YAML::Key << "noise_scale" << YAML::Value << r.noise_scale;
   y << YAML::Key << "log_evidence" << YAML::Value << r.evidence_known_vehicle;
+  y << YAML::Key << "expected_errors" << YAML::Value << YAML::BeginMap;
+  for (size_t a = 0; a < r.axle_columns.size() && a < r.static_weight_std.size(); ++a) {
+    y << YAML::Key << r.axle_columns[a] << YAML::Value << YAML::BeginMap;
+    y << YAML::Key << "static_weight_std" << YAML::Value << r.static_weight_std[a];
+    y << YAML::Key << "dynamic_part" << YAML::Value << r.dynamic_error_expected[a];
+    y << YAML::EndMap;
+  }
+  y << YAML::EndMap;
+  y << YAML::Key << "expected_errors_note" << YAML::Value
+    << "the posterior's: each axle's static weight std dev (N) and its dynamic part's expected error (a fraction of "
+       "the dynamic part's RMS), if the forces were Gaussian with the simulated roads' covariances at dynamic_scale "
+       "(an assumption; model error not included)";
   y << YAML::EndMap;
 }
 

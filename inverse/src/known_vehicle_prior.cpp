@@ -53,6 +53,30 @@ class KnownVehiclePrior : public Prior {
   std::string class_;
 };
 
+// The posterior covariance P = (s^2 / beta) L H^-1 L^T, H = I + s^2 L^T N L
+// = R R^T, per axle block by X = R^-1 L^T (P_aa = (s^2 / beta) X_a^T X_a):
+// each axle's static weight (its window's mean) std dev sqrt(1^T P_aa 1) / len
+// and its dynamic part's expected error as a fraction of the dynamic part's
+// expected RMS, sqrt(e2 / (rms(d_hat)^2 + e2)), e2 = (tr P_aa - 1^T P_aa 1 /
+// len) / len (E ||d||^2 = ||d_hat||^2 + E ||d - d_hat||^2 under the
+// posterior) - under the prior's assumptions (Gaussian forces with the
+// simulated roads' covariances at the fitted scale).
+void ExpectedErrors(const Matrix& l, const Eigen::LLT<Matrix>& hl, double scale, const std::vector<AxleBlock>& blocks,
+                    const Vector& f, IdentificationResult* res) {
+  const Matrix x = hl.matrixL().solve(l.transpose());
+  res->static_weight_std.clear();
+  res->dynamic_error_expected.clear();
+  for (const AxleBlock& b : blocks) {
+    const Matrix p = scale * (x.middleCols(b.column, b.length).transpose() * x.middleCols(b.column, b.length));
+    const double len = b.length, ones = p.sum();
+    res->static_weight_std.push_back(std::sqrt(std::max(0.0, ones)) / len);
+    const double e2 = std::max(0.0, p.trace() - ones / len) / len;
+    const Vector fa = f.segment(b.column, b.length);
+    const double rms2 = (fa.array() - fa.mean()).square().sum() / len;
+    res->dynamic_error_expected.push_back(rms2 + e2 > 0 ? std::sqrt(e2 / (rms2 + e2)) : NAN);
+  }
+}
+
 Vector KnownVehiclePrior::solve(const NormalEquations& ne, IdentificationResult* res) const {
   const int n = static_cast<int>(ne.rhs.size());
   // C = L L^T; a simulated covariance can be singular to round-off (a
@@ -133,6 +157,7 @@ Vector KnownVehiclePrior::solve(const NormalEquations& ne, IdentificationResult*
     res->warning = res->warning.empty() ? what : res->warning + "; " + what;
   }
   res->known_vehicle_class_evidence = {{class_, best_value}};
+  ExpectedErrors(l, hl, s2 / beta, ne.blocks, f, res);
   const Vector r = ne.normal.selfadjointView<Eigen::Lower>() * f;
   res->residual_norm = std::sqrt(std::max(0.0, ne.wy2 - 2 * f.dot(ne.rhs) + f.dot(r)));
   res->solution_norm = f.norm();

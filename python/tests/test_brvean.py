@@ -236,6 +236,9 @@ def test_identify_equals_the_cli(method):
             # A PSD road has no ISO class: none reported, no candidates.
             assert r["road_class"] == "" and r["road_class_evidence"] == {}
             assert "road_class" not in summary["regularization"]
+            for axle, e in summary["regularization"]["expected_errors"].items():
+                assert abs(r["static_weight_std"][axle] / e["static_weight_std"] - 1) < 1e-9
+                assert abs(r["dynamic_error_expected"][axle] / e["dynamic_part"] - 1) < 1e-9
 
 
 def test_calibrate_equals_the_cli():

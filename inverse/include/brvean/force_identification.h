@@ -229,6 +229,11 @@ struct IdentificationResult {
   // without candidates).
   std::string known_vehicle_class;
   std::vector<std::pair<std::string, double>> known_vehicle_class_evidence;
+  // kKnownVehicle, per axle: the posterior's std dev of its static weight
+  // (N) and its dynamic part's expected error (a fraction of the dynamic
+  // part's expected RMS), under the prior's assumptions (Gaussian, the
+  // simulated roads' covariances at the fitted scale); empty otherwise.
+  std::vector<double> static_weight_std, dynamic_error_expected;
   int evidence_evaluations = 0;  // the vehicle prior's evidence evaluations (those of the search and of Laplace's Hessian with the gradient)
 };
 
