@@ -61,13 +61,15 @@ class KnownVehiclePrior : public Prior {
 // len) / len (E ||d||^2 = ||d_hat||^2 + E ||d - d_hat||^2 under the
 // posterior) - under the prior's assumptions (Gaussian forces with the
 // simulated roads' covariances at the fitted scale).
-void ExpectedErrors(const Matrix& l, const Eigen::LLT<Matrix>& hl, double scale, const std::vector<AxleBlock>& blocks,
-                    const Vector& f, IdentificationResult* res) {
+void ExpectedErrors(const Matrix& l, const Eigen::LLT<Matrix>& hl, double scale,
+                    const std::vector<AxleBlock>& blocks, const Vector& f,
+                    IdentificationResult* res) {
   const Matrix x = hl.matrixL().solve(l.transpose());
   res->static_weight_std.clear();
   res->dynamic_error_expected.clear();
   for (const AxleBlock& b : blocks) {
-    const Matrix p = scale * (x.middleCols(b.column, b.length).transpose() * x.middleCols(b.column, b.length));
+    const Matrix p =
+        scale * (x.middleCols(b.column, b.length).transpose() * x.middleCols(b.column, b.length));
     const double len = b.length, ones = p.sum();
     res->static_weight_std.push_back(std::sqrt(std::max(0.0, ones)) / len);
     const double e2 = std::max(0.0, p.trace() - ones / len) / len;
