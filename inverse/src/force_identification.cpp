@@ -144,11 +144,14 @@ void StoreForces(const std::vector<AxleWindow>& axles, const Vector& f, int nt, 
 // state-space form ((3 modes + channels) a column), 8 bytes each. Refused
 // above 8 GB with the estimate (a 1000 s record at 1 kHz reached 15.7 GB and
 // was killed by the system: issue 15, item 3).
+// The known-vehicle prior's road classes add one stored covariance each
+// beyond the first (`extra` of them; their solves take the threads in turn,
+// as the three priors do).
 void CheckSystemSize(const MeasuredRecord& record, const ResampledRecord& r, int channels, int modes, int unknowns,
-                     double rate_hz) {
+                     double rate_hz, int extra) {
   constexpr double kMaxSystemBytes = 8e9;
   const double n = unknowns, steps = static_cast<double>(r.time.size());
-  const double bytes = 8 * (15 * n * n + 9.0 * modes * steps + (3.0 * modes + channels) * n);
+  const double bytes = 8 * ((15.0 + extra) * n * n + 9.0 * modes * steps + (3.0 * modes + channels) * n);
   if (bytes > kMaxSystemBytes) {
     char what[320];
     std::snprintf(what, sizeof what,
@@ -214,7 +217,8 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   if (nc < static_cast<int>(axles.size()))
     res.warning = "fewer channels (" + std::to_string(nc) + ") than axles (" + std::to_string(axles.size()) +
                   "): the problem is ill-posed and the forces rest on the regularisation";
-  CheckSystemSize(record, r, nc, config.analysis.modes, unknowns, spec.rate_hz);
+  CheckSystemSize(record, r, nc, config.analysis.modes, unknowns, spec.rate_hz,
+                  std::max(0, static_cast<int>(spec.known_vehicle_classes.size()) - 1));
   const MovingForceOperator a_mat = BuildMovingForceOperator(*prepared, config, rows, axles, r.time, r.dt, unknowns);
   // Moses' fit of the same record (the channels with a static response): the
   // axles' prior scales, and the check on the gross weight.
