@@ -198,8 +198,11 @@ TEST(DynamicLoads, KnownVehicleRoadClassByEvidence) {
   EXPECT_EQ(chosen.known_vehicle_class_evidence[1].second, stated_b.evidence_known_vehicle);
   EXPECT_EQ(chosen.evidence_known_vehicle, stated_c.evidence_known_vehicle);
   ASSERT_EQ(chosen.forces.rows(), stated_c.forces.rows());
-  for (Eigen::Index k = 0; k < chosen.forces.size(); ++k)
-    if (!std::isnan(stated_c.forces(k))) ASSERT_EQ(chosen.forces(k), stated_c.forces(k)) << k;
+  for (Eigen::Index k = 0; k < chosen.forces.size(); ++k) {
+    if (!std::isnan(stated_c.forces(k))) {
+      ASSERT_EQ(chosen.forces(k), stated_c.forces(k)) << k;
+    }
+  }
   std::printf("dynamic error: class B stated %.3f, C stated %.3f, chosen by evidence %.3f\n", b.dynamic_error,
               c.dynamic_error, by_evidence.dynamic_error);
   EXPECT_EQ(by_evidence.dynamic_error, c.dynamic_error);
