@@ -554,6 +554,24 @@ TEST(IdentificationNormalEquations, StateSpaceGramEqualsTheDenseProduct) {
   EXPECT_LT((a.apply(f) - af).cwiseAbs().maxCoeff(), 1e-12 * af.cwiseAbs().maxCoeff());
 }
 
+// A known-vehicle prior's covariance for two axles of `len` samples each: a
+// squared-exponential dynamic part of unit variance and correlation length
+// `width` samples, the two axles' cross-covariance half of it at equal
+// sample index, each axle's mean of variance `mean_variance`, and 0.01 on
+// the diagonal (positive definite).
+Matrix TwoAxleCovariance(int len, double width, double mean_variance) {
+  const int n = 2 * len;
+  Matrix c(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double d = (i % len) - (j % len);
+      const bool same = i / len == j / len;
+      c(i, j) = (same ? 1.0 : 0.5) * std::exp(-0.5 * d * d / (width * width)) + (same ? mean_variance : 0.0) +
+                (i == j ? 0.01 : 0.0);
+    }
+  return c;
+}
+
 // The known-vehicle prior's arithmetic (identification::MakeKnownVehiclePrior)
 // against the formulas evaluated directly: N = A^T A from a random 300 x 60
 // A, b = A^T y, a smooth covariance C (squared-exponential, 8 samples long,
@@ -579,13 +597,7 @@ TEST(IdentificationKnownVehicle, PosteriorMeanAndEvidenceEqualTheFormulas) {
   ne.wy2 = y.squaredNorm();
   ne.equations = m;
   ne.dt = 0.005;
-  Matrix c(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double d = (i % len) - (j % len);
-      c(i, j) = (i / len == j / len ? 1.0 : 0.5) * std::exp(-0.5 * d * d / 64.0) + (i / len == j / len ? 1e4 : 0.0) +
-                (i == j ? 0.01 : 0.0);
-    }
+  const Matrix c = TwoAxleCovariance(len, 8.0, 1e4);
   IdentificationResult res;
   const Vector f = identification::MakeKnownVehiclePrior(c, 4)->solve(ne, &res);
   const double s = res.known_vehicle_scale;
@@ -642,9 +654,10 @@ TEST(IdentificationKnownVehicle, PosteriorMeanAndEvidenceEqualTheFormulas) {
 }
 
 // The known-vehicle prior's expected errors are honest where its
-// assumptions hold: 300 problems with forces drawn from N(0, s0^2 C) (C as
-// above: two axles, cross-correlated, each mean wide) and Gaussian noise;
-// each solved with its own scale and noise fitted by the evidence. The mean
+// assumptions hold: 300 problems with forces drawn from N(0, s0^2 C) (C
+// from TwoAxleCovariance: two axles, cross-correlated, each mean wide) and
+// Gaussian noise, each solved with its own scale and noise fitted by the
+// evidence. The mean
 // squared error of the dynamic parts over the draws should equal the mean
 // of the predicted e2 (ratio 1; its sampling spread over 600 axle draws of
 // ~20 effective degrees of freedom each is ~1-2%, the fitted scale's
@@ -656,13 +669,7 @@ TEST(IdentificationKnownVehicle, ExpectedErrorsAreHonest) {
   std::mt19937_64 gen(11);
   std::normal_distribution<double> normal;
   const Matrix a = Matrix::NullaryExpr(m, n, [&] { return normal(gen); });
-  Matrix c(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double d = (i % len) - (j % len);
-      c(i, j) = (i / len == j / len ? 1.0 : 0.5) * std::exp(-0.5 * d * d / 16.0) + (i / len == j / len ? 1e2 : 0.0) +
-                (i == j ? 0.01 : 0.0);
-    }
+  const Matrix c = TwoAxleCovariance(len, 4.0, 1e2);
   const Matrix root = Eigen::LLT<Matrix>(c).matrixL();
   identification::NormalEquations ne;
   ne.normal = a.transpose() * a;

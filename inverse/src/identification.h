@@ -193,7 +193,8 @@ Matrix JointForceCovariance(const std::vector<const SimulationResult*>& runs, co
 void CheckKnownVehicle(const Config& config, int roads, const std::vector<std::string>& classes = {});
 // The known-vehicle prior's candidates: one per class of `classes` (the
 // config's road.roughness at that ISO 8608 class), or the config's road
-// alone when it is empty; each with its roads' covariance.
+// alone when it is empty; each with its roads' covariance. `classes` as
+// CheckKnownVehicle accepts them (IdentifyForces checks first).
 std::vector<std::unique_ptr<Prior>> KnownVehiclePriors(const Config& config, const PreparedBridge& prepared,
                                                        const std::vector<AxleWindow>& axles,
                                                        const std::vector<double>& time, double dt, int unknowns,

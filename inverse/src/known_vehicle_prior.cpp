@@ -286,8 +286,8 @@ std::vector<std::unique_ptr<Prior>> KnownVehiclePriors(const Config& config,
                                                        const std::vector<double>& time, double dt,
                                                        int unknowns, int roads,
                                                        const std::vector<std::string>& classes) {
-  CheckKnownVehicle(config, roads, classes);
-  std::vector<std::unique_ptr<Prior>> priors;
+  std::vector<std::unique_ptr<Prior>>
+      priors;  // the classes checked by IdentifyForces, before any work
   const bool iso = config.road.roughness.model == RoughnessModel::kIso8608;
   if (classes.empty()) {
     const std::string stated =
