@@ -35,6 +35,7 @@ brvean_test_executable(brvean_unit_tests unit
   perturbed_preparation_test.cpp
   multispan_beam_test.cpp
   multispan_deck_test.cpp
+  rotational_bearing_test.cpp
   skew_deck_test.cpp
   traffic_test.cpp
   articulated_test.cpp

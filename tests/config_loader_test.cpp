@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -30,6 +31,31 @@ TEST(ConfigLoader, ScalarAppliesToEveryAxle) {
   EXPECT_EQ(t.tire_stiffness, (std::vector<double>{1e6, 1e6}));
   EXPECT_EQ(t.axle_offsets, (std::vector<double>{0, 4}));  // axle_spacing: the rear axle's offset
   EXPECT_EQ(c.bridge.mesh_longitudinal, 40);  // documented default
+}
+
+// bearings.rotational_stiffness: one value, .inf (clamped), one per line;
+// without a vertical stiffness the supports stay vertically rigid; the
+// value is a numeric path like any other (calibrate substitutes it).
+TEST(ConfigLoader, RotationalStiffnessForms) {
+  const std::string beam = "title: t\nbridge: {type: beam, spans: [10, 12], flexural_rigidity: 1.0e10, mass_per_length: 5000,\n"
+                           "  bearings: {rotational_stiffness: ROT}}\n";
+  auto parse = [&](const std::string& rot) {
+    std::string text = beam;
+    text.replace(text.find("ROT"), 3, rot);
+    return ParseConfig(ConfigDocumentFromString(text, "b.yaml")).bridge;
+  };
+  EXPECT_EQ(parse("1.0e9").rotational_stiffness, (std::vector<double>{1e9}));
+  EXPECT_TRUE(std::isinf(parse(".inf").rotational_at(2)));
+  const BridgeConfig b = parse("[.inf, 0, 2.5e8]");
+  EXPECT_TRUE(std::isinf(b.rotational_at(0)));
+  EXPECT_EQ(b.rotational_at(1), 0.0);
+  EXPECT_EQ(b.rotational_at(2), 2.5e8);
+  EXPECT_FALSE(b.has_bearings());  // vertically rigid
+  std::string text = beam;
+  text.replace(text.find("ROT"), 3, "1.0e9");
+  ConfigDocument doc = ConfigDocumentFromString(text, "b.yaml");
+  ApplyOverride(&doc, "bridge.bearings.rotational_stiffness=3.5e8");
+  EXPECT_EQ(ParseConfig(doc).bridge.rotational_stiffness, (std::vector<double>{3.5e8}));
 }
 
 TEST(ConfigLoader, SetOverridesValuesListsAndListItems) {

@@ -69,7 +69,7 @@ BeamModel::BeamModel(const BeamSpec& spec) : spec_(spec) {
   int n = 0;
   for (int i = 0; i < nodes; ++i) {
     if (node_support_[i] < 0 || node_bearing(i) > 0) free_index_[2 * i] = n++;
-    free_index_[2 * i + 1] = n++;
+    if (!std::isinf(node_rotational(i))) free_index_[2 * i + 1] = n++;  // clamped: the slope held
   }
   std::vector<Triplet> kt, mt;
   Vector reaction = Vector::Zero(n);
@@ -87,8 +87,9 @@ BeamModel::BeamModel(const BeamSpec& spec) : spec_(spec) {
           kt.emplace_back(ra, cb, ke(a, b));
           mt.emplace_back(ra, cb, me(a, b));
         }
-        // Constrained w at a support: the upward reaction is -(K d) there.
-        if (ra < 0 && cb >= 0) reaction(cb) -= ke(a, b);
+        // Constrained w at a support: the upward reaction is -(K d) there
+        // (a clamped slope's row is a moment, not a reaction).
+        if (ra < 0 && cb >= 0 && full[a] % 2 == 0) reaction(cb) -= ke(a, b);
       }
     }
   }
@@ -98,6 +99,11 @@ BeamModel::BeamModel(const BeamSpec& spec) : spec_(spec) {
       kt.emplace_back(free_index_[2 * i], free_index_[2 * i], k);
       reaction(free_index_[2 * i]) += k;
     }
+  // Rotational springs: a moment k theta resisting the slope (a support's
+  // partial fixity); a clamped slope has no dof.
+  for (int i = 0; i < nodes; ++i)
+    if (const double k = node_rotational(i); k > 0 && std::isfinite(k))
+      kt.emplace_back(free_index_[2 * i + 1], free_index_[2 * i + 1], k);
   stiffness_.resize(n, n);
   stiffness_.setFromTriplets(kt.begin(), kt.end());
   mass_.resize(n, n);
@@ -169,7 +175,8 @@ int BeamModel::section_node(double x) const {
     if (std::abs(node_x_[i] - x) <= tol) {
       const int line = node_support_[i];
       const bool end = line == 0 || line + 1 == static_cast<int>(spec_.supports.size());
-      return end || (line > 0 && !spec_.continuous) ? -1 : static_cast<int>(i);
+      const bool free_end = (end || (line > 0 && !spec_.continuous)) && node_rotational(static_cast<int>(i)) == 0.0;
+      return free_end ? -1 : static_cast<int>(i);
     }
   throw InternalError("x = " + std::to_string(x) + " is not a beam node");
 }
@@ -202,9 +209,21 @@ ResponseFunctional BeamModel::section_moment(double x) const {
   ResponseFunctional r;
   const int c = section_node(x);
   if (c < 0) return r;  // a free end: M = 0
+  if (c == 0) {
+    // The first end, restrained: the right element's end moment at its left
+    // node, m1 = (K_e d_e - f_e)_1 = -EI w''(0) = M_sagging (the restraint's
+    // hogging moment is negative).
+    const Eigen::Matrix4d ke = HermiteStiffness(element_ei(0), element_length(0));
+    int full[4];
+    element_dofs(0, full);
+    for (int b = 0; b < 4; ++b) r.row.add(free_index_[full[b]], ke(1, b));
+    r.cuts.push_back({0, 1, -1.0});
+    return r;
+  }
   // Left element's end moment at its right node: m2 = (K_e d_e - f_e)_3 =
   // EI w''(x_c) = -M_sagging (w downward), so M = -(K_e d_e)_3 + f_e,3. Over a
-  // continuous pier it is the hogging moment (negative).
+  // continuous pier it is the hogging moment (negative); beside a rotational
+  // spring over a pier, the moment just left of the support.
   int e = 0;
   while (element_node_[e] + 1 != c) ++e;
   const Eigen::Matrix4d ke = HermiteStiffness(element_ei(e), element_length(e));

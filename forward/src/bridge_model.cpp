@@ -67,6 +67,8 @@ std::unique_ptr<BridgeModel> BuildBridgeModel(const BridgeConfig& c,
     spec.segments = c.segments;
     if (!c.bearing_stiffness.empty())
       for (int k = 0; k <= extent.span_count(); ++k) spec.bearing_stiffness.push_back(c.bearing_at(k));
+    if (c.has_rotational_restraint())
+      for (int k = 0; k <= extent.span_count(); ++k) spec.rotational_stiffness.push_back(c.rotational_at(k));
     return std::make_unique<BeamModel>(spec);
   }
   SlabGirderSpec spec;
@@ -107,6 +109,12 @@ std::unique_ptr<BridgeModel> BuildBridgeModel(const BridgeConfig& c,
       spec.bearing_stiffness.emplace_back();
       for (size_t girder = 0; girder < g.count(); ++girder)
         spec.bearing_stiffness.back().push_back(c.bearing_at(k, static_cast<int>(girder)));
+    }
+  if (c.has_rotational_restraint())
+    for (int k = 0; k <= extent.span_count(); ++k) {
+      spec.rotational_stiffness.emplace_back();
+      for (size_t girder = 0; girder < g.count(); ++girder)
+        spec.rotational_stiffness.back().push_back(c.rotational_at(k, static_cast<int>(girder)));
     }
   for (const auto& d : c.diaphragms) {
     SlabGirderSpec::Diaphragm s;

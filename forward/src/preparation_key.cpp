@@ -47,6 +47,10 @@ std::string PreparationKey(const Config& config) {
   k << b.spans << static_cast<int>(b.continuity) << b.bearing_stiffness;
   for (const auto& seg : b.segments) k << std::string("segment") << seg.from << seg.to << seg.stiffness_factor;
   for (const auto& line : b.bearing_stiffness_per_girder) k << std::string("bearings") << line;
+  if (b.has_rotational_restraint()) {
+    k << std::string("rotational") << b.rotational_stiffness;
+    for (const auto& line : b.rotational_stiffness_per_girder) k << std::string("rotational") << line;
+  }
   k << b.skew;
   for (const auto& d : b.diaphragms)
     k << std::string("diaphragm") << d.x << d.eccentricity << d.area << d.inertia << d.inertia_lateral << d.torsion_ratio

@@ -109,6 +109,16 @@ std::vector<bool> SlabGirderModel::Constraints() {
       }
     }
   }
+  // Clamped girder supports hold theta_s, the rotation about the support line:
+  // on a skewed deck the node's rotations turn into the (normal, tangent)
+  // basis (a change of basis only, where theta_n stays free).
+  for (int c = 0; c < columns(); ++c)
+    for (size_t g = 0; g < girder_j_.size(); ++g)
+      if (std::isinf(girder_rotational(c, g))) {
+        const int n = node(c, girder_j_[g]);
+        rotated_[n] = tan_skew_ != 0.0;
+        fixed[6 * n + kTy] = true;
+      }
   int j_mid = 0;
   for (int j = 0; j <= ny(); ++j)
     if (std::abs(spec.y_lines[j] - spec.width / 2) < std::abs(spec.y_lines[j_mid] - spec.width / 2)) j_mid = j;
@@ -179,6 +189,19 @@ void SlabGirderModel::Assemble(int n) {
       }
     }
   }
+  // Rotational springs under the girders: a moment k theta_s about the
+  // support line (partial fixity of the bearing).
+  for (int c = 0; c < columns(); ++c)
+    for (size_t g = 0; g < girder_j_.size(); ++g)
+      if (const double k = girder_rotational(c, g); k > 0 && std::isfinite(k)) {
+        int dof[2];
+        double factor[2];
+        const int terms = support_line_rotation(node(c, girder_j_[g]), dof, factor);
+        for (int a = 0; a < terms; ++a)
+          for (int b = 0; b < terms; ++b)
+            if (free_index_[dof[a]] >= 0 && free_index_[dof[b]] >= 0)
+              kt.emplace_back(free_index_[dof[a]], free_index_[dof[b]], k * factor[a] * factor[b]);
+      }
   stiffness_.resize(n, n);
   stiffness_.setFromTriplets(kt.begin(), kt.end());
   std::vector<Triplet>().swap(kt);
@@ -244,6 +267,20 @@ int SlabGirderModel::model_terms(int node_id, int field, int dof[2], double fact
   dof[1] = 6 * node_id + kTy;
   factor[0] = field == kTx ? cosine : -sine;
   factor[1] = field == kTx ? sine : cosine;
+  return 2;
+}
+
+int SlabGirderModel::support_line_rotation(int node_id, int dof[2], double factor[2]) const {
+  if (rotated_[node_id] || tan_skew_ == 0.0) {
+    dof[0] = 6 * node_id + kTy;
+    factor[0] = 1.0;
+    return 1;
+  }
+  const double cosine = 1.0 / std::sqrt(1.0 + tan_skew_ * tan_skew_), sine = tan_skew_ * cosine;
+  dof[0] = 6 * node_id + kTx;
+  dof[1] = 6 * node_id + kTy;
+  factor[0] = sine;
+  factor[1] = cosine;
   return 2;
 }
 
@@ -351,7 +388,28 @@ ResponseFunctional SlabGirderModel::section_moment(double x) const {
   ResponseFunctional r;
   const int c = column_at(x);
   const bool joint = c + 1 < columns() && column_x_[c + 1] == column_x_[c];
-  if (c == 0 || c + 1 == columns() || joint) return r;
+  bool restrained = false;
+  for (size_t g = 0; g < girder_j_.size(); ++g) restrained = restrained || girder_rotational(c, g) != 0.0;
+  if (c == 0 && restrained) {
+    // The first end: only the rotational springs carry moment there. Each
+    // girder's spring moment k theta_s about the support line has the
+    // component k theta_s cos(skew) about y; theta_s is the downward
+    // deflection's slope, so the sagging moment is -k theta_s cos(skew) (the
+    // restraint hogs). A clamped end has no spring to read.
+    const double cosine = 1.0 / std::sqrt(1.0 + tan_skew_ * tan_skew_);
+    for (size_t g = 0; g < girder_j_.size(); ++g) {
+      const double k = girder_rotational(c, g);
+      if (std::isinf(k))
+        throw InputError("section moment at x = " + std::to_string(x) +
+                         ": a clamped deck end's moment is not available; ask for a section just inside the span");
+      int dof[2];
+      double factor[2];
+      const int terms = support_line_rotation(node(c, girder_j_[g]), dof, factor);
+      for (int t = 0; t < terms; ++t) r.row.add(free_index_[dof[t]], -k * cosine * factor[t]);
+    }
+    return r;
+  }
+  if (c == 0 || ((c + 1 == columns() || joint) && !restrained)) return r;
   int s = 0;
   while (strip_column_[s] + 1 != c) ++s;
   const bool skewed = tan_skew_ != 0.0;

@@ -78,7 +78,35 @@ void CheckGirders(const BridgeConfig& b, Checker& c) {
     c.per_girder(g.torsion_constant, n, "bridge.girders.torsion_constant", true);
 }
 
-// Spans, continuity, bearings, segments, skew and diaphragms (issue 16).
+// bearings.rotational_stiffness: one value, one per support line, or (decks)
+// one list per line with one value per girder; each >= 0 (0: pinned) or +inf
+// (clamped).
+void CheckRotationalRestraint(const BridgeConfig& b, size_t lines, Checker& c) {
+  const std::string p = "bridge.bearings.rotational_stiffness";
+  auto value = [&](double k, const std::string& at) {
+    if (!(k >= 0))
+      c.fail(at, "must be a rotational stiffness >= 0 (N m/rad; 0 pinned, .inf clamped), got " + Num(k));
+  };
+  const auto& list = b.rotational_stiffness;
+  if (!list.empty() && list.size() != 1 && list.size() != lines)
+    c.fail(p, "one value, or one per support line (" + std::to_string(lines) + "), got " + std::to_string(list.size()));
+  for (size_t k = 0; k < list.size(); ++k) value(list[k], p + "[" + std::to_string(k) + "]");
+  if (b.rotational_stiffness_per_girder.empty()) return;
+  if (b.type != BridgeType::kSlabOnGirder) c.fail(p, "one value per girder needs a slab_on_girder deck");
+  if (!list.empty()) c.fail(p, "give one value, one per support line, or one list per support line, not two");
+  if (b.rotational_stiffness_per_girder.size() != lines)
+    c.fail(p, "one list per support line (" + std::to_string(lines) + "), got " +
+                  std::to_string(b.rotational_stiffness_per_girder.size()));
+  for (size_t k = 0; k < b.rotational_stiffness_per_girder.size(); ++k) {
+    const auto& line = b.rotational_stiffness_per_girder[k];
+    const std::string at = p + "[" + std::to_string(k) + "]";
+    if (line.size() != b.girders.count())
+      c.fail(at, "one value per girder (" + std::to_string(b.girders.count()) + "), got " + std::to_string(line.size()));
+    for (size_t g = 0; g < line.size(); ++g) value(line[g], at + "[" + std::to_string(g) + "]");
+  }
+}
+
+// Spans, continuity, bearings, segments, skew and diaphragms.
 void CheckSpansAndBearings(const BridgeConfig& b, Checker& c) {
   double sum = 0;
   for (size_t k = 0; k < b.spans.size(); ++k) {
@@ -125,6 +153,7 @@ void CheckSpansAndBearings(const BridgeConfig& b, Checker& c) {
           c.fail(p + "[" + std::to_string(g) + "]", "must be a positive stiffness (N/m)");
     }
   }
+  CheckRotationalRestraint(b, lines, c);
   if (deck && b.has_bearings() && b.girders.count() < 2)
     c.fail("bridge.bearings", "a deck on bearings needs at least two girders (one bearing line cannot resist roll)");
   for (size_t k = 0; k < b.diaphragms.size(); ++k) {

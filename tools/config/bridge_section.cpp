@@ -42,6 +42,43 @@ void ParseGirders(const MapReader& r, double width, GirderConfig* g) {
   g->bottom_fibre = r.per_item("bottom_fibre", n, Between(0, 20, "SI units expected (m)"), "girder");
 }
 
+// One rotational stiffness: N m/rad >= 0, or .inf (clamped).
+double RotationalStiffness(const Context& ctx, const YAML::Node& node, const std::string& at) {
+  if (node.IsScalar()) {
+    const std::string v = node.Scalar();
+    if (v == ".inf" || v == ".Inf" || v == ".INF" || v == "+.inf" || v == "inf") return INFINITY;
+  }
+  return ToNumber(ctx, node, at,
+                  Between(0, 1e16, "SI units expected (N m/rad per support, 0 pinned, .inf clamped), e.g. 1.0e9"));
+}
+
+// bearings.rotational_stiffness: one value, one per support line, or one
+// list per support line with one value per girder.
+void ParseRotationalStiffness(const MapReader& m, size_t lines, BridgeConfig* b) {
+  const YAML::Node list = m.get("rotational_stiffness");
+  const std::string at = m.path("rotational_stiffness");
+  if (!list.IsSequence()) {
+    b->rotational_stiffness = {RotationalStiffness(m.ctx(), list, at)};
+    return;
+  }
+  const bool nested = list.size() > 0 && list[0].IsSequence();
+  if (list.size() != lines && (nested || list.size() != 1))
+    m.fail("rotational_stiffness", "one value, one per support line (" + std::to_string(lines) +
+                                       "), or on a deck one list per support line with one value per girder");
+  for (size_t line = 0; line < list.size(); ++line) {
+    const std::string item = at + "[" + std::to_string(line) + "]";
+    if (!nested) {
+      b->rotational_stiffness.push_back(RotationalStiffness(m.ctx(), list[line], item));
+      continue;
+    }
+    if (!list[line].IsSequence()) Fail(m.ctx(), list[line], item, "expected a list of rotational stiffnesses, one per girder");
+    b->rotational_stiffness_per_girder.emplace_back();
+    for (size_t g = 0; g < list[line].size(); ++g)
+      b->rotational_stiffness_per_girder.back().push_back(
+          RotationalStiffness(m.ctx(), list[line][g], item + "[" + std::to_string(g) + "]"));
+  }
+}
+
 // span: L (one span) or spans: [L1, L2, ...] with continuity; bearings.
 void ParseSpans(const MapReader& r, BridgeConfig* b) {
   if (r.has("span") && r.has("spans"))
@@ -72,8 +109,14 @@ void ParseSpans(const MapReader& r, BridgeConfig* b) {
     }
   }
   if (r.has("bearings")) {
-    const MapReader m = r.map("bearings", {"stiffness"});
+    const MapReader m = r.map("bearings", {"stiffness", "rotational_stiffness"});
     const size_t lines = b->spans.empty() ? 2 : b->spans.size() + 1;
+    if (m.has("rotational_stiffness")) ParseRotationalStiffness(m, lines, b);
+    if (!m.has("stiffness")) {
+      if (!m.has("rotational_stiffness"))
+        m.fail("stiffness", "bearings need stiffness (vertical, N/m) or rotational_stiffness (N m/rad)");
+      return;
+    }
     const Range k = Between(1e3, 1e13, "SI units expected (N/m per bearing), e.g. 2.0e9");
     const YAML::Node list = m.get("stiffness");
     if (list.IsSequence() && list.size() > 0 && list[0].IsSequence()) {  // per support line, per girder

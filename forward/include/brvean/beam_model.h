@@ -1,6 +1,7 @@
 // Euler-Bernoulli beam on one or more spans: Hermite cubic elements,
 // consistent mass, dofs (w downward, slope dw/dx) per node. Each support line
-// holds w = 0 (rigid) or carries a vertical bearing spring. Continuous spans
+// holds w = 0 (rigid) or carries a vertical bearing spring, and may restrain
+// the slope by a rotational spring (or hold it: clamped). Continuous spans
 // share the pier node (moment and rotation carried across); simple spans
 // each have their own end node at a joint (two nodes at one x, no moment
 // across). One span with rigid supports is the simply supported beam.
@@ -19,6 +20,8 @@ struct BeamSpec {
   std::vector<double> supports;  // support-line x, ascending, the ends included (empty: 0 and span)
   bool continuous = true;
   std::vector<double> bearing_stiffness;  // N/m per support line, 0 = rigid (empty: all rigid)
+  // N m/rad per support line, 0 = pinned, +inf = clamped (empty: all pinned).
+  std::vector<double> rotational_stiffness;
   std::vector<BridgeConfig::Segment> segments;  // EI x factor over [from, to] (segment ends are mesh lines)
 };
 
@@ -53,6 +56,11 @@ class BeamModel : public BridgeModel {
   double node_bearing(int node) const {
     const int line = node_support_[node];
     return line < 0 || spec_.bearing_stiffness.empty() ? 0.0 : spec_.bearing_stiffness[line];
+  }
+  // The rotational restraint at a node (0: none or pinned, +inf: clamped).
+  double node_rotational(int node) const {
+    const int line = node_support_[node];
+    return line < 0 || spec_.rotational_stiffness.empty() ? 0.0 : spec_.rotational_stiffness[line];
   }
   void element_dofs(int e, int full[4]) const {
     for (int a = 0; a < 4; ++a) full[a] = 2 * element_node_[e] + a;

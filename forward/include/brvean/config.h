@@ -100,6 +100,15 @@ struct BridgeConfig {
   // slab_on_girder: one value per bearing, [support line][girder] (the list
   // of lists form of bearings.stiffness; empty when bearing_stiffness is used).
   std::vector<std::vector<double>> bearing_stiffness_per_girder;
+  // Rotational stiffness of the supports about their support line (N m/rad)
+  // per support line (empty: free to rotate, the pinned support; one value:
+  // every line; 0: that line pinned; +inf: clamped). Independent of the
+  // vertical bearings: without them the line stays vertically rigid. A beam's
+  // simple-span joint gives each span end the line's value; a deck has one
+  // rotational spring per girder on the line.
+  std::vector<double> rotational_stiffness;
+  // slab_on_girder: [support line][girder], the list-of-lists form.
+  std::vector<std::vector<double>> rotational_stiffness_per_girder;
   // Parts of the bridge whose bending stiffness is the rest's times a factor
   // (a stiffness loss: damage scenarios, per-segment model updating). Where
   // segments overlap their factors multiply. On a deck the factor multiplies
@@ -141,6 +150,17 @@ struct BridgeConfig {
     return BridgeExtent(spans.empty() ? std::vector<double>{span} : spans, overhang());
   }
   bool has_bearings() const { return !bearing_stiffness.empty() || !bearing_stiffness_per_girder.empty(); }
+  bool has_rotational_restraint() const {
+    return !rotational_stiffness.empty() || !rotational_stiffness_per_girder.empty();
+  }
+  // Rotational stiffness of support line k (0: pinned, +inf: clamped); on a
+  // deck, under girder g.
+  double rotational_at(int k, int g = 0) const {
+    if (!rotational_stiffness_per_girder.empty())
+      return rotational_stiffness_per_girder[static_cast<size_t>(k)][static_cast<size_t>(g)];
+    if (rotational_stiffness.empty()) return 0.0;
+    return rotational_stiffness.size() == 1 ? rotational_stiffness[0] : rotational_stiffness[static_cast<size_t>(k)];
+  }
   // Bearing stiffness of support line k (0: rigid); on a deck, of girder g's bearing.
   double bearing_at(int k, int g = 0) const {
     if (!bearing_stiffness_per_girder.empty())

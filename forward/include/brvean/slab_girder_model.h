@@ -42,6 +42,9 @@ struct SlabGirderSpec {
   double skew = 0.0;                      // radians, |skew| < pi/2
   // N/m per support line per girder (empty: rigid line supports).
   std::vector<std::vector<double>> bearing_stiffness;
+  // N m/rad about the support line per support line per girder, 0 = pinned,
+  // +inf = clamped (empty: every girder free to rotate on its support).
+  std::vector<std::vector<double>> rotational_stiffness;
   std::vector<BridgeConfig::Segment> segments;  // girders' E, G, GJ x factor where the element's mid x is inside
   struct Diaphragm {
     double x = 0.0;  // centre-line X (a mesh line)
@@ -84,6 +87,16 @@ class SlabGirderModel : public BridgeModel {
   // Adds c times the global field f of a node to a row over free dofs.
   void add_field(SparseRow* row, int node_id, int field, double c) const;
   int free_w(int node_id) const { return free_index_[6 * node_id + 2]; }
+  // The rotational restraint of girder g's support at column c (0: none).
+  double girder_rotational(int c, size_t g) const {
+    return column_support_[c] < 0 || spec_.rotational_stiffness.empty()
+               ? 0.0
+               : spec_.rotational_stiffness[column_support_[c]][g];
+  }
+  // The rotation about the support line (theta_s) of a node as model-dof
+  // terms: theta_s = sin theta_x + cos theta_y of the skew, or the node's own
+  // theta_s dof where its rotations are in the (normal, tangent) basis.
+  int support_line_rotation(int node_id, int dof[2], double factor[2]) const;
   Eigen::Matrix<double, 4, 2> element_coords(int s, int j) const;  // QuadCoords
   void element_nodes(int s, int j, int nodes[4]) const;
   int column_at(double x) const;  // first column on centre-line X = x; InputError if none
