@@ -8,6 +8,7 @@ add_library(brvean_inverse
   src/identification_score.cpp
   src/identification_bound.cpp
   src/kinematics.cpp
+  src/model_adequacy.cpp
   src/known_vehicle_prior.cpp
   src/moving_force_gram.cpp
   src/moving_force_operator.cpp

@@ -198,6 +198,24 @@ py::dict Weights(const std::vector<GroupWeight>& groups) {
   return d;
 }
 
+// model_adequacy of identification.yaml / calibration.yaml as a dict.
+py::dict AdequacyDict(const ModelAdequacy& a) {
+  py::dict d, channels;
+  d["ratio"] = a.ratio;
+  d["threshold"] = a.threshold;
+  d["adequate"] = a.adequate;
+  for (const ChannelAdequacy& c : a.channels) {
+    py::dict ch;
+    ch["ratio"] = c.ratio;
+    ch["residual_rms"] = c.residual_rms;
+    ch["noise_estimate"] = c.noise_estimate;
+    ch["lag1_autocorrelation"] = c.lag1_autocorrelation;
+    channels[py::str(c.name)] = ch;
+  }
+  d["channels"] = channels;
+  return d;
+}
+
 // `identify` of a config with an `identification` section: forces.csv as a
 // dict, the static weights, groups and vehicles of identification.yaml.
 py::dict IdentifyPy(const ConfigHandle& c) {
@@ -228,6 +246,7 @@ py::dict IdentifyPy(const ConfigHandle& c) {
   if (setup.method != "moses") {
     out["prior"] = ForcePriorName(r.prior);
     out["noise_scale"] = r.noise_scale;
+    out["model_adequacy"] = AdequacyDict(r.adequacy);
   }
   if (setup.method != "moses" && r.prior == ForcePrior::kVehicle) {
     py::dict q;  // each axle's quarter car of the vehicle the evidence chose (regularization.prior: vehicle)
@@ -293,7 +312,10 @@ py::dict CalibratePy(const ConfigHandle& c) {
   out["cost_final"] = r.cost_final;
   out["iterations"] = r.iterations;
   out["time_shift"] = r.time_shift;
-  out["warnings"] = setup.warnings;
+  std::vector<std::string> warnings = setup.warnings;
+  warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());
+  out["warnings"] = warnings;
+  out["model_adequacy"] = AdequacyDict(r.adequacy);
   ConfigHandle calibrated;
   calibrated.config = setup.factory(r.estimate);
   // The document with the estimates substituted (calibrated.yaml's text,

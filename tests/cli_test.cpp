@@ -242,7 +242,15 @@ TEST_F(CliTest, IdentifyFilesAndIllPosednessWarning) {
   const Result w = Run("identify " + one + " -o " + (dir_ / "w").string());
   EXPECT_EQ(w.status, 0) << w.err;
   EXPECT_NE(w.err.find("warning: fewer channels (1) than axles (2)"), std::string::npos) << w.err;
-  EXPECT_EQ(y.find("warning:"), std::string::npos) << "the well-posed case warns of nothing: " << y;
+  // The well-posed case warns of no ill-posedness. Its record is noise-free
+  // and from another mesh, and the given weight smooths: the residual
+  // (measured 2.4e3 N m on moment:mid, 7 times the second-difference noise
+  // floor, lag-1 autocorrelation 0.86) is all model error, and the adequacy
+  // check says so.
+  EXPECT_EQ(y.find("fewer channels"), std::string::npos) << y;
+  EXPECT_EQ(y.find("ill-conditioned"), std::string::npos) << y;
+  EXPECT_NE(y.find("model_adequacy:"), std::string::npos) << y;
+  EXPECT_NE(y.find("the model does not explain the record"), std::string::npos) << y;
   // GCV on this noise-free record from another mesh under-smooths (the misfit
   // is model error, not white noise): measured 1.6e-7, gross 23.5 t against
   // Moses' 13.0 t (truth 13.0 t); the gross-weight check says so.

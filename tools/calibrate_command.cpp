@@ -79,7 +79,10 @@ void WriteCalibrateFiles(const CalibrationSetup& setup, const CalibrationResult&
       << YAML::Value << c.rms_error << YAML::Key << "rms_error_percent" << YAML::Value << c.rms_error_percent
       << YAML::Key << "peak_error_percent" << YAML::Value << c.peak_error_percent << YAML::EndMap;
   y << YAML::EndMap;
-  if (!setup.warnings.empty()) y << YAML::Key << "warnings" << YAML::Value << setup.warnings;
+  WriteAdequacy(r.adequacy, &y);
+  std::vector<std::string> warnings = setup.warnings;
+  warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());
+  if (!warnings.empty()) y << YAML::Key << "warnings" << YAML::Value << warnings;
   y << YAML::Key << "wall_time_s" << YAML::Value << r.wall_seconds;
   y << YAML::Key << "time_s" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "jacobians" << YAML::Value
     << r.jacobian_seconds << YAML::Key << "linear_solver" << YAML::Value << r.linear_solver_seconds << YAML::Key
@@ -129,6 +132,7 @@ int RunCalibrate(const CommonOptions& common) {
   const CalibrationSpec& spec = setup.spec;
   WriteCalibrateFiles(setup, r, common.output_dir, &files);
   files.commit();
+  for (const auto& w : r.warnings) std::fprintf(stderr, "brvean: warning: %s\n", w.c_str());
   if (!common.quiet) {
     std::printf("calibrate: %d iterations, %d forward runs, cost %.6g -> %.6g (%s)\n", r.iterations,
                 r.evaluations, r.cost_initial, r.cost_final, r.converged ? "converged" : "not converged");

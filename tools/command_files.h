@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include <yaml-cpp/yaml.h>
+
 #include "brvean/calibration.h"
 #include "config/calibration_config.h"
 #include "identify_run.h"
@@ -14,6 +16,10 @@ namespace brvean {
 // forces.csv, fit.csv, identification.yaml (and influence_lines.csv when
 // Moses' lines were calibrated from the record).
 void WriteIdentifyFiles(const IdentificationSetup& setup, const IdentifyRun& run, OutputSet* files);
+
+// model_adequacy: {ratio, threshold, adequate, channels: {name: {...}}}
+// into an open map of identification.yaml or calibration.yaml.
+void WriteAdequacy(const ModelAdequacy& a, YAML::Emitter* y);
 
 // calibrated.yaml (file paths relative to output_dir), calibration.yaml,
 // fit.csv, wheel_forces.csv.

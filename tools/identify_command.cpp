@@ -165,6 +165,25 @@ void WritePriorComparison(const IdentificationResult& r, YAML::Emitter& y) {
 
 }  // namespace
 
+void WriteAdequacy(const ModelAdequacy& a, YAML::Emitter* out) {
+  YAML::Emitter& y = *out;
+  y << YAML::Key << "model_adequacy" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "ratio" << YAML::Value << a.ratio << YAML::Key << "threshold" << YAML::Value << a.threshold;
+  y << YAML::Key << "adequate" << YAML::Value << a.adequate;
+  y << YAML::Key << "note" << YAML::Value
+    << "residual RMS over the record's noise (estimated from the residual's second differences: white noise at "
+       "the record's rate assumed), the largest channel's; about 1 when the model explains the record";
+  y << YAML::Key << "channels" << YAML::Value << YAML::BeginMap;
+  for (const ChannelAdequacy& c : a.channels) {
+    y << YAML::Key << c.name << YAML::Value << YAML::Flow << YAML::BeginMap;
+    y << YAML::Key << "ratio" << YAML::Value << c.ratio << YAML::Key << "residual_rms" << YAML::Value
+      << c.residual_rms << YAML::Key << "noise_estimate" << YAML::Value << c.noise_estimate;
+    if (c.noise_stated > 0) y << YAML::Key << "noise_stated" << YAML::Value << c.noise_stated;
+    y << YAML::Key << "lag1_autocorrelation" << YAML::Value << c.lag1_autocorrelation << YAML::EndMap;
+  }
+  y << YAML::EndMap << YAML::EndMap;
+}
+
 void WriteIdentifyFiles(const IdentificationSetup& setup, const IdentifyRun& run, OutputSet* out) {
   OutputSet& files = *out;
   const bool moses = setup.method == "moses";
@@ -263,6 +282,7 @@ void WriteIdentifyFiles(const IdentificationSetup& setup, const IdentifyRun& run
   if (!moses) y << YAML::Key << "static_fit_gross_weight" << YAML::Value << r.static_check_gross;
   if (moses) y << YAML::Key << "condition_number" << YAML::Value << r.condition_number;
   if (!moses) y << YAML::Key << "rate_hz" << YAML::Value << setup.spec.rate_hz;
+  if (!moses) WriteAdequacy(r.adequacy, &y);
   if (!r.warning.empty()) y << YAML::Key << "warning" << YAML::Value << r.warning;
   if (!moses && !spectral) {
   y << YAML::Key << "curves" << YAML::Value << YAML::BeginMap;

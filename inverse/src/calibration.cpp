@@ -304,6 +304,8 @@ CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& 
   res.final_run = ev.base_run();
   res.fit_simulated = SampleChannels(res.final_run, record, res.time_shift);
   calibration::ChannelFits(record, &res);
+  res.adequacy = AssessAdequacy(record.channels, record.values, res.fit_simulated, record.noise, "calibration");
+  if (!res.adequacy.adequate) res.warnings.push_back(res.adequacy.warning);
   res.evaluations += ev.evaluations();  // (+ the refinement run of the discretisation check)
   res.tangent_runs = ev.tangent_runs();
   res.jacobian_seconds = ev.jacobian_seconds();

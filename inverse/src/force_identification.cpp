@@ -71,6 +71,21 @@ std::vector<std::unique_ptr<Prior>> Candidates(const IdentificationSpec& spec, d
   return priors;
 }
 
+
+}  // namespace
+
+void identification::AddWarning(IdentificationResult* res, const std::string& what) {
+  res->warning = res->warning.empty() ? what : res->warning + "; " + what;
+}
+
+std::string identification::ShortNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+namespace {
+
 // The comparison (kAuto): each prior's evidence with its hyperparameters
 // integrated out over log-uniform hyperpriors (the spectral prior's line
 // precisions, the smooth prior's weight, the vehicle prior's car, amplitude,
@@ -80,13 +95,43 @@ std::vector<std::unique_ptr<Prior>> Candidates(const IdentificationSpec& spec, d
 // proportion to the hyperparameters: with them the spectral prior won on
 // broadband loads where its error was 1.3-1.6 x the smooth prior's. A prior
 // whose evidence could not be computed loses.
-size_t Choose(const std::vector<std::unique_ptr<Prior>>& priors, const std::vector<IdentificationResult>& results) {
-  size_t best = 0;
-  for (size_t p = 1; p < priors.size(); ++p) {
-    const double c = priors[p]->criterion(results[p]), b = priors[best]->criterion(results[best]);
-    if (!std::isnan(c) && (std::isnan(b) || c > b)) best = p;
+//
+// Solves every candidate prior on the cores (independent, each
+// deterministic). A candidate whose numerics fail (a RunError: a system
+// that is not positive definite, an evidence without maximum) is dropped
+// with a warning naming why, so that `auto` still answers with the others;
+// a requested prior that fails, or every candidate failing, is the run's
+// failure, with what to change. Returns the index of the chosen one.
+size_t SolveCandidates(const std::vector<std::unique_ptr<Prior>>& priors, const NormalEquations& ne, bool automatic,
+                       std::vector<IdentificationResult>* results, std::vector<Vector>* forces) {
+  std::vector<std::string> failure(priors.size());
+  ParallelFor(priors.size(), HardwareThreads(), [&](size_t p) {
+    try {
+      (*forces)[p] = priors[p]->solve(ne, &(*results)[p]);
+    } catch (const RunError& e) {
+      failure[p] = e.what();
+    }
+  });
+  std::vector<size_t> index;
+  std::string dropped;
+  for (size_t p = 0; p < priors.size(); ++p) {
+    if (failure[p].empty()) {
+      index.push_back(p);
+      continue;
+    }
+    dropped += std::string(dropped.empty() ? "" : "; ") + ForcePriorName(priors[p]->kind()) + " (" + failure[p] + ")";
   }
-  return best;
+  if (index.empty())
+    throw RunError(dropped + (automatic ? ": no candidate prior could be solved" : "") +
+                   ": check the record against the model (units, channels, vehicle timing) or try another "
+                   "identification.regularization.prior");
+  size_t chosen = index.front();
+  for (size_t p : index) {
+    const double c = priors[p]->criterion((*results)[p]), b = priors[chosen]->criterion((*results)[chosen]);
+    if (!std::isnan(c) && (std::isnan(b) || c > b)) chosen = p;
+  }
+  if (!dropped.empty()) AddWarning(&(*results)[chosen], "left out of the comparison: " + dropped);
+  return chosen;
 }
 
 // How much of the solution the records determine, and whether its gross
@@ -101,7 +146,7 @@ void CheckForces(const IdentificationResult& moses, int unknowns, Identification
     const std::string what = "ill-conditioned or over-regularised: the records determine about " +
                              std::to_string(static_cast<int>(std::lround(res->effective_parameters))) + " of " +
                              std::to_string(unknowns) + " force values; the rest come from the regularisation";
-    res->warning = res->warning.empty() ? what : res->warning + "; " + what;
+    AddWarning(res, what);
   }
   // The gross weight of a time-domain identification should agree with the
   // static fit's (which has two orders fewer unknowns): far apart, the weight
@@ -117,7 +162,7 @@ void CheckForces(const IdentificationResult& moses, int unknowns, Identification
                   "or give a larger weight)",
                   res->gross_weight, moses.gross_weight,
                   100 * std::abs(res->gross_weight - moses.gross_weight) / std::abs(moses.gross_weight));
-    res->warning = res->warning.empty() ? std::string(buf) : res->warning + "; " + buf;
+    AddWarning(res, buf);
   }
 }
 
@@ -253,9 +298,7 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
       priors.push_back(std::move(p));
   std::vector<IdentificationResult> results(priors.size(), res);
   std::vector<Vector> forces(priors.size());
-  ParallelFor(priors.size(), HardwareThreads(),
-              [&](size_t p) { forces[p] = priors[p]->solve(ne, &results[p]); });
-  const size_t chosen = Choose(priors, results);
+  const size_t chosen = SolveCandidates(priors, ne, spec.prior == ForcePrior::kAuto, &results, &forces);
   res = std::move(results[chosen]);
   const Vector f = std::move(forces[chosen]);
   for (size_t p = 0; p < priors.size(); ++p)
@@ -268,6 +311,9 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   res.fit.resize(nt, nc);
   for (int k = 0; k < nt; ++k)
     for (int c = 0; c < nc; ++c) res.fit(k, c) = fit(k * nc + c);
+  res.adequacy = AssessAdequacy(res.channels, res.measured, res.fit,
+                                record.noise.empty() ? std::vector<double>{} : sigma, "identification");
+  if (!res.adequacy.adequate) AddWarning(&res, res.adequacy.warning);
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }

@@ -154,6 +154,10 @@ class Prior {
   virtual void copy_evidence(const IdentificationResult& from, IdentificationResult* to) const = 0;
 };
 std::unique_ptr<Prior> MakeSmoothPrior(const IdentificationSpec& spec);
+// Appends a warning to the result's ("; " between warnings).
+void AddWarning(IdentificationResult* res, const std::string& what);
+// A number in 3 significant digits for messages.
+std::string ShortNumber(double v);
 // A positive definite block-diagonal B: block k covers the rows and columns
 // start[k] .. start[k] + block[k].rows() - 1, the blocks in order and
 // together all of them (the smooth prior's penalty: one block per axle,

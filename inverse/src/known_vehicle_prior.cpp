@@ -156,7 +156,7 @@ Vector KnownVehiclePrior::solve(const NormalEquations& ne, IdentificationResult*
         (log_s < 0 ? "the lower" : "the upper") +
         " end of its range (0.01 - 100 x the simulated roads'): the vehicle or the road class "
         "is not the record's, or its noise is far from the stated";
-    res->warning = res->warning.empty() ? what : res->warning + "; " + what;
+    AddWarning(res, what);
   }
   res->known_vehicle_class_evidence = {{class_, best_value}};
   ExpectedErrors(l, hl, s2 / beta, ne.blocks, f, res);

@@ -19,6 +19,10 @@ namespace {
 // relative to trace(N) / trace(L^T L) (at 10% noise on the benchmark GCV
 // picks ~1e2, on a noise-free record from another mesh ~1e-7).
 constexpr double kLogWeightMin = -14.0, kLogWeightMax = 6.0, kLogWeightStep = 0.1;
+// Where a weight whose system does not factor is raised to, relative to the
+// pencil's largest eigenvalue: a condition number of 1e12 keeps about four
+// digits in double precision.
+constexpr double kConditionFloor = 1e-12;
 
 // L^T L of the chosen order, block-diagonal over axles, each axle's block
 // divided by its scale s_i^2; dense blocks (the mean reversion's rank one).
@@ -269,15 +273,37 @@ class SmoothPrior : public Prior {
         res->lambda = LcurveWeight(s);
         break;
     }
-    const double l = res->lambda * s.scale;
-    // (N + l B) f = rhs: f = V c / (lam + l)
-    Matrix h = ne.normal;  // N + l B
-    for (size_t k = 0; k < s.b.block.size(); ++k) {
-      const Eigen::Index o = s.b.start[k], len = s.b.block[k].rows();
-      h.block(o, o, len, len) += l * s.b.block[k];
+    // (N + l B) f = rhs. It must factor in double precision: its condition
+    // in B's metric is (lam_max + l) / (lam_min + l) with lam_min about 0
+    // where the records do not see a force pattern, so a weight of ~1e-16
+    // lam_max leaves no digits and the Cholesky fails. A rule that asks for
+    // that little smoothing is fitting what white noise cannot explain
+    // (correlated misfit: model error; a white-noise record has a finite
+    // optimal weight). The weight is then raised by decades, from 1e-12
+    // lam_max, until the system factors, and the result says so.
+    auto system = [&](double l) {
+      Matrix h = ne.normal;  // N + l B
+      for (size_t k = 0; k < s.b.block.size(); ++k) {
+        const Eigen::Index o = s.b.start[k], len = s.b.block[k].rows();
+        h.block(o, o, len, len) += l * s.b.block[k];
+      }
+      return Eigen::LLT<Matrix>(h);
+    };
+    double l = res->lambda * s.scale;
+    Eigen::LLT<Matrix> llt = system(l);
+    if (llt.info() != Eigen::Success) {
+      const double asked = res->lambda;
+      l = std::max(10 * l, kConditionFloor * std::max(s.lam.maxCoeff(), 0.0));
+      for (int tries = 0; tries < 12 && (llt = system(l)).info() != Eigen::Success; ++tries) l *= 10;
+      if (llt.info() != Eigen::Success)
+        throw RunError("identification: the smooth prior's system is not positive definite at any weight");
+      res->lambda = l / s.scale;
+      AddWarning(res, "the smooth prior's weight (" + ShortNumber(asked) +
+                          ") left a system that does not factor and was raised to " + ShortNumber(res->lambda) +
+                          ": the records ask for less smoothing than white noise allows, a sign that the model "
+                          "cannot explain them (model_adequacy); state measured.noise with weight: discrepancy, or "
+                          "calibrate the bridge first");
     }
-    const Eigen::LLT<Matrix> llt(h);
-    if (llt.info() != Eigen::Success) throw RunError("identification: the smooth prior's system is not positive definite");
     const Vector f = llt.solve(ne.rhs);
     res->residual_norm = std::sqrt(s.residual2(l));
     res->solution_norm = std::sqrt(s.solution2(l));

@@ -230,6 +230,10 @@ def test_identify_equals_the_cli(method):
             assert abs(r["static_axle_weights"][axle] / weight - 1) < 1e-9  # the YAML's 10 digits
         assert abs(r["gross_weight"] / summary["gross_weight"] - 1) < 1e-9
         assert r["axle_group_weights"].keys() == summary["axle_group_weights"].keys()
+        if method != "moses":  # the model-adequacy check, as identification.yaml's
+            a, b = r["model_adequacy"], summary["model_adequacy"]
+            assert a["adequate"] == b["adequate"] and abs(a["ratio"] / b["ratio"] - 1) < 1e-9
+            assert a["channels"].keys() == b["channels"].keys()
         if method == "known_vehicle":  # its simulated roads on the threads: the same forces as the CLI's, bit for bit
             assert r["prior"] == "known_vehicle" and r["roads"] == summary["regularization"]["roads"] == 8
             assert abs(r["dynamic_scale"] / summary["regularization"]["dynamic_scale"] - 1) < 1e-9
@@ -256,6 +260,9 @@ def test_calibrate_equals_the_cli():
             for key in ("initial", "estimate", "std_dev"):  # the YAML's 12 digits
                 assert abs(r["parameters"][name][key] - p[key]) <= 1e-9 * abs(p[key]), (name, key)
         assert abs(r["cost_final"] / summary["cost_final"] - 1) < 1e-9
+        assert r["model_adequacy"]["adequate"] == summary["model_adequacy"]["adequate"]
+        assert abs(r["model_adequacy"]["ratio"] / summary["model_adequacy"]["ratio"] - 1) < 1e-9
+        assert r["warnings"] == summary.get("warnings", [])
         # The calibrated config predicts: a simulation runs from it.
         run = brvean.simulate(r["calibrated"])
         assert run["response"]["time"][-1] > 1.0

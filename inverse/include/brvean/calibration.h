@@ -20,6 +20,7 @@
 #include "brvean/config.h"
 #include "brvean/interaction_solver.h"
 #include "brvean/linear_algebra.h"
+#include "brvean/model_adequacy.h"
 #include "brvean/record.h"
 
 namespace brvean {
@@ -117,6 +118,10 @@ struct CalibrationResult {
   std::string termination;
   bool converged = false;
   std::vector<ChannelFit> channels;
+  // The final fit's residual against the record's own noise: whether the
+  // model explains the record (model_adequacy.h); its warning in `warnings`.
+  ModelAdequacy adequacy;
+  std::vector<std::string> warnings;
   Matrix fit_simulated;  // record samples x channels, SI, final model
   SimulationResult final_run;
   double wall_seconds = 0.0;

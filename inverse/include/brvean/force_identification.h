@@ -27,6 +27,7 @@
 #include <utility>
 #include <vector>
 
+#include "brvean/model_adequacy.h"
 #include "brvean/record.h"
 #include "brvean/config.h"
 #include "brvean/linear_algebra.h"
@@ -186,6 +187,9 @@ struct IdentificationResult {
                                        // warning when the identified gross differs by > 10%
   double seconds = 0.0;
   std::string warning;                 // e.g. fewer channels than axles
+  // tikhonov: the fit's residual against the record's own noise, whether the
+  // model explains the record (model_adequacy.h); its warning in `warning`.
+  ModelAdequacy adequacy;
   // kSpectral: the kept lines (ascending frequency, Hz) and each axle's line
   // amplitude s_i sqrt(a_ib^2 + c_ib^2) (N; lines x axles); the line spacing
   // and count searched; the evidence iterations; the estimated noise as a

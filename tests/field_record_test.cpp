@@ -1,0 +1,222 @@
+// Field records: calibration and identification on records from a richer
+// structure than the model they fit. The structure "as built" is a 20 m beam
+// whose ends are partially fixed (rotational springs k = EI / L: the first
+// frequency 17% above the pinned span's), meshed twice as finely and solved
+// by full FE at half the time step; the design model is pinned, coarser and
+// modal. Three bottom-flange gauges at L/4, L/2, 3L/4, 200 Hz, 2% noise.
+// A known 3-axle truck crosses once (the calibration crossing), then a 5-axle
+// tractor-semitrailer is identified. What is checked:
+// - the model-adequacy check flags the pinned model (its residual is model
+//   error, several times the noise) and passes once the supports' restraint
+//   is calibrated, and passes a record without model error;
+// - identify never fails for the prior's numerics under model error (it
+//   exited with "not positive definite" before), and warns;
+// - after calibrating EI and the restraint on the known truck, the 5-axle
+//   truck's static weights within 5% and gross within 1%, and its dynamic
+//   part's error at most 1.3x that of the same truck on a record without
+//   model error (a pinned structure identified with its pinned model).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "brvean/calibration.h"
+#include "brvean/force_identification.h"
+#include "brvean/identification_score.h"
+#include "brvean/interaction_solver.h"
+#include "brvean/synthetic_record.h"
+#include "brvean/vehicle.h"
+#include "config/calibration_config.h"
+#include "config/config_loader.h"
+
+namespace brvean {
+namespace {
+
+constexpr double kEi = 14.45e9, kSpan = 20.0;
+constexpr double kRestraint = kEi / kSpan;  // kappa = 1 at both ends
+
+// The beam with `bearings` (a YAML map's text, or empty), as the structure
+// ("as built": 80 elements, full FE, 0.5 ms) or as the model (40 elements,
+// modal, 1 ms).
+std::string BeamText(bool as_built, const std::string& bearings, double ei, const std::string& vehicle, double speed,
+                     int road_seed) {
+  char ei_text[32];
+  std::snprintf(ei_text, sizeof ei_text, "%.10g", ei);
+  return std::string("bridge: {type: beam, span: 20.0, flexural_rigidity: ") + ei_text +
+         ", mass_per_length: 8613.5, bottom_fibre: 0.6, " + (bearings.empty() ? "" : "bearings: " + bearings + ", ") +
+         "mesh: {longitudinal: " + (as_built ? "80" : "40") + "}, damping: {ratio: 0.02, modes: [1, 2]}}\n" +
+         "outputs: {gauges: [{name: g1, x: 5.0}, {name: g2, x: 10.0}, {name: g3, x: 15.0}]}\n" +
+         "vehicles: [{include: vehicles/" + vehicle + ".yaml, speed: " + std::to_string(speed) + "}]\n" +
+         "road: {approach: 15.0, roughness: {model: iso8608, class: B, seed: " + std::to_string(road_seed) +
+         ", tyre_patch: 0.24}}\n" + "analysis: {time_step: " + (as_built ? "0.0005, method: full" : "0.001, method: modal") +
+         ", modes: 30, free_vibration: 0.3}\n";
+}
+
+ConfigDocument Document(const std::string& text) {
+  ConfigDocument doc = ConfigDocumentFromString(text, std::string(BRVEAN_SOURCE_DIR) + "/configs/field_test.yaml");
+  ExpandVehicleIncludes(&doc);
+  return doc;
+}
+
+std::string RestraintText(double k) {
+  char b[64];
+  std::snprintf(b, sizeof b, "{rotational_stiffness: %.10g}", k);
+  return b;
+}
+
+// A record of the structure: its run and the gauges at 200 Hz with 2% noise.
+struct FieldRecord {
+  SimulationResult run;
+  MeasuredRecord record;
+};
+FieldRecord Record(const std::string& bearings, const std::string& vehicle, double speed, int road_seed,
+                   unsigned long long noise_seed) {
+  FieldRecord f;
+  f.run = Simulate(ParseConfig(Document(BeamText(true, bearings, kEi, vehicle, speed, road_seed))));
+  f.record = MakeSyntheticRecord(f.run, {"g1", "g2", "g3"}, 200, 0.02, noise_seed);
+  return f;
+}
+
+// The record as a CSV file (calibrate reads its record from the config).
+std::string WriteRecord(const MeasuredRecord& r, const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "brvean_field_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream out(path);
+  out << "time";
+  for (const auto& c : r.channels) out << "," << c;
+  out << "\n";
+  out.precision(17);
+  for (size_t k = 0; k < r.time.size(); ++k) {
+    out << r.time[k];
+    for (Eigen::Index c = 0; c < r.values.cols(); ++c) out << "," << r.values(k, c);
+    out << "\n";
+  }
+  return path;
+}
+
+// Calibrates the model (40-element modal beam, `bearings`) to the record:
+// EI, and with `restraint` the rotational stiffness (from a small initial
+// value: the engineer's "some fixity"), and the time shift.
+CalibrationResult CalibrateModel(const std::string& record_file, bool restraint) {
+  std::string text = BeamText(false, restraint ? RestraintText(1e8) : "", kEi, "rigid_3axle", 15.0, 3);
+  text += "calibration:\n  measured: {file: " + record_file + ", units: strain, channels: [g1, g2, g3]}\n"
+          "  time_shift: {initial: 0.0, bounds: [-0.02, 0.02]}\n  parameters:\n"
+          "    - {path: bridge.flexural_rigidity, initial: 1.2e10, bounds: [5e9, 4e10]}\n";
+  if (restraint) text += "    - {path: bridge.bearings.rotational_stiffness, initial: 1.0e8, bounds: [1.0e6, 1.0e11]}\n";
+  const CalibrationSetup s = LoadCalibration(Document(text));
+  return Calibrate(s.factory, s.record, s.spec);
+}
+
+TEST(FieldRecords, CalibrationSaysWhenTheModelCannotExplainTheRecord) {
+  const FieldRecord known = Record(RestraintText(kRestraint), "rigid_3axle", 15.0, 3, 1);
+  const std::string file = WriteRecord(known.record, "known_truck.csv");
+  // The pinned model: EI alone cannot make up for the end restraint.
+  const CalibrationResult pinned = CalibrateModel(file, false);
+  std::printf("pinned model: EI %.4g (true %.4g), adequacy ratio %.3f\n", pinned.estimate[0], kEi,
+              pinned.adequacy.ratio);
+  EXPECT_FALSE(pinned.adequacy.adequate);
+  EXPECT_GT(pinned.adequacy.ratio, 3.0);
+  ASSERT_FALSE(pinned.warnings.empty());
+  EXPECT_NE(pinned.warnings.back().find("does not explain the record"), std::string::npos);
+  // With the restraint as a parameter: adequate, and both values recovered
+  // (the remaining difference is the structure's finer mesh and full FE),
+  // within 3 of their standard deviations.
+  const CalibrationResult fixed = CalibrateModel(file, true);
+  std::printf("restrained model: EI %.4g +- %.2g (true %.4g), k %.4g +- %.2g (true %.4g), adequacy ratio %.3f\n",
+              fixed.estimate[0], fixed.std_dev[0], kEi, fixed.estimate[1], fixed.std_dev[1], kRestraint,
+              fixed.adequacy.ratio);
+  EXPECT_TRUE(fixed.adequacy.adequate) << fixed.adequacy.warning;
+  EXPECT_LT(fixed.adequacy.ratio, 1.3);
+  EXPECT_NEAR(fixed.estimate[0] / kEi, 1.0, 0.02);
+  EXPECT_NEAR(fixed.estimate[1] / kRestraint, 1.0, 0.10);
+  EXPECT_LT(std::abs(fixed.estimate[0] - kEi), 3 * fixed.std_dev[0]);
+  EXPECT_LT(std::abs(fixed.estimate[1] - kRestraint), 3 * fixed.std_dev[1]);
+  // A record without model error (a pinned structure) fitted by the pinned
+  // model: no warning.
+  const FieldRecord plain = Record("", "rigid_3axle", 15.0, 3, 1);
+  const CalibrationResult clean = CalibrateModel(WriteRecord(plain.record, "known_truck_pinned.csv"), false);
+  std::printf("pinned structure, pinned model: EI %.4g, adequacy ratio %.3f\n", clean.estimate[0], clean.adequacy.ratio);
+  EXPECT_TRUE(clean.adequacy.adequate) << clean.adequacy.warning;
+  EXPECT_TRUE(clean.warnings.empty());
+}
+
+struct Scores {
+  double worst_static = 0, gross = 0, dynamic = 0;
+};
+Scores Score(const FieldRecord& f, const IdentificationResult& id, const Config& model) {
+  std::vector<double> loads;
+  for (const auto& a : AxleLayoutOf(model.vehicles[0], model.bridge).axles) loads.push_back(a.load);
+  Scores s;
+  double gross = 0;
+  const std::vector<AxleScore> scores = ScoreIdentification(f.run, id, loads);
+  for (const AxleScore& a : scores) {
+    s.worst_static = std::max(s.worst_static, std::abs(a.static_error));
+    s.dynamic += a.dynamic_error / scores.size();
+  }
+  for (double l : loads) gross += l;
+  s.gross = id.gross_weight / gross - 1;
+  return s;
+}
+
+TEST(FieldRecords, IdentificationAfterCalibrationOnTheKnownTruck) {
+  const FieldRecord known = Record(RestraintText(kRestraint), "rigid_3axle", 15.0, 3, 1);
+  const CalibrationResult cal = CalibrateModel(WriteRecord(known.record, "known_truck_2.csv"), true);
+  ASSERT_TRUE(cal.adequacy.adequate);
+  const FieldRecord five = Record(RestraintText(kRestraint), "tractor_3s2", 18.0, 5, 2);
+  const IdentificationSpec spec;  // auto
+  // The pinned design model: an answer (no exception), with the warning.
+  const Config design = ParseConfig(Document(BeamText(false, "", kEi, "tractor_3s2", 18.0, 5)));
+  const IdentificationResult raw = IdentifyForces(design, five.record, spec);
+  const Scores r = Score(five, raw, design);
+  std::printf("pinned design model: worst static %.2f%%, gross %+.2f%%, dynamic %.3f, adequacy %.3f\n",
+              100 * r.worst_static, 100 * r.gross, r.dynamic, raw.adequacy.ratio);
+  EXPECT_FALSE(raw.adequacy.adequate);
+  EXPECT_NE(raw.warning.find("does not explain the record"), std::string::npos);
+  // The calibrated model.
+  const Config calibrated =
+      ParseConfig(Document(BeamText(false, RestraintText(cal.estimate[1]), cal.estimate[0], "tractor_3s2", 18.0, 5)));
+  const IdentificationResult id = IdentifyForces(calibrated, five.record, spec);
+  const Scores c = Score(five, id, calibrated);
+  // The same truck on a structure without model error (pinned, the
+  // design model exact up to its mesh and method).
+  const FieldRecord plain = Record("", "tractor_3s2", 18.0, 5, 2);
+  const IdentificationResult base = IdentifyForces(design, plain.record, spec);
+  const Scores b = Score(plain, base, design);
+  std::printf("calibrated model: worst static %.2f%%, gross %+.2f%%, dynamic %.3f, adequacy %.3f; without model "
+              "error: worst static %.2f%%, gross %+.2f%%, dynamic %.3f (ratio %.2f)\n",
+              100 * c.worst_static, 100 * c.gross, c.dynamic, id.adequacy.ratio, 100 * b.worst_static, 100 * b.gross,
+              b.dynamic, c.dynamic / b.dynamic);
+  EXPECT_TRUE(id.adequacy.adequate) << id.adequacy.warning;
+  EXPECT_LT(c.worst_static, 0.05);
+  EXPECT_LT(std::abs(c.gross), 0.01);
+  EXPECT_LT(c.dynamic, 1.3 * b.dynamic);
+}
+
+// The shipped example set (configs/field/, datasets/field/) does what
+// docs/calibration.md says: the pinned fit warns, the restrained one passes
+// with the values written into beam20_identify.yaml (to their 6 digits),
+// and the 3S2's weights come out as the table says.
+TEST(FieldRecords, ShippedExampleSetAsDocumented) {
+  const std::string dir = std::string(BRVEAN_SOURCE_DIR) + "/configs/field/";
+  const CalibrationSetup pinned = LoadCalibration(LoadConfigDocument(dir + "beam20_calibrate_pinned.yaml"));
+  const CalibrationResult p = Calibrate(pinned.factory, pinned.record, pinned.spec);
+  EXPECT_GT(p.adequacy.ratio, 5.0);
+  EXPECT_FALSE(p.warnings.empty());
+  const CalibrationSetup fixed = LoadCalibration(LoadConfigDocument(dir + "beam20_calibrate.yaml"));
+  const CalibrationResult f = Calibrate(fixed.factory, fixed.record, fixed.spec);
+  EXPECT_TRUE(f.adequacy.adequate) << f.adequacy.warning;
+  EXPECT_NEAR(f.estimate[0] / 1.44657e10, 1.0, 1e-5);  // beam20_identify.yaml's values
+  EXPECT_NEAR(f.estimate[1] / 7.21103e8, 1.0, 1e-5);
+  const IdentificationSetup id = LoadIdentification(LoadConfigDocument(dir + "beam20_identify.yaml"));
+  const IdentificationResult r = IdentifyForces(id.config, id.record, id.spec);
+  EXPECT_TRUE(r.adequacy.adequate) << r.adequacy.warning;
+  double gross = 0;
+  for (const auto& a : AxleLayoutOf(id.config.vehicles[0], id.config.bridge).axles) gross += a.load;
+  EXPECT_NEAR(r.gross_weight / gross, 1.0, 0.01);
+}
+
+}  // namespace
+}  // namespace brvean
