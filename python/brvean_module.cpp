@@ -316,6 +316,19 @@ py::dict CalibratePy(const ConfigHandle& c) {
   warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());
   out["warnings"] = warnings;
   out["model_adequacy"] = AdequacyDict(r.adequacy);
+  for (const bool gains : {true, false}) {  // calibration.yaml's channel_gains / channel_offsets
+    const std::vector<double>& v = gains ? r.channel_gain : r.channel_offset;
+    const std::vector<double>& sd = gains ? r.channel_gain_std_dev : r.channel_offset_std_dev;
+    if (v.empty()) continue;
+    py::dict d;
+    for (size_t k = 0; k < v.size(); ++k) {
+      py::dict e;
+      e["estimate"] = v[k];
+      e["std_dev"] = sd[k];
+      d[py::str(setup.record.channels[k])] = e;
+    }
+    out[gains ? "channel_gains" : "channel_offsets"] = d;
+  }
   ConfigHandle calibrated;
   calibrated.config = setup.factory(r.estimate);
   // The document with the estimates substituted (calibrated.yaml's text,

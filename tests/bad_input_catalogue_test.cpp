@@ -336,6 +336,11 @@ std::vector<Case> Catalogue() {
       Cal("unknown_profile_jacobian", cal + "  profile_jacobian: adjoint\n", rec, "is not one of", "c.yaml"),
       Cal("unknown_bridge_jacobian", cal + "  bridge_jacobian: adjoint\n", rec, "is not one of", "c.yaml"),
       Cal("no_calibration_section", c, rec, "calibration: required key is missing", "c.yaml"),
+      Cal("channel_gains_not_a_flag", cal + "  channel_gains: maybe\n", rec, "channel_gains", "c.yaml"),
+      Cal("channel_gain_std_without_gains", cal + "  channel_gain_std: 0.05\n", rec, "applies with channel_gains",
+          "c.yaml"),
+      Cal("channel_gain_std_out_of_range", cal + "  channel_gains: true\n  channel_gain_std: 2.0\n", rec,
+          "must be in (0, 0.5]", "c.yaml"),
   };
   k.insert(k.end(), calibration.begin(), calibration.end());
   // ---- identification (identify)

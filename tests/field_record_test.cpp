@@ -99,10 +99,12 @@ std::string WriteRecord(const MeasuredRecord& r, const std::string& name) {
 
 // Calibrates the model (40-element modal beam, `bearings`) to the record:
 // EI, and with `restraint` the rotational stiffness (from a small initial
-// value: the engineer's "some fixity"), and the time shift.
-CalibrationResult CalibrateModel(const std::string& record_file, bool restraint) {
+// value: the engineer's "some fixity"), and the time shift; with
+// `channels`, each gauge's gain and offset too.
+CalibrationResult CalibrateModel(const std::string& record_file, bool restraint, bool channels = false) {
   std::string text = BeamText(false, restraint ? RestraintText(1e8) : "", kEi, "rigid_3axle", 15.0, 3);
-  text += "calibration:\n  measured: {file: " + record_file + ", units: strain, channels: [g1, g2, g3]}\n"
+  text += "calibration:\n  measured: {file: " + record_file + ", units: strain, channels: [g1, g2, g3]}\n" +
+          std::string(channels ? "  channel_gains: true\n  channel_offsets: true\n" : "") +
           "  time_shift: {initial: 0.0, bounds: [-0.02, 0.02]}\n  parameters:\n"
           "    - {path: bridge.flexural_rigidity, initial: 1.2e10, bounds: [5e9, 4e10]}\n";
   if (restraint) text += "    - {path: bridge.bearings.rotational_stiffness, initial: 1.0e8, bounds: [1.0e6, 1.0e11]}\n";
@@ -141,6 +143,35 @@ TEST(FieldRecords, CalibrationSaysWhenTheModelCannotExplainTheRecord) {
   std::printf("pinned structure, pinned model: EI %.4g, adequacy ratio %.3f\n", clean.estimate[0], clean.adequacy.ratio);
   EXPECT_TRUE(clean.adequacy.adequate) << clean.adequacy.warning;
   EXPECT_TRUE(clean.warnings.empty());
+}
+
+// Gauge gains of 0.97, 1.03, 1.00 and offsets of +3.3, -2 and 0 times the
+// noise on the restrained structure's record: without channel corrections
+// the fit cannot reach the noise (warns); with them it does, and recovers
+// each gain within 0.5% and each offset within 20% of the noise (measured:
+// 0.03%, 0.04%, 0.13%; 0.16, 0.01, 0.03 of the noise), EI within 1%.
+TEST(FieldRecords, ChannelGainsAndOffsets) {
+  FieldRecord known = Record(RestraintText(kRestraint), "rigid_3axle", 15.0, 3, 1);
+  const double gain[3] = {0.97, 1.03, 1.00}, offset[3] = {5e-7, -3e-7, 0.0};
+  for (int c = 0; c < 3; ++c) known.record.values.col(c) = (gain[c] * known.record.values.col(c)).array() + offset[c];
+  const std::string file = WriteRecord(known.record, "known_truck_gains.csv");
+  const CalibrationResult plain = CalibrateModel(file, true);
+  std::printf("gauge gains and offsets, not fitted: adequacy ratio %.3f\n", plain.adequacy.ratio);
+  EXPECT_FALSE(plain.adequacy.adequate);
+  const CalibrationResult r = CalibrateModel(file, true, true);
+  std::printf("fitted: adequacy %.3f, EI %.4g, gains %.4f %.4f %.4f (+- %.2g), offsets %.3g %.3g %.3g (+- %.2g)\n",
+              r.adequacy.ratio, r.estimate[0], r.channel_gain[0], r.channel_gain[1], r.channel_gain[2],
+              r.channel_gain_std_dev[0], r.channel_offset[0], r.channel_offset[1], r.channel_offset[2],
+              r.channel_offset_std_dev[0]);
+  EXPECT_TRUE(r.adequacy.adequate) << r.adequacy.warning;
+  EXPECT_NEAR(r.estimate[0] / kEi, 1.0, 0.01);
+  ASSERT_EQ(r.channel_gain.size(), 3u);
+  ASSERT_EQ(r.channel_offset.size(), 3u);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(r.channel_gain[c], gain[c], 0.005) << c;
+    EXPECT_NEAR(r.channel_offset[c], offset[c], 0.2 * 1.5e-7) << c;
+    EXPECT_GT(r.channel_gain_std_dev[c], 0.0);
+  }
 }
 
 struct Scores {

@@ -48,6 +48,23 @@ void WriteCalibrateFiles(const CalibrationSetup& setup, const CalibrationResult&
       << spec.time_shift_initial << YAML::Key << "estimate" << YAML::Value << r.time_shift << YAML::Key
       << "std_dev" << YAML::Value << r.time_shift_std_dev << YAML::Key << "bounds" << YAML::Value << YAML::Flow
       << YAML::BeginSeq << spec.time_shift_lower << spec.time_shift_upper << YAML::EndSeq << YAML::EndMap;
+  for (const bool gains : {true, false}) {
+    const std::vector<double>& v = gains ? r.channel_gain : r.channel_offset;
+    const std::vector<double>& sd = gains ? r.channel_gain_std_dev : r.channel_offset_std_dev;
+    if (v.empty()) continue;
+    y << YAML::Key << (gains ? "channel_gains" : "channel_offsets") << YAML::Value << YAML::BeginMap;
+    for (size_t c = 0; c < v.size(); ++c) {
+      y << YAML::Key << setup.record.channels[c] << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+        << "estimate" << YAML::Value << v[c] << YAML::Key << "std_dev" << YAML::Value;
+      if (std::isfinite(sd[c])) y << sd[c]; else y << ".inf";
+      y << YAML::EndMap;
+    }
+    y << YAML::EndMap;
+  }
+  if (!r.channel_gain.empty() || !r.channel_offset.empty())
+    y << YAML::Key << "channel_corrections_note" << YAML::Value
+      << "the model's channel = gain x response + offset (offsets in SI); gains with a Gaussian prior about 1 "
+         "(calibration.channel_gain_std)";
   y << YAML::Key << "covariance" << YAML::Value
     << (r.covariance_ok ? "ceres::Covariance (DENSE_SVD) scaled by the residual variance"
                         : "rank deficient: the records do not determine every parameter");
@@ -140,6 +157,11 @@ int RunCalibrate(const CommonOptions& common) {
       std::printf("  %-36s %.6g +- %.3g%s\n", spec.parameters[j].path.c_str(), r.estimate[j], r.std_dev[j],
                   r.at_bound[j] ? "  (at bound)" : "");
     if (spec.fit_time_shift) std::printf("  %-36s %.6g +- %.3g s\n", "time_shift", r.time_shift, r.time_shift_std_dev);
+    for (size_t c = 0; c < r.channel_gain.size(); ++c)
+      std::printf("  gain %-31s %.6g +- %.3g\n", r.channels[c].name.c_str(), r.channel_gain[c], r.channel_gain_std_dev[c]);
+    for (size_t c = 0; c < r.channel_offset.size(); ++c)
+      std::printf("  offset %-29s %.6g +- %.3g\n", r.channels[c].name.c_str(), r.channel_offset[c],
+                  r.channel_offset_std_dev[c]);
     for (const auto& c : r.channels)
       std::printf("  %-8s rms error %.3g%%  peak error %+.3g%%\n", c.name.c_str(), c.rms_error_percent,
                   c.peak_error_percent);

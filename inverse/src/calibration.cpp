@@ -43,7 +43,7 @@ class ResidualCost : public ceres::CostFunction {
   int index_;
 };
 
-// (x_a s_a - x_b s_b) / sigma on the scaled unknowns.
+// (x_a s_a - x_b s_b - mean) / sigma on the scaled unknowns.
 class PriorCost : public ceres::CostFunction {
  public:
   PriorCost(int nx, const PriorResidual& p, double scale_a, double scale_b) : nx_(nx), p_(p), sa_(scale_a), sb_(scale_b) {
@@ -52,7 +52,7 @@ class PriorCost : public ceres::CostFunction {
   }
   bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
     const double* x = params[0];
-    residuals[0] = (x[p_.a] * sa_ - (p_.b >= 0 ? x[p_.b] * sb_ : 0.0)) / p_.sigma;
+    residuals[0] = (x[p_.a] * sa_ - (p_.b >= 0 ? x[p_.b] * sb_ : 0.0) - p_.mean) / p_.sigma;
     if (jacobians && jacobians[0]) {
       std::fill(jacobians[0], jacobians[0] + nx_, 0.0);
       jacobians[0][p_.a] = sa_ / p_.sigma;
@@ -143,8 +143,13 @@ ceres::LossFunction* MakeLoss(LossType type, double scale) {
 
 void ValidateSpec(const CalibrationSpec& spec, const MeasuredRecord& record) {
   auto bad = [](const std::string& what) { throw InputError("CalibrationSpec: " + what); };
-  if (spec.parameters.empty() && !spec.fit_time_shift) bad("nothing to fit (no parameters, no time shift)");
-  const int nx = static_cast<int>(spec.parameters.size()) + (spec.fit_time_shift ? 1 : 0);
+  if (spec.parameters.empty() && !spec.fit_time_shift && !spec.channel_gains && !spec.channel_offsets)
+    bad("nothing to fit (no parameters, no time shift, no channel gains or offsets)");
+  const int nc = static_cast<int>(record.channels.size());
+  const int nx = static_cast<int>(spec.parameters.size()) + (spec.fit_time_shift ? 1 : 0) +
+                 (spec.channel_gains ? nc : 0) + (spec.channel_offsets ? nc : 0);
+  if (spec.channel_gains && !(spec.channel_gain_std > 0 && spec.channel_gain_std <= 0.5))
+    bad("channel_gain_std must be in (0, 0.5] (the gauges' gain uncertainty, e.g. 0.05)");
   for (const CalibrationParameter& p : spec.parameters) {
     if (!(std::isfinite(p.lower) && std::isfinite(p.upper) && p.lower < p.upper))
       bad(p.path + ": bounds must be finite with lower < upper");
@@ -224,6 +229,35 @@ void AddResiduals(Evaluator* ev, const CalibrationSpec& spec, int channels, std:
     problem->SetParameterLowerBound(x->data(), np, spec.time_shift_lower / ev->scale(np));
     problem->SetParameterUpperBound(x->data(), np, spec.time_shift_upper / ev->scale(np));
   }
+  if (ev->gain_index() >= 0)
+    for (int c = 0; c < channels; ++c) {
+      problem->SetParameterLowerBound(x->data(), ev->gain_index() + c, 0.5);
+      problem->SetParameterUpperBound(x->data(), ev->gain_index() + c, 1.5);
+    }
+}
+
+// The spec with the gains' priors (gain_c - 1) / channel_gain_std added.
+CalibrationSpec WithGainPriors(const CalibrationSpec& spec, int channels) {
+  CalibrationSpec s = spec;
+  if (!spec.channel_gains) return s;
+  const int first = static_cast<int>(spec.parameters.size()) + (spec.fit_time_shift ? 1 : 0);
+  for (int c = 0; c < channels; ++c) s.priors.push_back({first + c, -1, spec.channel_gain_std, 1.0});
+  return s;
+}
+
+// The gains' and offsets' estimates and std devs into the result.
+void ChannelCorrections(const Evaluator& ev, const std::vector<double>& x, int channels, CalibrationResult* res) {
+  const int first = ev.gain_index() >= 0 ? ev.gain_index() : ev.offset_index();
+  for (int c = 0; c < channels; ++c) {
+    if (ev.gain_index() >= 0) {
+      res->channel_gain.push_back(x[ev.gain_index() + c] * ev.scale(ev.gain_index() + c));
+      res->channel_gain_std_dev.push_back(res->extra_std_dev[ev.gain_index() - first + c]);
+    }
+    if (ev.offset_index() >= 0) {
+      res->channel_offset.push_back(x[ev.offset_index() + c] * ev.scale(ev.offset_index() + c));
+      res->channel_offset_std_dev.push_back(res->extra_std_dev[ev.offset_index() - first + c]);
+    }
+  }
 }
 
 }  // namespace
@@ -237,16 +271,38 @@ void QuietCeresLogging() {
   });
 }
 
-CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& record, const CalibrationSpec& spec) {
+CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& record,
+                            const CalibrationSpec& requested) {
   const auto start = std::chrono::steady_clock::now();
-  ValidateSpec(spec, record);
-  const int np = static_cast<int>(spec.parameters.size()), nx = np + (spec.fit_time_shift ? 1 : 0);
-  std::vector<double> x(nx);
-  Evaluator ev(factory, record, spec, x.data());
+  ValidateSpec(requested, record);
+  // With channel gains or offsets, the bridge and vehicle values are fitted
+  // first with the channels as measured, then everything together from
+  // there: started together from the design values, the cheap linear gains
+  // take up what the stiffness or restraint should (a static response is
+  // in proportion to gain / EI), and the fit settles in that valley.
+  CalibrationSpec given = requested;
+  int first_stage_runs = 0;
+  if ((given.channel_gains || given.channel_offsets) && !given.parameters.empty()) {
+    CalibrationSpec first = given;
+    first.channel_gains = first.channel_offsets = false;
+    first.discretization_check = false;
+    const CalibrationResult r0 = Calibrate(factory, record, first);
+    for (size_t j = 0; j < given.parameters.size(); ++j) given.parameters[j].initial = r0.estimate[j];
+    if (given.fit_time_shift) given.time_shift_initial = r0.time_shift;
+    first_stage_runs = r0.evaluations;
+  }
+  const CalibrationSpec spec = WithGainPriors(given, static_cast<int>(record.channels.size()));
+  const int np = static_cast<int>(spec.parameters.size());
+  std::vector<double> x;
+  Evaluator ev(factory, record, spec, nullptr);
+  const int nx = ev.unknowns();
+  x.assign(nx, 0.0);
+  ev.set_block(x.data());
   for (int j = 0; j < np; ++j) x[j] = spec.parameters[j].initial / ev.scale(j);
   if (spec.fit_time_shift) x[np] = spec.time_shift_initial / ev.scale(np);
+  if (ev.gain_index() >= 0) std::fill_n(x.begin() + ev.gain_index(), record.channels.size(), 1.0);
   CalibrationResult res;
-  for (const auto& p : spec.parameters) res.initial.push_back(p.initial);
+  for (const auto& p : requested.parameters) res.initial.push_back(p.initial);
   ev.ensure(x.data(), false);  // fails loudly (RunError) if the initial model cannot run; checks the channels
   CheckOverlap(record, ev.base_run(), spec.time_shift_initial);
 
@@ -292,6 +348,7 @@ CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& 
   res.correlation_factor = calibration::ResidualCorrelationFactor(ev.residual(), nc);
   res.std_dev.assign(np, INFINITY);
   res.std_dev_noise.assign(np, INFINITY);
+  res.extra_std_dev.assign(nx - np - (spec.fit_time_shift ? 1 : 0), INFINITY);
   res.discretization_error.assign(np, 0.0);
   res.correlation = Matrix::Constant(nx, nx, NAN);
   const auto covariance_start = std::chrono::steady_clock::now();
@@ -302,11 +359,12 @@ CalibrationResult Calibrate(const ConfigFactory& factory, const MeasuredRecord& 
   calibration::CombineUncertainty(spec, &res);
 
   res.final_run = ev.base_run();
-  res.fit_simulated = SampleChannels(res.final_run, record, res.time_shift);
+  res.fit_simulated = ev.fitted(res.final_run, res.time_shift);
+  ChannelCorrections(ev, x, nc, &res);
   calibration::ChannelFits(record, &res);
   res.adequacy = AssessAdequacy(record.channels, record.values, res.fit_simulated, record.noise, "calibration");
   if (!res.adequacy.adequate) res.warnings.push_back(res.adequacy.warning);
-  res.evaluations += ev.evaluations();  // (+ the refinement run of the discretisation check)
+  res.evaluations += ev.evaluations() + first_stage_runs;  // (+ the refinement run of the discretisation check)
   res.tangent_runs = ev.tangent_runs();
   res.jacobian_seconds = ev.jacobian_seconds();
   res.profile_jacobian = ev.profile_jacobian();

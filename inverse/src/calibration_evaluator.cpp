@@ -18,6 +18,18 @@ Evaluator::Evaluator(const ConfigFactory& factory, const MeasuredRecord& record,
   for (const auto& p : spec.parameters) scale_.push_back(p.initial != 0.0 ? std::abs(p.initial) : p.upper - p.lower);
   if (spec.fit_time_shift) scale_.push_back(kShiftScale);
   for (double sigma : ChannelNoise(record)) weight_.push_back(1.0 / sigma);
+  // Gains in units of 1 (initial 1), offsets in units of the channel's noise.
+  const int nc = static_cast<int>(record.channels.size());
+  if (spec.channel_gains) {
+    gain_at_ = nx_;
+    nx_ += nc;
+    scale_.insert(scale_.end(), nc, 1.0);
+  }
+  if (spec.channel_offsets) {
+    offset_at_ = nx_;
+    nx_ += nc;
+    for (double w : weight_) scale_.push_back(1.0 / w);
+  }
   threads_ = spec.threads > 0 ? spec.threads : HardwareThreads();
   for (const auto& p : spec.parameters) knot_.push_back(p.road_knot);
 }
@@ -72,13 +84,23 @@ void Evaluator::evaluate(const double* x) {
   if (!prepared_ || prepared_->key != PreparationKey(c)) prepared_ = PrepareBridge(c);
   base_ = Simulate(c, prepared_.get());
   ++evaluations_;
+  if (gain_at_ >= 0) sampled_ = SampleChannels(base_, record_, shift_of(x));
   residual_ = residual_of(base_, shift_of(x));
   failed_ = false;
   have_ = true;
 }
 
+Matrix Evaluator::fitted(const SimulationResult& run, double shift) const {
+  Matrix sim = SampleChannels(run, record_, shift);
+  for (Eigen::Index c = 0; c < sim.cols(); ++c) {
+    if (gain_at_ >= 0) sim.col(c) *= x_[gain_at_ + c] * scale_[gain_at_ + c];
+    if (offset_at_ >= 0) sim.col(c).array() += x_[offset_at_ + c] * scale_[offset_at_ + c];
+  }
+  return sim;
+}
+
 Vector Evaluator::residual_of(const SimulationResult& run, double shift) const {
-  const Matrix sim = SampleChannels(run, record_, shift);
+  const Matrix sim = fitted(run, shift);
   const int ns = static_cast<int>(record_.values.rows()), nc = static_cast<int>(record_.values.cols());
   Vector r(ns * nc);
   for (int k = 0; k < ns; ++k)
@@ -199,6 +221,17 @@ void Evaluator::compute_jacobian() {
     const double dt = base_.time.size() > 1 ? base_.time[1] - base_.time[0] : 1.0;
     const Vector plus = residual_of(base_, shift + 0.5 * dt), minus = residual_of(base_, shift - 0.5 * dt);
     jacobian_.col(np_) = (plus - minus) / dt * kShiftScale;
+  }
+  // Gains and offsets enter linearly: d r / d x_gain_c = w_c response_c
+  // (scale 1), d r / d x_offset_c = w_c sigma_c = 1, on channel c's rows.
+  const int nc = static_cast<int>(record_.values.cols());
+  for (int g : {gain_at_, offset_at_}) {
+    if (g < 0) continue;
+    jacobian_.middleCols(g, nc).setZero();
+    for (Eigen::Index k = 0; k < record_.values.rows(); ++k)
+      for (int c = 0; c < nc; ++c)
+        jacobian_(static_cast<int>(k) * nc + c, g + c) =
+            g == gain_at_ ? weight_[c] * sampled_(k, c) * scale_[g + c] : weight_[c] * scale_[g + c];
   }
   have_jacobian_ = true;
   jacobian_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

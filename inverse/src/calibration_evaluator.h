@@ -39,6 +39,8 @@ class Evaluator : public ceres::EvaluationCallback {
   bool ensure(const double* x, bool jacobian);
 
   int unknowns() const { return nx_; }
+  // The parameter block Ceres works on (when not given to the constructor).
+  void set_block(const double* x) { block_ = x; }
   int residuals() const { return static_cast<int>(record_.values.size()); }
   double weight(int channel) const { return weight_[channel]; }
   double scale(int j) const { return scale_[j]; }
@@ -47,6 +49,14 @@ class Evaluator : public ceres::EvaluationCallback {
   double jacobian_seconds() const { return jacobian_seconds_; }
   // How the knot columns are formed (empty: no knot parameters).
   std::string profile_jacobian() const;
+
+  // Where the channel gains and offsets sit among the unknowns (after the
+  // parameters and the time shift), -1 when not fitted.
+  int gain_index() const { return gain_at_; }
+  int offset_index() const { return offset_at_; }
+  // The model's channels at the current point as compared with the record:
+  // gain_c * response_c + offset_c (record samples x channels, SI).
+  Matrix fitted(const SimulationResult& run, double shift) const;
 
   std::vector<double> parameters_of(const double* x) const;
   double shift_of(const double* x) const;
@@ -75,10 +85,12 @@ class Evaluator : public ceres::EvaluationCallback {
   const CalibrationSpec& spec_;
   const double* block_;  // Ceres' parameter block
   int np_ = 0, nx_ = 0, threads_ = 1, evaluations_ = 0, tangent_runs_ = 0;
+  int gain_at_ = -1, offset_at_ = -1;
   std::vector<int> knot_;  // per parameter: its road knot index, or -1
   double jacobian_seconds_ = 0.0;
   std::vector<double> scale_, weight_, x_;
   SimulationResult base_;
+  Matrix sampled_;  // the base run's channels at the record's times (before gains and offsets)
   std::shared_ptr<const PreparedBridge> prepared_;
   Vector residual_;
   JacobianMatrix jacobian_;

@@ -51,10 +51,13 @@ bool PseudoInverseCovariance(const Evaluator& ev, const Vector& lam, const Matri
     for (int i = 0; i < nx; ++i)
       if (lam(i) <= cutoff) null_share += v(p, i) * v(p, i);
     const double sd = null_share > 1e-6 ? INFINITY : std::sqrt(pinv(p, p) * s2) * ev.scale(p);
+    const int shift = static_cast<int>(res->extra_std_dev.size()) < nx - np ? 1 : 0;  // a time shift before the extras
     if (p < np)
       res->std_dev_noise[p] = sd;
-    else
+    else if (p == np && shift)
       res->time_shift_std_dev = sd;
+    else
+      res->extra_std_dev[p - np - shift] = sd;
   }
   for (int i = 0; i < nx; ++i)
     for (int j = 0; j < nx; ++j) res->correlation(i, j) = pinv(i, j) / std::sqrt(pinv(i, i) * pinv(j, j));
@@ -98,6 +101,9 @@ std::unique_ptr<Eigen::SelfAdjointEigenSolver<Matrix>> NoiseCovariance(const Eva
       for (int j = 0; j < nx; ++j) res->correlation(i, j) = cov(i, j) / std::sqrt(cov(i, i) * cov(j, j));
     for (int j = 0; j < np; ++j) res->std_dev_noise[j] = std::sqrt(cov(j, j) * s2) * ev.scale(j);
     if (spec.fit_time_shift) res->time_shift_std_dev = std::sqrt(cov(np, np) * s2) * ev.scale(np);
+    const int first = np + (spec.fit_time_shift ? 1 : 0);
+    for (size_t e = 0; e < res->extra_std_dev.size(); ++e)
+      res->extra_std_dev[e] = std::sqrt(cov(first + e, first + e) * s2) * ev.scale(first + static_cast<int>(e));
   } else {
     // Rank deficient: the pseudo-inverse, from the SVD of J itself.
     const Eigen::JacobiSVD<Matrix> svd(ev.full_jacobian(), Eigen::ComputeThinV);

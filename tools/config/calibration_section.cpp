@@ -14,13 +14,19 @@
 
 namespace brvean {
 
+const std::vector<std::string>& CalibrationKeys() {
+  static const std::vector<std::string> keys = {
+      "measured",        "time_shift",    "parameters",      "loss",           "max_iterations",
+      "threads",         "discretization_check", "profile_jacobian", "bridge_jacobian", "channel_gains",
+      "channel_offsets", "channel_gain_std"};
+  return keys;
+}
+
 CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
   const Context ctx{&doc.file, &doc.overridden};
   const MapReader top(ctx, doc.root, "", TopLevelKeys());
   const Config base = ParseConfig(doc);
-  const MapReader cal = top.map("calibration", {"measured", "time_shift", "parameters", "loss",
-                                                "max_iterations", "threads", "discretization_check",
-                                                "profile_jacobian", "bridge_jacobian"});
+  const MapReader cal = top.map("calibration", CalibrationKeys());
   CalibrationSetup setup;
   CalibrationSpec& spec = setup.spec;
 
@@ -103,7 +109,15 @@ CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
     paths.push_back(path);
     spec.parameters.push_back(cp);
   }
-  if (spec.parameters.empty() && !spec.fit_time_shift) cal.fail("parameters", "nothing to fit (no parameters, no time_shift)");
+  spec.channel_gains = cal.boolean("channel_gains", false);
+  spec.channel_offsets = cal.boolean("channel_offsets", false);
+  if (cal.has("channel_gain_std") && !spec.channel_gains)
+    cal.fail("channel_gain_std", "applies with channel_gains: true");
+  spec.channel_gain_std =
+      cal.number("channel_gain_std", {0.0, 0.5, true, false, "the gains' std dev about 1, e.g. 0.05 (gauge factor +-5%)"},
+                 0.05);
+  if (spec.parameters.empty() && !spec.fit_time_shift && !spec.channel_gains && !spec.channel_offsets)
+    cal.fail("parameters", "nothing to fit (no parameters, no time_shift, no channel gains or offsets)");
   if (cal.has("loss")) {
     const MapReader l = cal.map("loss", {"type", "scale"});
     const std::string type = l.choice("type", {"none", "huber", "cauchy", "soft_l1"});

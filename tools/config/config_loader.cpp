@@ -20,8 +20,7 @@ namespace {
 // Sections that other commands read; here only their keys are checked.
 void CheckKeysOnly(const MapReader& top) {
   if (top.has("calibration"))
-    top.map("calibration", {"measured", "time_shift", "parameters", "loss", "max_iterations", "threads",
-                            "discretization_check", "profile_jacobian", "bridge_jacobian"});
+    top.map("calibration", CalibrationKeys());
   if (top.has("identification"))
     top.map("identification", {"measured", "method", "regularization", "rate_hz", "estimate", "influence_lines",
                                "influence_line_intervals"});

@@ -17,6 +17,9 @@ namespace brvean {
 
 // The top-level keys of a config file.
 const std::vector<std::string>& TopLevelKeys();
+// The keys of the calibration section (its parser and the other commands'
+// key check).
+const std::vector<std::string>& CalibrationKeys();
 
 void ParseBridge(const MapReader& top, BridgeConfig* bridge);
 void ParseVehicle(const Context& ctx, const YAML::Node& node, const std::string& path, const BridgeConfig& bridge,

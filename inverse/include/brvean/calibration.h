@@ -38,11 +38,12 @@ struct CalibrationParameter {
   int road_knot = -1;
 };
 
-// A Gaussian prior residual (theta_a - theta_b) / sigma (b = -1: theta_a / sigma),
+// A Gaussian prior residual (theta_a - theta_b - mean) / sigma (b = -1: theta_b = 0),
 // e.g. the roughness PSD's increments between profile knots.
 struct PriorResidual {
   int a = -1, b = -1;
   double sigma = 1.0;
+  double mean = 0.0;  // (theta_a - theta_b - mean) / sigma
 };
 
 enum class LossType { kNone, kHuber, kCauchy, kSoftL1 };
@@ -59,6 +60,15 @@ struct CalibrationSpec {
   std::vector<PriorResidual> priors;
   bool fit_time_shift = false;
   double time_shift_initial = 0.0, time_shift_lower = 0.0, time_shift_upper = 0.0;
+  // Sensor realities: a gain per channel (the gauge factor, the bridge's
+  // transverse distribution at the gauge), fitted with a Gaussian prior about
+  // 1 of std dev channel_gain_std, within [0.5, 1.5]; an offset per channel
+  // (SI), free. The model's channel c is then gain_c * response_c + offset_c.
+  // The gains' common factor trades with the bridge's stiffness (a static
+  // response is proportional to both): the prior decides it where the
+  // dynamics do not.
+  bool channel_gains = false, channel_offsets = false;
+  double channel_gain_std = 0.05;
   LossType loss = LossType::kNone;
   double loss_scale = 1.0;  // SI units of the channels (e.g. strain)
   int max_iterations = 50;
@@ -106,7 +116,14 @@ struct CalibrationResult {
   double correlation_factor = 1.0;  // autocorrelation inflation of the covariance
   std::vector<bool> at_bound;
   double time_shift = 0.0, time_shift_std_dev = 0.0;
-  Matrix correlation;  // over parameters (+ time shift last, if fitted)
+  // Per channel (CalibrationSpec::channel_gains / channel_offsets; empty
+  // when not fitted): estimate and std dev (noise, with the residuals'
+  // correlation factor).
+  std::vector<double> channel_gain, channel_gain_std_dev, channel_offset, channel_offset_std_dev;
+  // Std dev of the unknowns after the parameters and the time shift (the
+  // gains, then the offsets), SI.
+  std::vector<double> extra_std_dev;
+  Matrix correlation;  // over parameters (+ time shift, + gains, + offsets, if fitted)
   bool covariance_ok = false;
   std::vector<std::string> poorly_determined;
   double cost_initial = 0.0, cost_final = 0.0;
