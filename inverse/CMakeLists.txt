@@ -1,6 +1,7 @@
 # inverse/: calibration (Ceres) and moving-force identification, built on
 # forward/'s public API only. Ceres headers are included here and nowhere else.
 add_library(brvean_inverse
+  src/baseline.cpp
   src/calibration.cpp
   src/calibration_evaluator.cpp
   src/calibration_uncertainty.cpp

@@ -277,6 +277,14 @@ py::dict IdentifyPy(const ConfigHandle& c) {
     out["dynamic_error_expected"] = dynamic;
   }
   out["warning"] = r.warning;
+  if (setup.spec.baseline != Baseline::kNone) {  // identification.yaml's baseline
+    py::dict b;
+    b["removed"] = r.baseline.method;
+    b["unloaded_samples"] = r.baseline.unloaded_samples;
+    b["offset"] = r.baseline.offset;
+    b["slope"] = r.baseline.slope;
+    out["baseline"] = b;
+  }
   if (run.estimated) {
     py::dict k;
     k["speed"] = run.kinematics.speed;

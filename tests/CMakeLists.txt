@@ -36,6 +36,7 @@ brvean_test_executable(brvean_unit_tests unit
   multispan_beam_test.cpp
   multispan_deck_test.cpp
   rotational_bearing_test.cpp
+  baseline_test.cpp
   skew_deck_test.cpp
   traffic_test.cpp
   articulated_test.cpp

@@ -439,6 +439,9 @@ std::vector<Case> Catalogue() {
                "'weight' is not one of speed, spacing, entry_time", "identification.estimate[1]"});
   k.push_back({"identify_estimate_not_list", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
                "--set identification.estimate=speed", "expected a list", "(--set): identification.estimate"});
+  k.push_back({"identify_baseline_unknown", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
+               "--set identification.measured.baseline=quadratic", "is not one of",
+               "identification.measured.baseline"});
   k.push_back({"identify_lines_not_for_tikhonov", "identify",
                {{"c.yaml", id + "  influence_lines: calibrate\n"}, {"rec.csv", rec}}, "", "only used by method: moses",
                "identification.influence_lines"});

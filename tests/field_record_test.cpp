@@ -226,6 +226,37 @@ TEST(FieldRecords, IdentificationAfterCalibrationOnTheKnownTruck) {
   EXPECT_LT(c.dynamic, 1.3 * b.dynamic);
 }
 
+// A slow drift (offsets of 2 and slopes of 1.3 times the noise per second,
+// different per gauge) on the 3S2 record, identified with the calibrated
+// model: without baseline removal the adequacy check flags it and an axle is
+// more than 10% off; with baseline: auto it passes and every axle is within
+// 5% (measured on the shipped records: 12% / 15% against 3.8%; gross +1.4%
+// against -1.3%).
+TEST(FieldRecords, DriftRemovedWhereTheBridgeIsUnloaded) {
+  const FieldRecord five = Record(RestraintText(kRestraint), "tractor_3s2", 18.0, 5, 2);
+  FieldRecord drift = five;
+  const double offset[3] = {3e-7, -2e-7, 1e-7}, slope[3] = {1.5e-7, 2e-7, -1e-7};
+  for (Eigen::Index k = 0; k < drift.record.values.rows(); ++k)
+    for (int c = 0; c < 3; ++c) drift.record.values(k, c) += offset[c] + slope[c] * drift.record.time[k];
+  const Config model =
+      ParseConfig(Document(BeamText(false, RestraintText(kRestraint), kEi, "tractor_3s2", 18.0, 5)));
+  IdentificationSpec spec;
+  const IdentificationResult raw = IdentifyForces(model, drift.record, spec);
+  spec.baseline = Baseline::kAuto;
+  const IdentificationResult fixed = IdentifyForces(model, drift.record, spec);
+  const Scores r = Score(drift, raw, model), f = Score(drift, fixed, model);
+  std::printf("drift: worst static %.2f%% (adequacy %.2f), with baseline %s: %.2f%% (adequacy %.2f), gross %+.2f%% / "
+              "%+.2f%%\n",
+              100 * r.worst_static, raw.adequacy.ratio, fixed.baseline.method.c_str(), 100 * f.worst_static,
+              fixed.adequacy.ratio, 100 * r.gross, 100 * f.gross);
+  EXPECT_FALSE(raw.adequacy.adequate);
+  EXPECT_GT(r.worst_static, 0.08);
+  EXPECT_EQ(fixed.baseline.method, "linear");
+  EXPECT_TRUE(fixed.adequacy.adequate) << fixed.adequacy.warning;
+  EXPECT_LT(f.worst_static, 0.05);
+  EXPECT_LT(std::abs(f.gross), 0.015);
+}
+
 // The shipped example set (configs/field/, datasets/field/) does what
 // docs/calibration.md says: the pinned fit warns, the restrained one passes
 // with the values written into beam20_identify.yaml (to their 6 digits),

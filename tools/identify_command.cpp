@@ -283,6 +283,20 @@ void WriteIdentifyFiles(const IdentificationSetup& setup, const IdentifyRun& run
   if (moses) y << YAML::Key << "condition_number" << YAML::Value << r.condition_number;
   if (!moses) y << YAML::Key << "rate_hz" << YAML::Value << setup.spec.rate_hz;
   if (!moses) WriteAdequacy(r.adequacy, &y);
+  if (setup.spec.baseline != Baseline::kNone) {
+    y << YAML::Key << "baseline" << YAML::Value << YAML::BeginMap;
+    y << YAML::Key << "removed" << YAML::Value << r.baseline.method;
+    y << YAML::Key << "unloaded_samples" << YAML::Value << r.baseline.unloaded_samples;
+    y << YAML::Key << "channels" << YAML::Value << YAML::BeginMap;
+    for (size_t c = 0; c < r.baseline.offset.size(); ++c)
+      y << YAML::Key << r.channels[c] << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "offset"
+        << YAML::Value << r.baseline.offset[c] << YAML::Key << "slope" << YAML::Value << r.baseline.slope[c]
+        << YAML::EndMap;
+    y << YAML::EndMap;
+    y << YAML::Key << "note" << YAML::Value
+      << "offset + slope t (SI, SI/s) fitted where no axle is on the bridge and subtracted before identifying";
+    y << YAML::EndMap;
+  }
   if (!r.warning.empty()) y << YAML::Key << "warning" << YAML::Value << r.warning;
   if (!moses && !spectral) {
   y << YAML::Key << "curves" << YAML::Value << YAML::BeginMap;

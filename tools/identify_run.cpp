@@ -15,6 +15,10 @@ IdentifyRun RunIdentification(IdentificationSetup* setup) {
   // Influence lines for Moses: the model's, calibrated now from this record of
   // a known truck, or read from a calibrated file.
   const bool moses = setup->method == "moses";
+  // tikhonov removes the record's drift itself (IdentifyForces); Moses' fits
+  // take the record with it removed.
+  BaselineReport baseline;
+  if (moses) baseline = RemoveBaseline(setup->config, setup->spec.baseline, &setup->record);
   run.calibrated_lines = moses && setup->influence_lines == "calibrate";
   if (run.calibrated_lines)
     run.lines = CalibrateInfluenceLines(setup->config, setup->record, setup->influence_line_intervals);
@@ -22,6 +26,7 @@ IdentifyRun RunIdentification(IdentificationSetup* setup) {
       run.calibrated_lines ? &run.lines : (moses && setup->influence_lines != "model" ? &setup->table : nullptr);
   run.result = moses ? IdentifyStaticWeights(setup->config, setup->record, table)
                      : IdentifyForces(setup->config, setup->record, setup->spec);
+  if (moses) run.result.baseline = baseline;
   return run;
 }
 

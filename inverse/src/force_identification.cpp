@@ -214,16 +214,26 @@ double RelativePercentageError(const Vector& identified, const Vector& truth) {
   return 100.0 * (identified - truth).norm() / truth.norm();
 }
 
-IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& record,
+IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& given,
                                     const IdentificationSpec& spec) {
   const auto start = std::chrono::steady_clock::now();
   IdentificationResult res;
-  res.channels = record.channels;
+  res.channels = given.channels;
   if (config.vehicles.empty()) throw InputError(config.source_file + ": vehicles: identify needs the axle positions");
-  if (spec.rule == WeightRule::kDiscrepancy && record.noise.empty())
-    throw InputError(record.file + ": the discrepancy principle (IdentificationSpec::rule) needs the records' noise "
+  if (spec.rule == WeightRule::kDiscrepancy && given.noise.empty())
+    throw InputError(given.file + ": the discrepancy principle (IdentificationSpec::rule) needs the records' noise "
                      "(MeasuredRecord::noise)");
   ValidateConfig(config);
+  // The record with its drift removed (a copy only when asked for).
+  MeasuredRecord corrected;
+  if (spec.baseline != Baseline::kNone) {
+    corrected = given;
+    res.baseline = RemoveBaseline(config, spec.baseline, &corrected);
+  }
+  const MeasuredRecord& record = spec.baseline != Baseline::kNone ? corrected : given;
+  if (spec.baseline == Baseline::kAuto && res.baseline.method == "none")
+    AddWarning(&res, "baseline: auto found no samples with the bridge unloaded before or after the crossing: "
+                     "no drift removed");
   if (spec.prior == ForcePrior::kKnownVehicle)
     CheckKnownVehicle(config, spec.known_vehicle_roads, spec.known_vehicle_classes);
   else if (!spec.known_vehicle_classes.empty())
@@ -260,8 +270,8 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   for (const AxleWindow& a : axles)
     res.axle_columns.push_back("axle:" + std::to_string(a.vehicle) + ":" + std::to_string(a.number));
   if (nc < static_cast<int>(axles.size()))
-    res.warning = "fewer channels (" + std::to_string(nc) + ") than axles (" + std::to_string(axles.size()) +
-                  "): the problem is ill-posed and the forces rest on the regularisation";
+    AddWarning(&res, "fewer channels (" + std::to_string(nc) + ") than axles (" + std::to_string(axles.size()) +
+                         "): the problem is ill-posed and the forces rest on the regularisation");
   CheckSystemSize(record, r, nc, config.analysis.modes, unknowns, spec.rate_hz,
                   std::max(0, static_cast<int>(spec.known_vehicle_classes.size()) - 1));
   const MovingForceOperator a_mat = BuildMovingForceOperator(*prepared, config, rows, axles, r.time, r.dt, unknowns);

@@ -23,7 +23,10 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
   setup.config = ParseConfig(doc);
   const MapReader id = top.map("identification", {"measured", "method", "regularization", "rate_hz", "estimate", "influence_lines", "influence_line_intervals"});
   std::string units;
-  setup.record = ParseMeasured(ctx, id.map("measured", {"file", "units", "channels", "noise"}), doc, setup.config, &units);
+  const MapReader measured = id.map("measured", {"file", "units", "channels", "noise", "baseline"});
+  setup.record = ParseMeasured(ctx, measured, doc, setup.config, &units);
+  const std::string baseline = measured.choice("baseline", {"none", "linear", "auto"}, "none");
+  setup.spec.baseline = baseline == "linear" ? Baseline::kLinear : baseline == "auto" ? Baseline::kAuto : Baseline::kNone;
   setup.method = id.choice("method", {"tikhonov", "moses"}, "tikhonov");
   if (id.has("regularization")) {
     const MapReader r = id.map("regularization", kRegularizationKeys);

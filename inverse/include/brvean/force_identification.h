@@ -85,6 +85,23 @@ enum class WeightRule { kGiven, kGcv, kLcurve, kDiscrepancy };
 // (IdentificationSpec::known_vehicle_roads of them), scaled by the evidence.
 // Not among kAuto's candidates (it needs a known vehicle).
 enum class ForcePrior { kAuto, kSmooth, kSpectral, kVehicle, kKnownVehicle };
+
+// A slow drift of the channels (temperature, the amplifier's zero) removed
+// before identifying, fitted where no axle is on the bridge (the config's
+// vehicles give when): kNone leaves the record as it is; kLinear fits
+// offset + slope t per channel (unloaded samples needed before and after
+// the crossing); kAuto a line where there are unloaded samples on both
+// sides, an offset where on one side only, nothing (with a warning) where
+// on neither.
+enum class Baseline { kNone, kLinear, kAuto };
+struct BaselineReport {
+  std::string method = "none";  // none | offset | linear
+  int unloaded_samples = 0;
+  std::vector<double> offset, slope;  // per channel, SI and SI/s at t = 0 (empty: none removed)
+};
+// Removes the baseline from `record` in place. InputError for kLinear
+// without unloaded samples on both sides of the crossing.
+BaselineReport RemoveBaseline(const Config& config, Baseline kind, MeasuredRecord* record);
 // The config's names of the priors ("auto", "smooth", "spectral",
 // "vehicle", "known_vehicle"), both ways; ParseForcePrior returns false for
 // another name.
@@ -159,6 +176,8 @@ struct IdentificationSpec {
   // kKnownVehicle: the simulated roads (seeds road.roughness.seed + 1 ..),
   // 1 - 64.
   int known_vehicle_roads = 8;
+  // The record's slow drift removed first (RemoveBaseline).
+  Baseline baseline = Baseline::kNone;
   // kKnownVehicle with an ISO 8608 road: the classes (A - H, each once)
   // whose roads are simulated, the one of largest evidence chosen (the same
   // seeds for each: the same road shapes at each class's level); empty: the
@@ -190,6 +209,7 @@ struct IdentificationResult {
   // tikhonov: the fit's residual against the record's own noise, whether the
   // model explains the record (model_adequacy.h); its warning in `warning`.
   ModelAdequacy adequacy;
+  BaselineReport baseline;  // what IdentificationSpec::baseline removed
   // kSpectral: the kept lines (ascending frequency, Hz) and each axle's line
   // amplitude s_i sqrt(a_ib^2 + c_ib^2) (N; lines x axles); the line spacing
   // and count searched; the evidence iterations; the estimated noise as a
