@@ -119,7 +119,11 @@ py::array_t<double> Array(const std::vector<double>& x) { return py::array_t<dou
 py::dict Table(const std::vector<double>& time, const std::vector<std::string>& names, const Matrix& m) {
   py::dict d;
   d["time"] = Array(time);
-  for (size_t c = 0; c < names.size(); ++c) d[py::str(names[c])] = Column(m, static_cast<Eigen::Index>(c));
+  for (size_t c = 0; c < names.size(); ++c) {
+    // A name twice would drop a column from the dict: refused, not lost.
+    if (d.contains(py::str(names[c]))) throw InternalError("the column name '" + names[c] + "' appears twice");
+    d[py::str(names[c])] = Column(m, static_cast<Eigen::Index>(c));
+  }
   return d;
 }
 

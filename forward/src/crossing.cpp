@@ -182,12 +182,14 @@ CouplingStatus CouplingStep::solve(VehicleSet& vs, const Eigen::Ref<const Vector
 }
 
 Recorder::Recorder(const std::vector<CompiledOutput>& outputs, const WheelSiteTable& sites, const VehicleSet& vs,
-                   const Matrix& static_w, int steps, bool beam, SimulationResult* res)
+                   const Matrix& static_w, int steps, SimulationResult* res)
     : outputs_(outputs), sites_(sites), vehicles_(vs), static_w_(static_w), res_(res) {
+  // Each wheel by its side (left, right; centre for an axle's only load),
+  // on a beam too, where both wheels of an axle act on the centre line:
+  // the names stay unique.
   for (size_t v = 0; v < vs.vehicles.size(); ++v)
     for (const auto& w : vs.vehicles[v]->wheels())
-      res->wheel_columns.push_back("wheel:" + std::to_string(v) + ":" + std::to_string(w.axle) + ":" +
-                                   (beam ? std::string("centre") : w.side));
+      res->wheel_columns.push_back("wheel:" + std::to_string(v) + ":" + std::to_string(w.axle) + ":" + w.side);
   for (const auto& c : outputs) res->output_columns.push_back(c.column);
   const int nout = static_cast<int>(outputs.size());
   res->outputs = Matrix::Zero(steps + 1, nout);

@@ -115,7 +115,7 @@ class CouplingStep {
 class Recorder {
  public:
   Recorder(const std::vector<CompiledOutput>& outputs, const WheelSiteTable& sites, const VehicleSet& vehicles,
-           const Matrix& static_w, int steps, bool beam, SimulationResult* result);
+           const Matrix& static_w, int steps, SimulationResult* result);
   // Step k, the bridge at its committed state and the wheel forces p.
   void record(int step, const BridgeDynamics& bridge, const Vector& p);
   // Axle forces (sum of each axle's wheels), after the last step.

@@ -321,7 +321,7 @@ SimulationResult Simulate(const Config& config, const PreparedBridge* prepared, 
   const Matrix& static_w = flexibility->at_outputs;
   RayleighEstimates(config, *prepared, *vs.vehicles[0], &res);
 
-  Recorder recorder(outputs, sites, vs, static_w, steps, config.bridge.type == BridgeType::kBeam, &res);
+  Recorder recorder(outputs, sites, vs, static_w, steps, &res);
   std::unique_ptr<TangentStep> tangent;
   if (sensitivity) tangent = std::make_unique<TangentStep>(*sensitivity, vs, *bridge, outputs, steps, &res);
   res.setup_seconds = std::chrono::duration<double>(Clock::now() - t_setup).count();
