@@ -355,7 +355,9 @@ std::vector<Case> Catalogue() {
   // 1 m/s: each axle is 12 s on the 12 m span, so about 2 x 12000 unknowns:
   // 8 B x 15 x 24000^2 = 69 GB, over the 8 GB limit.
   std::string long_record = "time,moment:mid,g1\n";
-  for (int k = 0; k <= 40000; ++k) long_record += std::to_string(0.001 * k) + ",1,2\n";
+  // (values that vary: a constant channel is left out as dead before the size check)
+  for (int k = 0; k <= 40000; ++k)
+    long_record += std::to_string(0.001 * k) + "," + std::to_string(1 + k % 7) + "," + std::to_string(2 + k % 5) + "\n";
   k.push_back({"identify_system_too_large", "identify", {{"c.yaml", id}, {"rec.csv", long_record}},
                "--set vehicles[0].speed=1 --set identification.rate_hz=1000", "would hold dense matrices",
                "rec.csv"});
@@ -439,6 +441,10 @@ std::vector<Case> Catalogue() {
                "'weight' is not one of speed, spacing, entry_time", "identification.estimate[1]"});
   k.push_back({"identify_estimate_not_list", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
                "--set identification.estimate=speed", "expected a list", "(--set): identification.estimate"});
+  std::string dead_record = "time,moment:mid,g1\n";
+  for (int k = 0; k <= 50; ++k) dead_record += std::to_string(0.01 * k) + ",3,4\n";
+  k.push_back({"identify_every_channel_dead", "identify", {{"c.yaml", id}, {"rec.csv", dead_record}}, "",
+               "no usable channel", "rec.csv"});
   k.push_back({"identify_baseline_unknown", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
                "--set identification.measured.baseline=quadratic", "is not one of",
                "identification.measured.baseline"});

@@ -1,4 +1,6 @@
-// The record's drift removed where the bridge is unloaded (RemoveBaseline):
+// Field records' defects. The channel screen (ScreenChannels): a dead
+// channel and a clipped one are left out by name, a sound one kept (with its
+// stated noise). The record's drift removed where the bridge is unloaded (RemoveBaseline):
 // a record that is a known line plus a "loaded" bump while the truck is on
 // the span gives the line back exactly (the bump is outside the fitted
 // samples), a spike among the unloaded samples is left out, and the modes'
@@ -9,6 +11,7 @@
 
 #include "brvean/errors.h"
 #include "brvean/force_identification.h"
+#include "brvean/record.h"
 #include "config/config_loader.h"
 
 namespace brvean {
@@ -74,6 +77,37 @@ TEST(Baseline, OneSidedRecordsAndRefusals) {
   const MeasuredRecord before = n;
   EXPECT_EQ(RemoveBaseline(Beam(), Baseline::kNone, &n).method, "none");
   EXPECT_EQ(n.values, before.values);
+}
+
+TEST(ChannelScreen, DeadAndClippedChannelsAreLeftOut) {
+  MeasuredRecord r;
+  r.file = "rec.csv";
+  r.channels = {"good", "dead", "clipped", "low"};
+  r.noise = {1.0, 2.0, 3.0, 4.0};
+  const int n = 400;
+  r.values.resize(n, 4);
+  for (int k = 0; k < n; ++k) {
+    const double s = std::sin(2 * M_PI * k / 97.0) + 0.01 * std::cos(1.7 * k);
+    r.time.push_back(0.01 * k);
+    r.values(k, 0) = s;
+    r.values(k, 1) = 0.25;                    // a dead gauge
+    r.values(k, 2) = std::min(s, 0.8);        // the amplifier's limit at 0.8
+    r.values(k, 3) = std::max(s, -0.9);       // clipped at the bottom
+  }
+  EXPECT_TRUE(HasUnusableChannels(r));
+  const std::vector<std::string> w = ScreenChannels(&r);
+  ASSERT_EQ(w.size(), 3u);
+  EXPECT_NE(w[0].find("'dead' is dead"), std::string::npos) << w[0];
+  EXPECT_NE(w[1].find("'clipped' is clipped"), std::string::npos) << w[1];
+  EXPECT_NE(w[2].find("smallest value"), std::string::npos) << w[2];
+  EXPECT_EQ(r.channels, std::vector<std::string>{"good"});
+  EXPECT_EQ(r.noise, std::vector<double>{1.0});
+  EXPECT_EQ(r.values.cols(), 1);
+  EXPECT_FALSE(HasUnusableChannels(r));
+  // Nothing left: refused.
+  MeasuredRecord d = r;
+  d.values.setConstant(1.0);
+  EXPECT_THROW(ScreenChannels(&d), InputError);
 }
 
 }  // namespace

@@ -88,6 +88,21 @@ TEST(ConfigLoader, SetRejectsPathsThatNameNothing) {
   }
 }
 
+// --set reaches a key inside a documented map the config leaves out (the
+// map is created), and the parser still judges the key.
+TEST(ConfigLoader, SetCreatesDocumentedMapsTheConfigLeavesOut) {
+  ConfigDocument doc = ConfigDocumentFromString(kBeam, "b.yaml");
+  ApplyOverride(&doc, "bridge.damping.ratio=0.03");
+  ApplyOverride(&doc, "bridge.bearings.rotational_stiffness=1.0e9");
+  const Config c = ParseConfig(doc);
+  EXPECT_EQ(c.bridge.damping.ratio, 0.03);
+  EXPECT_EQ(c.bridge.rotational_stiffness, (std::vector<double>{1e9}));
+  ApplyOverride(&doc, "bridge.damping.ratoi=0.03");  // a new leaf in the new map: judged
+  EXPECT_THROW(ParseConfig(doc), InputError);
+  ConfigDocument d2 = ConfigDocumentFromString(kBeam, "b.yaml");
+  EXPECT_THROW(ApplyOverride(&d2, "bridge.dampnig.ratio=0.03"), InputError);  // not a documented map
+}
+
 TEST(ConfigLoader, PathGrammar) {
   const auto p = ParseConfigPath("vehicles[0].tire_stiffness");
   ASSERT_EQ(p.size(), 2u);

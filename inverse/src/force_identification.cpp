@@ -224,13 +224,16 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
     throw InputError(given.file + ": the discrepancy principle (IdentificationSpec::rule) needs the records' noise "
                      "(MeasuredRecord::noise)");
   ValidateConfig(config);
-  // The record with its drift removed (a copy only when asked for).
+  // The record without unusable channels and with its drift removed (a
+  // copy only where either applies).
   MeasuredRecord corrected;
-  if (spec.baseline != Baseline::kNone) {
-    corrected = given;
-    res.baseline = RemoveBaseline(config, spec.baseline, &corrected);
-  }
-  const MeasuredRecord& record = spec.baseline != Baseline::kNone ? corrected : given;
+  const bool changed = HasUnusableChannels(given) || spec.baseline != Baseline::kNone;
+  if (changed) corrected = given;
+  if (changed)
+    for (const std::string& w : ScreenChannels(&corrected)) AddWarning(&res, w);
+  if (spec.baseline != Baseline::kNone) res.baseline = RemoveBaseline(config, spec.baseline, &corrected);
+  const MeasuredRecord& record = changed ? corrected : given;
+  res.channels = record.channels;
   if (spec.baseline == Baseline::kAuto && res.baseline.method == "none")
     AddWarning(&res, "baseline: auto found no samples with the bridge unloaded before or after the crossing: "
                      "no drift removed");

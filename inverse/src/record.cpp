@@ -40,6 +40,71 @@ double UniformTimeStep(const std::vector<double>& time, const std::vector<int>& 
   return dt;
 }
 
+namespace {
+
+// Why channel c cannot be used, or empty.
+std::string ChannelDefect(const Vector& v) {
+  const Eigen::Index n = v.size();
+  if (n < 8) return "";  // too short to judge: the record's own checks speak
+  const double hi = v.maxCoeff(), lo = v.minCoeff();
+  if (!(hi > lo)) return "dead: every sample reads " + std::to_string(hi);
+  const double tol = 1e-9 * (hi - lo);
+  const Eigen::Index need = std::max<Eigen::Index>(5, n / 200);
+  for (const double extreme : {hi, lo}) {
+    // A noise-free record rests at exactly its first (or last) value before
+    // the truck arrives: flat, at an extreme, and not a limit.
+    if (std::abs(extreme - v(0)) <= tol || std::abs(extreme - v(n - 1)) <= tol) continue;
+    Eigen::Index at = 0, run = 0, longest = 0;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const bool flat = std::abs(v(k) - extreme) <= tol;
+      at += flat;
+      run = flat ? run + 1 : 0;
+      longest = std::max(longest, run);
+    }
+    if (at >= need && longest >= 3) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "clipped: %ld samples at its %s value %.6g (%ld in a row), a recorder's limit",
+                    static_cast<long>(at), extreme == hi ? "largest" : "smallest", extreme, static_cast<long>(longest));
+      return buf;
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+bool HasUnusableChannels(const MeasuredRecord& record) {
+  for (Eigen::Index c = 0; c < record.values.cols(); ++c)
+    if (!ChannelDefect(record.values.col(c)).empty()) return true;
+  return false;
+}
+
+std::vector<std::string> ScreenChannels(MeasuredRecord* record) {
+  std::vector<std::string> warnings;
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index c = 0; c < record->values.cols(); ++c) {
+    const std::string why = ChannelDefect(record->values.col(c));
+    if (why.empty())
+      keep.push_back(c);
+    else
+      warnings.push_back(record->file + ": channel '" + record->channels[c] + "' is " + why + ": left out");
+  }
+  if (keep.empty()) throw InputError(record->file + ": no usable channel (" + warnings.front() + ")");
+  if (keep.size() == static_cast<size_t>(record->values.cols())) return warnings;
+  Matrix values(record->values.rows(), static_cast<Eigen::Index>(keep.size()));
+  std::vector<std::string> channels;
+  std::vector<double> noise;
+  for (size_t k = 0; k < keep.size(); ++k) {
+    values.col(static_cast<Eigen::Index>(k)) = record->values.col(keep[k]);
+    channels.push_back(record->channels[keep[k]]);
+    if (!record->noise.empty()) noise.push_back(record->noise[keep[k]]);
+  }
+  record->values = std::move(values);
+  record->channels = std::move(channels);
+  record->noise = std::move(noise);
+  return warnings;
+}
+
 RecordSampling SamplingOf(const SimulationResult& run, const MeasuredRecord& record, double shift) {
   RecordSampling r;
   for (const auto& ch : record.channels) {

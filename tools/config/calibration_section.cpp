@@ -14,14 +14,6 @@
 
 namespace brvean {
 
-const std::vector<std::string>& CalibrationKeys() {
-  static const std::vector<std::string> keys = {
-      "measured",        "time_shift",    "parameters",      "loss",           "max_iterations",
-      "threads",         "discretization_check", "profile_jacobian", "bridge_jacobian", "channel_gains",
-      "channel_offsets", "channel_gain_std"};
-  return keys;
-}
-
 CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
   const Context ctx{&doc.file, &doc.overridden};
   const MapReader top(ctx, doc.root, "", TopLevelKeys());
@@ -33,6 +25,7 @@ CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
   // measured
   std::string units;
   setup.record = ParseMeasured(ctx, cal.map("measured", {"file", "units", "channels", "noise"}), doc, base, &units);
+  for (const std::string& w : ScreenChannels(&setup.record)) setup.warnings.push_back(w);
 
   // time shift
   if (cal.has("time_shift")) {

@@ -15,6 +15,17 @@
 #include "csv_table.h"
 
 namespace brvean {
+
+// Here rather than beside the calibration section's parser: the key check
+// of the other commands needs it, and that parser needs the inverse layer.
+const std::vector<std::string>& CalibrationKeys() {
+  static const std::vector<std::string> keys = {
+      "measured",        "time_shift",    "parameters",      "loss",           "max_iterations",
+      "threads",         "discretization_check", "profile_jacobian", "bridge_jacobian", "channel_gains",
+      "channel_offsets", "channel_gain_std"};
+  return keys;
+}
+
 namespace {
 
 // Sections that other commands read; here only their keys are checked.
@@ -283,6 +294,23 @@ std::vector<PathSegment> ParseConfigPath(const std::string& path) {
   return segments;
 }
 
+namespace {
+
+// The documented sections and maps a config may leave out, which --set may
+// create to reach a key inside them (the parser still judges every key):
+// e.g. identification.regularization.prior=vehicle on a config without
+// regularization. A misspelt map stays "does not exist".
+bool IsOptionalSection(const std::string& path) {
+  static const std::vector<std::string> sections = {
+      "road",            "analysis",        "outputs",          "identification",         "calibration",
+      "wim",             "road.roughness",  "bridge.bearings",  "bridge.mesh",            "bridge.damping",
+      "identification.regularization",      "identification.measured", "calibration.measured",
+      "calibration.loss", "calibration.time_shift"};
+  return std::find(sections.begin(), sections.end(), path) != sections.end();
+}
+
+}  // namespace
+
 void ApplyOverride(ConfigDocument* doc, const std::string& assignment, const std::string& source) {
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == assignment.size())
@@ -316,9 +344,13 @@ void ApplyOverride(ConfigDocument* doc, const std::string& assignment, const std
     walked = Join(walked, s.key);
     if (!node.IsMap()) throw missing(walked);
     if (!node[s.key]) {
-      if (!last_key) throw missing(walked);
-      node[s.key] = as_node();  // a new leaf: the parser decides whether the key is valid
-      return;
+      if (!last_key && s.index < 0 && IsOptionalSection(walked)) {
+        node[s.key] = YAML::Node(YAML::NodeType::Map);  // a documented section the config leaves out
+      } else {
+        if (!last_key) throw missing(walked);
+        node[s.key] = as_node();  // a new leaf: the parser decides whether the key is valid
+        return;
+      }
     }
     YAML::Node child = node[s.key];
     if (s.index >= 0) {

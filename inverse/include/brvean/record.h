@@ -52,6 +52,17 @@ RecordSampling SamplingOf(const SimulationResult& run, const MeasuredRecord& rec
 double UniformTimeStep(const std::vector<double>& time, const std::vector<int>& lines, const std::string& file,
                        const std::string& why = "time step is not uniform");
 
+// Leaves out the channels a field record cannot use, each with a warning
+// naming it and why: dead (every sample the same value) or clipped (a flat
+// top or bottom: at least max(5, 0.5% of the samples) at the channel's
+// extreme, at least 3 of them in a row: a recorder's or amplifier's limit;
+// not an extreme that equals the first or last sample, where a noise-free
+// record rests).
+// The stated noise follows its channel. InputError when no channel is left.
+std::vector<std::string> ScreenChannels(MeasuredRecord* record);
+// Whether ScreenChannels would leave any channel out (the record unchanged).
+bool HasUnusableChannels(const MeasuredRecord& record);
+
 // The model's response for the record's channels at the record's times.
 Matrix SampleChannels(const SimulationResult& run, const MeasuredRecord& record, double shift);
 
