@@ -218,6 +218,18 @@ std::vector<Case> Catalogue() {
       Config("bearing_list_not_a_list",
              Replace(c, "span: 12.0", "span: 12.0\n  bearings: {stiffness: [[1.0e9, 1.0e9, 1.0e9], 2.0e9]}"),
              "expected a list of bearing stiffnesses", "bridge.bearings.stiffness[1]"),
+      // ---- road features
+      Config("feature_unknown_type", kTwoSpanBeam + "  span: 20.0\nroad: {features: [{type: pothole, x: 3.0}]}\n",
+             "is not one of", "road.features[0].type"),
+      Config("feature_step_with_length",
+             kTwoSpanBeam + "  span: 20.0\nroad: {features: [{type: step, x: 3.0, height: 0.01, length: 1.0}]}\n",
+             "unknown key", "road.features[0].length"),
+      Config("feature_bump_without_length",
+             kTwoSpanBeam + "  span: 20.0\nroad: {features: [{type: bump, x: 3.0, height: 0.02}]}\n",
+             "required key is missing", "road.features[0].length"),
+      Config("feature_height_in_mm",
+             kTwoSpanBeam + "  span: 20.0\nroad: {features: [{type: bump, x: 3.0, length: 1.0, height: 20}]}\n",
+             "must be in [-0.5, 0.5]", "road.features[0].height"),
       // ---- rotational restraint of the supports
       Config("rotational_negative", kTwoSpanBeam + "  span: 20.0\n  bearings: {rotational_stiffness: -1.0e9}\n",
              "must be in [0", "bridge.bearings.rotational_stiffness"),

@@ -39,12 +39,31 @@ double RoadProfile::Iso8608Gd0(const std::string& c) {
   throw InternalError("unknown ISO 8608 class " + c);
 }
 
+double FeatureElevation(const RoadFeature& f, double x) {
+  const double s = x - f.x;
+  switch (f.type) {
+    case RoadFeature::Type::kStep:
+      return s >= 0 ? f.height : 0.0;
+    case RoadFeature::Type::kRamp:
+      return s <= 0 ? 0.0 : s >= f.length ? f.height : f.height * s / f.length;
+    case RoadFeature::Type::kBump:
+      return s <= 0 || s >= f.length ? 0.0 : f.height * 0.5 * (1 - std::cos(2 * M_PI * s / f.length));
+    case RoadFeature::Type::kSine:
+      return s <= 0 || s >= f.length ? 0.0 : f.height * std::sin(2 * M_PI * s / f.wavelength);
+  }
+  return 0.0;
+}
+
 RoadProfile::RoadProfile(const RoughnessConfig& c, double start, double end, double taper, double end_taper) {
-  if (c.model == RoughnessModel::kNone) return;
+  if (c.model == RoughnessModel::kNone && c.features.empty()) return;
   BRVEAN_CHECK(end > start, "empty road range");
   start_ = start;
   std::vector<double> raw;
-  if (c.model == RoughnessModel::kKnots || c.model == RoughnessModel::kProfile) {
+  if (c.model == RoughnessModel::kNone) {
+    // Features on a smooth road: a 1 cm grid.
+    dx_ = 0.01;
+    raw.assign(static_cast<size_t>(std::ceil((end - start) / dx_)) + 1, 0.0);
+  } else if (c.model == RoughnessModel::kKnots || c.model == RoughnessModel::kProfile) {
     // Tabulated points on a 1 cm grid, flat beyond the ends: a measured
     // profile read linearly, calibration knots by cubic Hermite with
     // Catmull-Rom tangents.
@@ -147,6 +166,10 @@ RoadProfile::RoadProfile(const RoughnessConfig& c, double start, double end, dou
     raw[i] *= 0.5 * (1 - std::cos(M_PI * (i * dx_) / taper));
   for (size_t i = 0; end_taper > 0 && i < raw.size() && i * dx_ < end_taper; ++i)
     raw[raw.size() - 1 - i] *= 0.5 * (1 - std::cos(M_PI * (i * dx_) / end_taper));
+  // Features on top (not tapered: where the user put them), before the
+  // tyre's averaging (which smooths a step or a joint as the tyre does).
+  for (const RoadFeature& f : c.features)
+    for (size_t i = 0; i < raw.size(); ++i) raw[i] += FeatureElevation(f, start + i * dx_);
   if (c.tyre_patch > 0) raw = TyrePatchAverage(raw, dx_, c.tyre_patch);
   values_ = raw;
   // Slopes for the cubic Hermite reading: central differences.

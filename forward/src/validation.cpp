@@ -332,6 +332,16 @@ void CheckVehicle(const Config& config, size_t index, Checker& c) {
 void CheckRoad(const RoadConfig& r, Checker& c) {
   c.not_negative(r.approach, "road.approach");
   const RoughnessConfig& q = r.roughness;
+  for (size_t k = 0; k < q.features.size(); ++k) {
+    const RoadFeature& f = q.features[k];
+    const std::string p = "road.features[" + std::to_string(k) + "]";
+    c.finite(f.x, p + ".x");
+    if (!(std::abs(f.height) <= 0.5)) c.fail(p, "height (amplitude) must be within +-0.5 m (got " + Num(f.height) + ")");
+    if (f.type != RoadFeature::Type::kStep && !(f.length > 0 && std::isfinite(f.length)))
+      c.fail(p + ".length", "must be positive (got " + Num(f.length) + ")");
+    if (f.type == RoadFeature::Type::kSine && !(f.wavelength > 0 && std::isfinite(f.wavelength)))
+      c.fail(p + ".wavelength", "must be positive (got " + Num(f.wavelength) + ")");
+  }
   switch (q.model) {
     case RoughnessModel::kNone:
       return;

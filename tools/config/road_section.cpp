@@ -7,10 +7,47 @@
 
 namespace brvean {
 
+namespace {
+
+// road.features: [{type: step | ramp | bump | sine, x, ...}], each type's keys.
+void ParseFeatures(const MapReader& r, std::vector<RoadFeature>* out) {
+  const YAML::Node list = r.get("features");
+  if (!list.IsSequence()) r.fail("features", "expected a list of {type: step | ramp | bump | sine, x, ...}");
+  const Range metres = Between(1e-3, 1e4, "m");
+  const Range height = Between(-0.5, 0.5, "m, upward (a few mm for a joint, cm for a bump)");
+  for (size_t k = 0; k < list.size(); ++k) {
+    const std::string at = r.path("features") + "[" + std::to_string(k) + "]";
+    const MapReader probe(r.ctx(), list[k], at, {"type", "x", "length", "height", "wavelength", "amplitude"});
+    const std::string type = probe.choice("type", {"step", "ramp", "bump", "sine"});
+    const std::vector<std::string> keys =
+        type == "step"   ? std::vector<std::string>{"type", "x", "height"}
+        : type == "sine" ? std::vector<std::string>{"type", "x", "length", "wavelength", "amplitude"}
+                         : std::vector<std::string>{"type", "x", "length", "height"};
+    const MapReader m(r.ctx(), list[k], at, keys);
+    RoadFeature f;
+    f.type = type == "step" ? RoadFeature::Type::kStep
+             : type == "ramp" ? RoadFeature::Type::kRamp
+             : type == "bump" ? RoadFeature::Type::kBump
+                              : RoadFeature::Type::kSine;
+    f.x = m.number("x", Between(-1e4, 1e4, "m along the road (the bridge from 0)"));
+    if (type != "step") f.length = m.number("length", metres);
+    if (type == "sine") {
+      f.wavelength = m.number("wavelength", metres);
+      f.height = m.number("amplitude", height);
+    } else {
+      f.height = m.number("height", height);
+    }
+    out->push_back(f);
+  }
+}
+
+}  // namespace
+
 void ParseRoad(const MapReader& top, const std::string& config_dir, bool read_files, RoadConfig* road) {
   if (!top.has("road")) return;
-  const MapReader r = top.map("road", {"approach", "roughness"});
+  const MapReader r = top.map("road", {"approach", "roughness", "features"});
   road->approach = r.number("approach", Between(0, 1e4, "m"), road->approach);
+  if (r.has("features")) ParseFeatures(r, &road->roughness.features);
   if (!r.has("roughness")) return;
   const YAML::Node node = r.require("roughness");
   const MapReader probe(r.ctx(), node, "road.roughness",

@@ -260,8 +260,22 @@ struct VehicleConfig {
 
 enum class RoughnessModel { kNone, kPsd, kIso8608, kProfile, kKnots };
 
+// A built-in road feature (road.features), added to whatever roughness the
+// road has; elevation upward, m. From x (m, along the road):
+//   step: +height from x on;
+//   ramp: rising linearly by height over [x, x + length], height beyond;
+//   bump: a raised cosine of peak height over [x, x + length],
+//         height (1 - cos(2 pi (s - x) / length)) / 2;
+//   sine: amplitude sin(2 pi (s - x) / wavelength) over [x, x + length].
+struct RoadFeature {
+  enum class Type { kStep, kRamp, kBump, kSine };
+  Type type = Type::kBump;
+  double x = 0.0, length = 0.0, height = 0.0, wavelength = 0.0;  // sine: height is the amplitude
+};
+
 struct RoughnessConfig {
   RoughnessModel model = RoughnessModel::kNone;
+  std::vector<RoadFeature> features;  // road.features, on top of the model
   double coefficient = 0.64e-6;  // A_r, m^3/cycle, Omega in cycles/m
   double exponent = 2.0;
   std::array<double, 2> band = {0.01, 4.0};

@@ -28,6 +28,9 @@ namespace brvean {
 // `length` (rounded to an even number of intervals, at least 2).
 std::vector<double> TyrePatchAverage(const std::vector<double>& raw, double dx, double length);
 
+// A feature's elevation at x (m, upward; config.h RoadFeature).
+double FeatureElevation(const RoadFeature& f, double x);
+
 class RoadProfile {
  public:
   RoadProfile() = default;  // flat road
