@@ -71,7 +71,6 @@ std::vector<std::unique_ptr<Prior>> Candidates(const IdentificationSpec& spec, d
   return priors;
 }
 
-
 }  // namespace
 
 void identification::AddWarning(IdentificationResult* res, const std::string& what) {
@@ -218,7 +217,6 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
                                     const IdentificationSpec& spec) {
   const auto start = std::chrono::steady_clock::now();
   IdentificationResult res;
-  res.channels = given.channels;
   if (config.vehicles.empty()) throw InputError(config.source_file + ": vehicles: identify needs the axle positions");
   if (spec.rule == WeightRule::kDiscrepancy && given.noise.empty())
     throw InputError(given.file + ": the discrepancy principle (IdentificationSpec::rule) needs the records' noise "
@@ -228,10 +226,11 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   // copy only where either applies).
   MeasuredRecord corrected;
   const bool changed = HasUnusableChannels(given) || spec.baseline != Baseline::kNone;
-  if (changed) corrected = given;
-  if (changed)
+  if (changed) {
+    corrected = given;
     for (const std::string& w : ScreenChannels(&corrected)) AddWarning(&res, w);
-  if (spec.baseline != Baseline::kNone) res.baseline = RemoveBaseline(config, spec.baseline, &corrected);
+    if (spec.baseline != Baseline::kNone) res.baseline = RemoveBaseline(config, spec.baseline, &corrected);
+  }
   const MeasuredRecord& record = changed ? corrected : given;
   res.channels = record.channels;
   if (spec.baseline == Baseline::kAuto && res.baseline.method == "none")
