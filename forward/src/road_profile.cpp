@@ -54,6 +54,41 @@ double FeatureElevation(const RoadFeature& f, double x) {
   return 0.0;
 }
 
+namespace {
+
+// Tabulated points on a grid of n points from start at spacing dx, flat
+// beyond the ends: a measured profile read linearly, calibration knots by
+// cubic Hermite with Catmull-Rom tangents.
+std::vector<double> TabulatedProfile(const RoughnessConfig& c, double start, int n, double dx) {
+  const bool cubic = c.model == RoughnessModel::kKnots;
+  std::vector<double> raw(n);
+  const auto& px = c.profile_x;
+  const auto& pz = c.profile_elevation;
+  const size_t m = px.size();
+  BRVEAN_CHECK(m >= 2 && pz.size() == m, "a tabulated profile needs two points");
+  auto tangent = [&](size_t k) {
+    const size_t a = k == 0 ? 0 : k - 1, b = std::min(m - 1, k + 1);
+    return (pz[b] - pz[a]) / (px[b] - px[a]);
+  };
+  for (int i = 0; i < n; ++i) {
+    const double x = start + i * dx;
+    if (x <= px.front()) {
+      raw[i] = pz.front();
+    } else if (x >= px.back()) {
+      raw[i] = pz.back();
+    } else {
+      const size_t k = std::upper_bound(px.begin(), px.end(), x) - px.begin() - 1;
+      const double h = px[k + 1] - px[k], s = (x - px[k]) / h;
+      raw[i] = cubic ? (1 + 2 * s) * (1 - s) * (1 - s) * pz[k] + s * (1 - s) * (1 - s) * h * tangent(k) +
+                           s * s * (3 - 2 * s) * pz[k + 1] + s * s * (s - 1) * h * tangent(k + 1)
+                     : pz[k] + s * (pz[k + 1] - pz[k]);
+    }
+  }
+  return raw;
+}
+
+}  // namespace
+
 RoadProfile::RoadProfile(const RoughnessConfig& c, double start, double end, double taper, double end_taper) {
   if (c.model == RoughnessModel::kNone && c.features.empty()) return;
   BRVEAN_CHECK(end > start, "empty road range");
@@ -64,35 +99,8 @@ RoadProfile::RoadProfile(const RoughnessConfig& c, double start, double end, dou
     dx_ = 0.01;
     raw.assign(static_cast<size_t>(std::ceil((end - start) / dx_)) + 1, 0.0);
   } else if (c.model == RoughnessModel::kKnots || c.model == RoughnessModel::kProfile) {
-    // Tabulated points on a 1 cm grid, flat beyond the ends: a measured
-    // profile read linearly, calibration knots by cubic Hermite with
-    // Catmull-Rom tangents.
-    const bool cubic = c.model == RoughnessModel::kKnots;
     dx_ = 0.01;
-    const int n = static_cast<int>(std::ceil((end - start) / dx_)) + 1;
-    raw.resize(n);
-    const auto& px = c.profile_x;
-    const auto& pz = c.profile_elevation;
-    const size_t m = px.size();
-    BRVEAN_CHECK(m >= 2 && pz.size() == m, "a tabulated profile needs two points");
-    auto tangent = [&](size_t k) {
-      const size_t a = k == 0 ? 0 : k - 1, b = std::min(m - 1, k + 1);
-      return (pz[b] - pz[a]) / (px[b] - px[a]);
-    };
-    for (int i = 0; i < n; ++i) {
-      const double x = start + i * dx_;
-      if (x <= px.front()) {
-        raw[i] = pz.front();
-      } else if (x >= px.back()) {
-        raw[i] = pz.back();
-      } else {
-        const size_t k = std::upper_bound(px.begin(), px.end(), x) - px.begin() - 1;
-        const double h = px[k + 1] - px[k], s = (x - px[k]) / h;
-        raw[i] = cubic ? (1 + 2 * s) * (1 - s) * (1 - s) * pz[k] + s * (1 - s) * (1 - s) * h * tangent(k) +
-                             s * s * (3 - 2 * s) * pz[k + 1] + s * s * (s - 1) * h * tangent(k + 1)
-                       : pz[k] + s * (pz[k + 1] - pz[k]);
-      }
-    }
+    raw = TabulatedProfile(c, start, static_cast<int>(std::ceil((end - start) / dx_)) + 1, dx_);
   } else {
     const double lo = c.band[0], hi = c.band[1];
     dx_ = std::min(0.02, 1.0 / (16.0 * hi));
