@@ -303,7 +303,7 @@ py::dict IdentifyPy(const ConfigHandle& c) {
 // initial value, estimate, std dev and bounds; costs, iterations; the
 // calibrated config (load_config's input for predictions).
 py::dict CalibratePy(const ConfigHandle& c) {
-  const CalibrationSetup setup = LoadCalibration(c.doc);
+  const CalibrationSetup setup = LoadCalibrationForRun(c.doc);
   CalibrationResult r;
   {
     py::gil_scoped_release release;

@@ -235,7 +235,7 @@ class Batch {
   }
 
   void calibrate(const ConfigDocument& d, OutputSet* files, RowSummary* s) {
-    CalibrationSetup setup = LoadCalibration(d);
+    CalibrationSetup setup = LoadCalibrationForRun(d);
     const CalibrationResult r = Calibrate(setup.factory, setup.record, setup.spec);
     WriteCalibrateFiles(setup, r, files->directory(), files);
     s->status = r.converged ? "ok" : "not_converged";

@@ -137,7 +137,7 @@ void WriteCalibrateFiles(const CalibrationSetup& setup, const CalibrationResult&
 int RunCalibrate(const CommonOptions& common) {
   ConfigDocument doc = LoadConfigDocument(common.config);
   for (const auto& o : common.overrides) ApplyOverride(&doc, o);
-  CalibrationSetup setup = LoadCalibration(doc);
+  CalibrationSetup setup = LoadCalibrationForRun(doc);
   if (!common.quiet)
     setup.spec.progress = [](const CalibrationIteration& s) {
       std::fprintf(stderr, "calibrate: iteration %3d  cost %.6e  change %+.3e  |step| %.3e  %s\n", s.iteration, s.cost,

@@ -30,4 +30,10 @@ IdentifyRun RunIdentification(IdentificationSetup* setup) {
   return run;
 }
 
+CalibrationSetup LoadCalibrationForRun(const ConfigDocument& doc) {
+  CalibrationSetup setup = LoadCalibration(doc);
+  for (const std::string& w : ScreenChannels(&setup.record)) setup.warnings.push_back(w);
+  return setup;
+}
+
 }  // namespace brvean

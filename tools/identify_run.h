@@ -20,4 +20,10 @@ struct IdentifyRun {
 // Updates setup->config with the estimated kinematics, if estimated.
 IdentifyRun RunIdentification(IdentificationSetup* setup);
 
+// The calibration section as `calibrate` runs it (the CLI, batch, the Python
+// module): LoadCalibration, then the record's dead and clipped channels left
+// out with warnings (ScreenChannels; here, not in the config layer, which
+// does not link the inverse layer).
+CalibrationSetup LoadCalibrationForRun(const ConfigDocument& doc);
+
 }  // namespace brvean

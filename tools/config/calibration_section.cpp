@@ -25,7 +25,6 @@ CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
   // measured
   std::string units;
   setup.record = ParseMeasured(ctx, cal.map("measured", {"file", "units", "channels", "noise"}), doc, base, &units);
-  for (const std::string& w : ScreenChannels(&setup.record)) setup.warnings.push_back(w);
 
   // time shift
   if (cal.has("time_shift")) {
