@@ -156,6 +156,18 @@ py::dict SimulatePy(const ConfigHandle& c) {
   out["static_response"] = statics;
   out["wheel_forces"] = forces;
   out["vehicle_response"] = Table(r.time, r.vehicle_columns, r.vehicle_response);
+  if (!r.envelopes.empty()) {  // outputs.envelopes: envelopes.csv's columns
+    const Envelopes& e = r.envelopes;
+    py::dict env;
+    env["x"] = Array(e.x);
+    env["moment_max"] = Array(e.moment_max);
+    env["moment_min"] = Array(e.moment_min);
+    env["shear_max"] = Array(e.shear_max);
+    env["shear_min"] = Array(e.shear_min);
+    env["deflection_max"] = Array(e.deflection_max);
+    env["deflection_min"] = Array(e.deflection_min);
+    out["envelopes"] = env;
+  }
   out["summary"] = summary;
   return out;
 }
@@ -382,7 +394,8 @@ PYBIND11_MODULE(_brvean, m) {
         "{path: value} or a list of 'path=value' (the CLI's --set). Raises InputError.");
   m.def("simulate", &SimulatePy, py::arg("config"),
         "The coupled crossing: dict of 'response', 'static_response', 'wheel_forces', "
-        "'vehicle_response' (column name -> numpy array, as the CLI's CSV files) and 'summary'.");
+        "'vehicle_response' (column name -> numpy array, as the CLI's CSV files), 'envelopes' (with "
+        "outputs.envelopes: true) and 'summary'.");
   m.def("modes", &ModesPy, py::arg("config"), py::arg("count") = 10,
         "Natural frequencies (Hz), kinds and half-wave counts of the bridge's first `count` modes.");
   m.def("influence", &InfluencePy, py::arg("config"), py::arg("unit") = false, py::arg("step") = 0.05,

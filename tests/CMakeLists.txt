@@ -36,6 +36,7 @@ brvean_test_executable(brvean_unit_tests unit
   multispan_beam_test.cpp
   multispan_deck_test.cpp
   rotational_bearing_test.cpp
+  structural_outputs_test.cpp
   baseline_test.cpp
   column_names_test.cpp
   skew_deck_test.cpp

@@ -19,6 +19,7 @@
 #include "brvean/natural_modes.h"
 #include "brvean/sparse_solver.h"
 #include "brvean/validation.h"
+#include "test_decks.h"
 
 namespace brvean {
 namespace {
@@ -198,27 +199,7 @@ TEST(RotationalBearings, ValidationRefusesBadValues) {
 // deck-vs-beam difference, as for vertical bearings). Then the deck's
 // section moments under point loads by the free body: M(x) = M(0) + R0 x -
 // sum P (x - a), with M(0) read from the end springs, to round-off.
-BridgeConfig Deck(double span) {
-  BridgeConfig b;
-  b.type = BridgeType::kSlabOnGirder;
-  b.span = span;
-  b.width = 9.326;
-  b.deck = {0.20, 3.4e10, 0.2, 2400};
-  GirderConfig& g = b.girders;
-  g.y = {0.933, 2.799, 4.663, 6.527, 8.393};
-  const size_t n = g.y.size();
-  g.eccentricity.assign(n, 0.85);
-  g.area.assign(n, 0.55);
-  g.inertia.assign(n, 0.10);
-  g.inertia_lateral.assign(n, 0.02);
-  g.torsion_ratio.assign(n, 0.10);
-  g.youngs_modulus.assign(n, 3.4e10);
-  g.density.assign(n, 2500);
-  g.bottom_fibre.assign(n, 0.65);
-  b.mesh_longitudinal = 24;
-  b.mesh_transverse = 10;
-  return b;
-}
+BridgeConfig Deck(double span) { return test_decks::Deck({span}, Continuity::kContinuous, 24); }
 
 double FirstBendingFrequency(const BridgeModel& model, double x) {
   const NaturalModes modes = SolveNaturalModes(model, 8, false);
@@ -234,10 +215,8 @@ double FirstBendingFrequency(const BridgeModel& model, double x) {
 TEST(RotationalBearings, DeckFollowsTheBeamOnRotationalSprings) {
   const double span = 20;
   BridgeConfig deck = Deck(span);
-  // The composite section's EI (multispan_deck_test's CompositeOf, inlined).
-  const double wt = deck.width * deck.deck.thickness, a = 5 * 0.55, d = a * 0.85 / (wt + a);
-  const double inertia = deck.width * std::pow(0.2, 3) / 12 + wt * d * d + 5 * (0.10 + 0.55 * std::pow(0.85 - d, 2));
-  const double ei = 3.4e10 * inertia, m = 2400 * wt + 5 * 2500 * 0.55;
+  const test_decks::Composite composite = test_decks::CompositeOf(deck);
+  const double ei = composite.ei, m = composite.mass;
   const double kr = 1.0 * ei / span / 5;  // per girder: kappa = 1 over the line (+17%)
   BridgeConfig beam;
   beam.type = BridgeType::kBeam;

@@ -199,6 +199,8 @@ int main(int argc, char** argv) {
     for (const auto& s : outputs.deflections) channels.push_back("deflection:" + s.name);
     for (const auto& s : outputs.gauges) channels.push_back("strain:" + s.name);
     for (const auto& s : outputs.reactions) channels.push_back("reaction:" + s.name);
+    for (const auto& s : outputs.shears) channels.push_back("shear:" + s.name);
+    for (const auto& s : outputs.rotations) channels.push_back("rotation:" + s.name);
     Matrix record = Matrix::Zero(samples, static_cast<int>(channels.size()));
     std::vector<bool> on(samples, false);
     // Each group's response on the record's samples, kept apart and added in

@@ -42,6 +42,16 @@ void WriteSimulation(const Config& config, const SimulationResult& r, double wal
   fcols.insert(fcols.end(), r.axle_columns.begin(), r.axle_columns.end());
   files->write_csv("wheel_forces.csv", Header(fcols), WithTime(r.time, forces));
   files->write_csv("vehicle_response.csv", Header(r.vehicle_columns), WithTime(r.time, r.vehicle_response));
+  if (!r.envelopes.empty()) {
+    const Envelopes& e = r.envelopes;
+    const std::vector<const std::vector<double>*> cols = {&e.x,        &e.moment_max,     &e.moment_min,    &e.shear_max,
+                                                          &e.shear_min, &e.deflection_max, &e.deflection_min};
+    Matrix m(static_cast<Eigen::Index>(e.x.size()), static_cast<Eigen::Index>(cols.size()));
+    for (size_t c = 0; c < cols.size(); ++c)
+      m.col(static_cast<Eigen::Index>(c)) = Eigen::Map<const Vector>(cols[c]->data(), static_cast<Eigen::Index>(e.x.size()));
+    files->write_csv("envelopes.csv",
+                     {"x", "moment_max", "moment_min", "shear_max", "shear_min", "deflection_max", "deflection_min"}, m);
+  }
 
   YAML::Emitter y;
   y.SetDoublePrecision(10);
@@ -118,8 +128,8 @@ int RunSimulate(const CommonOptions& common) {
         std::printf("  %-24s peak %.6g  static %.6g  DAF %.4f\n", r.output_columns[o].c_str(), peaks.peak,
                     peaks.static_peak, peaks.amplification());
     }
-    std::printf("wrote %s/response.csv, wheel_forces.csv, vehicle_response.csv, summary.yaml (%.2f s)\n",
-                common.output_dir.c_str(), wall);
+    std::printf("wrote %s/response.csv, wheel_forces.csv, vehicle_response.csv, %ssummary.yaml (%.2f s)\n",
+                common.output_dir.c_str(), r.envelopes.empty() ? "" : "envelopes.csv, ", wall);
   }
   return 0;
 }

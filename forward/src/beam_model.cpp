@@ -234,6 +234,53 @@ ResponseFunctional BeamModel::section_moment(double x) const {
   return r;
 }
 
+int BeamModel::node_at(double x) const {
+  const double tol = 1e-9 * extent_.length();
+  for (size_t i = 0; i < node_x_.size(); ++i)
+    if (std::abs(node_x_[i] - x) <= tol) return static_cast<int>(i);
+  throw InternalError("x = " + std::to_string(x) + " is not a beam node");
+}
+
+ResponseFunctional BeamModel::section_shear(double x) const {
+  // Element end forces p = K_e d_e - f_e (w downward) are what the rest of
+  // the beam exerts on the element. Left of the cut the right part pushes
+  // the left element's right node down by V: V = p_3 = (K_e d_e)_3 - N_3 P.
+  // At the first node there is no left element: the right element's left
+  // node is pushed down by the support side with p_1 = -V, so
+  // V = -(K_e d_e)_1 + N_1 P.
+  ResponseFunctional r;
+  const int i = node_at(x);
+  int e = 0, a = 0;
+  double sign = 1.0;
+  if (i == 0) {
+    sign = -1.0;
+  } else {
+    while (element_node_[e] + 1 != i) ++e;
+    a = 2;
+  }
+  const Eigen::Matrix4d ke = HermiteStiffness(element_ei(e), element_length(e));
+  int full[4];
+  element_dofs(e, full);
+  for (int b = 0; b < 4; ++b) r.row.add(free_index_[full[b]], sign * ke(a, b));
+  r.cuts.push_back({e, a, -sign});
+  return r;
+}
+
+ResponseFunctional BeamModel::rotation(double x, double) const {
+  // The slope dof is d w / d x of the downward w: the output's sign. A
+  // clamped slope has no dof (0).
+  ResponseFunctional r;
+  r.row.add(free_dof(node_at(x), 1), 1.0);
+  return r;
+}
+
+std::vector<BridgeModel::MeshLine> BeamModel::mesh_lines() const {
+  std::vector<MeshLine> lines;
+  for (double x : node_x_)
+    if (lines.empty() || x > lines.back().x) lines.push_back({x, {x}, {0.0}});
+  return lines;
+}
+
 ResponseFunctional BeamModel::gauge_strain(double x, const std::vector<int>&) const {
   ResponseFunctional r = section_moment(x);
   // strain = M c / EI with the EI of the element the moment is read from (the

@@ -41,6 +41,8 @@ std::vector<double> RequiredMeshLinesX(const OutputsConfig& outputs) {
   for (const auto& g : outputs.gauges) x.push_back(g.x);
   for (const auto& d : outputs.deflections) x.push_back(d.x);
   for (const auto& a : outputs.accelerations) x.push_back(a.x);
+  for (const auto& s : outputs.shears) x.push_back(s.x);
+  for (const auto& r : outputs.rotations) x.push_back(r.x);
   return x;
 }
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "brvean/errors.h"
@@ -181,19 +182,23 @@ CouplingStatus CouplingStep::solve(VehicleSet& vs, const Eigen::Ref<const Vector
   return status;
 }
 
-Recorder::Recorder(const std::vector<CompiledOutput>& outputs, const WheelSiteTable& sites, const VehicleSet& vs,
-                   const Matrix& static_w, int steps, SimulationResult* res)
-    : outputs_(outputs), sites_(sites), vehicles_(vs), static_w_(static_w), res_(res) {
+Recorder::Recorder(const std::vector<CompiledOutput>& outputs, const EnvelopeLayout& envelope,
+                   const WheelSiteTable& sites, const VehicleSet& vs, const Matrix& static_w, int steps,
+                   SimulationResult* res)
+    : outputs_(outputs), envelope_(envelope), sites_(sites), vehicles_(vs), static_w_(static_w), res_(res),
+      histories_(envelope.first >= 0 ? envelope.first : static_cast<int>(outputs.size())) {
   // Each wheel by its side (left, right; centre for an axle's only load),
   // on a beam too, where both wheels of an axle act on the centre line:
   // the names stay unique.
   for (size_t v = 0; v < vs.vehicles.size(); ++v)
     for (const auto& w : vs.vehicles[v]->wheels())
       res->wheel_columns.push_back("wheel:" + std::to_string(v) + ":" + std::to_string(w.axle) + ":" + w.side);
-  for (const auto& c : outputs) res->output_columns.push_back(c.column);
-  const int nout = static_cast<int>(outputs.size());
-  res->outputs = Matrix::Zero(steps + 1, nout);
-  res->static_outputs = Matrix::Zero(steps + 1, nout);
+  for (int o = 0; o < histories_; ++o) res->output_columns.push_back(outputs[o].column);
+  res->outputs = Matrix::Zero(steps + 1, histories_);
+  res->static_outputs = Matrix::Zero(steps + 1, histories_);
+  const auto lines = static_cast<Eigen::Index>(envelope.x.size());
+  envelope_max_ = Matrix::Constant(lines, 3, -std::numeric_limits<double>::infinity());
+  envelope_min_ = Matrix::Constant(lines, 3, std::numeric_limits<double>::infinity());
   res->wheel_forces = Matrix::Zero(steps + 1, vs.wheels);
   for (size_t v = 0; v < vs.vehicles.size(); ++v) {
     const std::string id = std::to_string(v);
@@ -205,14 +210,24 @@ Recorder::Recorder(const std::vector<CompiledOutput>& outputs, const WheelSiteTa
     }
   }
   res->vehicle_response = Matrix::Zero(steps + 1, static_cast<int>(res->vehicle_columns.size()));
-  out_.resize(nout);
+  out_.resize(static_cast<Eigen::Index>(outputs.size()));
 }
 
 void Recorder::record(int k, const BridgeDynamics& bridge, const Vector& p) {
   const int wheels = vehicles_.wheels;
   const Vector& p_static = vehicles_.p_static;
   bridge.outputs(out_);
-  for (size_t o = 0; o < outputs_.size(); ++o) {
+  for (size_t o = static_cast<size_t>(histories_); o < outputs_.size(); ++o) {  // envelopes: dynamic only
+    double dyn = out_(o);
+    for (int j = 0; j < wheels; ++j)
+      if (sites_.site(k, j).on_bridge) dyn += outputs_[o].functional.load_term(sites_.raw(k, j), p(j));
+    const size_t e = o - static_cast<size_t>(histories_);
+    double& hi = envelope_max_(envelope_.line[e], envelope_.quantity[e]);
+    double& lo = envelope_min_(envelope_.line[e], envelope_.quantity[e]);
+    hi = std::max(hi, dyn);
+    lo = std::min(lo, dyn);
+  }
+  for (size_t o = 0; o < static_cast<size_t>(histories_); ++o) {
     double dyn = out_(o), stat = 0;
     for (int j = 0; j < wheels; ++j) {
       const WheelSite& s = sites_.site(k, j);
@@ -239,6 +254,24 @@ void Recorder::record(int k, const BridgeDynamics& bridge, const Vector& p) {
 }
 
 void Recorder::finish() {
+  if (envelope_.first >= 0) {
+    Envelopes& env = res_->envelopes;
+    env.x = envelope_.x;
+    auto column = [&](const Matrix& m, int q) {
+      std::vector<double> v(env.x.size());
+      for (size_t l = 0; l < v.size(); ++l) {
+        const double value = m(static_cast<Eigen::Index>(l), q);
+        v[l] = std::isinf(value) ? std::numeric_limits<double>::quiet_NaN() : value;  // never read: not available
+      }
+      return v;
+    };
+    env.moment_max = column(envelope_max_, kEnvelopeMoment);
+    env.moment_min = column(envelope_min_, kEnvelopeMoment);
+    env.shear_max = column(envelope_max_, kEnvelopeShear);
+    env.shear_min = column(envelope_min_, kEnvelopeShear);
+    env.deflection_max = column(envelope_max_, kEnvelopeDeflection);
+    env.deflection_min = column(envelope_min_, kEnvelopeDeflection);
+  }
   const auto rows = res_->wheel_forces.rows();
   for (size_t v = 0; v < vehicles_.vehicles.size(); ++v) {
     const Vehicle& veh = *vehicles_.vehicles[v];

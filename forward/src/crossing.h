@@ -114,8 +114,10 @@ class CouplingStep {
 
 class Recorder {
  public:
-  Recorder(const std::vector<CompiledOutput>& outputs, const WheelSiteTable& sites, const VehicleSet& vehicles,
-           const Matrix& static_w, int steps, SimulationResult* result);
+  // `outputs` from envelope.first on are the envelopes': their running max
+  // and min go to result->envelopes, not to the histories.
+  Recorder(const std::vector<CompiledOutput>& outputs, const EnvelopeLayout& envelope, const WheelSiteTable& sites,
+           const VehicleSet& vehicles, const Matrix& static_w, int steps, SimulationResult* result);
   // Step k, the bridge at its committed state and the wheel forces p.
   void record(int step, const BridgeDynamics& bridge, const Vector& p);
   // Axle forces (sum of each axle's wheels), after the last step.
@@ -123,11 +125,14 @@ class Recorder {
 
  private:
   const std::vector<CompiledOutput>& outputs_;
+  const EnvelopeLayout& envelope_;
   const WheelSiteTable& sites_;
   const VehicleSet& vehicles_;
   const Matrix& static_w_;  // outputs x W: static response to a unit load on each W dof
   SimulationResult* res_;
   Vector out_;
+  int histories_;                          // outputs recorded as histories (the configured ones)
+  Matrix envelope_max_, envelope_min_;     // mesh lines x quantities
 };
 
 class TangentStep {

@@ -240,6 +240,7 @@ void DampingAndOutputs(const Config& config, PreparedBridge* p) {
   const auto& dm = config.bridge.damping.modes;
   p->damping = RayleighDamping(config.bridge.damping.ratio, p->modes.omega(dm[0] - 1), p->modes.omega(dm[1] - 1));
   p->outputs = CompileOutputs(*p->model, config.outputs, p->damping.alpha, p->damping.beta);
+  if (config.outputs.envelopes) p->envelope = AppendEnvelopeOutputs(*p->model, &p->outputs);
 }
 
 }  // namespace crossing
@@ -321,7 +322,7 @@ SimulationResult Simulate(const Config& config, const PreparedBridge* prepared, 
   const Matrix& static_w = flexibility->at_outputs;
   RayleighEstimates(config, *prepared, *vs.vehicles[0], &res);
 
-  Recorder recorder(outputs, sites, vs, static_w, steps, &res);
+  Recorder recorder(outputs, prepared->envelope, sites, vs, static_w, steps, &res);
   std::unique_ptr<TangentStep> tangent;
   if (sensitivity) tangent = std::make_unique<TangentStep>(*sensitivity, vs, *bridge, outputs, steps, &res);
   res.setup_seconds = std::chrono::duration<double>(Clock::now() - t_setup).count();
@@ -329,6 +330,8 @@ SimulationResult Simulate(const Config& config, const PreparedBridge* prepared, 
   RunSteps(config, vs, *bridge, sites, road, recorder, tangent.get(), &res);
   res.loop_seconds = std::chrono::duration<double>(Clock::now() - t_loop).count();
   recorder.finish();
+  if (prepared->envelope.first >= 0 && !res.output_sensitivity.empty())
+    res.output_sensitivity.resize(static_cast<size_t>(prepared->envelope.first));  // the configured outputs'
   return res;
 }
 

@@ -63,6 +63,9 @@ std::string PreparationKey(const Config& config) {
   }
   for (const auto& a : config.outputs.accelerations) k << std::string("acceleration") << a.name << a.x << a.y;
   for (const auto& r : config.outputs.reactions) k << std::string("reaction") << r.name << r.support;
+  for (const auto& s : config.outputs.shears) k << std::string("shear") << s.name << s.x;
+  for (const auto& r : config.outputs.rotations) k << std::string("rotation") << r.name << r.x << r.y;
+  if (config.outputs.envelopes) k << std::string("envelopes");
   k << static_cast<int>(config.analysis.method) << config.analysis.modes;
   return k.str();
 }

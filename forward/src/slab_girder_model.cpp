@@ -444,6 +444,77 @@ ResponseFunctional SlabGirderModel::section_moment(double x) const {
   return r;
 }
 
+ResponseFunctional SlabGirderModel::section_shear(double x) const {
+  // Free body left of the cut, as the section moment: the elements of the
+  // strip left of it carry at the cut's nodes p = K_e d_e - f_e (w upward,
+  // f_e = -N P for a downward load P), what the right part exerts on them.
+  // The shear (the left part's upward resultant, i.e. the right part
+  // pushing it down) is V = -sum p_w = -sum (K_e d_e)_w - sum N P. At the
+  // first line there is no left strip: the first strip's left nodes carry
+  // p = -(the force on the left part), V = +sum (K_e d_e)_w + sum N P. The
+  // girders carry their vertical end forces (the offset to the centroid
+  // moves no vertical force); a diaphragm on the cut line is
+  // self-equilibrated (its vertical end forces sum to its load, 0).
+  ResponseFunctional r;
+  const int c = column_at(x);
+  int s = 0;
+  if (c > 0)
+    while (strip_column_[s] + 1 != c) ++s;
+  const double sign = c == 0 ? 1.0 : -1.0;
+  const int on_cut[2] = {c == 0 ? 0 : 1, c == 0 ? 3 : 2};  // shell local nodes on the cut line
+  for (int j = 0; j < ny(); ++j) {
+    const ShellMatrix ke = ShellStiffness(element_coords(s, j), spec_.deck);
+    int nodes[4];
+    element_nodes(s, j, nodes);
+    for (int a : on_cut) {
+      for (int b = 0; b < 4; ++b)
+        for (int f = 0; f < 6; ++f) add_field(&r.row, nodes[b], f, sign * ke(6 * a + kW, 6 * b + f));
+      r.cuts.push_back({s * ny() + j, a, sign});
+    }
+  }
+  const int cl = strip_column_[s];
+  const double l = column_x_[cl + 1] - column_x_[cl];
+  const int g_cut = c == 0 ? 0 : 1;  // the girder element's local node on the cut
+  for (size_t g = 0; g < spec_.girders.size(); ++g) {
+    const GirderSection sec = girder_element_section(static_cast<int>(g), s);
+    const GirderMatrix kt = GirderCentroidStiffness(l, sec) * GirderOffsetTransform(sec.eccentricity);
+    const int nodes[2] = {node(cl, girder_j_[g]), node(cl + 1, girder_j_[g])};
+    for (int b = 0; b < 2; ++b)
+      for (int f = 0; f < 6; ++f) add_field(&r.row, nodes[b], f, sign * kt(6 * g_cut + kW, 6 * b + f));
+  }
+  return r;
+}
+
+ResponseFunctional SlabGirderModel::rotation(double x, double y) const {
+  // Mindlin kinematics u(z) = u + z theta_y with z upward: theta_y is the
+  // section's rotation, d w_down / d x up to the transverse shear strain,
+  // interpolated with the element's shape functions.
+  ResponseFunctional r;
+  int s = 0, j = 0;
+  Eigen::Vector4d n;
+  if (!locate(x, y, &s, &j, &n))
+    throw InputError("rotation at (" + std::to_string(x) + ", " + std::to_string(y) + ") is off the deck");
+  int nodes[4];
+  element_nodes(s, j, nodes);
+  for (int a = 0; a < 4; ++a) add_field(&r.row, nodes[a], kTy, n(a));
+  return r;
+}
+
+std::vector<BridgeModel::MeshLine> SlabGirderModel::mesh_lines() const {
+  std::vector<MeshLine> lines;
+  for (int c = 0; c < columns(); ++c) {
+    if (!lines.empty() && column_x_[c] <= lines.back().x) continue;  // a simple-span joint's second column
+    MeshLine line;
+    line.x = column_x_[c];
+    for (int j = 0; j <= ny(); ++j) {
+      line.node_x.push_back(node_x(c, j));
+      line.y.push_back(spec_.y_lines[j]);
+    }
+    lines.push_back(line);
+  }
+  return lines;
+}
+
 ResponseFunctional SlabGirderModel::gauge_strain(double x, const std::vector<int>& girders) const {
   // Bottom-fibre strain of each girder element: centroid axial strain plus
   // bending, eps = u_,x - (e + c) theta_y,x over the deck-node dofs (the

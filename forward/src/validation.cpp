@@ -274,6 +274,20 @@ void CheckOutputs(const BridgeConfig& b, const OutputsConfig& o, Checker& c) {
       c.fail(p + ".y", "on the deck: 0 <= y <= width");
     else if (!beam) on_skewed_deck(o.accelerations[k].x, o.accelerations[k].y, p + ".x");
   }
+  for (size_t k = 0; k < o.shears.size(); ++k) {
+    const std::string p = "outputs.shears[" + std::to_string(k) + "]";
+    named(o.shears[k].name, p + ".name");
+    along(o.shears[k].x, p + ".x");
+    if (!beam) on_skewed_deck(o.shears[k].x, b.width / 2, p + ".x");
+  }
+  for (size_t k = 0; k < o.rotations.size(); ++k) {
+    const std::string p = "outputs.rotations[" + std::to_string(k) + "]";
+    named(o.rotations[k].name, p + ".name");
+    along(o.rotations[k].x, p + ".x");
+    if (!beam && !(o.rotations[k].y >= 0 && o.rotations[k].y <= b.width))
+      c.fail(p + ".y", "on the deck: 0 <= y <= width");
+    else if (!beam) on_skewed_deck(o.rotations[k].x, o.rotations[k].y, p + ".x");
+  }
   const int lines = static_cast<int>(extent.supports().size());
   for (size_t k = 0; k < o.reactions.size(); ++k) {
     const std::string p = "outputs.reactions[" + std::to_string(k) + "]";

@@ -38,6 +38,7 @@ def cli(*args):
     ("ma_tau_wai.yaml", ["analysis.method=modal"]),
     ("traffic_continuous_deck.yaml", []),
     ("table1_20m_beam.yaml", []),
+    ("table1_20m_beam.yaml", ["outputs.envelopes=true"]),
 ])
 def test_simulate_equals_the_cli_files(name, overrides):
     path = os.path.join(SOURCE, "configs", name)
@@ -47,8 +48,12 @@ def test_simulate_equals_the_cli_files(name, overrides):
             args += ["--set", o]
         assert cli(*args).returncode == 0
         run = brvean.simulate(brvean.load_config(path, overrides=overrides))
-        for table, file in [("response", "response.csv"), ("wheel_forces", "wheel_forces.csv"),
-                            ("vehicle_response", "vehicle_response.csv")]:
+        tables = [("response", "response.csv"), ("wheel_forces", "wheel_forces.csv"),
+                  ("vehicle_response", "vehicle_response.csv")]
+        assert ("envelopes" in run) == os.path.exists(os.path.join(out, "envelopes.csv"))
+        if "envelopes" in run:
+            tables.append(("envelopes", "envelopes.csv"))
+        for table, file in tables:
             expected = read_csv(os.path.join(out, file))
             assert list(run[table].keys()) == list(expected.keys())
             for column, values in expected.items():

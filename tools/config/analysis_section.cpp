@@ -43,7 +43,8 @@ std::string OutputName(const MapReader& r, std::set<std::string>* seen) {
 
 void ParseOutputs(const MapReader& top, const BridgeConfig& bridge, OutputsConfig* o) {
   if (!top.has("outputs")) return;
-  const MapReader r = top.map("outputs", {"sections", "deflections", "gauges", "accelerations", "reactions"});
+  const MapReader r = top.map("outputs", {"sections", "deflections", "gauges", "accelerations", "reactions", "shears",
+                                            "rotations", "envelopes"});
   const bool beam = bridge.type == BridgeType::kBeam;
   const Range along = Between(0, bridge.extent().length(), "on the span: 0 <= x <= span");
   auto each = [&](const std::string& key, const std::function<void(const MapReader&)>& f,
@@ -54,7 +55,7 @@ void ParseOutputs(const MapReader& top, const BridgeConfig& bridge, OutputsConfi
     for (size_t k = 0; k < list.size(); ++k)
       f(MapReader(r.ctx(), list[k], r.path(key) + "[" + std::to_string(k) + "]", allowed));
   };
-  std::set<std::string> names_s, names_d, names_g, names_a, names_r;
+  std::set<std::string> names_s, names_d, names_g, names_a, names_r, names_v, names_t;
   each("sections", [&](const MapReader& m) {
     o->sections.push_back({OutputName(m, &names_s), m.number("x", along)});
   }, {"name", "x"});
@@ -88,6 +89,15 @@ void ParseOutputs(const MapReader& top, const BridgeConfig& bridge, OutputsConfi
     if (!beam) a.y = m.number("y", Between(0, bridge.width, "on the deck: 0 <= y <= width"));
     o->accelerations.push_back(a);
   }, beam ? std::vector<std::string>{"name", "x"} : std::vector<std::string>{"name", "x", "y"});
+  each("shears", [&](const MapReader& m) {
+    o->shears.push_back({OutputName(m, &names_v), m.number("x", along)});
+  }, {"name", "x"});
+  each("rotations", [&](const MapReader& m) {
+    RotationOutput t{OutputName(m, &names_t), m.number("x", along), 0.0};
+    if (!beam) t.y = m.number("y", Between(0, bridge.width, "on the deck: 0 <= y <= width"), bridge.width / 2);
+    o->rotations.push_back(t);
+  }, beam ? std::vector<std::string>{"name", "x"} : std::vector<std::string>{"name", "x", "y"});
+  o->envelopes = r.boolean("envelopes", false);
   const int lines = static_cast<int>(bridge.extent().supports().size());
   each("reactions", [&](const MapReader& m) {
     const std::string name = OutputName(m, &names_r);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "brvean/outputs.h"
 #include "config/calibration_config.h"
 #include "config/sections.h"
 #include "csv_table.h"
@@ -45,17 +46,13 @@ MeasuredRecord ParseMeasured(const Context& ctx, const MapReader& meas, const Co
   // (moment:<name>, deflection:<name>, strain:<name>) when a section and a
   // deflection share a name.
   std::vector<std::string> names, columns, channels;
-  for (const auto& s : base.outputs.sections) names.push_back(s.name), columns.push_back("moment:" + s.name);
-  for (const auto& s : base.outputs.deflections) names.push_back(s.name), columns.push_back("deflection:" + s.name);
-  for (const auto& s : base.outputs.gauges) names.push_back(s.name), columns.push_back("strain:" + s.name);
-  for (const auto& s : base.outputs.accelerations) names.push_back(s.name), columns.push_back("acceleration:" + s.name);
-  for (const auto& s : base.outputs.reactions) names.push_back(s.name), columns.push_back("reaction:" + s.name);
+  for (const auto& o : OutputNames(base.outputs)) names.push_back(o.name), columns.push_back(o.column);
   for (size_t k = 0; k < chn.size(); ++k) {
     const std::string where = meas.path("channels") + "[" + std::to_string(k) + "]";
     const std::string ch = ToString(ctx, chn[k], where);
     const long by_name = std::count(names.begin(), names.end(), ch);
     if (by_name == 0 && std::find(columns.begin(), columns.end(), ch) == columns.end()) {
-      std::string what = "'" + ch + "' is not an output of this config (outputs: sections, deflections, gauges, accelerations, reactions)";
+      std::string what = "'" + ch + "' is not an output of this config (outputs: sections, deflections, gauges, accelerations, reactions, shears, rotations)";
       const std::string guess = ClosestMatch(ch, names);
       if (!guess.empty()) what += " (did you mean '" + guess + "'?)";
       Fail(ctx, chn[k], where, what);

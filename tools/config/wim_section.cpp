@@ -31,6 +31,10 @@ double OutputX(const Config& c, const std::string& name) {
     if (s.name == name) return s.x;
   for (const auto& s : o.gauges)
     if (s.name == name) return s.x;
+  for (const auto& s : o.shears)
+    if (s.name == name) return s.x;
+  for (const auto& s : o.rotations)
+    if (s.name == name) return s.x;
   return NAN;
 }
 
@@ -103,7 +107,7 @@ void ReadMeasured(const ConfigDocument& doc, const Context& ctx, const MapReader
     const std::string where = meas.path("channels") + "[" + std::to_string(k) + "]";
     const std::string name = ToString(ctx, chn[k], where);
     if (std::isnan(OutputX(setup.config, name)))
-      Fail(ctx, chn[k], where, "'" + name + "' is not an output of this config (sections, deflections, gauges, reactions)");
+      Fail(ctx, chn[k], where, "'" + name + "' is not an output of this config (sections, deflections, gauges, reactions, shears, rotations)");
     if (std::find(s.channels.begin(), s.channels.end(), name) != s.channels.end())
       Fail(ctx, chn[k], where, "'" + name + "' is listed twice");
     s.channels.push_back(name);

@@ -33,8 +33,11 @@ class BeamModel : public BridgeModel {
   LoadSite vertical_load(double x, double y) const override;
   ResponseFunctional deflection(double x, double y) const override;
   ResponseFunctional section_moment(double x) const override;
+  ResponseFunctional section_shear(double x) const override;
+  ResponseFunctional rotation(double x, double y) const override;
   ResponseFunctional gauge_strain(double x, const std::vector<int>& girders) const override;
   ResponseFunctional support_reaction(int k, double alpha, double beta) const override;
+  std::vector<MeshLine> mesh_lines() const override;
   DeckField deck_deflection(const Vector& d) const override;
   double vertical_mass_fraction(const Vector&) const override { return 1.0; }
   double vertical_reaction_sum(const Vector& d) const override { return reaction_.dot(d); }
@@ -50,6 +53,9 @@ class BeamModel : public BridgeModel {
   // InternalError if x is not a node); -1 where the moment is 0 (a free
   // end: the bridge's ends and the ends at a simple-span joint).
   int section_node(double x) const;
+  // The first node at x (at a simple-span joint the left span's end);
+  // InternalError if x is not a node.
+  int node_at(double x) const;
   double element_length(int e) const { return node_x_[element_node_[e] + 1] - node_x_[element_node_[e]]; }
   double element_ei(int e) const { return element_ei_[e]; }
   // The bearing stiffness under a node (0: rigid support, or no support).

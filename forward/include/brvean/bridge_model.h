@@ -76,6 +76,14 @@ class BridgeModel {
   virtual ResponseFunctional deflection(double x, double y) const = 0;
   // Total cross-section sagging bending moment at x (a mesh line).
   virtual ResponseFunctional section_moment(double x) const = 0;
+  // Total cross-section shear force at x (a mesh line), OutputsConfig's
+  // sign: the upward resultant on the part left of x. From the element end
+  // forces K_e d_e - f_e of the elements left of x (at the first end, right
+  // of it), as the section moment: the elements' own inertia and damping
+  // forces are left out (their share is that of one element's length).
+  virtual ResponseFunctional section_shear(double x) const = 0;
+  // Bending rotation at (x, y): the slope of the downward deflection along x.
+  virtual ResponseFunctional rotation(double x, double y) const = 0;
   // Bottom-fibre strain at x averaged over the listed girders (0-based);
   // a beam ignores the list.
   virtual ResponseFunctional gauge_strain(double x, const std::vector<int>& girders) const = 0;
@@ -89,6 +97,14 @@ class BridgeModel {
   // C = alpha M + beta K (the damping the run uses). InputError where the
   // model cannot give it.
   virtual ResponseFunctional support_reaction(int k, double alpha, double beta) const = 0;
+
+  // Every mesh line along x (ascending; a simple-span joint once) with the
+  // deck's nodes on it (a beam: its node, y = 0): where envelopes are taken.
+  struct MeshLine {
+    double x = 0.0;                 // centre-line x (what section_moment takes)
+    std::vector<double> node_x, y;  // the line's nodes (on a skewed deck node_x differs from x)
+  };
+  virtual std::vector<MeshLine> mesh_lines() const = 0;
 
   // Vertical deflection (downward) of every deck node for a dof vector, with
   // the node coordinates: used for mode shapes and labelling.

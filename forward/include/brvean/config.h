@@ -352,14 +352,35 @@ struct ReactionOutput {
   int support = 0;
 };
 
+// Total cross-section shear force (N) at x (a mesh line): the resultant of
+// the upward forces on the part left of x (its support reactions minus its
+// loads), so positive just right of the first support under downward loads.
+struct ShearOutput {
+  std::string name;
+  double x = 0.0;
+};
+// Bending rotation (rad) at (x, y): the slope of the downward deflection
+// along x (positive where the deflection grows with x).
+struct RotationOutput {
+  std::string name;
+  double x = 0.0;
+  double y = 0.0;  // ignored on a beam
+};
+
 struct OutputsConfig {
   std::vector<SectionOutput> sections;
   std::vector<DeflectionOutput> deflections;
   std::vector<GaugeOutput> gauges;
   std::vector<AccelerationOutput> accelerations;
   std::vector<ReactionOutput> reactions;
+  std::vector<ShearOutput> shears;
+  std::vector<RotationOutput> rotations;
+  // Max and min over the run of the moment, shear and deflection at every
+  // mesh line (SimulationResult::envelopes).
+  bool envelopes = false;
   bool empty() const {
-    return sections.empty() && deflections.empty() && gauges.empty() && accelerations.empty() && reactions.empty();
+    return sections.empty() && deflections.empty() && gauges.empty() && accelerations.empty() && reactions.empty() &&
+           shears.empty() && rotations.empty() && !envelopes;
   }
 };
 

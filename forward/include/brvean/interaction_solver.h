@@ -27,6 +27,16 @@
 
 namespace brvean {
 
+// outputs.envelopes: per mesh line (x ascending) the max and min over the
+// run of the dynamic section moment, shear and deflection (the deflection's
+// over the line's nodes: on a deck, across the width). NaN where a quantity
+// is not available (a clamped deck end's moment).
+struct Envelopes {
+  std::vector<double> x;
+  std::vector<double> moment_max, moment_min, shear_max, shear_min, deflection_max, deflection_min;
+  bool empty() const { return x.empty(); }
+};
+
 struct SimulationResult {
   std::vector<double> time;
   Matrix front_x;  // steps x vehicles
@@ -39,6 +49,7 @@ struct SimulationResult {
   Matrix axle_forces;
   std::vector<std::string> vehicle_columns;
   Matrix vehicle_response;
+  Envelopes envelopes;  // empty unless outputs.envelopes
   // Coupling statistics over the steps.
   double mean_iterations = 0.0;
   int max_iterations = 0;
@@ -92,7 +103,8 @@ class WheelSiteTable;  // forward/src/crossing.h
 struct PreparedBridge {
   std::string key;  // PreparationKey of the config it was made from
   std::unique_ptr<BridgeModel> model;
-  std::vector<CompiledOutput> outputs;
+  std::vector<CompiledOutput> outputs;  // the configured outputs, then the envelopes' (`envelope`)
+  EnvelopeLayout envelope;
   NaturalModes modes;
   RayleighCoefficients damping;
   SparseSpdSolver k_solver;  // factored (not in a perturbed preparation)

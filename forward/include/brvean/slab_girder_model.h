@@ -63,8 +63,11 @@ class SlabGirderModel : public BridgeModel {
   LoadSite vertical_load(double x, double y) const override;
   ResponseFunctional deflection(double x, double y) const override;
   ResponseFunctional section_moment(double x) const override;
+  ResponseFunctional section_shear(double x) const override;
+  ResponseFunctional rotation(double x, double y) const override;
   ResponseFunctional gauge_strain(double x, const std::vector<int>& girders) const override;
   ResponseFunctional support_reaction(int k, double alpha, double beta) const override;
+  std::vector<MeshLine> mesh_lines() const override;
   DeckField deck_deflection(const Vector& d) const override;
   double vertical_mass_fraction(const Vector& phi) const override;
   double vertical_reaction_sum(const Vector& d) const override { return reaction_.dot(d); }
