@@ -37,6 +37,7 @@ brvean_test_executable(brvean_unit_tests unit
   multispan_deck_test.cpp
   rotational_bearing_test.cpp
   structural_outputs_test.cpp
+  speed_profile_test.cpp
   baseline_test.cpp
   column_names_test.cpp
   skew_deck_test.cpp

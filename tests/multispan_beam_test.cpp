@@ -437,5 +437,32 @@ TEST(MultiSpanBeam, SegmentsChangeTheStiffnessWhereTheyAre) {
   EXPECT_GT(std::abs(rb - rb_uniform), 1e-3 * p);  // and here too
 }
 
+// mass_factor: over the whole span m x 1.5 scales every frequency by
+// 1 / sqrt(1.5) exactly (K unchanged, M x 1.5) and leaves the statics. Over
+// [8, 12] with m x (1 + e), e = 0.01, first-order perturbation of the first
+// mode phi = sin(pi x / L): d(omega^2) / omega^2 = -e int_a^b phi^2 / int_0^L phi^2,
+// int_a^b sin^2 = (b - a) / 2 - L / (4 pi) (sin(2 pi b / L) - sin(2 pi a / L));
+// the second-order rest is O(e) of the shift: within 3% of it.
+TEST(MultiSpanBeam, SegmentsMassFactorChangesTheMassWhereItIs) {
+  const double l = 20.0;
+  BridgeConfig b = Beam({l}, Continuity::kContinuous, 40);
+  const NaturalModes base = SolveNaturalModes(*BuildBridgeModel(b, {}), 3, false);
+  b.segments = {{0.0, l, 1.0, 1.5}};
+  const NaturalModes heavy = SolveNaturalModes(*BuildBridgeModel(b, {}), 3, false);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(heavy.omega(k), base.omega(k) / std::sqrt(1.5), 1e-9 * base.omega(k));
+  const Static s = SolveStatic(b, 7.0, 1e5, {});
+  BridgeConfig plain = Beam({l}, Continuity::kContinuous, 40);
+  const Static t = SolveStatic(plain, 7.0, 1e5, {});
+  EXPECT_NEAR(s.read(s.model->deflection(10.0, 0)), t.read(t.model->deflection(10.0, 0)), 1e-12);
+
+  const double a = 8.0, c = 12.0, e = 0.01;
+  b.segments = {{a, c, 1.0, 1.0 + e}};
+  const NaturalModes part = SolveNaturalModes(*BuildBridgeModel(b, {}), 1, false);
+  const double share = ((c - a) / 2 - l / (4 * M_PI) * (std::sin(2 * M_PI * c / l) - std::sin(2 * M_PI * a / l))) / (l / 2);
+  const double expected = -e * share, got = std::pow(part.omega(0) / base.omega(0), 2) - 1;
+  EXPECT_NEAR(got, expected, 0.03 * std::abs(expected));
+  EXPECT_GT(share, 0.35);  // the middle fifth carries over a third of the mode's mass
+}
+
 }  // namespace
 }  // namespace brvean

@@ -236,6 +236,21 @@ TEST(MultiSpanDeck, SegmentsScaleTheGirders) {
 namespace brvean {
 namespace {
 
+// mass_factor over the whole deck: the girders' and the slab's density x 1.5
+// scale M by 1.5 and leave K, so every frequency / sqrt(1.5) (to round-off);
+// over half of it the frequency drops by less.
+TEST(MultiSpanDeck, SegmentsMassFactorScalesTheMass) {
+  BridgeConfig deck = Deck({20.0}, Continuity::kContinuous, 16);
+  const NaturalModes base = SolveNaturalModes(*BuildBridgeModel(deck, {}), 4, false);
+  deck.segments = {{0.0, 20.0, 1.0, 1.5}};
+  const NaturalModes heavy = SolveNaturalModes(*BuildBridgeModel(deck, {}), 4, false);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(heavy.omega(k), base.omega(k) / std::sqrt(1.5), 1e-8 * base.omega(k));
+  deck.segments = {{0.0, 10.0, 1.0, 1.5}};
+  const NaturalModes half = SolveNaturalModes(*BuildBridgeModel(deck, {}), 1, false);
+  EXPECT_LT(half.omega(0), 0.95 * base.omega(0));
+  EXPECT_GT(half.omega(0), 1.02 * heavy.omega(0));
+}
+
 // A moving force on two continuous deck spans (20 + 20 m, 25 m/s, over the
 // middle girder): the acceleration output against the deflection history of
 // the same full run (average-acceleration Newmark makes the second

@@ -60,10 +60,11 @@ BeamModel::BeamModel(const BeamSpec& spec) : spec_(spec) {
       element_x_.push_back(node_x_[i]);
       // Segment ends are mesh lines: an element is inside a segment or not.
       const double mid = 0.5 * (node_x_[i] + node_x_[i + 1]);
-      double ei = spec.flexural_rigidity;
+      double ei = spec.flexural_rigidity, m = spec.mass_per_length;
       for (const auto& seg : spec.segments)
-        if (mid > seg.from && mid < seg.to) ei *= seg.stiffness_factor;
+        if (mid > seg.from && mid < seg.to) ei *= seg.stiffness_factor, m *= seg.mass_factor;
       element_ei_.push_back(ei);
+      element_mass_.push_back(m);
     }
   free_index_.assign(2 * nodes, -1);
   int n = 0;
@@ -76,7 +77,7 @@ BeamModel::BeamModel(const BeamSpec& spec) : spec_(spec) {
   for (size_t e = 0; e < element_node_.size(); ++e) {
     const double h = element_length(static_cast<int>(e));
     const Eigen::Matrix4d ke = HermiteStiffness(element_ei(static_cast<int>(e)), h);
-    const Eigen::Matrix4d me = HermiteMass(spec.mass_per_length, h);
+    const Eigen::Matrix4d me = HermiteMass(element_mass_[e], h);
     int full[4];
     element_dofs(static_cast<int>(e), full);
     for (int a = 0; a < 4; ++a) {
@@ -138,7 +139,7 @@ ResponseFunctional BeamModel::support_reaction(int k, double alpha, double beta)
       const int a = left == node ? 0 : 2;
       const double h = element_length(e);
       const Eigen::Matrix4d ke = HermiteStiffness(element_ei(e), h);
-      const Eigen::Matrix4d me = HermiteMass(spec_.mass_per_length, h);
+      const Eigen::Matrix4d me = HermiteMass(element_mass_[e], h);
       int full[4];
       element_dofs(e, full);
       for (int b = 0; b < 4; ++b) {

@@ -45,7 +45,7 @@ std::string PreparationKey(const Config& config) {
   k << b.added_mass << b.mesh_longitudinal << b.mesh_transverse << b.flexural_rigidity << b.mass_per_length
     << b.bottom_fibre << b.damping.ratio << b.damping.modes[0] << b.damping.modes[1];
   k << b.spans << static_cast<int>(b.continuity) << b.bearing_stiffness;
-  for (const auto& seg : b.segments) k << std::string("segment") << seg.from << seg.to << seg.stiffness_factor;
+  for (const auto& seg : b.segments) k << std::string("segment") << seg.from << seg.to << seg.stiffness_factor << seg.mass_factor;
   for (const auto& line : b.bearing_stiffness_per_girder) k << std::string("bearings") << line;
   if (b.has_rotational_restraint()) {
     k << std::string("rotational") << b.rotational_stiffness;

@@ -222,7 +222,7 @@ void SlabGirderModel::for_each_element(Fn&& fn) const {
     for (int j = 0; j < ny(); ++j) {
       const QuadCoords xy = element_coords(s, j);
       const ShellMatrix ke = ShellStiffness(xy, spec_.deck);
-      const ShellMatrix me = ShellConsistentMass(xy, spec_.deck);
+      const ShellMatrix me = ShellConsistentMass(xy, slab_element_section(s, j));
       int nodes[4];
       element_nodes(s, j, nodes);
       fn(0, s * ny() + j, ke, me, std::vector<int>(nodes, nodes + 4));
@@ -301,6 +301,20 @@ GirderSection SlabGirderModel::girder_element_section(int g, int s) const {
       sec.youngs_modulus *= seg.stiffness_factor;
       sec.shear_modulus *= seg.stiffness_factor;
       sec.torsional_rigidity *= seg.stiffness_factor;
+      sec.density *= seg.mass_factor;
+    }
+  return sec;
+}
+
+ShellSection SlabGirderModel::slab_element_section(int s, int j) const {
+  ShellSection sec = spec_.deck;
+  if (spec_.segments.empty()) return sec;
+  const int c = strip_column_[s];
+  const double mid = 0.25 * (node_x(c, j) + node_x(c + 1, j) + node_x(c, j + 1) + node_x(c + 1, j + 1));
+  for (const auto& seg : spec_.segments)
+    if (mid > seg.from && mid < seg.to) {  // the slab's mass (its stiffness stays)
+      sec.density *= seg.mass_factor;
+      sec.added_mass *= seg.mass_factor;
     }
   return sec;
 }

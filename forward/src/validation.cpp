@@ -131,6 +131,8 @@ void CheckSpansAndBearings(const BridgeConfig& b, Checker& c) {
       c.fail(p, "needs 0 <= from < to <= " + Num(length) + " (got from " + Num(seg.from) + ", to " + Num(seg.to) + ")");
     if (!(seg.stiffness_factor > 0 && seg.stiffness_factor <= 10))
       c.fail(p + ".stiffness_factor", "must be in (0, 10] (a multiplier of EI, e.g. 0.8 for a 20% loss)");
+    if (!(seg.mass_factor > 0 && seg.mass_factor <= 10))
+      c.fail(p + ".mass_factor", "must be in (0, 10] (a multiplier of the mass, e.g. 1.1 for 10% more)");
   }
   const bool deck = b.type == BridgeType::kSlabOnGirder;
   if (!std::isfinite(b.skew) || std::abs(b.skew) > 60)
@@ -309,6 +311,28 @@ void CheckAnalysis(const AnalysisConfig& a, Checker& c) {
   c.not_negative(a.free_vibration, "analysis.free_vibration");
 }
 
+// A speed profile: knots in the order the vehicle reaches them, speeds in
+// [0, 150] m/s, a zero only at the last knot (it stops there: a zero inside
+// would end the run there too), and not with a constant acceleration.
+void CheckSpeedProfile(const VehicleConfig& v, const std::string& p, Checker& c) {
+  const std::vector<double>&x = v.speed_profile_x, &s = v.speed_profile_v;
+  const std::string path = p + ".speed_profile";
+  if (x.size() != s.size() || x.size() < 2) {
+    c.fail(path, "expected at least two [x, speed] pairs (got " + std::to_string(std::min(x.size(), s.size())) + ")");
+    return;
+  }
+  for (size_t k = 0; k < x.size(); ++k) {
+    const std::string at = path + "[" + std::to_string(k) + "]";
+    if (!std::isfinite(x[k])) c.fail(at, "x must be finite");
+    if (!(s[k] >= 0 && s[k] <= 150)) c.fail(at, "speed must be in [0, 150] m/s (got " + Num(s[k]) + ")");
+    else if (s[k] == 0 && k + 1 < x.size()) c.fail(at, "only the last speed may be 0 (where the vehicle stops)");
+    if (k > 0 && !(v.sign() * (x[k] - x[k - 1]) > 0))
+      c.fail(at, std::string("x must be ") + (v.sign() > 0 ? "ascending" : "descending") +
+                     " (the order the vehicle reaches them, driving " + (v.sign() > 0 ? "forward" : "backward") + ")");
+  }
+  if (v.acceleration != 0.0) c.fail(p + ".acceleration", "not with a speed_profile (the profile gives the speed)");
+}
+
 void CheckVehicle(const Config& config, size_t index, Checker& c) {
   const VehicleConfig& v = config.vehicles[index];
   const std::string p = "vehicles[" + std::to_string(index) + "]";
@@ -321,7 +345,11 @@ void CheckVehicle(const Config& config, size_t index, Checker& c) {
     c.fail(p + ".model", "the parameters are of another model than '" + v.model + "'");
     return;
   }
-  c.positive(v.speed, p + ".speed");
+  if (v.has_speed_profile()) {
+    CheckSpeedProfile(v, p, c);
+  } else {
+    c.positive(v.speed, p + ".speed");
+  }
   if (!(std::isfinite(v.acceleration) && std::abs(v.acceleration) <= 10))
     c.fail(p + ".acceleration", "must be in [-10, 10] m/s^2 (got " + Num(v.acceleration) + ")");
   if (const auto* t = v.get<RigidTruckParameters>(); t && !(t->cg_height > 0 && std::isfinite(t->cg_height)))

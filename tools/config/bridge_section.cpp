@@ -95,16 +95,23 @@ void ParseSpans(const MapReader& r, BridgeConfig* b) {
   b->continuity = continuity == "simple" ? Continuity::kSimple : Continuity::kContinuous;
   if (r.has("segments")) {
     const YAML::Node list = r.get("segments");
-    if (!list.IsSequence()) r.fail("segments", "expected a list of {from, to, stiffness_factor}");
+    if (!list.IsSequence()) r.fail("segments", "expected a list of {from, to, stiffness_factor, mass_factor}");
     const Range along = Between(0, b->span, "on the bridge: 0 <= x <= its length");
     for (size_t k = 0; k < list.size(); ++k) {
       const MapReader m(r.ctx(), list[k], r.path("segments") + "[" + std::to_string(k) + "]",
-                        {"from", "to", "stiffness_factor"});
+                        {"from", "to", "stiffness_factor", "factor", "mass_factor"});
       BridgeConfig::Segment seg;
       seg.from = m.number("from", along);
       seg.to = m.number("to", along);
       if (!(seg.to > seg.from)) m.fail("to", "must be greater than from");
-      seg.stiffness_factor = m.number("stiffness_factor", {0.0, 10.0, true, false, "a multiplier of EI, e.g. 0.8"});
+      // `factor` is the stiffness factor's short name; a segment changes the
+      // stiffness, the mass or both.
+      if (m.has("factor") && m.has("stiffness_factor")) m.fail("factor", "give stiffness_factor or factor, not both");
+      const std::string key = m.has("factor") ? "factor" : "stiffness_factor";
+      if (!m.has(key) && !m.has("mass_factor"))
+        m.fail("stiffness_factor", "required key is missing (a segment needs stiffness_factor or mass_factor)");
+      seg.stiffness_factor = m.number(key, {0.0, 10.0, true, false, "a multiplier of EI, e.g. 0.8"}, 1.0);
+      seg.mass_factor = m.number("mass_factor", {0.0, 10.0, true, false, "a multiplier of the mass, e.g. 1.1"}, 1.0);
       b->segments.push_back(seg);
     }
   }

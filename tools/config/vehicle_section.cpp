@@ -153,8 +153,26 @@ const std::vector<ModelReader>& Readers() {
   return kReaders;
 }
 
-const std::vector<std::string> kCommonKeys = {"model",        "speed",     "entry_time",
-                                              "centreline_y", "direction", "acceleration"};
+const std::vector<std::string> kCommonKeys = {"model",     "speed",        "entry_time",   "centreline_y",
+                                              "direction", "acceleration", "speed_profile"};
+
+// speed_profile: [[x, speed], ...], front-axle x (m) and speed (m/s); the
+// order and the speeds are the library's to judge (CheckSpeedProfile).
+void ReadSpeedProfile(const MapReader& r, VehicleConfig* v) {
+  if (r.has("speed")) r.fail("speed", "not with speed_profile (the profile gives the speed)");
+  if (r.has("acceleration")) r.fail("acceleration", "not with speed_profile (the profile gives the speed)");
+  const YAML::Node list = r.get("speed_profile");
+  const std::string path = r.path("speed_profile");
+  if (!list.IsSequence() || list.size() < 2)
+    r.fail("speed_profile", "expected a list of at least two [x, speed] pairs, e.g. [[0.0, 20.0], [25.0, 15.0]]");
+  for (size_t k = 0; k < list.size(); ++k) {
+    const std::string at = path + "[" + std::to_string(k) + "]";
+    if (!list[k].IsSequence() || list[k].size() != 2) Fail(r.ctx(), list[k], at, "expected [x, speed] (m, m/s)");
+    v->speed_profile_x.push_back(ToNumber(r.ctx(), list[k][0], at + "[0]", Between(-1e6, 1e6, "m")));
+    v->speed_profile_v.push_back(ToNumber(r.ctx(), list[k][1], at + "[1]", Between(0, 150, "m/s")));
+  }
+  v->speed = v->speed_profile_v.front();  // the estimators' starting value; the run follows the profile
+}
 
 }  // namespace
 
@@ -176,11 +194,16 @@ void ParseVehicle(const Context& ctx, const YAML::Node& node, const std::string&
   RefuseKeysOutside(ctx, node, path, allowed, "not used by vehicle model " + model, true);
   const MapReader r(ctx, node, path, allowed);
   v->model = model;
-  v->speed = r.number("speed", {0.0, 150.0, true, false, "m/s expected (e.g. 10 for 36 km/h)"});
+  if (r.has("speed_profile")) {
+    ReadSpeedProfile(r, v);
+  } else {
+    v->speed = r.number("speed", {0.0, 150.0, true, false, "m/s expected (e.g. 10 for 36 km/h)"});
+    v->acceleration =
+        r.number("acceleration", Between(-10, 10, "m/s^2 along the direction of travel (braking < 0)"), 0.0);
+  }
   v->entry_time = r.number("entry_time", Between(0, 1e5, "s"), 0.0);
   v->direction = r.choice("direction", {"forward", "backward"}, "forward") == "backward" ? Direction::kBackward
                                                                                        : Direction::kForward;
-  v->acceleration = r.number("acceleration", Between(-10, 10, "m/s^2 along the direction of travel (braking < 0)"), 0.0);
   reader.read(r, v);
   const double track = reader.track_width(*v);
   if (bridge.type == BridgeType::kSlabOnGirder) {

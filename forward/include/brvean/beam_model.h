@@ -22,7 +22,7 @@ struct BeamSpec {
   std::vector<double> bearing_stiffness;  // N/m per support line, 0 = rigid (empty: all rigid)
   // N m/rad per support line, 0 = pinned, +inf = clamped (empty: all pinned).
   std::vector<double> rotational_stiffness;
-  std::vector<BridgeConfig::Segment> segments;  // EI x factor over [from, to] (segment ends are mesh lines)
+  std::vector<BridgeConfig::Segment> segments;  // EI and m x factors over [from, to] (segment ends are mesh lines)
 };
 
 class BeamModel : public BridgeModel {
@@ -77,7 +77,8 @@ class BeamModel : public BridgeModel {
   std::vector<int> node_support_;   // support line of each node, -1 if none
   std::vector<int> element_node_;   // left node of each element
   std::vector<double> element_x_;   // left x of each element (ascending)
-  std::vector<double> element_ei_;  // bending stiffness of each element (segments applied)
+  std::vector<double> element_ei_;    // bending stiffness of each element (segments applied)
+  std::vector<double> element_mass_;  // mass per length of each element (segments applied)
   std::vector<int> free_index_;
   SparseRow reaction_;
 };

@@ -110,13 +110,16 @@ struct BridgeConfig {
   // slab_on_girder: [support line][girder], the list-of-lists form.
   std::vector<std::vector<double>> rotational_stiffness_per_girder;
   // Parts of the bridge whose bending stiffness is the rest's times a factor
-  // (a stiffness loss: damage scenarios, per-segment model updating). Where
-  // segments overlap their factors multiply. On a deck the factor multiplies
-  // the girders' E, and with it their G and GJ (a loss of the material's
-  // stiffness); the deck slab keeps its own.
+  // (a stiffness loss: damage scenarios, per-segment model updating), and
+  // whose mass is the rest's times mass_factor (surfacing, a parapet, lost
+  // section). Where segments overlap their factors multiply. On a deck the
+  // factor multiplies the girders' E, and with it their G and GJ (a loss of
+  // the material's stiffness; the deck slab keeps its own); mass_factor the
+  // density of the girders and of the slab (its added mass too).
   struct Segment {
     double from = 0.0, to = 0.0;  // x range, m
     double stiffness_factor = 1.0;
+    double mass_factor = 1.0;
   };
   std::vector<Segment> segments;
   // slab_on_girder
@@ -248,6 +251,16 @@ struct VehicleConfig {
   // m/s^2 along the direction of travel from the entry time (negative:
   // braking; the vehicle stops where its speed reaches 0).
   double acceleration = 0.0;
+  // Speed along the road instead of speed / acceleration (both empty: none):
+  // front-axle x (m, in the order the vehicle reaches them: ascending
+  // forward, descending backward) and speed (m/s) at each, piecewise linear
+  // in x. Before the first knot the vehicle keeps the first knot's speed,
+  // after the last the last's. Every speed > 0 but the last, which may be 0
+  // (the vehicle stops there). With a profile the simulation ignores `speed`
+  // and `acceleration` (the loader sets `speed` to the first knot's, the
+  // estimators' starting value).
+  std::vector<double> speed_profile_x, speed_profile_v;
+  bool has_speed_profile() const { return !speed_profile_x.empty(); }
   // +1 forward, -1 backward: a wheel `offset` behind the front axle is at
   // x = front - sign() offset.
   double sign() const { return direction == Direction::kBackward ? -1.0 : 1.0; }

@@ -45,7 +45,7 @@ struct SlabGirderSpec {
   // N m/rad about the support line per support line per girder, 0 = pinned,
   // +inf = clamped (empty: every girder free to rotate on its support).
   std::vector<std::vector<double>> rotational_stiffness;
-  std::vector<BridgeConfig::Segment> segments;  // girders' E, G, GJ x factor where the element's mid x is inside
+  std::vector<BridgeConfig::Segment> segments;  // girders' E, G, GJ x factor, girders' and slab's mass x mass_factor where the element's mid x is inside
   struct Diaphragm {
     double x = 0.0;  // centre-line X (a mesh line)
     GirderSection section;
@@ -105,6 +105,7 @@ class SlabGirderModel : public BridgeModel {
   int column_at(double x) const;  // first column on centre-line X = x; InputError if none
   bool locate(double x, double y, int* s, int* j, Eigen::Vector4d* shape) const;
   GirderSection girder_element_section(int g, int s) const;  // segments applied
+  ShellSection slab_element_section(int s, int j) const;     // segments' mass factors applied
   // Every element with its matrices over global dofs (6 per node), its kind
   // (0 shell, 1 girder, 2 diaphragm) and, for a shell, its load-site index.
   template <class Fn> void for_each_element(Fn&& fn) const;

@@ -53,17 +53,21 @@ AxleLayout AxleLayoutOf(const VehicleConfig& vehicle, const BridgeConfig& bridge
 // The front axle's position x(t) along the road (x = 0 at the first support):
 // at its start until the entry time, then moving at the vehicle's speed, with
 // a constant acceleration along its direction if it has one (a braking
-// vehicle stops where its speed reaches 0 and stays). Forward: from x =
-// -approach towards +x; backward: from x = far_end + approach (far_end: where
-// the deck ends, BridgeExtent::far_end) towards -x.
+// vehicle stops where its speed reaches 0 and stays), or along its speed
+// profile (VehicleConfig::speed_profile_x/v). Forward: from x = -approach
+// towards +x; backward: from x = far_end + approach (far_end: where the deck
+// ends, BridgeExtent::far_end) towards -x.
+//
+// A profile segment from distance d0 to d1 with speeds v0, v1 (distance d
+// along the direction of travel from the start), v linear in d with slope
+// g = (v1 - v0) / (d1 - d0): dt = dd / v gives tau(d) = ln(v(d) / v0) / g,
+// and back d(tau) = d0 + v0 (e^(g tau) - 1) / g, v(tau) = v0 e^(g tau),
+// acceleration dv/dt = g v. A segment ending at v1 = 0 would take forever
+// (tau ~ -ln(v) / |g|): it is driven at the constant deceleration that stops
+// at d1, a = -v0^2 / (2 (d1 - d0)) (v^2, not v, linear in d there).
 class Trajectory {
  public:
-  Trajectory(const VehicleConfig& vehicle, double approach, double far_end)
-      : start_(vehicle.direction == Direction::kBackward ? far_end + approach : -approach),
-        sign_(vehicle.sign()),
-        speed_(vehicle.speed),
-        entry_time_(vehicle.entry_time),
-        accel_(vehicle.acceleration) {}
+  Trajectory(const VehicleConfig& vehicle, double approach, double far_end);
   // Forward at a constant speed from x = -approach.
   Trajectory(double speed, double entry_time, double approach)
       : start_(-approach), speed_(speed), entry_time_(entry_time) {}
@@ -71,35 +75,34 @@ class Trajectory {
   // dx/dt of the front (and of every axle) at t (negative when backward).
   double rate(double t) const { return t > entry_time_ ? sign_ * speed_at(t - entry_time_) : 0.0; }
   // d^2x/dt^2 along the direction of travel (the vehicle's own acceleration).
-  double acceleration(double t) const {
-    return t > entry_time_ && speed_at(t - entry_time_) > 0 ? accel_ : 0.0;
-  }
+  double acceleration(double t) const;
   // A wheel at signed `offset` (WheelLoad::offset): x = front - offset.
   double axle(double t, double offset) const { return front(t) - offset; }
   // When the front axle reaches x (the entry time if it starts there or
   // beyond; infinity if it stops before).
-  double time_at(double x) const {
-    const double d = sign_ * (x - start_);
-    if (accel_ == 0.0) return entry_time_ + d / speed_;
-    if (d <= 0) return entry_time_;
-    const double disc = speed_ * speed_ + 2 * accel_ * d;
-    if (disc < 0) return INFINITY;
-    return entry_time_ + 2 * d / (speed_ + std::sqrt(disc));
-  }
+  double time_at(double x) const;
   double speed() const { return speed_; }
   double entry_time() const { return entry_time_; }
   bool backward() const { return sign_ < 0; }
   // Time after entry at which a braking vehicle stops (infinity otherwise).
-  double stop_after() const { return accel_ < 0 ? -speed_ / accel_ : INFINITY; }
+  double stop_after() const;
 
  private:
-  double speed_at(double tau) const { return accel_ == 0.0 ? speed_ : std::max(0.0, speed_ + accel_ * tau); }
-  double distance(double tau) const {
-    if (accel_ == 0.0) return speed_ * tau;
-    tau = std::min(tau, stop_after());
-    return speed_ * tau + 0.5 * accel_ * tau * tau;
-  }
+  // A profile's piece from distance d (from the start, along the direction of
+  // travel) and time tau (after entry) on: speed v there, speed slope g in
+  // d, or (constant_accel) acceleration a; the last piece runs on at v.
+  struct Piece {
+    double d = 0.0, tau = 0.0, v = 0.0, g = 0.0, a = 0.0;
+    bool constant_accel = false;
+  };
+  int piece_at_time(double tau) const;
+  int piece_at_distance(double d) const;
+  double piece_distance(const Piece& p, double dtau) const;
+  double piece_speed(const Piece& p, double dtau) const;
+  double speed_at(double tau) const;
+  double distance(double tau) const;
   double start_ = 0.0, sign_ = 1.0, speed_ = 0.0, entry_time_ = 0.0, accel_ = 0.0;
+  std::vector<Piece> pieces_;  // a speed profile (empty: speed_ and accel_)
 };
 
 // End time of a run: the last axle of the last vehicle leaves the bridge (or
