@@ -20,7 +20,7 @@
 #    interleaf friction 0.1: ASSUMPTIONS. Centred on the deck: ASSUMPTION (the
 #    total section moment does not depend on it).
 #  - Check: the static maximum midspan moment of these two axles on a simple
-#    span is about 311 kN m (REFERENCES.md); measured 305..330 kN m (Table 2).
+#    span is about 311 kN m (by statics; docs/verification.md); measured 305..330 kN m (Table 2).
 # Run: brvean influence configs/six_mile_creek.yaml
 title: Six Mile Creek bridge (seed paper 4.2)
 bridge:

@@ -1,4 +1,4 @@
-// Articulated and damped vehicles (issue 17): tractor_semitrailer_3d and the
+// Articulated and damped vehicles: tractor_semitrailer_3d and the
 // tire / suspension viscous dampers.
 //  - statics: at rest the stated axle loads hold, and they are in equilibrium
 //    with the bodies' weights: A' P_st = g M_q e (e the generalized

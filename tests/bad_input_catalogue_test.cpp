@@ -1,4 +1,4 @@
-// The bad-input catalogue (issue 7), run through the real `brvean`
+// The bad-input catalogue, run through the real `brvean`
 // executable as a user runs it. Every case must:
 //   - exit with status 2 (bad input), not crash, hang or exit 0/1;
 //   - print exactly one line on stderr, containing the expected phrase and
@@ -142,7 +142,7 @@ std::vector<Case> Catalogue() {
       Config("mesh_too_large",
              Replace(Replace(c, "longitudinal: 12", "longitudinal: 90000"), "transverse: 6", "transverse: 9000"),
              "GB for its factorization", "bridge.mesh"),
-      // Issue 15, item 6: lines that outputs add count. 200 x 100 alone is about
+      // lines that outputs add count. 200 x 100 alone is about
       // 201 x 104 nodes x 42 kB = 0.9 GB; 2000 sections add 2000 x lines:
       // 2201 x 104 x 42 kB = 9.7 GB, over the 8 GB limit.
       Config("mesh_too_large_with_output_lines",
@@ -152,7 +152,7 @@ std::vector<Case> Catalogue() {
       Config("vehicle_off_deck", Replace(c, "centreline_y: 3.0", "centreline_y: 0.5"), "off the deck"),
       Config("vehicle_wider_than_deck", Replace(c, "track_width: 2.0", "track_width: 6.5"), "vehicles[0]"),
       Config("unknown_vehicle_model", Replace(c, "model: two_axle_3d", "model: three_axle"), "is not one of"),
-      // ---- traffic (issue 17)
+      // ---- traffic
       Config("direction_unknown", Replace(c, "    speed: 10.0", "    speed: 10.0\n    direction: sideways"),
              "is not one of", "vehicles[0].direction"),
       Config("rigid_truck_offsets_not_increasing",
@@ -173,7 +173,7 @@ std::vector<Case> Catalogue() {
              "only the last speed may be 0", "vehicles[0].speed_profile[1]"),
       Config("speed_profile_not_pairs", Replace(c, "    speed: 10.0", "    speed_profile: [[0, 10, 3], [6, 5]]"),
              "expected [x, speed]", "vehicles[0].speed_profile[0]"),
-      // ---- articulated and damped vehicles, road filters (issue 17)
+      // ---- articulated and damped vehicles, road filters
       Config("semitrailer_kingpin_behind_trailer_axles", Semitrailer(c, "kingpin: 4.25", "kingpin: 12.0"),
              "ahead of the trailer's first axle", "vehicles[0].kingpin"),
       Config("semitrailer_trailer_body_mass", Semitrailer(c, "trailer: {", "trailer: {body_mass: 9000, "),
@@ -209,7 +209,7 @@ std::vector<Case> Catalogue() {
       Config("beam_with_slab_key",
              "bridge: {type: beam, span: 10, flexural_rigidity: 1e9, mass_per_length: 1000, width: 3}\n",
              "not used by bridge type beam"),
-      // ---- spans, bearings, accelerations, reactions (issue 16)
+      // ---- spans, bearings, accelerations, reactions
       Config("span_and_spans", Replace(c, "span: 12.0", "span: 12.0\n  spans: [6.0, 6.0]"),
              "give span (one span) or spans (a list of span lengths), not both", "bridge.spans"),
       Config("skew_out_of_range", Replace(c, "span: 12.0", "span: 12.0\n  skew: 70"), "|skew| <= 60", "bridge.skew"),
@@ -379,7 +379,7 @@ std::vector<Case> Catalogue() {
   std::string nonuniform = rec;
   nonuniform.insert(nonuniform.find('\n', nonuniform.find('\n', nonuniform.find('\n') + 1) + 1) + 1,
                     "0.0150,1,1\n");
-  // Issue 15, item 3: a dense system of the whole record (a 1000 s record at
+  // a dense system of the whole record (a 1000 s record at
   // 1 kHz reached 15.7 GB and was killed). Here 40 s at 1 kHz and a truck at
   // 1 m/s: each axle is 12 s on the 12 m span, so about 2 x 12000 unknowns:
   // 8 B x 15 x 24000^2 = 69 GB, over the 8 GB limit.
@@ -505,7 +505,7 @@ std::vector<Case> Catalogue() {
       Spec("history_empty_header_cell", "time,,a\n0,1,2\n", "empty column name", "h.csv:1"),
   };
   k.insert(k.end(), spectrum.begin(), spectrum.end());
-  // ---- issue 15: hostile files, numerical extremes, options
+  // ---- hostile files, numerical extremes, options
   const std::string long_name(300, 'n');
   std::string milliseconds = "time,g1\n", late_gap = "time,a\n";  // time in ms; a gap at row 40 (line 42)
   for (int k = 0; k <= 200; ++k) milliseconds += std::to_string(10 * k) + "," + std::to_string(1.0 + 0.01 * k) + "\n";

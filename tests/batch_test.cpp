@@ -1,4 +1,4 @@
-// brvean batch (issue 19) as a user runs it: a manifest of records made by a
+// brvean batch as a user runs it: a manifest of records made by a
 // finer model at three speeds, identified row by row; each row's folder
 // equals what `brvean identify` writes for that record (an independent path:
 // one identify per record with --set), the weights are the truck's, a

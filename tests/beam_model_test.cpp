@@ -80,7 +80,7 @@ TEST(BeamModel, SectionMomentIsExactForLoadsBetweenNodes) {
 }
 
 // Influence lines: the peak midspan moment of two axles on a simple span by
-// statics (Six Mile Creek truck, REFERENCES.md: about 311 kN m): rear axle
+// statics (Six Mile Creek truck: about 311 kN m by statics): rear axle
 // 89.76 kN at midspan, front 45.62 kN at 8.764 m:
 // M = 89.76 * 11.28/4 + 45.62 * (11.28 - 8.764)/2 = 310.5 kN m.
 TEST(BeamModel, InfluenceLinePeakOfTwoAxleTruck) {
@@ -102,7 +102,7 @@ TEST(BeamModel, InfluenceLinePeakOfTwoAxleTruck) {
   const double p1 = 4650 * kGravity, p2 = 9150 * kGravity;
   const double expected = p2 * 11.28 / 4 + p1 * (11.28 - 8.764) / 2;
   EXPECT_NEAR(t.values.col(0).maxCoeff(), expected, 1e-6 * expected);
-  EXPECT_NEAR(expected, 311e3, 0.01 * 311e3);  // the REFERENCES.md sanity bound
+  EXPECT_NEAR(expected, 311e3, 0.01 * 311e3);  // the published statics' bound
 }
 
 }  // namespace

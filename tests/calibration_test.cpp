@@ -390,7 +390,7 @@ MeasuredRecord NoisyRecord(const SimulationResult& run, const std::vector<std::s
 }
 
 // Bearings and bending stiffness of a two-span continuous beam from a pier
-// load cell and a deflection transducer at 10 m (issue 16): the record is made
+// load cell and a deflection transducer at 10 m: the record is made
 // by a different discretisation (full FE, 120 elements, 0.25 ms) of the
 // paper's two-axle hysteretic truck at 5 m/s on an ISO class A road, with 2%
 // noise (of each channel's RMS, seed 16); the fit is modal (20 modes), 40
@@ -443,7 +443,7 @@ TEST(Calibration, BearingStiffnessFromPierReactionAndDeflection) {
   EXPECT_TRUE(r.converged) << r.termination;
 }
 
-// Damage localisation by per-segment updating (issue 16): a 30 m simply
+// Damage localisation by per-segment updating: a 30 m simply
 // supported beam in five 6 m segments, the third with 30% of its EI lost
 // (factor 0.7), crossed at 5 m/s by the paper's hysteretic truck on an ISO
 // class A road; three strain gauges (7.5, 15, 22.5 m) and two deflections
@@ -495,7 +495,7 @@ TEST(Calibration, PerSegmentUpdatingLocatesAStiffnessLoss) {
 }
 
 
-// The same on a deck (issue 16): two continuous slab-on-girder spans of
+// The same on a deck: two continuous slab-on-girder spans of
 // 16 m (the Ma Tau Wai sections, assumed) on bearings of 2e9 N/m, in four
 // 8 m segments, the second (8-16 m, the pier side of span 1) with its
 // girders' stiffness 30% down; the paper's truck at 5 m/s on an ISO class A

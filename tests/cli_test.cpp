@@ -108,7 +108,7 @@ TEST_F(CliTest, ErrorsNameFileAndLine) {
   EXPECT_NE(r.err.find(cfg + ":6: bridge.deck.thickness: must be in"), std::string::npos) << r.err;
 }
 
-// simulate writes the four SPEC.md files with their columns; the same seed
+// simulate writes the four documented files with their columns; the same seed
 // gives identical bytes, another seed another record.
 TEST_F(CliTest, SimulateFilesColumnsAndDeterminism) {
   const std::string cfg = Write("c.yaml", kConfig + R"(road:
@@ -293,7 +293,7 @@ TEST_F(CliTest, SweepRowsAndStatistics) {
 }
 
 // More jobs than the machine has threads: the pool takes what the system
-// gives (at most 4 per hardware thread) and the sweep completes (issue 15,
+// gives (at most 4 per hardware thread) and the sweep completes (
 // item 10: -j 100000 aborted after the work, exit 134, nothing written).
 TEST_F(CliTest, SweepWithAbsurdJobCountCompletes) {
   const std::string cfg = Write("c.yaml", kConfig + "analysis: {time_step: 0.002, free_vibration: 0.1, method: modal}\n");

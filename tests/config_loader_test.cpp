@@ -152,7 +152,7 @@ TEST(ConfigLoader, HugeIndexInPathIsBadInput) {
 namespace brvean {
 namespace {
 
-// A config is one YAML document (issue 15): a second one is refused naming
+// A config is one YAML document: a second one is refused naming
 // the line where it begins; a leading '---', a final '...', comments and a
 // %YAML directive are one document. Expectations by the YAML 1.2 grammar.
 TEST(ConfigLoader, SecondDocumentIsRefusedAtItsLine) {

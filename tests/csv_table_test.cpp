@@ -1,5 +1,4 @@
-// The CSV reader on what spreadsheets and loggers write (issue 15, item 13,
-// 15): a UTF-8 byte order mark, RFC 4180 quoting, CRLF line ends, subnormal
+// The CSV reader on what spreadsheets and loggers write: a UTF-8 byte order mark, RFC 4180 quoting, CRLF line ends, subnormal
 // numbers; and the refusals the catalogue checks end to end.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Identification of the dynamic part of real axle loads (issue 18): the
+// Identification of the dynamic part of real axle loads: the
 // baseline of tools/bench_dynamic_loads on two of its cases, so that a change
 // to identify that loses what it has is seen. The record: a library vehicle
 // with leaf-spring hysteresis on an ISO 8608 class B road (tyre patch

@@ -31,7 +31,7 @@ int Column(const SimulationResult& r, const std::string& name) {
 }
 
 // Moving constant force P at speed c over a simply supported undamped beam,
-// 0 <= t <= L/c (Fryba 1972; REFERENCES.md), summed mode by mode:
+// 0 <= t <= L/c (Fryba 1972), summed mode by mode:
 // q_j'' + w_j^2 q_j = (2P / mu L) sin(j w t), w = pi c / L, w_j = j^2 (pi/L)^2 sqrt(EI/mu):
 // q_j = (2P/mu L) [sin(j w t) - (j w / w_j) sin(w_j t)] / (w_j^2 - j^2 w^2), and at
 // resonance (w_j = j w) q_j = (2P/mu L) [sin(w_j t) - w_j t cos(w_j t)] / (2 w_j^2).
@@ -107,7 +107,7 @@ TEST(Dynamics, MovingForceOnBeamMatchesFryba) {
   }
 }
 
-// Round-off of the full-FE step over 10^5 steps (issue 21): the run against
+// Round-off of the full-FE step over 10^5 steps: the run against
 // the same Newmark written here in long double (Eigen's LDL^T, total form
 // K_eff d_new = F + M (a0 d + a2 v + a) + C (2/dt d + v), C = alpha M +
 // beta K with beta != 0), a moving force on the Fryba beam and 50 s of
@@ -532,7 +532,7 @@ TEST(RoadSensitivity, TangentLinearMatchesFiniteDifferences) {
 namespace brvean {
 namespace {
 
-// A damped sprung mass (issue 15, item 1: 5750 kg, 1.595e6 N/m, 4e5 N s/m)
+// A damped sprung mass (5750 kg, 1.595e6 N/m, 4e5 N s/m)
 // at 25 m/s over a 25 m beam on a measured-style profile with two kinks:
 // flat to x = 8.333 m, a ramp to 10 mm at 12.5 m, level after.
 Config KinkedRoadRun(double damping, double flexural_rigidity, SolverMethod method, double dt,

@@ -51,7 +51,7 @@ double ModelFrequency(const TBeam& c) {
   return 0;
 }
 
-// f1 = (pi / 2 L^2) sqrt(E I / m) (REFERENCES.md), m = rho (b t + A).
+// f1 = (pi / 2 L^2) sqrt(E I / m) (the pinned beam's closed form), m = rho (b t + A).
 double BeamFrequency(const TBeam& c, double second_moment) {
   const double m = c.density * (c.b * c.t + c.area);
   return M_PI / (2 * c.span * c.span) * std::sqrt(c.youngs * second_moment / m);

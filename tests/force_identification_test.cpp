@@ -1,5 +1,5 @@
 // Moving force identification on the benchmark of Law, Chan & Zeng (1997) /
-// Pan et al. (2018) (REFERENCES.md): simply supported beam, L = 40 m,
+// Pan et al. (2018): simply supported beam, L = 40 m,
 // EI = 1.274916e11 N m^2, rho A = 12000 kg/m (f1 = 3.2 Hz), 2% damping, two
 // axles 4 m apart at 40 m/s, moments at L/4, L/2, 3L/4 sampled at 200 Hz,
 //   f1(t) = 5 kN  [1 + 0.1 sin(10 pi t) + 0.05 sin(40 pi t)],

@@ -3,7 +3,7 @@
 //  - ShippedConfig/*: every config in configs/ run as shipped with the
 //    command it is written for (a `calibration:` section -> calibrate, an
 //    `identification:` section -> identify, otherwise simulate): exit 0, every
-//    SPEC output file written, no NaN or inf in them (forces.csv is NaN off
+//    documented output file written, no NaN or inf in them (forces.csv is NaN off
 //    the span by design), and their digest equal to the stored one;
 //  - GoldenCase/*: the other commands and models on shipped data (modes,
 //    influence, spectrum, sweep, Moses, the smooth prior, the modal method)
@@ -44,7 +44,7 @@ struct Case {
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
-// The files each command writes (SPEC.md), digested in this order.
+// The files each command writes (docs/user_guide.md), digested in this order.
 std::vector<std::string> FilesOf(const std::string& command) {
   if (command == "simulate") return {"response.csv", "wheel_forces.csv", "vehicle_response.csv", "summary.yaml"};
   if (command == "calibrate") return {"calibration.yaml", "fit.csv", "wheel_forces.csv", "calibrated.yaml"};

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# brvean across MPI processes (issue 19), run by ctest (label mpi) when brvean
+# brvean across MPI processes, run by ctest (label mpi) when brvean
 # is built with MPI and mpirun exists:
 #  - sweep and batch under `mpirun -n 2` write byte-identical tables (and row
 #    folders) to one process's;

@@ -1,4 +1,4 @@
-// Beams on several spans and on elastic bearings (issue 16), against closed
+// Beams on several spans and on elastic bearings, against closed
 // forms and an independent exact-dynamic-stiffness solution written here:
 // frequencies of two and three equal continuous spans, a point load's
 // reactions and pier moment by the three-moment equation, simple spans, a

@@ -1,5 +1,5 @@
 // Slab-on-girder decks on several spans, on bearings and with segments
-// (issue 16), against the beam with the composite section, closed forms and
+//, against the beam with the composite section, closed forms and
 // equilibrium:
 // - two equal continuous spans: frequencies (the antisymmetric mode is the
 //   simply supported span, the symmetric one the clamped-pinned span:
@@ -57,7 +57,7 @@ std::vector<double> BendingFrequencies(const BridgeModel& model, int count, doub
 // mixes a little of the symmetric class in. Measured: 0.03% apart (the two
 // spans' amplitudes 1.3% apart). Both bending modes against the composite beam's closed forms
 // f = (lambda L)^2 / (2 pi L^2) sqrt(EI / m), lambda L = pi and 3.9266
-// (REFERENCES.md). Measured: the deck is 1.1% and 2.7% below the
+// (the continuous beam's closed form). Measured: the deck is 1.1% and 2.7% below the
 // Euler-Bernoulli beam (the girders' shear deformation and the 9.3 m
 // flange's shear lag lower the symmetric mode, whose half-waves are shorter,
 // more), so f2 / f1 = 1.537 against the beam's 1.5622.
@@ -300,7 +300,7 @@ TEST(MultiSpanDeck, AccelerationsAndReactionsModalAgainstFull) {
   // on both. Measured: 1.16% of the peak at 60 modes, 1.03% at 150: what
   // remains is the truncated modes' quasi-static part, which the modal
   // method adds to displacement functionals but not to accelerations
-  // (docs/spec_notes.md).
+  // (docs/interface_notes.md).
   auto box = [](const Vector& x) {
     Vector y(x.size());
     for (Eigen::Index i = 0; i < x.size(); ++i) {

@@ -1,4 +1,4 @@
-// Skewed decks and diaphragms (issue 16), against results computed without
+// Skewed decks and diaphragms, against results computed without
 // the finite-element path:
 // - frequencies of simply supported parallelogram plates against a
 //   Rayleigh-Ritz solution written here (Kirchhoff plate, Legendre

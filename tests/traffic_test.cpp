@@ -1,4 +1,4 @@
-// Traffic (issue 17, first part): rigid_truck_3d with N axles from the
+// Traffic: rigid_truck_3d with N axles from the
 // config, vehicles travelling backward, several vehicles meeting on a deck.
 //  - rigid_truck_3d with two axles is two_axle_3d (every output bit-identical);
 //  - at rest on a flat road a 3- to 6-axle truck keeps its stated axle loads;

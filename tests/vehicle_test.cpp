@@ -59,7 +59,7 @@ TEST(TwoAxleVehicle, StaticAxleLoadsForAnyCentreOfGravity) {
 // A uniform vertical acceleration of the four wheel nodes is a pure bounce of
 // the rigid body (q'' = (1, 0, 0)); the inertia force it needs is the total
 // mass M_vt = sum(axle_mass) (the printed Eqs. 8-15 fail this check;
-// REFERENCES.md). Its pitch and roll components are the first moments of the
+// docs/vehicle.md). Its pitch and roll components are the first moments of the
 // node masses about the body's CG.
 TEST(TwoAxleVehicle, UniformNodeAccelerationNeedsTotalMass) {
   const TwoAxleVehicle v(Truck(500, 500, 0.1), Deck(), {0.001, 0.25, 0.5});

@@ -1,4 +1,4 @@
-// brvean wim as a user runs it (issue 19): records made by brvean's forward
+// brvean wim as a user runs it: records made by brvean's forward
 // model on a 4x finer mesh (make_wim_record: the vehicle library, noise,
 // drift) weighed on the coarse model; the accuracy recomputed here from
 // vehicles.csv and the reference (an independent path to accuracy.yaml's
@@ -131,7 +131,7 @@ TEST_F(WimCli, RecordOfAFinerModelIsWeighedWithinTheClass) {
   const Score s = Compare(dir_ / "out" / "vehicles.csv", dir_ / "reference.csv");
   std::printf("wim: %d of %d found, %d with the right axle count; gross error max %.2f%%, speed %.3f%%, spacing %.3f m\n",
               s.matched, s.reference, s.axles_right, s.max_gross_error, 100 * s.max_speed_error, s.max_spacing_error);
-  // Issue 19's targets: detection >= 99%, axle count >= 98%, speed within
+  // The targets: detection >= 99%, axle count >= 98%, speed within
   // 2%, spacings within 0.1 m; every gross weight within 10% (class B(10)'s
   // tolerance; measured: all found, max 3.5%).
   EXPECT_GE(s.matched, 0.99 * s.reference);

@@ -1,4 +1,4 @@
-// Bridge WIM pieces (issue 19) against results computed here independently:
+// Bridge WIM pieces against results computed here independently:
 // Student's t quantiles from tables, COST 323 classes from the normal limit,
 // detector geometry from closed-form influence lines, axle pairing on boxes
 // placed by hand, and the stream on a record made from closed-form static

@@ -1,5 +1,5 @@
 // brvean batch MANIFEST.csv CONFIG: identify (or calibrate) every record of
-// a manifest (SPEC.md, "Additions"), one folder per row, resumable, and a
+// a manifest (docs/user_guide.md), one folder per row, resumable, and a
 // batch.csv summary in manifest order.
 //
 //  - Everything is checked before anything runs: the manifest (batch_manifest.h)

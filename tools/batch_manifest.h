@@ -1,4 +1,4 @@
-// The manifest of `brvean batch` (SPEC.md, "Additions"): a CSV file, one row
+// The manifest of `brvean batch` (docs/user_guide.md): a CSV file, one row
 // per record. Columns:
 //   record       the record's path (relative to the manifest's directory), required
 //   id           optional: the row's folder name in the output directory

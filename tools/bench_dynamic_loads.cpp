@@ -1,4 +1,4 @@
-// Benchmark (prints numbers; not a pass/fail test) of issue 18: how well
+// Benchmark (prints numbers; not a pass/fail test): how well
 // `identify` recovers the dynamic part of real axle loads. Per case: a
 // library vehicle with hysteretic leaf-spring suspensions (the seed's control
 // truck, the three-axle rigid truck) crosses a bridge on an ISO 8608 road; the
@@ -114,7 +114,7 @@ ConfigDocument MakeDocument(const Case& c, bool truth, double dt, const std::str
 
 Config Make(const Case& c, bool truth, double dt) { return ParseConfig(MakeDocument(c, truth, dt)); }
 
-// The known vehicle (issue 18, "known vehicle, unknown road"): the road
+// The known vehicle ("known vehicle, unknown road"): the road
 // profile calibrated from the record with the vehicle held (knots every
 // `spacing` m, the PSD prior, at most `iterations` Levenberg-Marquardt
 // steps), then the calibrated model's axle forces

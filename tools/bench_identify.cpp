@@ -1,6 +1,6 @@
 // Benchmark (prints numbers; not a pass/fail test): identification time for
 // (1) a 2-axle, 3-channel, 2 s record at 200 Hz on the 40 m benchmark beam
-// (REFERENCES.md) and (2) the 7-channel Ma Tau Wai Test 3 record at 1 kHz.
+// (Pan et al. 2018) and (2) the 7-channel Ma Tau Wai Test 3 record at 1 kHz.
 // With the command line's allocator settings (KeepFreedMemory), unless
 // --system-allocator: what `brvean identify` spends.
 #include <chrono>

@@ -1,4 +1,4 @@
-// brvean calibrate: fit the model to measured records (SPEC.md).
+// brvean calibrate: fit the model to measured records (docs/calibration.md).
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Runs across processes (issue 19): MPI when brvean is built with it
+// Runs across processes: MPI when brvean is built with it
 // (libopenmpi-dev found) and started by an MPI launcher (mpirun, srun);
 // otherwise one process and these calls do nothing. The commands that split
 // work over ranks (sweep, batch) are written against this, never against MPI

@@ -1,4 +1,4 @@
-// brvean identify: moving axle forces from measured records (SPEC.md).
+// brvean identify: moving axle forces from measured records (docs/identification.md).
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// brvean command line: subcommands, common options, exit status (SPEC.md).
+// brvean command line: subcommands, common options, exit status (docs/user_guide.md).
 // 0 success, 1 a run that failed, 2 bad input. Errors are one line on stderr.
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>

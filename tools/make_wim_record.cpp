@@ -1,4 +1,4 @@
-// Makes a synthetic continuous B-WIM record (issue 19) with brvean's forward
+// Makes a synthetic continuous B-WIM record with brvean's forward
 // model: traffic of the vehicle library crossing the bridge of CONFIG (which
 // gives the bridge — at a finer discretisation than the one that weighs —
 // its outputs, the road and the analysis), with Poisson arrivals, vehicles

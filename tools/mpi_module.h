@@ -2,7 +2,7 @@
 // libbrvean_mpi.so (mpi_module.cpp, linked with MPI) fills in. The brvean
 // executable does not link MPI: it loads the module only when an MPI launcher
 // started it (distributed.cpp), so that every other run does not pay for
-// loading OpenMPI and its libraries (2.2 ms of a 6.5 ms start-up, issue 21).
+// loading OpenMPI and its libraries (2.2 ms of a 6.5 ms start-up).
 #pragma once
 
 extern "C" {

@@ -1,4 +1,4 @@
-// brvean simulate: the coupled crossing, written as SPEC.md says.
+// brvean simulate: the coupled crossing, written as docs/user_guide.md describes.
 #include <yaml-cpp/yaml.h>
 
 #include <chrono>

@@ -1,4 +1,4 @@
-// brvean sweep: cartesian parameter studies in parallel threads (SPEC.md),
+// brvean sweep: cartesian parameter studies in parallel threads (docs/impact_study.md),
 // streamed and resumable: each run's configuration is built as the run
 // starts, its row goes to a journal as it finishes (sweep_journal.h), and a
 // stopped sweep started again runs only what is missing.
@@ -229,7 +229,7 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
     made_configs = std::make_unique<RunConfigs>(doc, plan);
     first = made_configs->build(0);
     for (size_t r : RunsCheckedFirst(plan)) made_configs->build(r);
-    // The output directory is proven writable before any preparation or run (issue 15, item 11).
+    // The output directory is proven writable before any preparation or run.
     if (ranks.rank == 0) made_files = std::make_unique<OutputSet>(common.output_dir);
   });
   RunConfigs& configs = *made_configs;

@@ -1,4 +1,4 @@
-// The journal that makes a sweep resumable (issue 15): every finished run's
+// The journal that makes a sweep resumable: every finished run's
 // row is appended to `<output dir>/sweep.partial.csv` as it finishes, so a
 // sweep that is stopped (Ctrl-C, SIGTERM, SIGKILL, power) and started again
 // with the same config, overrides and --vary runs only what is missing.

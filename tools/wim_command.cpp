@@ -1,5 +1,5 @@
-// brvean wim CONFIG: weigh-in-motion on a continuous record (SPEC.md,
-// "Additions"; issue 19). The record is streamed (never more than a block
+// brvean wim CONFIG: weigh-in-motion on a continuous record (docs/wim.md,
+// "Additions"). The record is streamed (never more than a block
 // and its margins in memory), vehicles.csv written as the vehicles are
 // found (into the output set's staging directory, committed at the end), a
 // gap in the record ends one stream and starts the next; with a reference

@@ -1,5 +1,5 @@
 # A three-axle rigid truck (steer axle + tandem), 24 t: the example of
-# ../SPEC.md "Additions" (rigid_truck_3d). Every number is an ASSUMPTION of
+# docs/config.md (rigid_truck_3d). Every number is an ASSUMPTION of
 # typical values, not a measured vehicle: axle loads of a laden 6x4 tipper
 # (6 + 9 + 9 t), dual tyres on the tandem (tire stiffness per axle, both
 # sides together), leaf springs with interleaf friction 0.1 (as the seed's

@@ -75,7 +75,7 @@ InfluenceTable ConfigInfluence(const Config& config, bool unit, double step, std
     for (const auto& w : loads) last = std::max(last, w.offset);
     length += last;
   }
-  // Counted in double first: a tiny step must not overflow an int (issue 15, item 4).
+  // Counted in double first: a tiny step must not overflow an int.
   const double count = std::ceil(length / step - 1e-9);
   if (!(count <= 1e7)) {
     char what[120];

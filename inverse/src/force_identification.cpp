@@ -187,7 +187,7 @@ void StoreForces(const std::vector<AxleWindow>& axles, const Vector& f, int nt, 
 // the Gram's powers of the modal step (9 modes a step) and the operator's
 // state-space form ((3 modes + channels) a column), 8 bytes each. Refused
 // above 8 GB with the estimate (a 1000 s record at 1 kHz reached 15.7 GB and
-// was killed by the system: issue 15, item 3).
+// was killed by the system).
 // The known-vehicle prior's road classes add one stored covariance each
 // beyond the first (`extra` of them; their solves take the threads in turn,
 // as the three priors do).

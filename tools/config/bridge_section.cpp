@@ -192,7 +192,7 @@ void ParseBridge(const MapReader& top, BridgeConfig* b) {
                                       "damping"}
            : std::vector<std::string>{"type", "span", "spans", "continuity", "bearings", "segments", "width", "deck",
                                       "girders", "skew", "diaphragms", "added_mass", "mesh", "damping"};
-  RefuseKeysOutside(top.ctx(), node, "bridge", allowed, "not used by bridge type " + type + " (see SPEC.md, section bridge)",
+  RefuseKeysOutside(top.ctx(), node, "bridge", allowed, "not used by bridge type " + type + " (see docs/config.md, section bridge)",
                     false);
   const MapReader r(top.ctx(), node, "bridge", allowed);
   b->type = beam ? BridgeType::kBeam : BridgeType::kSlabOnGirder;

@@ -32,7 +32,7 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
     const MapReader r = id.map("regularization", kRegularizationKeys);
     // The prior: auto (both, the larger evidence wins) unless stated, or
     // unless a key of the smooth prior (order, weight, correlation_time) is
-    // given: SPEC.md's example `{order: 1, weight: gcv}` keeps its meaning.
+    // given: the documented shorthand `{order: 1, weight: gcv}` keeps its meaning.
     const bool smooth_keys = r.has("order") || r.has("weight") || r.has("correlation_time");
     const std::string prior = r.choice("prior", {"auto", "smooth", "spectral", "vehicle", "known_vehicle"},
                                        smooth_keys ? "smooth" : "auto");

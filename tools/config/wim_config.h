@@ -1,4 +1,4 @@
-// The `wim` section (brvean wim, issue 19): a continuous record streamed
+// The `wim` section (brvean wim): a continuous record streamed
 // from its file, the channels that weigh, the two near-support channels that
 // find the axles, the influence lines, the detector's settings and the
 // reference list of weighed vehicles. See docs/wim.md.

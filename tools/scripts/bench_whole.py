@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Whole-process benchmark (prints numbers; not a pass/fail test), issue 21.
+"""Whole-process benchmark (prints numbers; not a pass/fail test).
 
 Times the README's commands and a VBI-2D-sized case as a user runs them:
 a fresh process each time, CSV files written, start-up and exit included.

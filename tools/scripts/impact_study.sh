@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The impact-factor study across span, speed and road roughness (issue 6;
+# The impact-factor study across span, speed and road roughness (
 # after the seed's companion paper, Part II): the seed's Table 1 bridges of
 # 10, 20 and 30 m as slab-on-girder decks with their Table 1 vehicles
 # (configs/impact_study_{10,20,30}m.yaml), 6 speeds (5-30 m/s), two road

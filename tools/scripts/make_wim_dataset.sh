@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The synthetic B-WIM dataset (issue 19): traffic of the vehicle library on
+# The synthetic B-WIM dataset: traffic of the vehicle library on
 # the 20 m beam of configs/wim_20m_beam.yaml, recorded by brvean's forward
 # model on a 4x finer mesh (80 elements, full FE, 1/2048 s), 512 Hz, 2%
 # noise, zero drift; the reference list of the vehicles' static weights.

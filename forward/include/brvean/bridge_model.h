@@ -3,7 +3,7 @@
 // the load through the element shape functions), and the responses brvean
 // reports as linear functionals of the displacement vector.
 //
-// Sign conventions (SPEC.md): x along the span from the first support, y across
+// Sign conventions (docs/config.md): x along the span from the first support, y across
 // from the left edge, loads and reported deflections positive downward, sagging
 // moment positive, tensile strain positive. Internally each model may use its
 // own dof signs; the functionals hide them.

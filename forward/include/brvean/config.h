@@ -1,6 +1,6 @@
 // Plain configuration structs for a brvean run.
 //
-// These mirror the YAML schema of SPEC.md one-to-one but know nothing of YAML:
+// These mirror the YAML schema of docs/config.md one-to-one but know nothing of YAML:
 // the loader in tools/config fills and validates them, the numerics read them.
 // Units are SI throughout. Defaults here are the documented defaults.
 #pragma once
@@ -173,7 +173,7 @@ struct BridgeConfig {
   }
 };
 
-// Vehicle models (SPEC.md vehicles[].model). Each model has its own
+// Vehicle models (docs/config.md, vehicles[].model). Each model has its own
 // parameter struct; VehicleConfig holds one of them and the model's name (the
 // registry in vehicle.h maps the name to its struct and factory).
 //
@@ -213,7 +213,7 @@ struct RigidTruckParameters {
   // accelerating). Default 1.5 m (an assumption: a loaded rigid truck).
   double cg_height = 1.5;
   // Viscous dampers per axle (both wheels together, N s/m), beside the tire
-  // spring and beside the suspension spring (SPEC.md tire_damping,
+  // spring and beside the suspension spring (docs/config.md tire_damping,
   // suspension_damping); empty: none. With either, the junction between tire
   // and suspension is a massless node with its own state (hysteretic_spring.h).
   std::vector<double> tire_damping, suspension_damping;
@@ -240,7 +240,7 @@ using VehicleParameters =
     std::variant<RigidTruckParameters, MovingForceParameters, SprungMassParameters, TractorSemitrailerParameters>;
 
 // Which way a vehicle travels: +x from before the first support, or -x
-// from beyond the last one (SPEC.md vehicles[].direction).
+// from beyond the last one (docs/config.md, vehicles[].direction).
 enum class Direction { kForward, kBackward };
 
 struct VehicleConfig {

@@ -1,5 +1,5 @@
 // The configured outputs (sections, deflections, gauges) compiled into linear
-// functionals of one bridge model, with their SPEC.md column names.
+// functionals of one bridge model, with their response.csv column names.
 #pragma once
 
 #include <string>

@@ -1,7 +1,7 @@
 // Where the axles are: a vehicle's axle layout (its axles behind the front
 // axle, their static loads and wheel lines) and its trajectory along the
 // road. The one place that knows "front axle at x = -approach at the entry
-// time, then at the vehicle's speed" (SPEC.md vehicles[].entry_time); the
+// time, then at the vehicle's speed" (vehicles[].entry_time); the
 // simulation, the static influence lines, identification, kinematics and the
 // profile fit all ask here.
 #pragma once

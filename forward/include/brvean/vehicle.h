@@ -1,4 +1,4 @@
-// Vehicle models for the coupled time integration (SPEC.md `vehicles[].model`).
+// Vehicle models for the coupled time integration (`vehicles[].model`, docs/config.md).
 //
 // Each model sees only its wheels' contact displacements u (road + bridge
 // under each wheel at the end of the step, downward, m) and answers with the
@@ -53,7 +53,7 @@ class Vehicle {
   // measured profile has kinks), before predict(). Models whose forces
   // depend on the contact rate (dampers) take the road's part from here and
   // only the bridge's part from the Newmark recursion (a kinked road's rate
-  // through the trapezoidal rule rings for ever: issue 15, item 1).
+  // through the trapezoidal rule rings for ever).
   virtual void set_road(const Eigen::Ref<const Eigen::VectorXd>& /*road*/,
                         const Eigen::Ref<const Eigen::VectorXd>& /*rate*/) {}
   // The vehicle's longitudinal acceleration along its direction of travel
@@ -91,7 +91,7 @@ class Vehicle {
   std::vector<WheelLoad> wheels_;
 };
 
-// The registry: one entry per model name (SPEC.md vehicles[].model).
+// The registry: one entry per model name (vehicles[].model).
 struct VehicleModelInfo {
   const char* name;
   // Which alternative of VehicleParameters the model reads.

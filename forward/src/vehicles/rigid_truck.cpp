@@ -18,8 +18,8 @@ RigidTruckVehicle::RigidTruckVehicle(const VehicleConfig& config, const BridgeCo
   n_ = 2 * axles;
   const double tw = t->track_width;
   // Body (sprung) mass and its centre of gravity: where the body's shares of
-  // the static axle loads (the weighbridge loads minus the unsprung masses,
-  // SPEC.md) put it.
+  // the static axle loads (the weighbridge loads minus the unsprung masses)
+  // put it.
   double body = 0, moment = 0;
   for (int k = 0; k < axles; ++k) {
     const double share = t->axle_mass[k] - t->unsprung_mass[k];

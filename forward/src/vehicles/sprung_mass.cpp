@@ -16,7 +16,7 @@ namespace {
 // step). Both matter: the rate used to come from the Newmark recursion of all
 // of u (the trapezoidal rule), which carries any kink of u as a two-step
 // oscillation that never decays - +-10 to 34 kN of damper force after the
-// kinks of a ramp (issue 15, item 1), and +-420 N after the wheel leaves the
+// kinks of a ramp, and +-420 N after the wheel leaves the
 // bridge (where w' jumps from v dw/dx to 0). BDF2 is dissipative (a kink
 // gives a two-step transient) and second-order (error dt^2 / 3 times the
 // third derivative of w: 0.06% of the static force for 10 Hz bridge motion of

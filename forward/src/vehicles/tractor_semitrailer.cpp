@@ -17,7 +17,7 @@ TractorSemitrailerVehicle::TractorSemitrailerVehicle(const VehicleConfig& config
   const size_t nt = tr.axle_mass.size(), ns = sm.axle_mass.size();
   BRVEAN_CHECK(nt >= 2 && ns >= 1 && nt + ns <= static_cast<size_t>(kMaxAxles), "tractor-semitrailer axle count");
   const double xk = ts->kingpin;
-  // Statics (SPEC.md: the stated axle loads are the weighbridge's). The
+  // Statics (the stated axle loads are the weighbridge's). The
   // tractor's axles carry its body (m_t) and the kingpin load K; the
   // trailer's carry the rest of the trailer body (m_s - K):
   //   K = sum_tractor (axle - unsprung) - m_t,  m_s = sum_trailer (axle - unsprung) + K,

@@ -1,4 +1,4 @@
-// Calibration of the forward model to measured records (SPEC.md section
+// Calibration of the forward model to measured records (docs/calibration.md, section
 // `calibration`): nonlinear least squares over any numeric config values,
 // with bounds, an optional time shift between record and model, per-channel
 // noise weights and a robust loss, solved by Ceres (Levenberg-Marquardt).

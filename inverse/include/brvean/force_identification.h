@@ -1,4 +1,4 @@
-// Moving axle force identification from measured responses (SPEC.md
+// Moving axle force identification from measured responses (docs/identification.md
 // `identification`, method tikhonov): the time-domain method of Law, Chan &
 // Zeng (1997). The bridge is linear, so the responses are a linear map of the
 // axle force histories, y = A f: A is built from the bridge's modal model

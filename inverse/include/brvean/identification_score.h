@@ -1,5 +1,5 @@
 // How well an identification recovered the axle forces of a run whose truth
-// is known (benchmarks and tests of issue 18): per axle, on the samples
+// is known (benchmarks and tests): per axle, on the samples
 // where the identification has the axle on the bridge,
 //  - static_error: identified static weight / stated static load - 1;
 //  - rpe: ||f_id - f|| / ||f|| (relative percentage error of the whole
@@ -33,7 +33,7 @@ std::vector<AxleScore> ScoreIdentification(const SimulationResult& truth, const 
                                            const std::vector<double>& static_loads);
 
 // How well any identification could recover the dynamic part with this
-// sensor layout and noise (issue 18): the Bayesian Cramer-Rao bound (van
+// sensor layout and noise: the Bayesian Cramer-Rao bound (van
 // Trees) of the linear-Gaussian problem y = A f + e that identify solves
 // (its moving-force operator A on the config's model, its rate, the record's
 // channel noise), with each axle's dynamic part a stationary Gaussian

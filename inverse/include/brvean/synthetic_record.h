@@ -1,7 +1,7 @@
 // Synthetic measured records from a forward run: the channels sampled at a
 // given rate, with Gaussian noise of size E_p * mean(|response|) per channel
 // (the convention of the moving-force identification literature, Law, Chan &
-// Zeng 1997; REFERENCES.md), from a seeded mt19937_64 with a platform-exact
+// Zeng 1997), from a seeded mt19937_64 with a platform-exact
 // Box-Muller transform, so the same seed gives the same record everywhere.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Bridge weigh-in-motion on continuous records (issue 19): vehicles found in
+// Bridge weigh-in-motion on continuous records: vehicles found in
 // the strain (or moment) signal itself, with no axle detectors on the road,
 // their speeds, axle counts and spacings, and their static axle weights.
 //

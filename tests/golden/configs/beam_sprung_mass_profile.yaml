@@ -1,6 +1,6 @@
 # Golden case (tests/golden_test.cpp): a damped sprung mass over a 25 m beam
 # (60 elements, 1 ms, full FE) on a measured-style profile with two kinks
-# (kinked_profile.csv: flat, a ramp to 10 mm, level) - the case of issue 15,
+# (kinked_profile.csv: flat, a ramp to 10 mm, level) - the case of
 # item 1, kept here as it runs today so that a fix shows as a deliberate change.
 title: golden, sprung mass on a kinked profile
 bridge:
