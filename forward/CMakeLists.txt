@@ -26,6 +26,7 @@ add_library(brvean_forward
   src/vehicles/moving_force.cpp
   src/vehicles/registry.cpp
   src/vehicles/rigid_body.cpp
+  src/vehicles/axle_hop.cpp
   src/vehicles/rigid_truck.cpp
   src/vehicles/sprung_mass.cpp
   src/vehicles/tractor_semitrailer.cpp

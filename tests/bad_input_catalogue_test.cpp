@@ -165,6 +165,10 @@ std::vector<Case> Catalogue() {
              "expected 3 values (one per axle)", "vehicles[0].axle_mass"),
       Config("acceleration_out_of_range", Replace(c, "    speed: 10.0", "    speed: 10.0\n    acceleration: -25"),
              "m/s^2 along the direction of travel", "vehicles[0].acceleration"),
+      Config("axle_hop_without_axles",
+             kTwoSpanBeam + "  span: 10.0\nvehicles: [{model: sprung_mass, mass: 1000, stiffness: 1.0e6, speed: 10, "
+                            "axle_hop: true}]\noutputs: {sections: [{name: m, x: 5.0}]}\n",
+             "needs a rigid-body truck", "vehicles[0].axle_hop"),
       Config("speed_profile_with_speed", Replace(c, "    speed: 10.0", "    speed: 10.0\n    speed_profile: [[0, 10], [5, 8]]"),
              "not with speed_profile", "vehicles[0].speed"),
       Config("speed_profile_descending", Replace(c, "    speed: 10.0", "    speed_profile: [[5, 10], [0, 8]]"),

@@ -345,6 +345,8 @@ void CheckVehicle(const Config& config, size_t index, Checker& c) {
     c.fail(p + ".model", "the parameters are of another model than '" + v.model + "'");
     return;
   }
+  if (v.axle_hop && v.model != "two_axle_3d" && v.model != "rigid_truck_3d" && v.model != "tractor_semitrailer_3d")
+    c.fail(p + ".axle_hop", "needs a rigid-body truck (two_axle_3d, rigid_truck_3d, tractor_semitrailer_3d)");
   if (v.has_speed_profile()) {
     CheckSpeedProfile(v, p, c);
   } else {

@@ -154,7 +154,7 @@ const std::vector<ModelReader>& Readers() {
 }
 
 const std::vector<std::string> kCommonKeys = {"model",     "speed",        "entry_time",   "centreline_y",
-                                              "direction", "acceleration", "speed_profile"};
+                                              "direction", "acceleration", "speed_profile", "axle_hop"};
 
 // speed_profile: [[x, speed], ...], front-axle x (m) and speed (m/s); the
 // order and the speeds are the library's to judge (CheckSpeedProfile).
@@ -205,6 +205,11 @@ void ParseVehicle(const Context& ctx, const YAML::Node& node, const std::string&
   v->direction = r.choice("direction", {"forward", "backward"}, "forward") == "backward" ? Direction::kBackward
                                                                                        : Direction::kForward;
   reader.read(r, v);
+  if (r.has("axle_hop")) {
+    if (model != "two_axle_3d" && model != "rigid_truck_3d" && model != "tractor_semitrailer_3d")
+      r.fail("axle_hop", "needs a rigid-body truck (two_axle_3d, rigid_truck_3d, tractor_semitrailer_3d)");
+    v->axle_hop = r.boolean("axle_hop", false);
+  }
   const double track = reader.track_width(*v);
   if (bridge.type == BridgeType::kSlabOnGirder) {
     const double cy = r.number("centreline_y", Between(0, bridge.width, "on the deck: 0 <= y <= width"), bridge.width / 2);

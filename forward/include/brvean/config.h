@@ -261,6 +261,12 @@ struct VehicleConfig {
   // estimators' starting value).
   std::vector<double> speed_profile_x, speed_profile_v;
   bool has_speed_profile() const { return !speed_profile_x.empty(); }
+  // Rigid-body trucks (two_axle_3d, rigid_truck_3d, tractor_semitrailer_3d):
+  // each wheel's unsprung mass its own vertical dof between the tyre (spring
+  // and damper, on the road) and the suspension (leaf spring with its
+  // interleaf friction, damper) below the body, so the trucks have their
+  // wheel-hop modes. false: the seed paper's series unit at the body's node.
+  bool axle_hop = false;
   // +1 forward, -1 backward: a wheel `offset` behind the front axle is at
   // x = front - sign() offset.
   double sign() const { return direction == Direction::kBackward ? -1.0 : 1.0; }

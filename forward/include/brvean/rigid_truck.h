@@ -58,7 +58,7 @@ class RigidBodyVehicle : public Vehicle {
   int airborne() const override;
   // Dampers make the units' forces rate-dependent: no tangent-linear model
   // (road sensitivities fall back to differences).
-  bool supports_tangent() const override { return !damped_; }
+  bool supports_tangent() const override { return !damped_ && !axle_hop_; }
   void tangent_reset(int columns) override;
   void tangent_forces(Eigen::Ref<Eigen::MatrixXd> dv, Eigen::Ref<Eigen::MatrixXd> cv) override;
   void tangent_commit(const Eigen::Ref<const Eigen::MatrixXd>& du,
@@ -73,7 +73,15 @@ class RigidBodyVehicle : public Vehicle {
   bool damped() const { return damped_; }
   const TireSuspensionUnit& unit(int i) const { return units_[i]; }
   // Wheel i's contact force in the last committed step.
-  double wheel_force(int i) const { return damped_ ? damped_units_[i].force() : units_[i].force(); }
+  double wheel_force(int i) const {
+    return axle_hop_ ? hop_p_(i) : damped_ ? damped_units_[i].force() : units_[i].force();
+  }
+  // Axle hop: the stick stiffness of a leaf spring's pack while its
+  // interleaf friction holds, as a multiple of its spring stiffness
+  // (ASSUMPTION: a stiff but finite lock, 100 k_s, so that a wheel's
+  // unsprung mass has a well-posed motion while the leaves stick; the
+  // paper's series unit has the tyre alone there).
+  static constexpr double kLeafStick = 100.0;
 
  protected:
   RigidBodyVehicle() = default;
@@ -88,6 +96,7 @@ class RigidBodyVehicle : public Vehicle {
                  double force);
 
   int n_ = 0;  // wheels
+  bool axle_hop_ = false;  // set by the constructors before finish()
   NewmarkParameters nm_;
   MassMatrix mass_, mass_inv_;
   NodeMap a_;
@@ -128,6 +137,32 @@ class RigidBodyVehicle : public Vehicle {
   Eigen::MatrixXd tq_, tqd_, tqdd_, tq_pred_, tqd_pred_, tz_, tf_, tp_, te_;
   std::vector<TireSuspensionUnit::Branch> branch_;
   WheelVector branch_slope_;
+
+  // Axle hop (vehicles/axle_hop.cpp): the state x = (q, z_a) with each
+  // wheel's unsprung mass at z_a (downward, from static equilibrium); the
+  // body's mass matrix without the unsprung masses; per wheel the tyre
+  // (k_t, c_t), the suspension (its hysteretic leaf as a unit of stick
+  // stiffness kLeafStick times k_s, damper c_s) and the static forces.
+  static constexpr int kMaxState = M + kMaxWheels;
+  using State = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxState, 1>;
+  using StateMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxState, kMaxState>;
+  struct HopWheel {
+    double k_t = 0, c_t = 0, c_s = 0, m = 0, p_static = 0, s_static = 0;
+    TireSuspensionUnit leaf;
+  };
+  void hop_setup();
+  void hop_predict();
+  void hop_solve(const Eigen::Ref<const Eigen::VectorXd>& u);
+  void hop_forces(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> p,
+                  Eigen::Ref<Eigen::MatrixXd> dp_du);
+  void hop_commit(const Eigen::Ref<const Eigen::VectorXd>& u);
+  double hop_energy() const;
+  std::vector<HopWheel> hop_;
+  MassMatrix body_mass_;
+  State x_, xd_, xdd_, x_pred_, xd_pred_, x_trial_;
+  StateMatrix hop_jacobian_;
+  Eigen::PartialPivLU<StateMatrix> hop_lu_;
+  WheelVector hop_p_, hop_tyre_slope_, hop_leaf_slope_, hop_rate_base_, hop_e_;
 };
 
 extern template class RigidBodyVehicle<3>;

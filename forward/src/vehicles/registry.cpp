@@ -78,7 +78,9 @@ bool Undamped(const RigidTruckParameters& t) {
 }
 }  // namespace
 
-bool RigidTruckTangent(const VehicleConfig& c) { return Undamped(*c.get<RigidTruckParameters>()); }
+// Axle hop has no tangent-linear model yet (road sensitivities then fall
+// back to differences).
+bool RigidTruckTangent(const VehicleConfig& c) { return !c.axle_hop && Undamped(*c.get<RigidTruckParameters>()); }
 
 void ValidateRigidTruck(const VehicleConfig& c, int axles, Problems* problems) {
   const RigidTruckParameters& t = *c.get<RigidTruckParameters>();
@@ -165,7 +167,7 @@ void TractorSemitrailerAxles(const VehicleConfig& c, std::vector<double>* offset
 
 bool TractorSemitrailerTangent(const VehicleConfig& c) {
   const TractorSemitrailerParameters& ts = *c.get<TractorSemitrailerParameters>();
-  return Undamped(ts.tractor) && Undamped(ts.trailer);
+  return !c.axle_hop && Undamped(ts.tractor) && Undamped(ts.trailer);
 }
 
 void ValidateTractorSemitrailer(const VehicleConfig& c, Problems* problems) {

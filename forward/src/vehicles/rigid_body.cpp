@@ -16,6 +16,19 @@ void RigidBodyVehicle<M>::add_unit(const RigidTruckParameters& t, size_t axle, d
   damped_units_.emplace_back(t.tire_stiffness[axle] / 2, t.suspension_stiffness[axle] / 2, t.friction(axle),
                              p_static, ct / 2, cs / 2, dt);
   damped_ = damped_ || ct > 0 || cs > 0;
+  // The same wheel with its unsprung mass on its own (axle_hop): the leaf's
+  // unit has the stick stiffness kLeafStick k_s and the skeleton slope k_s
+  // (k_s' in series with the stick: k_s' = k_s kLeafStick / (kLeafStick - 1)).
+  HopWheel w;
+  const double ks = t.suspension_stiffness[axle] / 2;
+  w.k_t = t.tire_stiffness[axle] / 2;
+  w.c_t = ct / 2;
+  w.c_s = cs / 2;
+  w.m = t.unsprung_mass[axle] / 2;
+  w.p_static = p_static;
+  w.s_static = p_static - w.m * kGravity;
+  w.leaf = TireSuspensionUnit(kLeafStick * ks, ks * kLeafStick / (kLeafStick - 1), t.friction(axle), w.s_static);
+  hop_.push_back(w);
 }
 
 template <int M>
@@ -54,18 +67,21 @@ void RigidBodyVehicle<M>::finish(const NewmarkParameters& nm) {
                          &w_previous_})
     v->setZero(n_);
   branch_.assign(n_, TireSuspensionUnit::Branch::kStick);
+  if (axle_hop_) hop_setup();
+  else hop_.clear();
 }
 
 template <int M>
 void RigidBodyVehicle<M>::set_road(const Eigen::Ref<const Eigen::VectorXd>& road,
                                    const Eigen::Ref<const Eigen::VectorXd>& rate) {
-  if (!damped_) return;
+  if (!damped_ && !axle_hop_) return;
   road_ = road;
   road_rate_ = rate;
 }
 
 template <int M>
 void RigidBodyVehicle<M>::predict() {
+  if (axle_hop_) return hop_predict();
   q_pred_ = q_ + nm_.dt * qdot_ + c_.predict_d * qddot_;
   qdot_pred_ = qdot_ + c_.a6 * qddot_;
   z_pred_ = a_ * q_pred_ + h_ * p_static_;  // node displacement at P = 0
@@ -138,6 +154,7 @@ void RigidBodyVehicle<M>::solve_forces(const Eigen::Ref<const Eigen::VectorXd>& 
 template <int M>
 void RigidBodyVehicle<M>::forces(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> p,
                                  Eigen::Ref<Eigen::MatrixXd> dp_du) {
+  if (axle_hop_) return hop_forces(u, p, dp_du);
   solve_forces(u);
   p = p_trial_;
   // From P - T(z_pred - H P, u) = 0: dP/du = (I + S_z H)^-1 S_u, S_u = -S_z
@@ -157,6 +174,7 @@ void RigidBodyVehicle<M>::forces(const Eigen::Ref<const Eigen::VectorXd>& u, Eig
 
 template <int M>
 void RigidBodyVehicle<M>::commit(const Eigen::Ref<const Eigen::VectorXd>& u) {
+  if (axle_hop_) return hop_commit(u);
   solve_forces(u);
   qddot_ = mass_inv_ * (a_.transpose() * (p_static_ - p_trial_));
   if (acceleration_ != 0.0) qddot_ += mass_inv_ * (accel_force_ * acceleration_);
@@ -249,6 +267,7 @@ void RigidBodyVehicle<M>::tangent_commit(const Eigen::Ref<const Eigen::MatrixXd>
 
 template <int M>
 double RigidBodyVehicle<M>::energy() const {
+  if (axle_hop_) return hop_energy();
   double e = 0.5 * qdot_.dot(mass_ * qdot_);
   if (damped_) {
     for (const auto& unit : damped_units_) e += unit.energy();

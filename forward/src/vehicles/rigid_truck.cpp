@@ -61,6 +61,7 @@ RigidTruckVehicle::RigidTruckVehicle(const VehicleConfig& config, const BridgeCo
     add_wheel(config, bridge, axle + 1, t->axle_offsets[axle], a_(i, 2), p_static_(i));
     add_unit(*t, static_cast<size_t>(axle), p_static_(i), nm.dt);
   }
+  axle_hop_ = config.axle_hop;
   finish(nm);
 }
 

@@ -92,6 +92,7 @@ TractorSemitrailerVehicle::TractorSemitrailerVehicle(const VehicleConfig& config
   // (with one body: -M a h, the rigid truck's).
   const double hk = ts->kingpin_height, ht = tr.cg_height, hs = sm.cg_height;
   accel_force_ << 0.0, -ht * axles_t - k_mass * (hk - ht), 0.0, -hs * axles_s + k_mass * (hk - hs);
+  axle_hop_ = config.axle_hop;
   finish(nm);
 }
 
