@@ -39,6 +39,7 @@ brvean_test_executable(brvean_unit_tests unit
   structural_outputs_test.cpp
   speed_profile_test.cpp
   axle_hop_test.cpp
+  overhang_test.cpp
   baseline_test.cpp
   column_names_test.cpp
   skew_deck_test.cpp

@@ -36,7 +36,7 @@ BeamModel::BeamModel(const BeamSpec& spec) : spec_(spec) {
   {
     std::vector<double> spans;
     for (size_t k = 1; k < spec_.supports.size(); ++k) spans.push_back(spec_.supports[k] - spec_.supports[k - 1]);
-    extent_ = BridgeExtent(spans);
+    extent_ = BridgeExtent(spans, 0.0, spec.overhang_left, spec.overhang_right);
   }
   BRVEAN_CHECK(spec.x_lines.size() >= 2, "beam needs two nodes");
   // Nodes: the mesh lines, a simple-span joint twice (the left span's end,
@@ -174,9 +174,14 @@ int BeamModel::section_node(double x) const {
   const double tol = 1e-9 * extent_.length();
   for (size_t i = 0; i < node_x_.size(); ++i)
     if (std::abs(node_x_[i] - x) <= tol) {
+      // The beam's first and last nodes (a support's or an overhang's tip)
+      // and the spans' ends at a simple-span joint carry no moment unless
+      // a rotational restraint holds them; a support with an overhang
+      // beyond it is an interior node.
       const int line = node_support_[i];
-      const bool end = line == 0 || line + 1 == static_cast<int>(spec_.supports.size());
-      const bool free_end = (end || (line > 0 && !spec_.continuous)) && node_rotational(static_cast<int>(i)) == 0.0;
+      const bool first_or_last = i == 0 || i + 1 == node_x_.size();
+      const bool joint = line > 0 && line + 1 < static_cast<int>(spec_.supports.size()) && !spec_.continuous;
+      const bool free_end = (first_or_last || joint) && node_rotational(static_cast<int>(i)) == 0.0;
       return free_end ? -1 : static_cast<int>(i);
     }
   throw InternalError("x = " + std::to_string(x) + " is not a beam node");

@@ -46,6 +46,16 @@ std::vector<double> RequiredMeshLinesX(const OutputsConfig& outputs) {
   return x;
 }
 
+namespace {
+// mesh.longitudinal counts the elements between the end supports; the
+// overhangs get elements of the same length.
+int LongitudinalCount(const BridgeConfig& c) {
+  const BridgeExtent e = c.extent();
+  if (!e.has_overhangs()) return c.mesh_longitudinal;
+  return std::max(1, static_cast<int>(std::lround(c.mesh_longitudinal * (e.end() - e.start()) / e.length())));
+}
+}  // namespace
+
 std::unique_ptr<BridgeModel> BuildBridgeModel(const BridgeConfig& c,
                                               const std::vector<double>& outputs_x) {
   // Support lines are mesh lines too.
@@ -63,8 +73,10 @@ std::unique_ptr<BridgeModel> BuildBridgeModel(const BridgeConfig& c,
     spec.flexural_rigidity = c.flexural_rigidity;
     spec.mass_per_length = c.mass_per_length;
     spec.bottom_fibre = c.bottom_fibre;
-    spec.x_lines = MeshLines(0, extent.length(), c.mesh_longitudinal, required_x);
+    spec.x_lines = MeshLines(extent.start(), extent.end(), LongitudinalCount(c), required_x);
     spec.supports = extent.supports();
+    spec.overhang_left = c.overhang_left;
+    spec.overhang_right = c.overhang_right;
     spec.continuous = c.continuity == Continuity::kContinuous;
     spec.segments = c.segments;
     if (!c.bearing_stiffness.empty())
@@ -100,9 +112,11 @@ std::unique_ptr<BridgeModel> BuildBridgeModel(const BridgeConfig& c,
     spec.girders.push_back(s);
     spec.girder_y.push_back(g.y[k]);
   }
-  spec.x_lines = MeshLines(0, extent.length(), c.mesh_longitudinal, required_x);
+  spec.x_lines = MeshLines(extent.start(), extent.end(), LongitudinalCount(c), required_x);
   spec.y_lines = MeshLines(0, c.width, c.mesh_transverse, g.y);
   spec.supports = extent.supports();
+  spec.overhang_left = c.overhang_left;
+  spec.overhang_right = c.overhang_right;
   spec.continuous = c.continuity == Continuity::kContinuous;
   spec.skew = c.skew * 3.14159265358979323846 / 180.0;
   spec.segments = c.segments;

@@ -13,7 +13,7 @@ namespace brvean::crossing {
 VehicleSet::VehicleSet(const Config& config, const NewmarkParameters& newmark) {
   for (const auto& vc : config.vehicles) {
     vehicles.push_back(MakeVehicle(vc, config.bridge, newmark));
-    trajectories.emplace_back(vc, config.road.approach, config.bridge.extent().far_end());
+    trajectories.emplace_back(vc, config.road.approach, config.bridge.extent().far_end(), config.bridge.extent().start());
     first_wheel.push_back(wheels);
     wheels += vehicles.back()->wheel_count();
   }
@@ -85,7 +85,8 @@ RoadInputs::RoadInputs(const Config& config, const VehicleSet& vs, const std::ve
   // there, flat beyond (a forward vehicle's run-out past it is on the flat).
   const double taper = std::min(5.0, approach / 2);
   const double road_end = backward ? config.bridge.extent().far_end() + approach : x_end + 1.0;
-  const RoadProfile road(config.road.roughness, -approach, road_end, taper, backward ? taper : 0.0);
+  const double road_start = config.bridge.extent().start() - approach;  // (a left overhang's tip - approach)
+  const RoadProfile road(config.road.roughness, road_start, road_end, taper, backward ? taper : 0.0);
   // The road is linear in the knot elevations: d road / d z_j is the road of
   // unit elevation at knot j (same interpolation, same taper).
   const auto& px = config.road.roughness.profile_x;

@@ -61,7 +61,7 @@ InfluenceTable ConfigInfluence(const Config& config, bool unit, double step, std
     throw InputError(config.source_file + ": outputs: influence needs at least one output "
                      "(sections, deflections or gauges)");
   std::vector<WheelLoad> loads;
-  double length = config.bridge.extent().length();
+  double length = config.bridge.extent().end() - config.bridge.extent().start();
   if (unit) {
     double y = config.bridge.width / 2;
     if (!config.vehicles.empty() && config.vehicles[0].centreline_y)
@@ -84,7 +84,10 @@ InfluenceTable ConfigInfluence(const Config& config, bool unit, double step, std
   }
   const int steps = static_cast<int>(count);
   std::vector<double> positions;
-  for (int k = 0; k <= steps; ++k) positions.push_back(std::min(length, k * step));
+  // Front-axle positions from the structure's start (0 at the first support;
+  // a left overhang's tip before it) over the length and the overhangs.
+  const BridgeExtent extent = config.bridge.extent();
+  for (int k = 0; k <= steps; ++k) positions.push_back(extent.start() + std::min(length, k * step));
 
   const auto model = BuildBridgeModel(config.bridge, RequiredMeshLinesX(config.outputs));
   const auto compiled = CompileOutputs(*model, config.outputs);

@@ -52,6 +52,7 @@ std::string PreparationKey(const Config& config) {
     for (const auto& line : b.rotational_stiffness_per_girder) k << std::string("rotational") << line;
   }
   k << b.skew;
+  if (b.overhang_left > 0 || b.overhang_right > 0) k << std::string("overhangs") << b.overhang_left << b.overhang_right;
   for (const auto& d : b.diaphragms)
     k << std::string("diaphragm") << d.x << d.eccentricity << d.area << d.inertia << d.inertia_lateral << d.torsion_ratio
       << d.torsion_constant << d.youngs_modulus << d.shear_modulus << d.density;

@@ -47,7 +47,7 @@ SlabGirderModel::SlabGirderModel(const SlabGirderSpec& spec) : spec_(spec) {
   {
     std::vector<double> spans;
     for (size_t k = 1; k < spec_.supports.size(); ++k) spans.push_back(spec_.supports[k] - spec_.supports[k - 1]);
-    extent_ = BridgeExtent(spans, std::abs(tan_skew_) * spec.width / 2);
+    extent_ = BridgeExtent(spans, std::abs(tan_skew_) * spec.width / 2, spec.overhang_left, spec.overhang_right);
   }
   const double tol_y = 1e-9 * spec.width;
   for (double yg : spec.girder_y) {
@@ -122,12 +122,16 @@ std::vector<bool> SlabGirderModel::Constraints() {
   int j_mid = 0;
   for (int j = 0; j <= ny(); ++j)
     if (std::abs(spec.y_lines[j] - spec.width / 2) < std::abs(spec.y_lines[j_mid] - spec.width / 2)) j_mid = j;
-  // In-plane: u at each structure's first line (a fixed bearing), v on every
+  // In-plane: u at each structure's first support line (a fixed bearing; a
+  // simple-span joint's second column starts a structure), v on every
   // support line (guided bearings), both at the node nearest the centre line.
+  bool supported = false;
   for (int c = 0; c < columns(); ++c) {
-    const bool first = c == 0 || (column_x_[c] == column_x_[c - 1]);
+    if (column_support_[c] < 0) continue;
+    const bool first = !supported || column_x_[c] == column_x_[c - 1];
+    supported = true;
     if (first) fixed[6 * node(c, j_mid) + kU] = true;
-    if (column_support_[c] >= 0) fixed[6 * node(c, j_mid) + kV] = true;
+    fixed[6 * node(c, j_mid) + kV] = true;
   }
 
   return fixed;

@@ -42,8 +42,8 @@ AxleLayout AxleLayoutOf(const VehicleConfig& vehicle, const BridgeConfig& bridge
   return layout;
 }
 
-Trajectory::Trajectory(const VehicleConfig& vehicle, double approach, double far_end)
-    : start_(vehicle.direction == Direction::kBackward ? far_end + approach : -approach),
+Trajectory::Trajectory(const VehicleConfig& vehicle, double approach, double far_end, double near_end)
+    : start_(vehicle.direction == Direction::kBackward ? far_end + approach : near_end - approach),
       sign_(vehicle.sign()),
       speed_(vehicle.speed),
       entry_time_(vehicle.entry_time),
@@ -185,9 +185,11 @@ double SimulationEndTime(const Config& c) {
   double end = 0;
   const BridgeExtent extent = c.bridge.extent();
   // The last axle leaves the deck: forward past far_end, backward past -overhang.
-  const double run = c.road.approach + extent.far_end() + extent.overhang();
+  // From the start to where the last axle has left: forward from
+  // start() - approach past far_end, backward from far_end + approach past near_end.
+  const double run = c.road.approach + extent.far_end() - extent.near_end();
   for (const auto& v : c.vehicles) {
-    const double length = v.direction == Direction::kBackward ? run : c.road.approach + extent.far_end();
+    const double length = v.direction == Direction::kBackward ? run : c.road.approach + extent.far_end() - extent.start();
     const double vehicle = AxleLayoutOf(v, c.bridge).length();
     if (v.acceleration == 0.0 && !v.has_speed_profile()) {
       end = std::max(end, v.entry_time + (length + vehicle) / v.speed);
@@ -195,8 +197,8 @@ double SimulationEndTime(const Config& c) {
     }
     // Where the front is when the last axle has left, reached at time_at
     // (infinity if the vehicle stops first: then when it stops).
-    const Trajectory t(v, c.road.approach, extent.far_end());
-    const double exit = v.direction == Direction::kBackward ? -extent.overhang() - vehicle : extent.far_end() + vehicle;
+    const Trajectory t(v, c.road.approach, extent.far_end(), extent.start());
+    const double exit = v.direction == Direction::kBackward ? extent.near_end() - vehicle : extent.far_end() + vehicle;
     const double leave = t.time_at(exit);
     end = std::max(end, std::isfinite(leave) ? leave : v.entry_time + t.stop_after());
   }

@@ -124,11 +124,18 @@ void CheckSpansAndBearings(const BridgeConfig& b, Checker& c) {
     if (!(b.bearing_stiffness[k] > 0 && std::isfinite(b.bearing_stiffness[k])))
       c.fail("bridge.bearings.stiffness[" + std::to_string(k) + "]", "must be a positive stiffness (N/m)");
   const double length = extent.length();
+  // Overhangs: cantilever ends, each at most as long as the span it leans on.
+  const std::vector<double> spans = b.spans.empty() ? std::vector<double>{b.span} : b.spans;
+  if (!(std::isfinite(b.overhang_left) && b.overhang_left >= 0 && b.overhang_left <= spans.front()))
+    c.fail("bridge.overhangs[0]", "must be in [0, " + Num(spans.front()) + "] m (at most the first span)");
+  if (!(std::isfinite(b.overhang_right) && b.overhang_right >= 0 && b.overhang_right <= spans.back()))
+    c.fail("bridge.overhangs[1]", "must be in [0, " + Num(spans.back()) + "] m (at most the last span)");
   for (size_t k = 0; k < b.segments.size(); ++k) {
     const auto& seg = b.segments[k];
     const std::string p = "bridge.segments[" + std::to_string(k) + "]";
-    if (!(seg.from >= 0 && seg.from < seg.to && seg.to <= length))
-      c.fail(p, "needs 0 <= from < to <= " + Num(length) + " (got from " + Num(seg.from) + ", to " + Num(seg.to) + ")");
+    if (!(seg.from >= extent.start() && seg.from < seg.to && seg.to <= extent.end()))
+      c.fail(p, "needs " + Num(extent.start()) + " <= from < to <= " + Num(extent.end()) + " (got from " + Num(seg.from) +
+                    ", to " + Num(seg.to) + ")");
     if (!(seg.stiffness_factor > 0 && seg.stiffness_factor <= 10))
       c.fail(p + ".stiffness_factor", "must be in (0, 10] (a multiplier of EI, e.g. 0.8 for a 20% loss)");
     if (!(seg.mass_factor > 0 && seg.mass_factor <= 10))
@@ -225,7 +232,8 @@ void CheckOutputs(const BridgeConfig& b, const OutputsConfig& o, Checker& c) {
   const BridgeExtent extent = b.extent();
   const bool beam = b.type == BridgeType::kBeam;
   auto along = [&](double x, const std::string& path) {
-    if (!(std::isfinite(x) && extent.contains(x))) c.fail(path, "on the bridge: 0 <= x <= " + Num(extent.length()));
+    if (!(std::isfinite(x) && extent.contains(x)))
+      c.fail(path, "on the bridge: " + Num(extent.start()) + " <= x <= " + Num(extent.end()));
   };
   // A point of a skewed deck lies between the first and the last support
   // line along its row: its centre-line X = x - (y - width/2) tan(skew) is.
@@ -233,9 +241,10 @@ void CheckOutputs(const BridgeConfig& b, const OutputsConfig& o, Checker& c) {
   auto on_skewed_deck = [&](double x, double y, const std::string& path) {
     if (b.skew == 0 || !std::isfinite(x + y)) return;
     const double xc = x - (y - b.width / 2) * tan_skew;
-    if (!(xc >= 0 && xc <= extent.length()))
+    if (!(xc >= extent.start() && xc <= extent.end()))
       c.fail(path, "(" + Num(x) + ", " + Num(y) + ") is off the skewed deck: at y = " + Num(y) + " it runs from x = " +
-                       Num((y - b.width / 2) * tan_skew) + " to " + Num(extent.length() + (y - b.width / 2) * tan_skew));
+                       Num(extent.start() + (y - b.width / 2) * tan_skew) + " to " +
+                       Num(extent.end() + (y - b.width / 2) * tan_skew));
   };
   auto named = [&](const std::string& name, const std::string& path) {
     if (name.empty()) c.fail(path, "every output needs a name");

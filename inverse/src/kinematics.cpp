@@ -183,6 +183,9 @@ KinematicsResult EstimateAxleKinematics(const Config& config, const MeasuredReco
   if (vehicle.direction == Direction::kBackward)
     throw InputError(config.source_file + ": vehicles[0]: estimating the axle kinematics supports forward vehicles only "
                      "(direction: backward is not fitted yet)");
+  if (config.bridge.extent().has_overhangs())
+    throw InputError(config.source_file + ": identification.estimate: not available yet on a bridge with overhangs "
+                     "(give the vehicle's speed, entry time and axle spacing)");
   const std::vector<AxleLine> axles = AxleLayoutOf(vehicle, config.bridge).axles;
   if (axles.size() < 2 && what.spacing)
     throw InputError(config.source_file + ": vehicles[0]: estimating the axle spacing needs two or more axles");
@@ -192,7 +195,7 @@ KinematicsResult EstimateAxleKinematics(const Config& config, const MeasuredReco
   const double approach = config.road.approach;
   Kinematics initial;
   initial.v = vehicle.speed;
-  initial.t_front = Trajectory(vehicle, approach, config.bridge.extent().far_end()).time_at(0.0);
+  initial.t_front = Trajectory(vehicle, approach, config.bridge.extent().far_end(), config.bridge.extent().start()).time_at(0.0);
   for (const auto& a : axles) initial.offsets.push_back(a.offset);
   KinematicsResult res;
   res.residual_initial = residual(initial.v, initial.t_front, initial.offsets);

@@ -43,7 +43,7 @@ std::vector<AxleWindow> AxleWindows(const Config& config, const std::vector<doub
       static_cast<AxleLine&>(a) = line;
       a.vehicle = static_cast<int>(v);
       a.trajectory =
-          Trajectory(config.vehicles[v], config.road.approach, config.bridge.extent().far_end());
+          Trajectory(config.vehicles[v], config.road.approach, config.bridge.extent().far_end(), config.bridge.extent().start());
       axles.push_back(a);
     }
   *unknowns = 0;

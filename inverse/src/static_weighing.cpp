@@ -131,7 +131,7 @@ IdentificationResult StaticWeights(const Config& config, const MeasuredRecord& r
   std::vector<StaticAxle> axles;
   for (size_t v = 0; v < config.vehicles.size(); ++v)
     for (const AxleLine& lines : AxleLayoutOf(config.vehicles[v], config.bridge).axles) {
-      axles.push_back({Trajectory(config.vehicles[v], config.road.approach, config.bridge.extent().far_end()), lines});
+      axles.push_back({Trajectory(config.vehicles[v], config.road.approach, config.bridge.extent().far_end(), config.bridge.extent().start()), lines});
       res.axle_columns.push_back("axle:" + std::to_string(v) + ":" + std::to_string(lines.number));
     }
   const int na = static_cast<int>(axles.size());
@@ -205,11 +205,14 @@ InfluenceLineTable CalibrateInfluenceLines(const Config& config, const MeasuredR
   if (config.vehicles.size() != 1)
     throw InputError(config.source_file + ": influence-line calibration needs exactly one (known) vehicle");
   if (intervals < 4) throw InputError(config.source_file + ": influence-line calibration needs at least 4 intervals");
+  if (config.bridge.extent().has_overhangs())
+    throw InputError(config.source_file + ": influence-line calibration is not available yet on a bridge with overhangs "
+                     "(its lines are fitted between the end supports)");
   ValidateConfig(config);
   const VehicleConfig& vehicle = config.vehicles[0];
   const std::vector<AxleLine> axles = AxleLayoutOf(vehicle, config.bridge).axles;
   const BridgeExtent extent = config.bridge.extent();
-  const Trajectory trajectory(vehicle, config.road.approach, config.bridge.extent().far_end());
+  const Trajectory trajectory(vehicle, config.road.approach, config.bridge.extent().far_end(), config.bridge.extent().start());
   const double span = extent.length(), dx = span / intervals;
   const int nu = intervals - 1;  // interior ordinates; IL = 0 at both supports
   const int nt = static_cast<int>(record.time.size()), nc = static_cast<int>(record.channels.size());

@@ -46,7 +46,10 @@ void ParseOutputs(const MapReader& top, const BridgeConfig& bridge, OutputsConfi
   const MapReader r = top.map("outputs", {"sections", "deflections", "gauges", "accelerations", "reactions", "shears",
                                             "rotations", "envelopes"});
   const bool beam = bridge.type == BridgeType::kBeam;
-  const Range along = Between(0, bridge.extent().length(), "on the span: 0 <= x <= span");
+  const BridgeExtent extent = bridge.extent();
+  const Range along = extent.has_overhangs()
+                          ? Between(extent.start(), extent.end(), "on the bridge, its overhangs included")
+                          : Between(0, extent.length(), "on the span: 0 <= x <= span");
   auto each = [&](const std::string& key, const std::function<void(const MapReader&)>& f,
                   std::vector<std::string> allowed) {
     if (!r.has(key)) return;

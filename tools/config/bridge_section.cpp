@@ -91,12 +91,19 @@ void ParseSpans(const MapReader& r, BridgeConfig* b) {
     b->span = 0;
     for (double l : b->spans) b->span += l;
   }
+  if (r.has("overhangs")) {  // [left, right]: the structure beyond the end supports
+    const std::vector<double> o = r.list("overhangs", Between(0, 1e3, "m beyond the first / last support line"));
+    if (o.size() != 2) r.fail("overhangs", "expected [left, right] (m beyond the first and the last support line)");
+    b->overhang_left = o[0];
+    b->overhang_right = o[1];
+  }
   const std::string continuity = r.choice("continuity", {"continuous", "simple"}, "continuous");
   b->continuity = continuity == "simple" ? Continuity::kSimple : Continuity::kContinuous;
   if (r.has("segments")) {
     const YAML::Node list = r.get("segments");
     if (!list.IsSequence()) r.fail("segments", "expected a list of {from, to, stiffness_factor, mass_factor}");
-    const Range along = Between(0, b->span, "on the bridge: 0 <= x <= its length");
+    const Range along = Between(-b->overhang_left, b->span + b->overhang_right,
+                                "on the bridge: 0 <= x <= its length (with its overhangs)");
     for (size_t k = 0; k < list.size(); ++k) {
       const MapReader m(r.ctx(), list[k], r.path("segments") + "[" + std::to_string(k) + "]",
                         {"from", "to", "stiffness_factor", "factor", "mass_factor"});
@@ -181,16 +188,17 @@ void ParseBridge(const MapReader& top, BridgeConfig* b) {
   const YAML::Node node = top.require("bridge");
   // Peek at the type to know which keys are allowed.
   const MapReader probe(top.ctx(), node, "bridge",
-                        {"type", "span", "spans", "continuity", "bearings", "segments", "width", "deck", "girders",
-                         "skew", "diaphragms", "added_mass", "mesh", "flexural_rigidity", "youngs_modulus", "inertia",
+                        {"type", "span", "spans", "continuity", "bearings", "segments", "overhangs", "width", "deck",
+                         "girders", "skew", "diaphragms", "added_mass", "mesh", "flexural_rigidity", "youngs_modulus", "inertia",
                          "mass_per_length", "bottom_fibre", "damping"});
   const std::string type = probe.choice("type", {"slab_on_girder", "beam"});
   const bool beam = type == "beam";
   const std::vector<std::string> allowed =
-      beam ? std::vector<std::string>{"type", "span", "spans", "continuity", "bearings", "segments", "flexural_rigidity",
+      beam ? std::vector<std::string>{"type", "span", "spans", "continuity", "bearings", "segments", "overhangs",
+                                      "flexural_rigidity",
                                       "youngs_modulus", "inertia", "mass_per_length", "bottom_fibre", "mesh",
                                       "damping"}
-           : std::vector<std::string>{"type", "span", "spans", "continuity", "bearings", "segments", "width", "deck",
+           : std::vector<std::string>{"type", "span", "spans", "continuity", "bearings", "segments", "overhangs", "width", "deck",
                                       "girders", "skew", "diaphragms", "added_mass", "mesh", "damping"};
   RefuseKeysOutside(top.ctx(), node, "bridge", allowed, "not used by bridge type " + type + " (see docs/config.md, section bridge)",
                     false);

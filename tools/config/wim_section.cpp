@@ -253,6 +253,8 @@ WimSetup LoadWim(const ConfigDocument& doc) {
   const MapReader top(ctx, doc.root, "", TopLevelKeys());
   WimSetup setup;
   setup.config = ParseConfig(doc);
+  if (setup.config.bridge.extent().has_overhangs())
+    top.fail("bridge", "wim is not available yet on a bridge with overhangs (its vehicles are found between the supports)");
   const MapReader wim = top.map("wim", {"measured", "detectors", "lane_y", "influence_lines", "smoothing", "threshold",
                                         "speed_range", "max_axle_spacing", "block", "reference", "accuracy",
                                         "directions", "opposite_lane_y", "opposite_influence_lines",

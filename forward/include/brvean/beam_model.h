@@ -16,7 +16,8 @@ struct BeamSpec {
   double flexural_rigidity = 0.0;
   double mass_per_length = 0.0;
   double bottom_fibre = 0.0;
-  std::vector<double> x_lines;  // mesh lines, 0 ... span, the support lines among them
+  std::vector<double> x_lines;  // mesh lines, -overhang_left ... span + overhang_right, the support lines among them
+  double overhang_left = 0.0, overhang_right = 0.0;  // cantilever ends beyond the first / last support
   std::vector<double> supports;  // support-line x, ascending, the ends included (empty: 0 and span)
   bool continuous = true;
   std::vector<double> bearing_stiffness;  // N/m per support line, 0 = rigid (empty: all rigid)

@@ -56,29 +56,41 @@ class BridgeExtent {
   explicit BridgeExtent(double span) : supports_{0.0, span} {}
   // `overhang`: how far a skewed deck reaches beyond its support lines'
   // centre-line points along x (width/2 tan(skew); 0 for a square deck).
-  explicit BridgeExtent(const std::vector<double>& spans, double overhang = 0.0)
-      : supports_{0.0}, overhang_(overhang) {
+  // `left`, `right`: the structure beyond the first and the last support
+  // line (bridge.overhangs: cantilever ends), along the centre line.
+  explicit BridgeExtent(const std::vector<double>& spans, double overhang = 0.0, double left = 0.0,
+                        double right = 0.0)
+      : supports_{0.0}, overhang_(overhang), left_(left), right_(right) {
     for (double s : spans) supports_.push_back(supports_.back() + s);
     if (supports_.size() < 2) supports_.push_back(0.0);
   }
+  // From the first to the last support line.
   double length() const { return supports_.back(); }
   // x of each support line where it crosses the deck's centre line, ascending
   // (the first at 0, the last at length()).
   const std::vector<double>& supports() const { return supports_; }
   int span_count() const { return static_cast<int>(supports_.size()) - 1; }
   double overhang() const { return overhang_; }
+  // The structure's ends on the centre line: -left and length() + right.
+  double start() const { return -left_; }
+  double end() const { return length() + right_; }
+  double left_overhang() const { return left_; }
+  double right_overhang() const { return right_; }
+  bool has_overhangs() const { return left_ > 0 || right_ > 0; }
   // Where some part of the deck is at this x (a load there may act on the
   // structure; one on a square deck's support line goes straight into the
   // bearing). A skewed deck reaches `overhang` beyond both ends.
-  bool on_deck(double x) const { return x > -overhang_ && x < length() + overhang_; }
+  bool on_deck(double x) const { return x > start() - overhang_ && x < end() + overhang_; }
   // On the bridge, ends included (where an output may be asked for).
-  bool contains(double x) const { return x >= -overhang_ && x <= length() + overhang_; }
-  // The largest x of the deck (where the last axle has left it).
-  double far_end() const { return length() + overhang_; }
+  bool contains(double x) const { return x >= start() - overhang_ && x <= end() + overhang_; }
+  // The smallest and the largest x of the deck (where the last axle of a
+  // backward / forward vehicle has left it).
+  double near_end() const { return start() - overhang_; }
+  double far_end() const { return end() + overhang_; }
 
  private:
   std::vector<double> supports_{0.0, 0.0};
-  double overhang_ = 0.0;
+  double overhang_ = 0.0, left_ = 0.0, right_ = 0.0;
 };
 
 // How consecutive spans join (bridge.continuity): continuous over the piers
@@ -149,8 +161,10 @@ struct BridgeConfig {
   double overhang() const {
     return type == BridgeType::kSlabOnGirder ? std::abs(std::tan(skew * 3.14159265358979323846 / 180.0)) * width / 2 : 0.0;
   }
+  // bridge.overhangs: m of structure beyond the first / last support line.
+  double overhang_left = 0.0, overhang_right = 0.0;
   BridgeExtent extent() const {
-    return BridgeExtent(spans.empty() ? std::vector<double>{span} : spans, overhang());
+    return BridgeExtent(spans.empty() ? std::vector<double>{span} : spans, overhang(), overhang_left, overhang_right);
   }
   bool has_bearings() const { return !bearing_stiffness.empty() || !bearing_stiffness_per_girder.empty(); }
   bool has_rotational_restraint() const {

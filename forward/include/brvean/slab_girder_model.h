@@ -38,6 +38,7 @@ struct SlabGirderSpec {
   std::vector<GirderSection> girders;
   std::vector<double> x_lines, y_lines;  // X along the centre line (0 .. span, the supports among them) / 0 .. width (every girder_y)
   std::vector<double> supports;           // X of the support lines, ascending (empty: 0 and span)
+  double overhang_left = 0.0, overhang_right = 0.0;  // the deck beyond the first / last support line
   bool continuous = true;
   double skew = 0.0;                      // radians, |skew| < pi/2
   // N/m per support line per girder (empty: rigid line supports).

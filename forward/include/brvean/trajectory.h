@@ -67,7 +67,10 @@ AxleLayout AxleLayoutOf(const VehicleConfig& vehicle, const BridgeConfig& bridge
 // at d1, a = -v0^2 / (2 (d1 - d0)) (v^2, not v, linear in d there).
 class Trajectory {
  public:
-  Trajectory(const VehicleConfig& vehicle, double approach, double far_end);
+  // `near_end`, `far_end`: the structure's ends along the centre line
+  // (BridgeExtent::start() and far_end()): a forward vehicle starts
+  // `approach` before the first, a backward one after the second.
+  Trajectory(const VehicleConfig& vehicle, double approach, double far_end, double near_end = 0.0);
   // Forward at a constant speed from x = -approach.
   Trajectory(double speed, double entry_time, double approach)
       : start_(-approach), speed_(speed), entry_time_(entry_time) {}
