@@ -247,17 +247,17 @@ TEST(AxleHop, EnergyIsKeptWithoutLossesAndDissipatedByFriction) {
   }
 }
 
-std::string CrossingConfig(bool hop, const std::string& features) {
+std::string CrossingConfig(bool hop, const std::string& features, const std::string& vehicle = "rigid_3axle") {
   return std::string("bridge: {type: beam, span: 20.0, flexural_rigidity: 1.445e10, mass_per_length: 8613.5, "
                      "mesh: {longitudinal: 20}}\n") +
-         "vehicles: [{include: vehicles/rigid_3axle.yaml, speed: 15.0, axle_hop: " + (hop ? "true" : "false") + "}]\n" +
+         "vehicles: [{include: vehicles/" + vehicle + ".yaml, speed: 15.0, axle_hop: " + (hop ? "true" : "false") + "}]\n" +
          "road: {approach: 10.0, roughness: {model: none}" + features + "}\n" +
          "analysis: {time_step: 0.001, method: modal, modes: 10, free_vibration: 0.2}\n" +
          "outputs: {sections: [{name: m, x: 10.0}]}\n";
 }
 
-SimulationResult Crossing(bool hop, const std::string& features) {
-  ConfigDocument doc = ConfigDocumentFromString(CrossingConfig(hop, features),
+SimulationResult Crossing(bool hop, const std::string& features, const std::string& vehicle = "rigid_3axle") {
+  ConfigDocument doc = ConfigDocumentFromString(CrossingConfig(hop, features, vehicle),
                                                 std::string(BRVEAN_SOURCE_DIR) + "/configs/axle_hop_test.yaml");
   ExpandVehicleIncludes(&doc);
   return Simulate(ParseConfig(doc));
@@ -287,6 +287,23 @@ TEST(AxleHop, CoupledRunsStartAtRestAndSeeTheHopMode) {
               pu / 1e3, ph / pu);
   EXPECT_GT(ph, 1e3);
   EXPECT_GT(std::abs(ph - pu), 0.1 * pu);
+
+  // The tractor-semitrailer (two bodies, the kingpin's reduced coordinates)
+  // with axle hop: at rest before the bridge, and its wheels' forces sum to
+  // the stated axle loads there (39.5 t); over the bump its hop shows too.
+  const SimulationResult semi = Crossing(true, "", "tractor_3s2");
+  double semi_drift = 0, total = 0;
+  for (int j = 0; j < semi.wheel_forces.cols(); ++j) total += semi.wheel_forces(0, j);
+  for (int k = 0; k < before; ++k)
+    for (int j = 0; j < semi.wheel_forces.cols(); ++j)
+      semi_drift = std::max(semi_drift, std::abs(semi.wheel_forces(k, j) - semi.wheel_forces(0, j)));
+  EXPECT_LT(semi_drift, 1e-6 * total);
+  EXPECT_NEAR(total, 39500 * kGravity, 0.01 * 39500 * kGravity);
+  const double semi_hop = peak_dynamic(Crossing(true, bump, "tractor_3s2"));
+  const double semi_unit = peak_dynamic(Crossing(false, bump, "tractor_3s2"));
+  std::printf("20 mm bump, 3S2: peak dynamic axle force, axle hop %.1f kN, the paper's unit %.1f kN\n", semi_hop / 1e3,
+              semi_unit / 1e3);
+  EXPECT_GT(std::abs(semi_hop - semi_unit), 0.1 * semi_unit);
 }
 
 }  // namespace
