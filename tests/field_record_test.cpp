@@ -44,13 +44,24 @@ std::string BeamText(bool as_built, const std::string& bearings, double ei, cons
                      int road_seed) {
   char ei_text[32];
   std::snprintf(ei_text, sizeof ei_text, "%.10g", ei);
+  // "<file>+hop": the vehicle with axle hop; "+joint": a 15 mm expansion
+  // joint (a raised-cosine bump, 0.5 m) 2 m before the bridge.
+  std::string name = vehicle;
+  auto take = [&](const std::string& tag) {
+    const size_t at = name.find(tag);
+    if (at == std::string::npos) return false;
+    name.erase(at, tag.size());
+    return true;
+  };
+  const bool hop = take("+hop"), joint = take("+joint");
   return std::string("bridge: {type: beam, span: 20.0, flexural_rigidity: ") + ei_text +
          ", mass_per_length: 8613.5, bottom_fibre: 0.6, " + (bearings.empty() ? "" : "bearings: " + bearings + ", ") +
          "mesh: {longitudinal: " + (as_built ? "80" : "40") + "}, damping: {ratio: 0.02, modes: [1, 2]}}\n" +
          "outputs: {gauges: [{name: g1, x: 5.0}, {name: g2, x: 10.0}, {name: g3, x: 15.0}]}\n" +
-         "vehicles: [{include: vehicles/" + vehicle + ".yaml, speed: " + std::to_string(speed) + "}]\n" +
-         "road: {approach: 15.0, roughness: {model: iso8608, class: B, seed: " + std::to_string(road_seed) +
-         ", tyre_patch: 0.24}}\n" + "analysis: {time_step: " + (as_built ? "0.0005, method: full" : "0.001, method: modal") +
+         "vehicles: [{include: vehicles/" + name + ".yaml, speed: " + std::to_string(speed) + (hop ? ", axle_hop: true" : "") +
+         "}]\n" + "road: {approach: 15.0, roughness: {model: iso8608, class: B, seed: " + std::to_string(road_seed) +
+         ", tyre_patch: 0.24}" + (joint ? ", features: [{type: bump, x: -2.0, length: 0.5, height: 0.015}]" : "") + "}\n" +
+         "analysis: {time_step: " + (as_built ? "0.0005, method: full" : "0.001, method: modal") +
          ", modes: 30, free_vibration: 0.3}\n";
 }
 
@@ -254,6 +265,44 @@ TEST(FieldRecords, IdentificationAfterCalibrationOnTheKnownTruck) {
   EXPECT_LT(c.worst_static, 0.05);
   EXPECT_LT(std::abs(c.gross), 0.01);
   EXPECT_LT(c.dynamic, 1.3 * b.dynamic);
+}
+
+// Trucks with axle hop (each wheel's unsprung mass its own dof, a wheel-hop
+// mode near 10-15 Hz) over a 15 mm joint before the bridge and a class B
+// road: the record comes from a richer vehicle than any the identification
+// assumes, on the partially fixed structure; identified with the calibrated
+// model. Against the same truck without hop on the same road and joint:
+// static weights within 5%, gross within 1%, and the dynamic part's error
+// reported. Measured: peak dynamic axle force 42.6 kN with hop (19.0 kN
+// without); worst static 2.2%, gross -0.45%, dynamic-part error 0.54 of its
+// RMS (without hop 2.0%, -0.70%, 0.62), the adequacy check passing (0.97).
+TEST(FieldRecords, AxleHopTrucksIdentifiedAfterCalibration) {
+  const FieldRecord known = Record(RestraintText(kRestraint), "rigid_3axle", 15.0, 3, 1);
+  const CalibrationResult cal = CalibrateModel(WriteRecord(known.record, "known_truck_3.csv"), true);
+  ASSERT_TRUE(cal.adequacy.adequate);
+  const Config calibrated =
+      ParseConfig(Document(BeamText(false, RestraintText(cal.estimate[1]), cal.estimate[0], "tractor_3s2", 18.0, 5)));
+  const IdentificationSpec spec;  // auto
+  const FieldRecord hop = Record(RestraintText(kRestraint), "tractor_3s2+hop+joint", 18.0, 5, 2);
+  const FieldRecord unit = Record(RestraintText(kRestraint), "tractor_3s2+joint", 18.0, 5, 2);
+  const IdentificationResult ih = IdentifyForces(calibrated, hop.record, spec);
+  const IdentificationResult iu = IdentifyForces(calibrated, unit.record, spec);
+  const Scores h = Score(hop, ih, calibrated), u = Score(unit, iu, calibrated);
+  double dyn_hop = 0, dyn_unit = 0;  // the dynamic parts' RMS, N
+  for (int j = 0; j < hop.run.axle_forces.cols(); ++j) {
+    dyn_hop = std::max(dyn_hop, (hop.run.axle_forces.col(j).array() - hop.run.axle_forces(0, j)).abs().maxCoeff());
+    dyn_unit = std::max(dyn_unit, (unit.run.axle_forces.col(j).array() - unit.run.axle_forces(0, j)).abs().maxCoeff());
+  }
+  std::printf("axle hop: peak dynamic axle force %.1f kN (without hop %.1f kN); identified: worst static %.2f%%, gross "
+              "%+.2f%%, dynamic %.3f, adequacy %.3f (%s); without hop: worst static %.2f%%, gross %+.2f%%, dynamic "
+              "%.3f, adequacy %.3f; prior %s / %s\n",
+              dyn_hop / 1e3, dyn_unit / 1e3, 100 * h.worst_static, 100 * h.gross, h.dynamic, ih.adequacy.ratio,
+              ih.adequacy.adequate ? "passes" : "warns", 100 * u.worst_static, 100 * u.gross, u.dynamic,
+              iu.adequacy.ratio, ForcePriorName(ih.prior), ForcePriorName(iu.prior));
+  EXPECT_LT(h.worst_static, 0.05);
+  EXPECT_LT(std::abs(h.gross), 0.01);
+  EXPECT_LT(u.worst_static, 0.05);
+  EXPECT_GT(dyn_hop, 1.3 * dyn_unit);  // the hop truck's forces are the richer ones
 }
 
 // A slow drift (offsets of 2 and slopes of 1.3 times the noise per second,
