@@ -56,11 +56,24 @@ bool ParseNumber(const std::string& s, double* v) {
   return *end == '\0';
 }
 
+// Fields between commas, a trailing empty one kept (vehicles.csv's empty
+// flag), a quoted field's commas and doubled quotes read (RFC 4180).
 std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  std::vector<std::string> cells(1);
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (quoted && ch == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+      cells.back() += '"';
+      ++i;
+    } else if (ch == '"') {
+      quoted = !quoted;
+    } else if (ch == ',' && !quoted) {
+      cells.emplace_back();
+    } else if (ch != '\r') {
+      cells.back() += ch;
+    }
+  }
   return cells;
 }
 
@@ -147,22 +160,34 @@ void Digest::add_csv(const std::string& path, const std::string& label, int samp
   std::string line;
   std::getline(in, line);
   const std::vector<std::string> header = SplitCsv(line);
-  std::vector<std::vector<double>> rows;
+  std::vector<std::vector<std::string>> cells;
   int line_no = 1;
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty()) continue;
-    const std::vector<std::string> cells = SplitCsv(line);
-    ASSERT_EQ(cells.size(), header.size()) << path << ":" << line_no;
-    std::vector<double> row(cells.size());
-    for (size_t c = 0; c < cells.size(); ++c)
-      ASSERT_TRUE(ParseNumber(cells[c], &row[c])) << path << ":" << line_no << ": '" << cells[c] << "'";
-    rows.push_back(row);
+    cells.push_back(SplitCsv(line));
+    ASSERT_EQ(cells.back().size(), header.size()) << path << ":" << line_no;
   }
-  brvean::Matrix m(static_cast<int>(rows.size()), static_cast<int>(header.size()));
-  for (size_t r = 0; r < rows.size(); ++r)
-    for (size_t c = 0; c < header.size(); ++c) m(static_cast<int>(r), static_cast<int>(c)) = rows[r][c];
-  add_matrix(label, header, m, samples);
+  // Numeric columns as numbers; a column with a cell that is not a number
+  // (vehicles.csv's class and flag) as text, compared exactly.
+  std::vector<bool> text(header.size(), false);
+  for (const auto& row : cells)
+    for (size_t c = 0; c < header.size(); ++c) {
+      double v = 0;
+      text[c] = text[c] || !ParseNumber(row[c], &v);
+    }
+  std::vector<std::string> numeric;
+  for (size_t c = 0; c < header.size(); ++c)
+    if (!text[c]) numeric.push_back(header[c]);
+  brvean::Matrix m(static_cast<int>(cells.size()), static_cast<int>(numeric.size()));
+  for (size_t r = 0; r < cells.size(); ++r)
+    for (size_t c = 0, k = 0; c < header.size(); ++c)
+      if (!text[c]) ParseNumber(cells[r][c], &m(static_cast<int>(r), static_cast<int>(k++)));
+  add_matrix(label, numeric, m, samples);
+  const std::vector<int> rows = SampleRows(static_cast<int>(cells.size()), samples);
+  for (size_t c = 0; c < header.size(); ++c)
+    if (text[c])
+      for (int r : rows) add_text(label + "|" + header[c] + "|row " + std::to_string(r), cells[r][c]);
 }
 
 void Digest::add_matrix(const std::string& label, const std::vector<std::string>& columns, const brvean::Matrix& m,

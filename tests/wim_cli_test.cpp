@@ -208,6 +208,16 @@ TEST_F(WimCli, ShippedDatasetAsDocumented) {
   EXPECT_LT(s.max_speed_error, 0.02);
   EXPECT_LT(s.max_spacing_error, 0.1);
   EXPECT_EQ(Rows(dir_ / "out" / "vehicles.csv").size(), static_cast<size_t>(s.matched));  // no false events
+  // Columns for 13 axles, the class and the quality flag: on this record the
+  // one fit above 30% of the signal (37%: the -9.4% vehicle) is flagged.
+  std::ifstream in(dir_ / "out" / "vehicles.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_NE(header.find(",spacing_12,axle_weight_1,"), std::string::npos) << header;
+  EXPECT_NE(header.find(",axle_weight_13,gross_weight,"), std::string::npos) << header;
+  EXPECT_EQ(header.substr(header.size() - 11), ",class,flag") << header;
+  const std::string wim_yaml = Slurp((dir_ / "out" / "wim.yaml").string());
+  EXPECT_NE(wim_yaml.find("flagged: 1"), std::string::npos) << wim_yaml;
 }
 
 }  // namespace

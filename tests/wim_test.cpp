@@ -322,3 +322,49 @@ TEST(Wim, StreamFindsMeetingTrafficInBothDirections) {
 
 }  // namespace
 }  // namespace brvean
+
+namespace brvean {
+namespace {
+
+// vehicles.csv's class: axle groups by the 2.0 m tandem rule, "light" under
+// 3.5 t; and the quality flag's rules, each alone and together.
+TEST(WimClassAndFlag, ClassesByAxleGroupsAndFlagsByRule) {
+  WimVehicle v;
+  v.speed = 20;
+  auto make = [&](std::vector<double> spacing, double axle_kn) {
+    v.spacing = spacing;
+    v.weights.assign(spacing.size() + 1, axle_kn * 1e3);
+    v.gross = axle_kn * 1e3 * static_cast<double>(v.weights.size());
+  };
+  make({4.6}, 40);
+  EXPECT_EQ(WimVehicleClass(v), "1-1");
+  make({3.8, 1.3}, 60);
+  EXPECT_EQ(WimVehicleClass(v), "1-2");
+  make({3.5, 1.3, 6.0, 1.3}, 60);  // 3S2
+  EXPECT_EQ(WimVehicleClass(v), "1-2-2");
+  make({3.5, 1.3, 6.0, 1.3, 1.3}, 60);  // 3S3
+  EXPECT_EQ(WimVehicleClass(v), "1-2-3");
+  make({2.6}, 8);  // a car, 1.6 t
+  EXPECT_EQ(WimVehicleClass(v), "light");
+  make({1.9, 3.0, 1.3}, 60);  // twin steer: 1.9 m < 2.0 m, a group
+  EXPECT_EQ(WimVehicleClass(v), "2-2");
+
+  WimSettings s;  // speed range 5 - 40 m/s
+  make({4.6}, 40);
+  v.fit_rms_percent = 8;
+  EXPECT_EQ(WimQualityFlag(v, s), "");
+  v.fit_rms_percent = 31;
+  EXPECT_EQ(WimQualityFlag(v, s), "fit residual 31%");
+  v.fit_rms_percent = 8;
+  v.speed = 45;
+  EXPECT_EQ(WimQualityFlag(v, s), "speed outside speed_range");
+  v.speed = 20;
+  v.weights[1] = -1e3;
+  EXPECT_EQ(WimQualityFlag(v, s), "negative axle weight");
+  make(std::vector<double>(13, 1.3), 30);  // 14 axles: merged
+  v.speed = 4;
+  EXPECT_EQ(WimQualityFlag(v, s), "14 axles, more than 13 (vehicles merged?); speed outside speed_range");
+}
+
+}  // namespace
+}  // namespace brvean

@@ -30,16 +30,27 @@
 namespace brvean {
 namespace {
 
-constexpr int kMaxAxles = 9;  // vehicles.csv's columns (spacing_1..8, axle_weight_1..9)
+// vehicles.csv: spacing_1..12, axle_weight_1..13 (kWimMaxAxles), the class
+// and the quality flag (empty: a valid weighing). A vehicle with more axles
+// is flagged, its first 13 written.
+constexpr int kMaxAxles = kWimMaxAxles;
 
 std::string VehicleHeader() {
   std::string h = "time,speed,axles";
   for (int k = 1; k < kMaxAxles; ++k) h += ",spacing_" + std::to_string(k);
   for (int k = 1; k <= kMaxAxles; ++k) h += ",axle_weight_" + std::to_string(k);
-  return h + ",gross_weight,presence,fit_rms_percent,direction\n";
+  return h + ",gross_weight,presence,fit_rms_percent,direction,class,flag\n";
 }
 
-std::string VehicleRow(const WimVehicle& v) {
+// A CSV field: quoted when it holds a comma or a quote (RFC 4180).
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string VehicleRow(const WimVehicle& v, const WimSettings& settings) {
   std::string r;
   AppendDouble(&r, v.time);
   r += ",";
@@ -57,7 +68,8 @@ std::string VehicleRow(const WimVehicle& v) {
   AppendDouble(&r, v.gross);
   r += "," + std::to_string(v.presence) + ",";
   AppendDouble(&r, v.fit_rms_percent);
-  return r + "," + std::to_string(v.direction) + "\n";
+  return r + "," + std::to_string(v.direction) + "," + WimVehicleClass(v) + "," +
+         CsvField(WimQualityFlag(v, settings)) + "\n";
 }
 
 // The record, line by line: the header's time and channel columns, each
@@ -220,7 +232,7 @@ std::string AccuracyYaml(const WimAccuracy& a, double pi0, const std::string& re
   y << YAML::Key << "reference" << YAML::Value << reference;
   y << YAML::Key << "vehicles" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "reference" << YAML::Value
     << a.reference << YAML::Key << "detected" << YAML::Value << a.detected << YAML::Key << "matched" << YAML::Value
-    << a.matched << YAML::EndMap;
+    << a.matched << YAML::Key << "flagged" << YAML::Value << a.flagged << YAML::EndMap;
   y << YAML::Key << "detection_rate" << YAML::Value << a.detection_rate;
   y << YAML::Key << "false_event_rate" << YAML::Value << a.false_rate;
   y << YAML::Key << "axle_count_rate" << YAML::Value << a.axle_count_rate;
@@ -401,7 +413,7 @@ int RunWim(const CommonOptions& common) {
     sum = StreamRecord(setup, ranks, common.quiet, [&](const WimVehicle& v) {
       all.push_back(v);
       if (!out) return;
-      const std::string row = VehicleRow(v);
+      const std::string row = VehicleRow(v, setup.settings);
       if (std::fwrite(row.data(), 1, row.size(), out) != row.size() || std::fflush(out) != 0)
         throw RunError(common.output_dir + "/vehicles.csv: cannot write: " + std::strerror(errno));
     });
@@ -421,19 +433,19 @@ int RunWim(const CommonOptions& common) {
     std::string text = VehicleHeader();
     for (const auto& [key, packed] : merged) {
       all.push_back(Unpack(packed));
-      text += VehicleRow(all.back());
+      text += VehicleRow(all.back(), setup.settings);
     }
     files->write_text("vehicles.csv", text);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  size_t multiple = 0;
-  for (const auto& v : all) multiple += v.presence > 1;
+  size_t multiple = 0, flagged = 0;
+  for (const auto& v : all) multiple += v.presence > 1, flagged += !WimQualityFlag(v, setup.settings).empty();
   YAML::Emitter e;
   e.SetDoublePrecision(8);
   e << YAML::BeginMap << YAML::Key << "record" << YAML::Value << setup.record << YAML::Key << "samples" << YAML::Value
     << sum.samples << YAML::Key << "time_step" << YAML::Value << sum.dt << YAML::Key << "gaps" << YAML::Value << sum.gaps
     << YAML::Key << "vehicles" << YAML::Value << all.size() << YAML::Key << "multiple_presence" << YAML::Value
-    << multiple << YAML::Key << "influence_lines" << YAML::Value << setup.influence_lines << YAML::Key << "detectors"
+    << multiple << YAML::Key << "flagged" << YAML::Value << flagged << YAML::Key << "influence_lines" << YAML::Value << setup.influence_lines << YAML::Key << "detectors"
     << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "entry" << YAML::Value
     << setup.settings.channels[setup.settings.entry_channel] << YAML::Key << "exit" << YAML::Value
     << setup.settings.channels[setup.settings.exit_channel] << YAML::EndMap;
@@ -443,6 +455,7 @@ int RunWim(const CommonOptions& common) {
   WimAccuracy accuracy;
   if (!reference.empty()) {
     accuracy = CompareWithReference(all, reference, setup.confidence);
+    for (const auto& v : all) accuracy.flagged += !WimQualityFlag(v, setup.settings).empty();
     files->write_text("accuracy.yaml", AccuracyYaml(accuracy, setup.confidence, setup.reference));
   }
   files->commit();

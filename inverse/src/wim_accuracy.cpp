@@ -1,6 +1,7 @@
 // COST 323 accuracy classes of WIM results against static reference weights
 // (see wim.h).
 #include <cmath>
+#include <cstdio>
 #include <algorithm>
 #include <map>
 #include <tuple>
@@ -105,6 +106,34 @@ std::vector<std::pair<size_t, size_t>> AxleGroups(const WimVehicle& v, double ga
 }
 
 }  // namespace
+
+std::string WimVehicleClass(const WimVehicle& v, double group_spacing) {
+  if (v.gross < 3500 * 9.81) return "light";
+  std::string c;
+  for (const auto& [a, b] : AxleGroups(v, group_spacing)) c += (c.empty() ? "" : "-") + std::to_string(b - a + 1);
+  return c;
+}
+
+std::string WimQualityFlag(const WimVehicle& v, const WimSettings& s) {
+  std::vector<std::string> why;
+  if (static_cast<int>(v.weights.size()) > kWimMaxAxles)
+    why.push_back(std::to_string(v.weights.size()) + " axles, more than " + std::to_string(kWimMaxAxles) +
+                  " (vehicles merged?)");
+  if (!(v.speed >= s.min_speed && v.speed <= s.max_speed)) why.push_back("speed outside speed_range");
+  if (v.fit_rms_percent > kWimFlagFitPercent) {
+    char b[64];
+    std::snprintf(b, sizeof b, "fit residual %.0f%%", v.fit_rms_percent);
+    why.push_back(b);
+  }
+  for (double w : v.weights)
+    if (w < 0) {
+      why.push_back("negative axle weight");
+      break;
+    }
+  std::string flag;
+  for (const auto& w : why) flag += (flag.empty() ? "" : "; ") + w;
+  return flag;
+}
 
 WimAccuracy CompareWithReference(const std::vector<WimVehicle>& results, const std::vector<WimVehicle>& reference,
                                  double pi0, double tolerance, double group_spacing) {

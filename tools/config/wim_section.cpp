@@ -110,6 +110,12 @@ void ReadMeasured(const ConfigDocument& doc, const Context& ctx, const MapReader
       Fail(ctx, chn[k], where, "'" + name + "' is not an output of this config (sections, deflections, gauges, reactions, shears, rotations)");
     if (std::find(s.channels.begin(), s.channels.end(), name) != s.channels.end())
       Fail(ctx, chn[k], where, "'" + name + "' is listed twice");
+    // Strain units scale strain gauges only: a moment or a reaction in
+    // microstrain would be weighed x 1e-6.
+    const auto& gauges = setup.config.outputs.gauges;
+    if (setup.units != "si" && std::none_of(gauges.begin(), gauges.end(), [&](const GaugeOutput& g) { return g.name == name; }))
+      Fail(ctx, chn[k], where, "'" + name + "' is not a strain gauge: units " + setup.units +
+                                   " fit gauges only (give the record in SI, units: si)");
     s.channels.push_back(name);
   }
   setup.columns = s.channels;

@@ -249,6 +249,7 @@ AccuracyCriterion Cost323Criterion(const std::string& name, const std::vector<do
 // `tolerance` s of its time (one to one, nearest pairs first).
 struct WimAccuracy {
   int reference = 0, detected = 0, matched = 0, axles_right = 0;
+  int flagged = 0;  // detected vehicles whose vehicles.csv flag is not empty (counted, not left out)
   double detection_rate = 0, false_rate = 0, axle_count_rate = 0;
   double spacing_max_error = 0;  // m, over the matched vehicles with the right axle count
   double spacing_within_10cm = 0;  // share of spacings within 0.1 m
@@ -261,6 +262,23 @@ struct WimAccuracy {
   };
   std::vector<Group> groups;
 };
+// The vehicle's class (vehicles.csv `class`): "light" under 3.5 t gross;
+// otherwise its axle groups front to back, each as its number of axles,
+// joined by '-' (axles less than `group_spacing` apart form a group: EU
+// Directive 96/53/EC's tandem, 2.0 m): a two-axle rigid truck "1-1", a
+// three-axle rigid "1-2", a 3S2 "1-2-2", a 3S3 "1-2-3".
+std::string WimVehicleClass(const WimVehicle& v, double group_spacing = 2.0);
+// Why a result is not a valid weighing (vehicles.csv `flag`; empty: valid),
+// the reasons joined by "; ": more axles than vehicles.csv holds
+// (kWimMaxAxles: vehicles merged), a speed outside wim.speed_range, a fit
+// residual above kWimFlagFitPercent of the signal (ASSUMPTION: 30%, between
+// the shipped 20 m example's fits, up to 24% for light two-axle vehicles
+// with their gross within 4.2%, and the 76-84% of vehicles paired across a
+// platoon; there the one above it, 37%, is 9.4% off), a negative axle weight.
+constexpr int kWimMaxAxles = 13;
+constexpr double kWimFlagFitPercent = 30.0;
+std::string WimQualityFlag(const WimVehicle& v, const WimSettings& settings);
+
 // Axles less than `group_spacing` apart form a group (tandem, tridem; EU
 // Directive 96/53/EC: 2.0 m).
 WimAccuracy CompareWithReference(const std::vector<WimVehicle>& results, const std::vector<WimVehicle>& reference,
