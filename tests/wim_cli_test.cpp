@@ -11,7 +11,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <chrono>
 #include <fstream>
+#include <thread>
 #include <map>
 #include <sstream>
 
@@ -218,6 +220,48 @@ TEST_F(WimCli, ShippedDatasetAsDocumented) {
   EXPECT_EQ(header.substr(header.size() - 11), ",class,flag") << header;
   const std::string wim_yaml = Slurp((dir_ / "out" / "wim.yaml").string());
   EXPECT_NE(wim_yaml.find("flagged: 1"), std::string::npos) << wim_yaml;
+}
+
+// --follow: the shipped record written into a file in 8 pieces, 0.25 s
+// apart, the first cut in the middle of a line, while brvean follows it
+// (stopping 1.5 s after the last piece); and the same record on standard
+// input (measured.file: "-"). vehicles.csv is the same, byte for byte, as
+// the whole file's (the stream does not depend on how the record arrives).
+TEST_F(WimCli, FollowsAGrowingRecordAndStandardInput) {
+  const std::string record = Slurp(kSource + "/datasets/wim/beam20_2min/record.csv");
+  const std::string reference = kSource + "/datasets/wim/beam20_2min/reference.csv";
+  std::string err;
+  ASSERT_EQ(Shell(std::string(BRVEAN_EXE) + " wim " + Config(kSource + "/datasets/wim/beam20_2min/record.csv", reference) +
+                      " -q -o " + (dir_ / "whole").string(), &err), 0) << err;
+  const std::string whole = Slurp((dir_ / "whole" / "vehicles.csv").string());
+  const fs::path growing = dir_ / "growing.csv";
+  const size_t first = record.size() / 3 + 7;  // not at a line end
+  ASSERT_NE(record[first - 1], '\n');
+  std::ofstream(growing, std::ios::binary) << record.substr(0, first);
+  std::thread writer([&] {
+    const size_t piece = (record.size() - first) / 7 + 1;
+    for (size_t at = first; at < record.size(); at += piece) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
+      std::ofstream(growing, std::ios::binary | std::ios::app) << record.substr(at, piece);
+    }
+  });
+  const int status = Shell(std::string(BRVEAN_EXE) + " wim " + Config(growing.string(), reference) +
+                           " --follow --idle 1.5 -q -o " + (dir_ / "follow").string(), &err);
+  writer.join();
+  ASSERT_EQ(status, 0) << err;
+  EXPECT_EQ(Slurp((dir_ / "follow" / "vehicles.csv").string()), whole);
+
+  std::string config = Slurp(Config(growing.string(), reference));
+  config.replace(config.find("file: " + growing.string()), 6 + growing.string().size(), "file: \"-\"");
+  std::ofstream(dir_ / "stdin.yaml") << config;
+  // (Shell's own stdin is /dev/null: the redirection inside a shell of its own.)
+  ASSERT_EQ(Shell("sh -c '" + std::string(BRVEAN_EXE) + " wim " + (dir_ / "stdin.yaml").string() + " --follow -q -o " +
+                      (dir_ / "stdin").string() + " < " + growing.string() + "'", &err), 0) << err;
+  EXPECT_EQ(Slurp((dir_ / "stdin" / "vehicles.csv").string()), whole);
+  // Standard input without --follow is refused.
+  EXPECT_EQ(Shell("sh -c '" + std::string(BRVEAN_EXE) + " wim " + (dir_ / "stdin.yaml").string() + " -q -o " +
+                      (dir_ / "x").string() + " < " + growing.string() + "'", &err), 2);
+  EXPECT_NE(err.find("needs --follow"), std::string::npos) << err;
 }
 
 }  // namespace

@@ -40,7 +40,15 @@ struct BatchOptions {
 
 int RunSimulate(const CommonOptions& common);
 int RunBatch(const CommonOptions& common, const BatchOptions& options);
-int RunWim(const CommonOptions& common);
+// --follow: the record is still being written (or measured.file is "-",
+// standard input): read as it grows, vehicles.csv written in place row by
+// row; the run ends when nothing new came for `idle` s (0: at the end of
+// standard input, or when stopped).
+struct WimOptions {
+  bool follow = false;
+  double idle = 0.0;
+};
+int RunWim(const CommonOptions& common, const WimOptions& options = {});
 int RunCalibrate(const CommonOptions& common);
 int RunIdentify(const CommonOptions& common);
 int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, int jobs);

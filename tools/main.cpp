@@ -82,6 +82,12 @@ int main(int argc, char** argv) {
   sweep->add_option("-j,--jobs", jobs, "parallel runs (default: all cores)");
   auto* wim = app.add_subcommand("wim", "weigh-in-motion on a continuous record (section wim)");
   AddCommon(wim, &common, "CONFIG");
+  brvean::WimOptions wim_opt;
+  wim->add_flag("--follow", wim_opt.follow,
+                "the record is still being written (or measured.file: - reads standard input): vehicles.csv grows "
+                "as vehicles are found");
+  wim->add_option("--idle", wim_opt.idle, "with --follow: stop when the record has not grown for this many s (0: never)")
+      ->check(CLI::Range(0.0, 1e6));
   auto* batch = app.add_subcommand("batch", "identify or calibrate every record of a manifest");
   batch->add_option("MANIFEST", batch_opt.manifest, "CSV: a 'record' column, optional id, speed, entry_time, config paths")
       ->required();
@@ -118,7 +124,7 @@ int main(int argc, char** argv) {
     if (*identify) return brvean::RunIdentify(common);
     if (*sweep) return brvean::RunSweep(common, sweep_vary, jobs);
     if (*batch) return brvean::RunBatch(common, batch_opt);
-    if (*wim) return brvean::RunWim(common);
+    if (*wim) return brvean::RunWim(common, wim_opt);
   } catch (const brvean::PeerFailed& e) {
     return e.status;  // the failing process printed the error
   } catch (const brvean::InputError& e) {

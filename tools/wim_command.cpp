@@ -13,6 +13,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iostream>
+#include <thread>
 #include <functional>
 #include <map>
 #include <memory>
@@ -76,11 +78,22 @@ std::string VehicleRow(const WimVehicle& v, const WimSettings& settings) {
 // row's numbers checked; rows handed out in chunks.
 class RecordReader {
  public:
-  RecordReader(const std::string& file, const std::vector<std::string>& channels, double factor)
-      : file_(file), in_(file, std::ios::binary), factor_(factor) {
-    if (!in_) throw InputError(file + ": cannot be read");
+  // `file` "-": standard input. `follow`: at the end of the file wait for
+  // more (a record still being written), polling, until nothing came for
+  // `idle` s (0: until stopped); a line without its end yet is kept until
+  // the rest arrives.
+  RecordReader(const std::string& file, const std::vector<std::string>& channels, double factor, bool follow = false,
+               double idle = 0.0)
+      : file_(file == "-" ? "standard input" : file), factor_(factor), follow_(follow && file != "-"), idle_(idle) {
+    if (file == "-") {
+      in_ = &std::cin;
+    } else {
+      own_.open(file, std::ios::binary);
+      in_ = &own_;
+    }
+    if (!*in_) throw InputError(file_ + ": cannot be read");
     std::string header;
-    if (!next_line(&header)) throw InputError(file + ": empty (expected a header with time and the channels)");
+    if (!next_line(&header)) throw InputError(file_ + ": empty (expected a header with time and the channels)");
     const std::vector<std::string> cells = SplitCsvLine(header, where());
     width_ = cells.size();
     auto find = [&](const std::string& name) {
@@ -98,7 +111,7 @@ class RecordReader {
     std::vector<double> values;
     std::string line;
     std::vector<double> row(width_);
-    while (t->size() < max_rows && next_line(&line)) {
+    while (t->size() < max_rows && next_line(&line, !t->empty())) {
       if (line.empty() || line == "\r") continue;
       size_t k = 0;
       const char* p = line.data();
@@ -138,14 +151,46 @@ class RecordReader {
   const std::vector<int>& lines() const { return lines_; }
 
  private:
-  bool next_line(std::string* line) {
-    if (!std::getline(in_, *line)) return false;
-    ++line_;
-    return true;
+  // The next complete line. Following a file, at its end: with rows in hand
+  // (`have_rows`) the chunk ends there (they are analysed now: the latency
+  // stays within a block), else it waits for more.
+  bool next_line(std::string* line, bool have_rows = false) {
+    auto last_data = std::chrono::steady_clock::now();
+    for (;;) {
+      std::string part;
+      if (std::getline(*in_, part)) {
+        if (!in_->eof()) {
+          *line = pending_ + part;
+          pending_.clear();
+          ++line_;
+          return true;
+        }
+        pending_ += part;  // no line end yet: the writer is in the middle of it
+        last_data = std::chrono::steady_clock::now();
+      }
+      if (!follow_ || have_rows ||
+          (idle_ > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - last_data).count() >= idle_)) {
+        if (follow_ && have_rows) {
+          in_->clear();
+          return false;
+        }
+        if (pending_.empty()) return false;
+        *line = pending_;  // the last line, without its end
+        pending_.clear();
+        ++line_;
+        return true;
+      }
+      in_->clear();
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
   }
   std::string file_;
-  std::ifstream in_;
+  std::ifstream own_;
+  std::istream* in_ = nullptr;
   double factor_;
+  bool follow_ = false;
+  double idle_ = 0.0;
+  std::string pending_;
   size_t width_ = 0;
   int time_col_ = 0;
   std::vector<int> cols_;
@@ -273,11 +318,13 @@ struct StreamSummary {
 
 // Streams the record through WimStream (a new stream after each gap),
 // handing out the vehicles this rank's blocks find as they are found.
-StreamSummary StreamRecord(const WimSetup& setup, const Ranks& ranks, bool quiet,
+StreamSummary StreamRecord(const WimSetup& setup, const Ranks& ranks, bool quiet, const WimOptions& options,
                            const std::function<void(const WimVehicle&)>& emit) {
   StreamSummary sum;
   const double factor = setup.units == "microstrain" ? 1e-6 : 1.0;
-  RecordReader reader(setup.record, setup.columns, factor);
+  if (setup.record == "-" && !options.follow)
+    throw InputError("wim.measured.file: '-' (standard input) needs --follow");
+  RecordReader reader(setup.record, setup.columns, factor, options.follow, options.idle);
   std::unique_ptr<WimStream> stream;
   long block_base = 0;
   double last_t = NAN;
@@ -384,7 +431,7 @@ WimVehicle Unpack(const std::string& text) {
 // rank b mod N; every rank reads the record, analyses its blocks); the
 // first rank gathers the vehicles and writes the files, the same bytes as
 // one process. Without MPI, vehicles.csv is written as the vehicles are found.
-int RunWim(const CommonOptions& common) {
+int RunWim(const CommonOptions& common, const WimOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const Ranks ranks = CurrentRanks();
   WimSetup setup;
@@ -398,9 +445,15 @@ int RunWim(const CommonOptions& common) {
     setup = LoadWim(doc);
     if (!setup.reference.empty()) reference = ReadReference(setup.reference);
     if (ranks.rank == 0) files = std::make_unique<OutputSet>(common.output_dir);
+    if (options.follow && !streaming)
+      throw InputError("--follow: one process only (a growing record is not split over MPI processes)");
     std::FILE* out = nullptr;
     if (streaming) {
-      out = std::fopen(files->add_file("vehicles.csv").c_str(), "wb");
+      // Following: in place, so that it can be read while it grows (the
+      // other files are committed at the end as usual).
+      const std::string path =
+          options.follow ? common.output_dir + "/vehicles.csv" : files->add_file("vehicles.csv");
+      out = std::fopen(path.c_str(), "wb");
       if (!out) throw RunError(common.output_dir + "/vehicles.csv: cannot write: " + std::strerror(errno));
       std::fputs(VehicleHeader().c_str(), out);
     }
@@ -410,7 +463,7 @@ int RunWim(const CommonOptions& common) {
         if (f) std::fclose(f);
       }
     } closer{out};
-    sum = StreamRecord(setup, ranks, common.quiet, [&](const WimVehicle& v) {
+    sum = StreamRecord(setup, ranks, common.quiet, options, [&](const WimVehicle& v) {
       all.push_back(v);
       if (!out) return;
       const std::string row = VehicleRow(v, setup.settings);

@@ -120,8 +120,9 @@ void ReadMeasured(const ConfigDocument& doc, const Context& ctx, const MapReader
   }
   setup.columns = s.channels;
   if (!doc.read_files) meas.fail("file", "reading files is disabled for this document");
-  setup.record = Resolve(doc, meas.text("file"));
-  const std::string problem = InputFileProblem(setup.record);
+  // "-": standard input (brvean wim --follow).
+  setup.record = meas.text("file") == "-" ? "-" : Resolve(doc, meas.text("file"));
+  const std::string problem = setup.record == "-" ? "" : InputFileProblem(setup.record);
   if (!problem.empty()) meas.fail("file", "record '" + setup.record + "': " + problem);
 }
 
