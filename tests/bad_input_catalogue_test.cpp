@@ -284,6 +284,8 @@ std::vector<Case> Catalogue() {
              "a multiplier of the mass", "bridge.segments[0].mass_factor"),
       Config("segment_without_factor", kTwoSpanBeam + "  spans: [10.0, 10.0]\n  segments: [{from: 5, to: 8}]\n",
              "needs stiffness_factor or mass_factor", "bridge.segments[0].stiffness_factor"),
+      Config("support_twist_unknown", Replace(c, "span: 12.0", "span: 12.0\n  support_twist: loose"), "is not one of",
+             "bridge.support_twist"),
       Config("shear_off_the_bridge", kTwoSpanBeam + "  spans: [10.0, 10.0]\noutputs: {shears: [{name: v, x: 25.0}]}\n",
              "on the span", "outputs.shears[0].x"),
       Config("rotation_off_the_deck",

@@ -306,5 +306,49 @@ TEST(RotationalBearings, DeckFollowsTheBeamOnRotationalSprings) {
   }
 }
 
+// bridge.support_twist: free holds only w on the rigid support lines (the
+// girders' ends twist freely), held (the default) also the rotation about
+// the line's normal, on a square deck theta_x: the girders' twist (a fork
+// support). No closed form; the checks are of the physics' sense: freeing a
+// restraint can only lower a frequency (Rayleigh's principle: the admissible
+// space grows); the first torsion mode drops by more than the first bending
+// mode, which w = 0 along the line leaves almost as it was (within 0.5%).
+// Measured: torsion -2.4% (square) and -2.2% (30 degrees), bending 0.00% and
+// -0.01%; a free-web-end shell model's torsion modes of 30-45 degree decks
+// lay 1.6-2.7% below the held support's, of the same order.
+double FirstTorsionFrequency(const BridgeModel& model, double x) {
+  const NaturalModes modes = SolveNaturalModes(model, 8, false);
+  const auto left = model.deflection(x, 0.933), right = model.deflection(x, 8.393);
+  for (int k = 0; k < modes.omega.size(); ++k) {
+    const Vector phi = modes.shapes.col(k);
+    const double l = left.evaluate(phi), r = right.evaluate(phi);
+    if (std::abs(l + r) < 0.2 * std::abs(l - r)) return modes.frequencies_hz()(k);
+  }
+  return 0;
+}
+
+TEST(RotationalBearings, SupportTwistFreeAgainstHeld) {
+  for (double skew : {0.0, 30.0}) {
+    BridgeConfig held = Deck(20);
+    held.skew = skew;
+    BridgeConfig free = held;
+    free.support_twist_free = true;
+    const auto mh = BuildBridgeModel(held, {}), mf = BuildBridgeModel(free, {});
+    const double bh = FirstBendingFrequency(*mh, 10.0), bf = FirstBendingFrequency(*mf, 10.0);
+    const double th = FirstTorsionFrequency(*mh, 10.0), tf = FirstTorsionFrequency(*mf, 10.0);
+    std::printf("skew %.0f: bending %.4f -> %.4f Hz (%+.2f%%), torsion %.4f -> %.4f Hz (%+.2f%%)\n", skew, bh, bf,
+                100 * (bf / bh - 1), th, tf, 100 * (tf / th - 1));
+    ASSERT_GT(bh * th * bf * tf, 0.0);
+    EXPECT_LE(bf, bh * (1 + 1e-9));
+    EXPECT_LE(tf, th * (1 + 1e-9));
+    if (skew == 0.0) {
+      EXPECT_GT(bf, 0.995 * bh);
+    } else {
+      EXPECT_GT(th - tf, 0.002 * th);  // the restraint matters for torsion on the skewed deck
+      EXPECT_GT(1 - tf / th, 1 - bf / bh);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace brvean

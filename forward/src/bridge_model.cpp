@@ -117,6 +117,7 @@ std::unique_ptr<BridgeModel> BuildBridgeModel(const BridgeConfig& c,
   spec.supports = extent.supports();
   spec.overhang_left = c.overhang_left;
   spec.overhang_right = c.overhang_right;
+  spec.hard_supports = !c.support_twist_free;
   spec.continuous = c.continuity == Continuity::kContinuous;
   spec.skew = c.skew * 3.14159265358979323846 / 180.0;
   spec.segments = c.segments;

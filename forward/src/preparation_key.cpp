@@ -52,6 +52,7 @@ std::string PreparationKey(const Config& config) {
     for (const auto& line : b.rotational_stiffness_per_girder) k << std::string("rotational") << line;
   }
   k << b.skew;
+  if (b.support_twist_free) k << std::string("support_twist_free");
   if (b.overhang_left > 0 || b.overhang_right > 0) k << std::string("overhangs") << b.overhang_left << b.overhang_right;
   for (const auto& d : b.diaphragms)
     k << std::string("diaphragm") << d.x << d.eccentricity << d.area << d.inertia << d.inertia_lateral << d.torsion_ratio

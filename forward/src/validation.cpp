@@ -145,6 +145,7 @@ void CheckSpansAndBearings(const BridgeConfig& b, Checker& c) {
   if (!std::isfinite(b.skew) || std::abs(b.skew) > 60)
     c.fail("bridge.skew", "out of range: |skew| <= 60 degrees (got " + Num(b.skew) + ")");
   if (!deck && b.skew != 0) c.fail("bridge.skew", "a skew needs a slab_on_girder deck");
+  if (!deck && b.support_twist_free) c.fail("bridge.support_twist", "a slab_on_girder deck's option");
   if (!b.bearing_stiffness_per_girder.empty()) {
     if (!deck) c.fail("bridge.bearings.stiffness", "one value per girder needs a slab_on_girder deck");
     if (!b.bearing_stiffness.empty())

@@ -189,8 +189,8 @@ void ParseBridge(const MapReader& top, BridgeConfig* b) {
   // Peek at the type to know which keys are allowed.
   const MapReader probe(top.ctx(), node, "bridge",
                         {"type", "span", "spans", "continuity", "bearings", "segments", "overhangs", "width", "deck",
-                         "girders", "skew", "diaphragms", "added_mass", "mesh", "flexural_rigidity", "youngs_modulus", "inertia",
-                         "mass_per_length", "bottom_fibre", "damping"});
+                         "girders", "skew", "support_twist", "diaphragms", "added_mass", "mesh", "flexural_rigidity",
+                         "youngs_modulus", "inertia", "mass_per_length", "bottom_fibre", "damping"});
   const std::string type = probe.choice("type", {"slab_on_girder", "beam"});
   const bool beam = type == "beam";
   const std::vector<std::string> allowed =
@@ -198,8 +198,10 @@ void ParseBridge(const MapReader& top, BridgeConfig* b) {
                                       "flexural_rigidity",
                                       "youngs_modulus", "inertia", "mass_per_length", "bottom_fibre", "mesh",
                                       "damping"}
-           : std::vector<std::string>{"type", "span", "spans", "continuity", "bearings", "segments", "overhangs", "width", "deck",
-                                      "girders", "skew", "diaphragms", "added_mass", "mesh", "damping"};
+           : std::vector<std::string>{"type",  "span",     "spans",         "continuity", "bearings",
+                                      "segments", "overhangs", "width",      "deck",          "girders",
+                                      "skew",  "support_twist", "diaphragms", "added_mass", "mesh",
+                                      "damping"};
   RefuseKeysOutside(top.ctx(), node, "bridge", allowed, "not used by bridge type " + type + " (see docs/config.md, section bridge)",
                     false);
   const MapReader r(top.ctx(), node, "bridge", allowed);
@@ -230,6 +232,7 @@ void ParseBridge(const MapReader& top, BridgeConfig* b) {
                  b->width, &b->girders);
     b->added_mass = r.number("added_mass", Between(0, 1e4, "kg/m^2 over the deck"), 0.0);
     b->skew = r.number("skew", Between(-60, 60, "degrees between the support lines and the y axis, |skew| <= 60"), 0.0);
+    b->support_twist_free = r.choice("support_twist", {"held", "free"}, "held") == "free";
     if (r.has("diaphragms")) ParseDiaphragms(r, b);
     if (r.has("mesh")) {
       const MapReader m = r.map("mesh", {"longitudinal", "transverse"});

@@ -161,6 +161,11 @@ struct BridgeConfig {
   double overhang() const {
     return type == BridgeType::kSlabOnGirder ? std::abs(std::tan(skew * 3.14159265358979323846 / 180.0)) * width / 2 : 0.0;
   }
+  // slab_on_girder, rigid support lines (bridge.support_twist): held (false)
+  // holds each node's rotation about the line's normal besides w, as a stiff
+  // end diaphragm would; free (true) holds w only, so the girders' ends twist
+  // freely (webs without an end diaphragm).
+  bool support_twist_free = false;
   // bridge.overhangs: m of structure beyond the first / last support line.
   double overhang_left = 0.0, overhang_right = 0.0;
   BridgeExtent extent() const {
