@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include <complex>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -304,6 +305,83 @@ TEST(AxleHop, CoupledRunsStartAtRestAndSeeTheHopMode) {
   std::printf("20 mm bump, 3S2: peak dynamic axle force, axle hop %.1f kN, the paper's unit %.1f kN\n", semi_hop / 1e3,
               semi_unit / 1e3);
   EXPECT_GT(std::abs(semi_hop - semi_unit), 0.1 * semi_unit);
+}
+
+// The road sensitivities (RoadSensitivity) of runs with axle hop, by the
+// tangent-linear model, against central differences of the forward run
+// itself (coupling to 1e-12), the 20 m beam, knots every 0.5 m (a smooth
+// random profile, +-5 mm), modal, for the three-axle truck with its tyre
+// dampers and the 3S2 with tyre and suspension dampers on both bodies. The
+// hop model's dampers act on its dofs, so with no interleaf friction the run
+// is linear in the road (the tyres stay on it): h = 0.1 mm, and tangent and
+// difference agree to the solvers' tolerances (measured 3e-7 and 4e-8;
+// required 1e-6; at h = 1e-5 the forces' 1e-10 Newton tolerance over h
+// already gives 9e-6). With interleaf friction the tangent is the derivative
+// on the branches the leaves took: the +-h runs cross branch switches
+// (6% and 9% at h = 1e-5), and the difference converges to the tangent as h
+// shrinks (measured 1.6e-5 and 9e-6 at h = 1e-7; required 1e-3).
+Config KnotRoadCrossing(const std::string& vehicle, double friction) {
+  ConfigDocument doc = ConfigDocumentFromString(CrossingConfig(true, "", vehicle),
+                                                std::string(BRVEAN_SOURCE_DIR) + "/configs/axle_hop_test.yaml");
+  ExpandVehicleIncludes(&doc);
+  Config c = ParseConfig(doc);
+  auto set_friction = [friction](RigidTruckParameters& t) {
+    t.interleaf_friction = friction;
+    t.interleaf_friction_per_axle.clear();
+  };
+  if (auto* t = c.vehicles[0].get<RigidTruckParameters>()) set_friction(*t);
+  if (auto* ts = c.vehicles[0].get<TractorSemitrailerParameters>()) {
+    set_friction(ts->tractor);
+    set_friction(ts->trailer);
+  }
+  c.analysis.coupling_tolerance = 1e-12;
+  c.analysis.coupling_max_iterations = 200;
+  RoughnessConfig& r = c.road.roughness;
+  r.model = RoughnessModel::kKnots;
+  const double x0 = -c.road.approach, x1 = c.bridge.span + 13.0 + 1.0;
+  const int n = static_cast<int>(std::round((x1 - x0) / 0.5)) + 1;
+  for (int i = 0; i < n; ++i) {
+    r.profile_x.push_back(x0 + i * (x1 - x0) / (n - 1));
+    r.profile_elevation.push_back(0.005 * std::sin(1.7 * i) * std::cos(0.37 * i));
+  }
+  return c;
+}
+
+TEST(AxleHop, RoadSensitivitiesMatchFiniteDifferences) {
+  for (const char* vehicle : {"rigid_3axle", "tractor_3s2"})
+    for (double mu : {0.0, 0.1}) {
+      const Config c = KnotRoadCrossing(vehicle, mu);
+      ASSERT_TRUE(RoadSensitivitySupported(c)) << vehicle;
+      const int nk = static_cast<int>(c.road.roughness.profile_x.size());
+      RoadSensitivity s;
+      for (int j = 0; j < nk; ++j) s.knots.push_back(j);
+      const auto prepared = PrepareBridge(c);
+      // Its cost, printed (not asserted): one run with all knots' columns
+      // against one plain run (finite differences take one per knot).
+      const auto t0 = std::chrono::steady_clock::now();
+      const SimulationResult tl = Simulate(c, prepared.get(), &s);
+      const auto t1 = std::chrono::steady_clock::now();
+      Simulate(c, prepared.get());
+      const auto t2 = std::chrono::steady_clock::now();
+      std::printf("axle hop, %s: %d knots, tangent run / plain run %.2f\n", vehicle, nk,
+                  std::chrono::duration<double>(t1 - t0).count() / std::chrono::duration<double>(t2 - t1).count());
+      double worst = 0;
+      for (int j : {12, 30, 50, 70}) {  // the approach, the span twice, behind the bridge (the trailer's axles)
+        const double h = mu == 0 ? 1e-4 : 1e-7;
+        Config cp = c, cm = c;
+        cp.road.roughness.profile_elevation[j] += h;
+        cm.road.roughness.profile_elevation[j] -= h;
+        const SimulationResult rp = Simulate(cp, prepared.get()), rm = Simulate(cm, prepared.get());
+        for (size_t o = 0; o < tl.output_columns.size(); ++o) {
+          const Eigen::VectorXd fd = (rp.outputs.col(o) - rm.outputs.col(o)) / (2 * h);
+          const Eigen::VectorXd t = tl.output_sensitivity[o].row(j).transpose();
+          ASSERT_GT(fd.norm(), 0.0);
+          worst = std::max(worst, (fd - t).norm() / fd.norm());
+        }
+      }
+      std::printf("axle hop, %s, friction %.1f: road sensitivity, tangent vs difference %.3g\n", vehicle, mu, worst);
+      EXPECT_LT(worst, mu == 0 ? 1e-6 : 1e-3) << vehicle << " " << mu;
+    }
 }
 
 }  // namespace

@@ -102,7 +102,7 @@ RoadInputs::RoadInputs(const Config& config, const VehicleSet& vs, const std::ve
       RoughnessConfig unit = config.road.roughness;
       unit.profile_elevation.assign(nk, 0.0);
       unit.profile_elevation[j] = 1.0;
-      unit_roads.emplace_back(unit, -approach, road_end, taper, backward ? taper : 0.0);
+      unit_roads.emplace_back(unit, road_start, road_end, taper, backward ? taper : 0.0);
     }
   }
   const int steps = static_cast<int>(time.size()) - 1;
@@ -125,10 +125,12 @@ RoadInputs::RoadInputs(const Config& config, const VehicleSet& vs, const std::ve
         sens_start_.push_back(static_cast<int>(sens_col_.size()));
         for (int q = std::max(0, in - 2); q <= std::min(nk - 1, in + 3); ++q)
           if (column_of_knot[q] >= 0) {
-            const double d = -unit_roads[column_of_knot[q]].elevation(x);
-            if (d != 0.0) {
+            const RoadProfile& unit = unit_roads[column_of_knot[q]];
+            const double d = -unit.elevation(x), r = -unit.slope(x) * vs.trajectories[v].rate(time[k]);
+            if (d != 0.0 || r != 0.0) {
               sens_col_.push_back(column_of_knot[q]);
               sens_val_.push_back(d);
+              sens_rate_.push_back(r);
             }
           }
       }
@@ -299,7 +301,7 @@ TangentStep::TangentStep(const RoadSensitivity& sensitivity, VehicleSet& vs, Bri
     veh->tangent_reset(columns_);
   }
   bridge.tangent_reset(columns_);
-  for (Matrix* m : {&db_, &dr_, &cv_, &rhs_, &dp_, &du_}) m->setZero(wheels_, columns_);
+  for (Matrix* m : {&db_, &dr_, &drate_, &cv_, &rhs_, &dp_, &du_}) m->setZero(wheels_, columns_);
   dv_.setZero(wheels_, wheels_);
   a_.setZero(wheels_, wheels_);
   const int nout = static_cast<int>(outputs.size());
@@ -319,18 +321,24 @@ void TangentStep::step(int k, const RoadInputs& road, const WheelSiteTable& site
                        const std::vector<const WheelSite*>& step_sites, const Matrix& g) {
   const std::vector<int>& col = road.columns();
   const std::vector<double>& val = road.values();
+  const std::vector<double>& rate = road.rate_values();
   for (int e = road.begin(k, 0); e < road.end(k, wheels_ - 1); ++e) active_ = std::max(active_, col[e] + 1);
   if (active_ == 0) return;
   const int nc = active_;
-  auto db = db_.leftCols(nc), dr = dr_.leftCols(nc), rhs = rhs_.leftCols(nc), dp = dp_.leftCols(nc),
+  auto db = db_.leftCols(nc), dr = dr_.leftCols(nc), drate = drate_.leftCols(nc), rhs = rhs_.leftCols(nc), dp = dp_.leftCols(nc),
        du = du_.leftCols(nc), out = out_.leftCols(nc);
   bridge_.tangent_predict(step_sites, db);
   dr.setZero();
+  drate.setZero();
   for (int j = 0; j < wheels_; ++j)
-    for (int e = road.begin(k, j); e < road.end(k, j); ++e) dr_(j, col[e]) += val[e];
+    for (int e = road.begin(k, j); e < road.end(k, j); ++e) {
+      dr_(j, col[e]) += val[e];
+      drate_(j, col[e]) += rate[e];
+    }
   dv_.setZero();
   for (size_t v = 0; v < vehicles_.vehicles.size(); ++v) {
     const int n = vehicles_.vehicles[v]->wheel_count(), o = vehicles_.first_wheel[v];
+    vehicles_.vehicles[v]->tangent_road(dr.middleRows(o, n), drate.middleRows(o, n));
     vehicles_.vehicles[v]->tangent_forces(dv_.block(o, o, n, n), cv_.middleRows(o, n).leftCols(nc));
   }
   a_.noalias() = -dv_ * g;

@@ -81,12 +81,14 @@ class RoadInputs {
   int end(int step, int wheel) const { return sens_start_[static_cast<size_t>(step) * wheels_ + wheel + 1]; }
   const std::vector<int>& columns() const { return sens_col_; }
   const std::vector<double>& values() const { return sens_val_; }
+  // d road_rate / d knot column at the same entries.
+  const std::vector<double>& rate_values() const { return sens_rate_; }
 
  private:
   int wheels_ = 0;
   std::vector<double> road_u_, road_rate_;
   std::vector<int> sens_start_, sens_col_;
-  std::vector<double> sens_val_;
+  std::vector<double> sens_val_, sens_rate_;
 };
 
 // Newton's method on R(P) = P - F(u(P)), u = road + b_hist + G P (the
@@ -149,7 +151,7 @@ class TangentStep {
   const std::vector<CompiledOutput>& outputs_;
   SimulationResult* res_;
   int wheels_, columns_, active_;
-  Matrix db_, dr_, dv_, cv_, a_, rhs_, dp_, du_, out_;
+  Matrix db_, dr_, drate_, dv_, cv_, a_, rhs_, dp_, du_, out_;
   Eigen::PartialPivLU<Matrix> lu_;
 };
 

@@ -74,7 +74,8 @@ struct SimulationResult {
 // the derivative of the piecewise-linear law on the branches taken, where a
 // finite difference would also see branch changes. Available for the modal
 // method with vehicle models that have a tangent-linear model (the registry's
-// road_tangent: moving_force, two_axle_3d) (RoadSensitivitySupported).
+// road_tangent: moving_force; the rigid trucks without dampers, or with
+// axle_hop with or without) (RoadSensitivitySupported).
 struct RoadSensitivity {
   std::vector<int> knots;  // indices into road.roughness.x / elevation; one column each
 };

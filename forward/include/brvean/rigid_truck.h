@@ -56,10 +56,14 @@ class RigidBodyVehicle : public Vehicle {
   VehicleResponse response() const override { return {q_(0), qddot_(0), q_(1), q_(2)}; }
   double energy() const override;
   int airborne() const override;
-  // Dampers make the units' forces rate-dependent: no tangent-linear model
-  // (road sensitivities fall back to differences).
-  bool supports_tangent() const override { return !damped_ && !axle_hop_; }
+  // Dampers in the paper's unit make its forces depend on a massless
+  // junction's rate: no tangent-linear model there (road sensitivities fall
+  // back to differences). With axle hop every damper acts on a mass's dof,
+  // and the tangent carries the road's rate (tangent_road).
+  bool supports_tangent() const override { return axle_hop_ || !damped_; }
   void tangent_reset(int columns) override;
+  void tangent_road(const Eigen::Ref<const Eigen::MatrixXd>& road,
+                    const Eigen::Ref<const Eigen::MatrixXd>& rate) override;
   void tangent_forces(Eigen::Ref<Eigen::MatrixXd> dv, Eigen::Ref<Eigen::MatrixXd> cv) override;
   void tangent_commit(const Eigen::Ref<const Eigen::MatrixXd>& du,
                       const Eigen::Ref<const Eigen::MatrixXd>& dp) override;
@@ -157,12 +161,24 @@ class RigidBodyVehicle : public Vehicle {
                   Eigen::Ref<Eigen::MatrixXd> dp_du);
   void hop_commit(const Eigen::Ref<const Eigen::VectorXd>& u);
   double hop_energy() const;
+  void hop_tangent_reset(int columns);
+  void hop_tangent_forces(Eigen::Ref<Eigen::MatrixXd> dv, Eigen::Ref<Eigen::MatrixXd> cv);
+  void hop_tangent_commit(const Eigen::Ref<const Eigen::MatrixXd>& du);
   std::vector<HopWheel> hop_;
   MassMatrix body_mass_;
   State x_, xd_, xdd_, x_pred_, xd_pred_, x_trial_;
   StateMatrix hop_jacobian_;
   Eigen::PartialPivLU<StateMatrix> hop_lu_;
   WheelVector hop_p_, hop_tyre_slope_, hop_leaf_slope_, hop_rate_base_, hop_e_;
+  // Its tangent-linear state (columns wide): sensitivities of x, x', x'',
+  // of each leaf's committed point, of the bridge's part w = u - r in the
+  // last two steps, and of this step's road and its rate; the committed
+  // step's Jacobian and leaf branches; dx = hop_t0_ + hop_tu_ du.
+  Eigen::MatrixXd hop_tx_, hop_txd_, hop_txdd_, hop_tx_pred_, hop_txd_pred_, hop_tf_, hop_tp_, hop_tw_, hop_tw_prev_,
+      hop_troad_, hop_trate_, hop_t0_, hop_tu_;
+  StateMatrix hop_commit_jacobian_;
+  std::vector<TireSuspensionUnit::Branch> hop_branch_;
+  bool hop_tangent_ = false;
 };
 
 extern template class RigidBodyVehicle<3>;

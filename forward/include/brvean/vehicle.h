@@ -83,6 +83,11 @@ class Vehicle {
   // the piecewise-linear law on that branch).
   virtual bool supports_tangent() const { return false; }
   virtual void tangent_reset(int /*columns*/) {}
+  // The road's part of this step's sensitivities (wheels x columns), given
+  // before tangent_forces: its elevation under the wheels (also inside du)
+  // and its rate, for models whose forces depend on the contact rate.
+  virtual void tangent_road(const Eigen::Ref<const Eigen::MatrixXd>& /*road*/,
+                            const Eigen::Ref<const Eigen::MatrixXd>& /*rate*/) {}
   virtual void tangent_forces(Eigen::Ref<Eigen::MatrixXd> /*dv*/, Eigen::Ref<Eigen::MatrixXd> /*cv*/) {}
   virtual void tangent_commit(const Eigen::Ref<const Eigen::MatrixXd>& /*du*/,
                               const Eigen::Ref<const Eigen::MatrixXd>& /*dp*/) {}

@@ -120,6 +120,10 @@ void RigidBodyVehicle<M>::hop_commit(const Eigen::Ref<const Eigen::VectorXd>& u)
   qdot_ = xd_.head(M);
   qddot_ = xdd_.head(M);
   const WheelVector zb = a_ * q_;
+  if (hop_tangent_) {
+    hop_commit_jacobian_ = hop_jacobian_;  // at the solution's branches (hop_solve)
+    for (int i = 0; i < n_; ++i) hop_branch_[i] = hop_[i].leaf.branch(zb(i) - x_(M + i));
+  }
   for (int i = 0; i < n_; ++i) hop_[i].leaf.commit(zb(i) - x_(M + i));
   w_previous_ = w_;
   w_ = u - road_;
@@ -138,6 +142,114 @@ double RigidBodyVehicle<M>::hop_energy() const {
   return e;
 }
 
+// The tangent-linear model of the step above, along the committed run, for
+// sensitivities d/dθ (θ: the road's knot elevations). With g = dx'* - a1 dx*
+// (so dx' = a1 dx + g, dx'' = a0 (dx - dx*)), a wheel's leaf on its committed
+// branch dL = l dd + e_L (l: the stick or skeleton slope or 0; e_L = dL_c -
+// l_stick dd_c on the stick line through the committed point, else 0) and
+// dd = A_i dq - dz_a,i, the linearised residual is J dx = b0 + B du with J
+// the step's Newton Jacobian (slopes S = l + c_s a1, T = k_t + c_t a1 in
+// contact) and, with s_i = e_L,i + c_s (A_i g_q - g_a,i) and the contact
+// rate's part that does not depend on u, dρ = dr' + dw_part - ku dr,
+//   body rows   M_b a0 dq*   - A^T s
+//   axle row i  m a0 dz_a,i* + s_i - c_t (g_a,i - dρ_i)     (c_t: in contact)
+//   B(M + i, i) = k_t + c_t ku                               (in contact).
+// The tyre force dP_i = T_i dz_a,i + c_t (g_a,i - dρ_i) - (k_t + c_t ku) du_i
+// gives dv and cv; tangent_commit advances with the coupled du.
+template <int M>
+void RigidBodyVehicle<M>::hop_tangent_reset(int columns) {
+  const int ns = M + n_;
+  for (Eigen::MatrixXd* m : {&hop_tx_, &hop_txd_, &hop_txdd_, &hop_tx_pred_, &hop_txd_pred_, &hop_t0_})
+    m->setZero(ns, columns);
+  for (Eigen::MatrixXd* m : {&hop_tf_, &hop_tp_, &hop_tw_, &hop_tw_prev_, &hop_troad_, &hop_trate_})
+    m->setZero(n_, columns);
+  hop_tu_.setZero(ns, n_);
+  hop_branch_.assign(n_, TireSuspensionUnit::Branch::kStick);
+  hop_commit_jacobian_ = hop_jacobian_;
+  hop_tangent_ = true;
+}
+
+template <int M>
+void RigidBodyVehicle<M>::hop_tangent_forces(Eigen::Ref<Eigen::MatrixXd> dv, Eigen::Ref<Eigen::MatrixXd> cv) {
+  BRVEAN_CHECK(hop_tangent_ && steps_ > 0, "axle hop tangent: after tangent_reset and a committed step");
+  using B = TireSuspensionUnit::Branch;
+  const int nc = static_cast<int>(cv.cols()), ns = M + n_;
+  auto xp = hop_tx_pred_.leftCols(nc), xdp = hop_txd_pred_.leftCols(nc), x0 = hop_t0_.leftCols(nc);
+  xp.noalias() = hop_tx_.leftCols(nc) + nm_.dt * hop_txd_.leftCols(nc) + c_.predict_d * hop_txdd_.leftCols(nc);
+  xdp.noalias() = hop_txd_.leftCols(nc) + c_.a6 * hop_txdd_.leftCols(nc);
+  const Eigen::MatrixXd g = xdp - c_.a1 * xp;
+  // The committed step was the first when steps_ is now 1 (backward Euler).
+  const bool first = steps_ == 1;
+  const double ku = first ? 1 / nm_.dt : 3 / (2 * nm_.dt);
+  const auto w = hop_tw_.leftCols(nc), w_prev = hop_tw_prev_.leftCols(nc);
+  Eigen::MatrixXd rho = hop_trate_.leftCols(nc) - ku * hop_troad_.leftCols(nc);
+  if (first) rho -= w / nm_.dt;
+  else rho += (-4 * w + w_prev) / (2 * nm_.dt);
+  Eigen::MatrixXd s(n_, nc);
+  for (int i = 0; i < n_; ++i) {
+    s.row(i) = hop_[i].c_s * (a_.row(i) * g.topRows(M) - g.row(M + i));
+    if (hop_branch_[i] == B::kStick)
+      s.row(i) += hop_tp_.row(i).head(nc) - hop_[i].leaf.tire_stiffness() * hop_tf_.row(i).head(nc);
+  }
+  x0.topRows(M).noalias() = c_.a0 * body_mass_ * xp.topRows(M) - a_.transpose() * s;
+  StateMatrix bu = StateMatrix::Zero(ns, n_);
+  WheelVector direct = WheelVector::Zero(n_);
+  for (int i = 0; i < n_; ++i) {
+    const bool contact = hop_tyre_slope_(i) > 0;
+    x0.row(M + i) = c_.a0 * hop_[i].m * xp.row(M + i) + s.row(i);
+    if (!contact) continue;
+    x0.row(M + i) -= hop_[i].c_t * (g.row(M + i) - rho.row(i));
+    direct(i) = hop_[i].k_t + hop_[i].c_t * ku;
+    bu(M + i, i) = direct(i);
+  }
+  const Eigen::PartialPivLU<StateMatrix> lu(hop_commit_jacobian_);
+  x0 = lu.solve(x0);
+  hop_tu_ = lu.solve(bu);
+  dv = hop_tyre_slope_.asDiagonal() * hop_tu_.bottomRows(n_);
+  dv.diagonal() -= direct;
+  cv.noalias() = hop_tyre_slope_.asDiagonal() * x0.bottomRows(n_);
+  for (int i = 0; i < n_; ++i)
+    if (hop_tyre_slope_(i) > 0) cv.row(i) += hop_[i].c_t * (g.row(M + i) - rho.row(i));
+}
+
+template <int M>
+void RigidBodyVehicle<M>::hop_tangent_commit(const Eigen::Ref<const Eigen::MatrixXd>& du) {
+  using B = TireSuspensionUnit::Branch;
+  const int nc = static_cast<int>(du.cols());
+  auto x = hop_tx_.leftCols(nc), xd = hop_txd_.leftCols(nc), xdd = hop_txdd_.leftCols(nc);
+  x.noalias() = hop_t0_.leftCols(nc) + hop_tu_ * du;
+  xdd = c_.a0 * (x - hop_tx_pred_.leftCols(nc));
+  xd = hop_txd_pred_.leftCols(nc) + c_.a7 * xdd;
+  for (int i = 0; i < n_; ++i) {
+    const TireSuspensionUnit& leaf = hop_[i].leaf;
+    auto f = hop_tf_.row(i).head(nc);
+    auto p = hop_tp_.row(i).head(nc);
+    const Eigen::RowVectorXd dd = a_.row(i) * x.topRows(M) - x.row(M + i);
+    switch (hop_branch_[i]) {
+      case B::kStick:
+        p += leaf.tire_stiffness() * (dd - f);
+        f = dd;
+        break;
+      case B::kSkeleton:
+        f = dd;
+        p = leaf.series_stiffness() * dd;
+        break;
+      case B::kAirborne:
+        break;
+      case B::kLiftOffStick:  // L_c + l_stick (d0 - d_c) = 0
+        f -= p / leaf.tire_stiffness();
+        p.setZero();
+        break;
+      case B::kLiftOffSkeleton:  // d0 fixed by the skeleton line
+        f.setZero();
+        p.setZero();
+        break;
+    }
+  }
+  hop_tw_prev_.leftCols(nc) = hop_tw_.leftCols(nc);
+  hop_tw_.leftCols(nc) = du - hop_troad_.leftCols(nc);
+}
+
 template void RigidBodyVehicle<3>::hop_setup();
 template void RigidBodyVehicle<3>::hop_predict();
 template void RigidBodyVehicle<3>::hop_solve(const Eigen::Ref<const Eigen::VectorXd>&);
@@ -145,6 +257,9 @@ template void RigidBodyVehicle<3>::hop_forces(const Eigen::Ref<const Eigen::Vect
                                               Eigen::Ref<Eigen::MatrixXd>);
 template void RigidBodyVehicle<3>::hop_commit(const Eigen::Ref<const Eigen::VectorXd>&);
 template double RigidBodyVehicle<3>::hop_energy() const;
+template void RigidBodyVehicle<3>::hop_tangent_reset(int);
+template void RigidBodyVehicle<3>::hop_tangent_forces(Eigen::Ref<Eigen::MatrixXd>, Eigen::Ref<Eigen::MatrixXd>);
+template void RigidBodyVehicle<3>::hop_tangent_commit(const Eigen::Ref<const Eigen::MatrixXd>&);
 template void RigidBodyVehicle<4>::hop_setup();
 template void RigidBodyVehicle<4>::hop_predict();
 template void RigidBodyVehicle<4>::hop_solve(const Eigen::Ref<const Eigen::VectorXd>&);
@@ -152,5 +267,8 @@ template void RigidBodyVehicle<4>::hop_forces(const Eigen::Ref<const Eigen::Vect
                                               Eigen::Ref<Eigen::MatrixXd>);
 template void RigidBodyVehicle<4>::hop_commit(const Eigen::Ref<const Eigen::VectorXd>&);
 template double RigidBodyVehicle<4>::hop_energy() const;
+template void RigidBodyVehicle<4>::hop_tangent_reset(int);
+template void RigidBodyVehicle<4>::hop_tangent_forces(Eigen::Ref<Eigen::MatrixXd>, Eigen::Ref<Eigen::MatrixXd>);
+template void RigidBodyVehicle<4>::hop_tangent_commit(const Eigen::Ref<const Eigen::MatrixXd>&);
 
 }  // namespace brvean

@@ -78,9 +78,9 @@ bool Undamped(const RigidTruckParameters& t) {
 }
 }  // namespace
 
-// Axle hop has no tangent-linear model yet (road sensitivities then fall
-// back to differences).
-bool RigidTruckTangent(const VehicleConfig& c) { return !c.axle_hop && Undamped(*c.get<RigidTruckParameters>()); }
+// The paper's unit has a tangent-linear model without dampers; axle hop has
+// one with or without (rigid_truck.h).
+bool RigidTruckTangent(const VehicleConfig& c) { return c.axle_hop || Undamped(*c.get<RigidTruckParameters>()); }
 
 void ValidateRigidTruck(const VehicleConfig& c, int axles, Problems* problems) {
   const RigidTruckParameters& t = *c.get<RigidTruckParameters>();
@@ -167,7 +167,7 @@ void TractorSemitrailerAxles(const VehicleConfig& c, std::vector<double>* offset
 
 bool TractorSemitrailerTangent(const VehicleConfig& c) {
   const TractorSemitrailerParameters& ts = *c.get<TractorSemitrailerParameters>();
-  return !c.axle_hop && Undamped(ts.tractor) && Undamped(ts.trailer);
+  return c.axle_hop || (Undamped(ts.tractor) && Undamped(ts.trailer));
 }
 
 void ValidateTractorSemitrailer(const VehicleConfig& c, Problems* problems) {

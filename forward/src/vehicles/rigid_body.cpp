@@ -199,7 +199,16 @@ void RigidBodyVehicle<M>::commit(const Eigen::Ref<const Eigen::VectorXd>& u) {
 }
 
 template <int M>
+void RigidBodyVehicle<M>::tangent_road(const Eigen::Ref<const Eigen::MatrixXd>& road,
+                                       const Eigen::Ref<const Eigen::MatrixXd>& rate) {
+  if (!axle_hop_) return;  // the paper's undamped unit depends on the elevation alone (in du)
+  hop_troad_.leftCols(road.cols()) = road;
+  hop_trate_.leftCols(rate.cols()) = rate;
+}
+
+template <int M>
 void RigidBodyVehicle<M>::tangent_reset(int columns) {
+  if (axle_hop_) return hop_tangent_reset(columns);
   BRVEAN_CHECK(!damped_, "no tangent-linear model with dampers");
   for (Eigen::MatrixXd* m : {&tq_, &tqd_, &tqdd_, &tq_pred_, &tqd_pred_}) m->setZero(M, columns);
   for (Eigen::MatrixXd* m : {&tz_, &tf_, &tp_, &te_}) m->setZero(n_, columns);
@@ -207,6 +216,7 @@ void RigidBodyVehicle<M>::tangent_reset(int columns) {
 
 template <int M>
 void RigidBodyVehicle<M>::tangent_forces(Eigen::Ref<Eigen::MatrixXd> dv, Eigen::Ref<Eigen::MatrixXd> cv) {
+  if (axle_hop_) return hop_tangent_forces(dv, cv);
   // Linearised predict() and solve_forces(): with f = z_pred - H P - u and
   // dP_i = s_i df_i + e_i on unit i's branch (e_i = dP_t - k_t df_t on the
   // k_t line, 0 on a skeleton line or off the road),
@@ -235,6 +245,7 @@ void RigidBodyVehicle<M>::tangent_forces(Eigen::Ref<Eigen::MatrixXd> dv, Eigen::
 template <int M>
 void RigidBodyVehicle<M>::tangent_commit(const Eigen::Ref<const Eigen::MatrixXd>& du,
                                          const Eigen::Ref<const Eigen::MatrixXd>& dp) {
+  if (axle_hop_) return hop_tangent_commit(du);
   const int nc = static_cast<int>(dp.cols());
   auto q = tq_.leftCols(nc), qd = tqd_.leftCols(nc), qdd = tqdd_.leftCols(nc), z = tz_.leftCols(nc);
   qdd.noalias() = -mass_inv_ * (a_.transpose() * dp);

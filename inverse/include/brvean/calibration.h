@@ -79,7 +79,8 @@ struct CalibrationSpec {
   bool discretization_check = true;
   // Jacobian columns of road knot elevations (road.roughness.elevation[i],
   // i.e. fit: profile) by the tangent-linear model of the run, all knots in
-  // one run (RoadSensitivitySupported: modal, moving_force / two_axle_3d);
+  // one run (RoadSensitivitySupported: modal, moving_force, the rigid
+  // trucks undamped or with axle hop);
   // false, or where unsupported: finite differences, one run per knot.
   bool profile_tangent = true;
   // Jacobian columns of bridge values (modal method): the finite difference
