@@ -542,7 +542,7 @@ std::vector<Case> Catalogue() {
       Cal("record_cr_line_ends", cal, "time,g1\r0,1\r0.01,2\r", "CR alone", "rec.csv"),
       Cal("record_comment_line", cal, "time,g1\n# from the logger\n0,1\n0.01,2\n", "starting with '#'",
           "rec.csv:2"),
-      Cal("record_nul_in_number", cal, std::string("time,g1\n0,1\n0.01,2\0" "5\n", 22), "not a number", "rec.csv:3"),
+      Cal("record_nul_in_number", cal, std::string("time,g1\n0,1\n0.01,2\0" "5\n", 22), "a NUL byte", "rec.csv:3"),
       Cal("record_unclosed_quote", cal, "time,g1\n0,\"1\n0.01,2\n", "quoted field is not closed", "rec.csv:2"),
       Cal("record_overflow_cell", cal, "time,g1\n0,1\n0.01,1e400\n", "out of the range", "rec.csv:3"),
       Cal("record_in_milliseconds", cal, milliseconds, "samples fall inside", "rec.csv"),
@@ -565,6 +565,7 @@ std::vector<Case> Catalogue() {
            {"vary_negative_speed", "vehicles[0].speed=-1:12:2", "vehicles[0].speed"},
        })
     k.push_back({name, "sweep", {{"c.yaml", c}}, "--vary " + vary, expect, expect});
+  k.push_back({"sweep_negative_jobs", "sweep", {{"c.yaml", c}}, "-j -1 --vary vehicles[0].speed=8:12:2", "--jobs", "--jobs"});
   // ---- batch manifests (brvean batch m.csv c.yaml): the manifest and every
   // row's config and record are checked before anything runs
   const std::string id_config = c + kIdentification;
@@ -583,6 +584,9 @@ std::vector<Case> Catalogue() {
            {"batch_empty_manifest", "", "empty", "m.csv"},
            {"batch_header_only", "record\n", "no records", "m.csv"},
            {"batch_bad_record_in_a_row", "record\nrec.csv\nbad.csv\n", "bad.csv:3", "m.csv:3"},
+           {"batch_column_overrides_the_record", "record,identification.measured.file\nrec.csv,bad.csv\n",
+            "would override the record column", "m.csv:1"},
+           {"batch_bom_and_crlf_then_ragged", "\xEF\xBB\xBFrecord,speed\r\nrec.csv\r\n", "1 fields, the header has 2", "m.csv:2"},
        })
     k.push_back({name, "batch", {{"c.yaml", id_config}, {"rec.csv", record}, {"bad.csv", "time,moment:mid,g1\n0,1,2\n0.01,1\n"},
                                  {"m.csv", manifest}}, "c.yaml", expect, where, "m.csv"});
@@ -590,6 +594,8 @@ std::vector<Case> Catalogue() {
                "c.yaml", "needs the 'identification' section", "c.yaml", "m.csv"});
   k.push_back({"batch_unknown_command", "batch", {{"c.yaml", id_config}, {"rec.csv", record}, {"m.csv", "record\nrec.csv\n"}},
                "c.yaml --command simulate", "--command", "--command", "m.csv"});
+  k.push_back({"batch_negative_jobs", "batch", {{"c.yaml", id_config}, {"rec.csv", record}, {"m.csv", "record\nrec.csv\n"}},
+               "c.yaml -j -1", "--jobs", "--jobs", "m.csv"});
   // ---- brvean wim: the section, the detectors, the streamed record, the reference
   const std::string beam = "bridge: {type: beam, span: 20.0, flexural_rigidity: 1.4e10, mass_per_length: 8600, "
                            "mesh: {longitudinal: 20}}\n"
@@ -611,7 +617,7 @@ std::vector<Case> Catalogue() {
   for (const auto& [name, config, record, expect, where] :
        std::vector<std::tuple<std::string, std::string, std::string, std::string, std::string>>{
            {"wim_time_backwards", beam, wim_record(300, "0.5,1,2,3,4", 200), "does not increase", "r.csv:202"},
-           {"wim_nan_in_record", beam, wim_record(300, "2.0,1,nan,3,4", 200), "not a finite number", "r.csv:202"},
+           {"wim_nan_in_record", beam, wim_record(300, "2.0,1,nan,3,4", 200), "not finite", "r.csv:202"},
            {"wim_ragged_record", beam, wim_record(300, "2.0,1,2,3", 200), "values, header has 5", "r.csv:202"},
            {"wim_uneven_step", beam, wim_record(300, "2.005,1,2,3,4", 200), "sampled uniformly", "r.csv:202"},
            {"wim_record_lacks_a_channel", beam, "time,r0,q1,mid\n0,1,2,3\n", "no column 'r1'", "r.csv:1"},

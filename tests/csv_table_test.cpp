@@ -51,8 +51,92 @@ TEST(CsvTable, WhatIsNotCsvIsNamed) {
   };
   EXPECT_NE(message("time,a\r0,1\r").find("CR alone"), std::string::npos);
   EXPECT_NE(message("time,a\n# note\n0,1\n").find("t.csv:2: a line starting with '#'"), std::string::npos);
-  EXPECT_NE(message(std::string("time,a\n0,1\0" "2\n", 13)).find("not a number"), std::string::npos);
+  EXPECT_NE(message(std::string("time,a\n0,1\0" "2\n", 13)).find("t.csv:2: a NUL byte"), std::string::npos);
   EXPECT_NE(message("time,a\n0,\"1\n").find("not closed"), std::string::npos);
+}
+
+// The line reader every CSV reader shares. A line longer than its bound is
+// refused when the bound is passed (the 2 GB line of a broken logger once
+// made the reader allocate it whole: bad_alloc after a minute); a BOM only
+// before the first line; CR alone, NUL named with their line; the last line
+// without its end is a line; a line cut by the end of the input (a file
+// still being written) is kept and completed by what comes later.
+TEST(LineReader, BoundsLinesAndKeepsTheDialectRules) {
+  {
+    std::istringstream in("\xEF\xBB\xBFtime,a\r\n0,1\n\xEF\xBB\xBF" "2,3");
+    LineReader r(in, "f.csv");
+    std::string line;
+    ASSERT_TRUE(r.next(&line));
+    EXPECT_EQ(line, "time,a");
+    ASSERT_TRUE(r.next(&line));
+    EXPECT_EQ(line, "0,1");
+    ASSERT_TRUE(r.next(&line));
+    EXPECT_EQ(line, "\xEF\xBB\xBF" "2,3");  // a BOM inside the file is data (then not a number)
+    EXPECT_EQ(r.line_number(), 3);
+    EXPECT_FALSE(r.next(&line));
+  }
+  {
+    // 3 MB without a line end, bound 1 KiB: refused at line 2, at once.
+    std::istringstream in("time,a\n" + std::string(3u << 20, '7'));
+    LineReader r(in, "f.csv", 1024);
+    std::string line;
+    ASSERT_TRUE(r.next(&line));
+    try {
+      r.next(&line);
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("f.csv:2: a line longer than 1 KiB"), std::string::npos) << e.what();
+      EXPECT_LT(std::string(e.what()).size(), 200u);
+    }
+  }
+  {
+    std::stringstream io;
+    io << "time,a\n0,1";  // the writer is in the middle of line 2
+    LineReader r(io, "f.csv");
+    std::string line;
+    ASSERT_EQ(r.read(&line), LineReader::Status::kLine);
+    EXPECT_EQ(r.read(&line), LineReader::Status::kPartial);
+    EXPECT_EQ(r.pending(), 3u);
+    io.clear();
+    io << "5\n";
+    ASSERT_EQ(r.read(&line), LineReader::Status::kLine);
+    EXPECT_EQ(line, "0,15");
+    EXPECT_EQ(r.read(&line), LineReader::Status::kEnd);
+  }
+}
+
+// One number grammar: a leading '+', spaces and tabs around, an underflow as
+// its subnormal; not hex, not inf or nan, not trailing text. The messages
+// quote at most 80 bytes of the cell.
+TEST(LineReader, OneNumberGrammarAndShortMessages) {
+  auto parse = [](const std::string& s, double* v) { return ParseFiniteNumber(s.data(), s.data() + s.size(), v); };
+  double v = 0;
+  EXPECT_TRUE(parse("+0.0", &v));
+  EXPECT_EQ(v, 0.0);
+  EXPECT_TRUE(parse(" \t+2.5e3 ", &v));
+  EXPECT_EQ(v, 2500.0);
+  EXPECT_TRUE(parse("-.5", &v));
+  EXPECT_EQ(v, -0.5);
+  EXPECT_TRUE(parse("1e-310", &v));
+  EXPECT_GT(v, 0.0);
+  for (const char* bad : {"", "+", "++1", "+-1", "0x10", "inf", "nan", "1e400", "1,2", "1 2", "3m"}) EXPECT_FALSE(parse(bad, &v)) << bad;
+  EXPECT_EQ(NumberProblem("nan"), "value is not finite");
+  EXPECT_EQ(NumberProblem("-1e999"), "value is not finite (out of the range of a double)");
+  const std::string huge(5u << 20, 'x');
+  const std::string m = NumberProblem(huge);
+  EXPECT_LT(m.size(), 140u);
+  EXPECT_NE(m.find("(5242880 bytes)"), std::string::npos);
+  // Quoted numbers and '+' read the same through the table reader.
+  const CsvTable t = Parse("time,a\n\"0\",+1.5\n\"+0.01\",\" 2 \"\n");
+  EXPECT_EQ(t.values(1, 0), 0.01);
+  EXPECT_EQ(t.values(1, 1), 2.0);
+  // An error message, however long its input, stays short (the backstop).
+  EXPECT_LE(std::string(InputError("x: " + huge).what()).size(), kMaxMessage + 64);
+  // A cut keeps UTF-8 whole: 81 bytes of 3-byte characters cut at 78.
+  std::string euros;
+  for (int k = 0; k < 27; ++k) euros += "\xE2\x82\xAC";
+  EXPECT_EQ(Excerpt(euros).substr(0, 78), euros.substr(0, 78));
+  EXPECT_EQ(Excerpt(euros).substr(78, 3), "\xE2\x80\xA6");
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <cmath>
 
 #include "brvean/bridge_model.h"
+#include "brvean/influence.h"
 #include "brvean/interaction_solver.h"
 #include "brvean/sparse_solver.h"
 #include "brvean/validation.h"
@@ -158,6 +159,45 @@ TEST(Overhangs, BadOverhangsAreRefused) {
   named = false;
   for (const auto& p : BridgeConfigProblems(config)) named = named || p.path == "bridge.overhangs[0]";
   EXPECT_TRUE(named);
+}
+
+// A skewed deck's lanes off the centre line start and end beyond the centre
+// line's support points: on a 20 m span skewed 45 degrees, 9 m wide, the
+// lane y = 8.5 crosses the support lines at x = (8.5 - 4.5) tan 45 = 4 and
+// 24. `influence --unit` on that lane must run to its end (it once stopped
+// at 20, the far support's reaction at 0.775 there): the unit load is held
+// by the two support lines alone, R0 + R1 = 1 wherever it is on the deck
+// (equilibrium; 1e-9), nothing before x = 4 or after 24, and R1 -> 1 as the
+// load nears the far line (at x = 23.95, within 0.05 m of it: above 0.97).
+TEST(Overhangs, SkewedLaneInfluenceRunsToTheLanesEnd) {
+  const std::string text =
+      "bridge:\n  type: slab_on_girder\n  span: 20.0\n  skew: 45.0\n  width: 9.0\n"
+      "  deck: {thickness: 0.20, youngs_modulus: 3.4e10, poisson_ratio: 0.2, density: 2400}\n"
+      "  girders: {y: [1.125, 3.375, 5.625, 7.875], eccentricity: 0.55, area: 0.38, inertia: 0.042, "
+      "inertia_lateral: 0.006, torsion_ratio: 0.10, youngs_modulus: 3.4e10, density: 2500, bottom_fibre: 0.5}\n"
+      "  mesh: {longitudinal: 20, transverse: 8}\n"
+      "vehicles: [{model: moving_force, axle_load: [1.0e5], axle_offsets: [0.0], speed: 10.0, centreline_y: 8.5}]\n"
+      "analysis: {time_step: 0.01}\n"
+      "outputs: {reactions: [{name: r0, support: 0}, {name: r1, support: 1}]}\n";
+  const Config c = ParseConfig(ConfigDocumentFromString(text, "skew_lane.yaml"));
+  std::vector<std::string> columns;
+  const InfluenceTable t = ConfigInfluence(c, true, 0.05, &columns);
+  ASSERT_EQ(columns.size(), 2u);
+  EXPECT_GE(t.position.back(), 24.0);
+  EXPECT_LE(t.position.front(), 4.0);
+  double r1_end = 0;
+  for (size_t k = 0; k < t.position.size(); ++k) {
+    const double x = t.position[k], r0 = t.values(static_cast<Eigen::Index>(k), 0), r1 = t.values(static_cast<Eigen::Index>(k), 1);
+    if (x < 4.0 - 1e-9 || x > 24.0 + 1e-9) {
+      EXPECT_NEAR(r0, 0.0, 1e-12) << x;
+      EXPECT_NEAR(r1, 0.0, 1e-12) << x;
+    } else if (x > 4.0 + 1e-9 && x < 24.0 - 1e-9) {
+      EXPECT_NEAR(r0 + r1, 1.0, 1e-9) << x;
+    }
+    if (std::abs(x - 23.95) < 1e-9) r1_end = r1;
+  }
+  std::printf("skewed lane y = 8.5: R1 at x = 23.95: %.4f\n", r1_end);
+  EXPECT_GT(r1_end, 0.97);
 }
 
 }  // namespace

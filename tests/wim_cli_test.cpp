@@ -264,4 +264,95 @@ TEST_F(WimCli, FollowsAGrowingRecordAndStandardInput) {
   EXPECT_NE(err.find("needs --follow"), std::string::npos) << err;
 }
 
+// Every reader speaks one CSV dialect (csv_table.h) and a record in the
+// wrong unit is refused with the reason:
+//  - the shipped record saved by a spreadsheet (a BOM, CRLF, every cell of
+//    the first 2000 rows quoted, '+' before the positive numbers) gives
+//    vehicles.csv byte for byte as the plain file;
+//  - its time column in milliseconds (the step reads 1.95 "s"), or a record
+//    sampled every 100 s: exit 2 naming the step and the rule (two samples
+//    between the closest axles at the top speed: 0.8 m / 40 m/s / 2 = 10 ms);
+//  - a line of 3 MB (a logger that lost its line ends): exit 2 at once,
+//    naming the line, in a message of a few hundred bytes;
+//  - a reference list with a header only, or `presence: 1e300`: exit 2.
+TEST_F(WimCli, RecordDialectsAndUnitsAsTheOtherReaders) {
+  const std::string record = Slurp(kSource + "/datasets/wim/beam20_2min/record.csv");
+  const std::string reference = kSource + "/datasets/wim/beam20_2min/reference.csv";
+  std::vector<std::string> lines;
+  for (size_t a = 0, b; a < record.size(); a = b + 1) {
+    b = record.find('\n', a);
+    if (b == std::string::npos) b = record.size();
+    lines.push_back(record.substr(a, b - a));
+  }
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name, std::ios::binary) << text;
+    return (dir_ / name).string();
+  };
+  auto run = [&](const std::string& rec, const std::string& ref, const std::string& out, std::string* err) {
+    return Shell(std::string(BRVEAN_EXE) + " wim " + Config(rec, ref) + " -q -o " + (dir_ / out).string(), err);
+  };
+  std::string err;
+  ASSERT_EQ(run(kSource + "/datasets/wim/beam20_2min/record.csv", reference, "plain", &err), 0) << err;
+  std::string sheet = "\xEF\xBB\xBF";
+  for (size_t k = 0; k < lines.size(); ++k) {
+    std::string row;
+    std::stringstream cells(lines[k]);
+    for (std::string c; std::getline(cells, c, ',');) {
+      if (!row.empty()) row += ",";
+      const bool number = k > 0 && c[0] != '-';
+      row += k <= 2000 ? "\"" + std::string(number ? "+" : "") + c + "\"" : (number ? "+" : "") + c;
+    }
+    sheet += row + "\r\n";
+  }
+  ASSERT_EQ(run(write("sheet.csv", sheet), reference, "sheet", &err), 0) << err;
+  EXPECT_EQ(Slurp((dir_ / "sheet" / "vehicles.csv").string()), Slurp((dir_ / "plain" / "vehicles.csv").string()));
+
+  // Time in milliseconds; sampled every 100 s.
+  for (double scale : {1000.0, 51200.0}) {
+    std::string text = lines[0] + "\n";
+    for (size_t k = 1; k < 3000 && k < lines.size(); ++k) {
+      const size_t comma = lines[k].find(',');
+      char t[40];
+      std::snprintf(t, sizeof t, "%.6f", std::stod(lines[k].substr(0, comma)) * scale);
+      text += t + lines[k].substr(comma) + "\n";
+    }
+    EXPECT_EQ(run(write("scaled.csv", text), reference, "scaled", &err), 2) << scale;
+    EXPECT_NE(err.find("needs a step of at most 0.01 s"), std::string::npos) << err;
+    EXPECT_EQ(err.find("milliseconds") != std::string::npos, scale == 1000.0) << err;
+    EXPECT_FALSE(fs::exists(dir_ / "scaled" / "vehicles.csv"));
+  }
+  // A 3 MB line.
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(run(write("long.csv", lines[0] + "\n" + lines[1] + "\n" + std::string(3u << 20, '1') + "\n"), reference,
+                "long", &err), 2);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 20.0);
+  EXPECT_NE(err.find("long.csv:3: a line longer than 1024 KiB"), std::string::npos) << err;
+  EXPECT_LT(err.size(), 400u) << err.size();
+  // Reference lists.
+  const std::string ref_text = Slurp(reference);
+  const std::string ref_header = ref_text.substr(0, ref_text.find('\n') + 1);
+  EXPECT_EQ(run(kSource + "/datasets/wim/beam20_2min/record.csv", write("ref0.csv", ref_header), "ref0", &err), 2);
+  EXPECT_NE(err.find("no vehicles (only a header)"), std::string::npos) << err;
+  std::string second = ref_text.substr(ref_header.size());
+  second = second.substr(0, second.find('\n'));
+  const size_t presence_at = second.rfind(",1,1");
+  ASSERT_NE(presence_at, std::string::npos);
+  second.replace(presence_at, 4, ",1e300,1");
+  EXPECT_EQ(run(kSource + "/datasets/wim/beam20_2min/record.csv", write("refp.csv", ref_header + second + "\n"), "refp",
+                &err), 2);
+  EXPECT_NE(err.find("presence must be a whole number 0..1000"), std::string::npos) << err;
+  // `brvean influence --unit`'s file as the weighing's lines: its position
+  // column and kind:name columns, on the grid the model lines use (0.05 m
+  // for 20 m), so vehicles.csv is the model lines' byte for byte.
+  const std::string shipped = kSource + "/configs/wim_20m_beam.yaml";
+  ASSERT_EQ(Shell(std::string(BRVEAN_EXE) + " influence " + shipped + " --unit -q -o " + (dir_ / "il").string(), &err), 0)
+      << err;
+  ASSERT_EQ(Shell(std::string(BRVEAN_EXE) + " wim " + shipped + " -q -o " + (dir_ / "model_lines").string(), &err), 0)
+      << err;
+  ASSERT_EQ(Shell(std::string(BRVEAN_EXE) + " wim " + shipped + " -q -o " + (dir_ / "file_lines").string() +
+                      " --set wim.influence_lines=" + (dir_ / "il" / "influence.csv").string(), &err), 0)
+      << err;
+  EXPECT_EQ(Slurp((dir_ / "file_lines" / "vehicles.csv").string()), Slurp((dir_ / "model_lines" / "vehicles.csv").string()));
+}
+
 }  // namespace

@@ -35,18 +35,21 @@ std::string ConfigPath(const std::string& column) {
 }  // namespace
 
 Manifest ParseManifest(const std::string& text, const std::string& file) {
+  std::istringstream in(text);
+  return ParseManifest(in, file);
+}
+
+Manifest ParseManifest(std::istream& in, const std::string& file) {
   Manifest m;
   m.file = file;
   const std::filesystem::path dir = std::filesystem::path(file).parent_path();
-  std::istringstream in(text);
+  LineReader lines(in, file);
   std::string raw;
   int line = 0, record_col = -1, id_col = -1;
   std::set<std::string> ids;
-  while (std::getline(in, raw)) {
-    ++line;
-    if (!raw.empty() && raw.back() == '\r') raw.pop_back();
-    const std::string where = file + ":" + std::to_string(line);
-    if (raw.find('\0') != std::string::npos) throw InputError(where + ": a NUL byte (not a text file?)");
+  while (lines.next(&raw)) {
+    line = lines.line_number();
+    const std::string where = lines.where();
     const std::string trimmed = Trim(raw);
     if (trimmed.empty() || trimmed[0] == '#') continue;
     std::vector<std::string> fields = SplitCsvLine(raw, where);
@@ -54,7 +57,13 @@ Manifest ParseManifest(const std::string& text, const std::string& file) {
       std::set<std::string> seen;
       for (size_t c = 0; c < fields.size(); ++c) {
         if (fields[c].empty()) throw InputError(where + ": column " + std::to_string(c + 1) + " has no name");
-        if (!seen.insert(fields[c]).second) throw InputError(where + ": column '" + fields[c] + "' appears twice");
+        if (!seen.insert(fields[c]).second) throw InputError(where + ": column '" + Excerpt(fields[c]) + "' appears twice");
+        // The record column names the record: a column that set the config's
+        // record too would be used while batch.csv reported the other.
+        const std::string tail = "measured.file";
+        if (fields[c].size() >= tail.size() && fields[c].compare(fields[c].size() - tail.size(), tail.size(), tail) == 0)
+          throw InputError(where + ": column '" + Excerpt(fields[c]) +
+                           "' would override the record column; give each row's record in 'record'");
         if (fields[c] == "record") record_col = static_cast<int>(c);
         if (fields[c] == "id") id_col = static_cast<int>(c);
       }
@@ -74,7 +83,7 @@ Manifest ParseManifest(const std::string& text, const std::string& file) {
     if (p.is_relative()) p = dir / p;
     row.record_path = p.lexically_normal().string();
     const std::string problem = InputFileProblem(row.record_path);
-    if (!problem.empty()) throw InputError(where + ": record '" + row.record + "': " + problem);
+    if (!problem.empty()) throw InputError(where + ": record '" + Excerpt(row.record) + "': " + problem);
     for (size_t c = 0; c < fields.size(); ++c) {
       if (static_cast<int>(c) == record_col || static_cast<int>(c) == id_col || fields[c].empty()) continue;
       row.overrides.emplace_back(ConfigPath(m.columns[c]), fields[c]);
@@ -82,9 +91,9 @@ Manifest ParseManifest(const std::string& text, const std::string& file) {
     if (id_col >= 0) {
       row.id = fields[id_col];
       if (!ValidId(row.id))
-        throw InputError(where + ": id '" + row.id +
+        throw InputError(where + ": id '" + Excerpt(row.id) +
                          "': a folder name of letters, digits, '.', '_', '-' (not starting with '.', at most 100)");
-      if (!ids.insert(row.id).second) throw InputError(where + ": id '" + row.id + "' appears twice");
+      if (!ids.insert(row.id).second) throw InputError(where + ": id '" + Excerpt(row.id) + "' appears twice");
     }
     m.rows.push_back(std::move(row));
   }
@@ -104,10 +113,8 @@ Manifest ReadManifest(const std::string& file) {
   const std::string problem = InputFileProblem(file);
   if (!problem.empty()) throw InputError("manifest '" + file + "': " + problem);
   std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in && !in.eof()) throw InputError("manifest '" + file + "': cannot be read");
-  return ParseManifest(text.str(), file);
+  if (!in) throw InputError("manifest '" + file + "': cannot be read");
+  return ParseManifest(in, file);
 }
 
 }  // namespace brvean

@@ -6,13 +6,15 @@
 //   speed        shorthand for vehicles[0].speed
 //   entry_time   shorthand for vehicles[0].entry_time
 //   any other    a config path (as --set), the cell its value; an empty cell
-//                leaves the config's value
+//                leaves the config's value; a column naming the record
+//                (*.measured.file) is refused: the record column says it
 // Fields are comma-separated, optionally in double quotes ("" for a quote
 // inside, so a list value can be written "[1.8e6, 3.5e6]"); blank lines and
 // lines starting with '#' are skipped. Any defect is an InputError naming
 // the file and line.
 #pragma once
 
+#include <istream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,7 +39,10 @@ struct Manifest {
 // Reads and checks the manifest: the header, every row's field count, ids,
 // and that every record file can be read (InputFileProblem).
 Manifest ReadManifest(const std::string& file);
-// The same from text; `file` names it and its directory resolves records.
+// The same from text or a stream; `file` names it and its directory
+// resolves records. Lines are read by the CSV line reader (bounded length,
+// BOM, CRLF; csv_table.h).
 Manifest ParseManifest(const std::string& text, const std::string& file);
+Manifest ParseManifest(std::istream& in, const std::string& file);
 
 }  // namespace brvean

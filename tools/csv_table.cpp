@@ -1,6 +1,7 @@
 // CSV reader. See csv_table.h.
 #include "csv_table.h"
 
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -58,38 +59,111 @@ std::vector<std::string> SplitCsvLine(const std::string& line, const std::string
   return out;
 }
 
-bool ParseFiniteNumber(const char* begin, const char* end, double* v) {
-  while (begin < end && *begin == ' ') ++begin;
-  while (end > begin && end[-1] == ' ') --end;
+bool ParseFiniteNumber(const char* begin, const char* end, double* v, bool* out_of_range) {
+  if (out_of_range) *out_of_range = false;
+  while (begin < end && (*begin == ' ' || *begin == '\t')) ++begin;
+  while (end > begin && (end[-1] == ' ' || end[-1] == '\t')) --end;
+  // from_chars takes '-' but not '+': a '+' before a digit or point is the
+  // same number (a spreadsheet's "+0.0").
+  if (end - begin >= 2 && *begin == '+' && (std::isdigit(static_cast<unsigned char>(begin[1])) || begin[1] == '.'))
+    ++begin;
   if (begin == end) return false;
-  const auto r = std::from_chars(begin, end, *v);
-  return r.ec == std::errc() && r.ptr == end && std::isfinite(*v);
+  const auto r = std::from_chars(begin, end, *v, std::chars_format::general);
+  if (r.ptr != end) return false;
+  if (r.ec == std::errc::result_out_of_range) {
+    // Overflow or underflow: strtod on a copy says which (and gives the
+    // subnormal or zero of an underflow).
+    const std::string copy(begin, end);
+    *v = std::strtod(copy.c_str(), nullptr);
+    if (std::abs(*v) > 1.0) {
+      if (out_of_range) *out_of_range = true;
+      return false;
+    }
+    return true;
+  }
+  return r.ec == std::errc() && std::isfinite(*v);
 }
 
-namespace {
+std::string NumberProblem(const std::string& cell) {
+  double v = 0;
+  bool out_of_range = false;
+  if (ParseFiniteNumber(cell.data(), cell.data() + cell.size(), &v, &out_of_range)) return "";
+  if (out_of_range) return "value is not finite (out of the range of a double)";
+  std::string word;
+  for (char ch : cell)
+    if (ch != ' ' && ch != '\t' && ch != '+' && ch != '-') word += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (word == "nan" || word == "inf" || word == "infinity") return "value is not finite";
+  return "not a number: '" + Excerpt(cell) + "'";
+}
 
-// A cell as a number: the whole cell (a NUL byte or trailing text is not a
-// number), finite, underflow to a subnormal or zero accepted.
-bool ParseCell(const std::string& cell, double* v, bool* out_of_range) {
-  *out_of_range = false;
-  if (cell.empty() || cell.find('\0') != std::string::npos) return false;
-  const char* s = cell.c_str();
-  char* end = nullptr;
-  errno = 0;
-  *v = std::strtod(s, &end);
-  if (end != s + cell.size()) return false;
-  if (errno == ERANGE && std::abs(*v) > 1.0) *out_of_range = true;  // overflow (underflow is fine)
+std::string Excerpt(const std::string& text, size_t max) {
+  if (text.size() <= max) return text;
+  size_t n = max;
+  while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) --n;  // not inside a UTF-8 character
+  return text.substr(0, n) + "\xE2\x80\xA6 (" + std::to_string(text.size()) + " bytes)";
+}
+
+LineReader::LineReader(std::istream& in, std::string name, size_t max_line)
+    : in_(in), name_(std::move(name)), max_line_(max_line), buffer_(size_t{1} << 16) {}
+
+std::string LineReader::finish_line() {
+  ++line_;
+  std::string line = std::move(pending_);
+  pending_.clear();
+  if (line_ == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // Excel's "CSV UTF-8"
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line.find('\r') != std::string::npos)
+    throw InputError(where() +
+                     ": lines end with CR alone (classic Mac line ends); save the file with LF or CRLF line ends");
+  if (line.find('\0') != std::string::npos) throw InputError(where() + ": a NUL byte (not a text file?)");
+  return line;
+}
+
+LineReader::Status LineReader::read(std::string* line) {
+  std::streambuf* sb = in_.rdbuf();
+  if (!sb) return Status::kEnd;
+  if (byte_wise_ && pos_ == length_) {
+    for (int c = sb->sbumpc(); c != std::char_traits<char>::eof(); c = sb->sbumpc()) {
+      if (c == '\n') {
+        *line = finish_line();
+        return Status::kLine;
+      }
+      if (pending_.size() >= max_line_)
+        throw InputError(name_ + ":" + std::to_string(line_ + 1) + ": a line longer than " +
+                         std::to_string(max_line_ >> 10) + " KiB (not a CSV file, or its line ends are lost?)");
+      pending_ += static_cast<char>(c);
+    }
+    return pending_.empty() ? Status::kEnd : Status::kPartial;
+  }
+  for (;;) {
+    if (pos_ == length_) {
+      const std::streamsize got = sb->sgetn(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+      pos_ = 0;
+      length_ = got > 0 ? static_cast<size_t>(got) : 0;
+      if (length_ == 0) return pending_.empty() ? Status::kEnd : Status::kPartial;
+    }
+    const char* start = buffer_.data() + pos_;
+    const char* nl = static_cast<const char*>(std::memchr(start, '\n', length_ - pos_));
+    const size_t n = nl ? static_cast<size_t>(nl - start) : length_ - pos_;
+    if (pending_.size() + n > max_line_)
+      throw InputError(name_ + ":" + std::to_string(line_ + 1) + ": a line longer than " +
+                       std::to_string(max_line_ >> 10) + " KiB (not a CSV file, or its line ends are lost?)");
+    pending_.append(start, n);
+    pos_ += n + (nl ? 1 : 0);
+    if (nl) {
+      *line = finish_line();
+      return Status::kLine;
+    }
+  }
+}
+
+bool LineReader::next(std::string* line) {
+  const Status s = read(line);
+  if (s == Status::kLine) return true;
+  if (s == Status::kEnd) return false;
+  *line = finish_line();
   return true;
 }
-
-// What is wrong with a file's line structure, or "".
-std::string LineEndProblem(const std::string& text) {
-  for (size_t i = 0; i < text.size(); ++i)
-    if (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n'))
-      return "lines end with CR alone (classic Mac line ends); save the file with LF or CRLF line ends";
-  return "";
-}
-}  // namespace
 
 int CsvTable::column(const std::string& name) const {
   for (size_t c = 0; c < header.size(); ++c)
@@ -125,43 +199,26 @@ CsvTable ReadCsv(const std::string& file) {
 }
 
 CsvTable ParseCsv(std::istream& in, const std::string& file) {
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  std::string text = buffer.str();
-  // A UTF-8 byte order mark (Excel's "CSV UTF-8") is not part of the header.
-  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
-  const std::string line_ends = LineEndProblem(text);
-  if (!line_ends.empty()) throw InputError(file + ": " + line_ends);
-  std::istringstream lines(text);
+  LineReader lines(in, file);
   CsvTable t;
   t.file = file;
   std::string line;
-  int line_no = 0;
-  auto where = [&] { return file + ":" + std::to_string(line_no); };
-  // CRLF line ends (validated above): the CR belongs to the line end, not to
-  // the last cell (a quoted last cell would otherwise keep it).
-  auto next_line = [&] {
-    if (!std::getline(lines, line)) return false;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    return true;
-  };
+  auto where = [&] { return lines.where(); };
   auto comment = [&] {
     if (Trim(line).rfind('#', 0) == 0)
       throw InputError(where() + ": a line starting with '#': CSV has no comments; remove the line (or the '#')");
   };
-  while (next_line()) {
-    ++line_no;
+  bool have = false;
+  while ((have = lines.next(&line)))
     if (!Trim(line).empty()) break;
-  }
-  if (Trim(line).empty()) throw InputError(file + ": CSV file is empty");
+  if (!have) throw InputError(file + ": CSV file is empty");
   comment();
   t.header = SplitCsvLine(line, where());
   for (size_t c = 0; c < t.header.size(); ++c)
     if (t.header[c].empty()) throw InputError(where() + ": empty column name in header");
   std::vector<double> data;
   int rows = 0;
-  while (next_line()) {
-    ++line_no;
+  while (lines.next(&line)) {
     if (Trim(line).empty()) continue;
     comment();
     const auto cells = SplitCsvLine(line, where());
@@ -170,15 +227,12 @@ CsvTable ParseCsv(std::istream& in, const std::string& file) {
                        std::to_string(t.header.size()));
     for (size_t c = 0; c < cells.size(); ++c) {
       double v = 0;
-      bool out_of_range = false;
-      if (!ParseCell(cells[c], &v, &out_of_range))
-        throw InputError(where() + ": column '" + t.header[c] + "': not a number: '" + cells[c] + "'");
-      if (out_of_range || !std::isfinite(v))
-        throw InputError(where() + ": column '" + t.header[c] + "': value is not finite" +
-                         (out_of_range ? " (out of the range of a double)" : ""));
+      const std::string& cell = cells[c];
+      if (!ParseFiniteNumber(cell.data(), cell.data() + cell.size(), &v))
+        throw InputError(where() + ": column '" + Excerpt(t.header[c]) + "': " + NumberProblem(cell));
       data.push_back(v);
     }
-    t.lines.push_back(line_no);
+    t.lines.push_back(lines.line_number());
     ++rows;
   }
   if (rows == 0) throw InputError(file + ": CSV file has a header but no data rows");

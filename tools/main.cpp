@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
   auto* sweep = app.add_subcommand("sweep", "parametric study over config values");
   AddCommon(sweep, &common, "CONFIG");
   sweep->add_option("--vary", sweep_vary, "PATH=LO:HI:N (repeatable, cartesian)");
-  sweep->add_option("-j,--jobs", jobs, "parallel runs (default: all cores)");
+  sweep->add_option("-j,--jobs", jobs, "parallel runs (default: all cores)")->check(CLI::NonNegativeNumber);
   auto* wim = app.add_subcommand("wim", "weigh-in-motion on a continuous record (section wim)");
   AddCommon(wim, &common, "CONFIG");
   brvean::WimOptions wim_opt;
@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
   AddCommon(batch, &common, "CONFIG");
   batch->add_option("--command", batch_opt.command, "identify | calibrate")
       ->check(CLI::IsMember({"identify", "calibrate"}))->capture_default_str();
-  batch->add_option("-j,--jobs", batch_opt.jobs, "parallel records per process (default: all cores)");
+  batch->add_option("-j,--jobs", batch_opt.jobs, "parallel records per process (default: all cores)")->check(CLI::NonNegativeNumber);
 
   try {
     app.parse(argc, argv);

@@ -92,6 +92,8 @@ class RecordReader {
       in_ = &own_;
     }
     if (!*in_) throw InputError(file_ + ": cannot be read");
+    lines_in_ = std::make_unique<LineReader>(*in_, file_);
+    if (file == "-") lines_in_->set_byte_wise();
     std::string header;
     if (!next_line(&header)) throw InputError(file_ + ": empty (expected a header with time and the channels)");
     const std::vector<std::string> cells = SplitCsvLine(header, where());
@@ -100,7 +102,7 @@ class RecordReader {
       for (size_t k = 0; k < cells.size(); ++k)
         if (cells[k] == name || (cells[k].find(':') != std::string::npos && cells[k].substr(cells[k].find(':') + 1) == name))
           return static_cast<int>(k);
-      throw InputError(where() + ": no column '" + name + "' (the header has " + std::to_string(cells.size()) + ")");
+      throw InputError(where() + ": no column '" + Excerpt(name) + "' (the header has " + std::to_string(cells.size()) + ")");
     };
     time_col_ = find("time");
     for (const auto& c : channels) cols_.push_back(find(c));
@@ -112,30 +114,30 @@ class RecordReader {
     std::string line;
     std::vector<double> row(width_);
     while (t->size() < max_rows && next_line(&line, !t->empty())) {
-      if (line.empty() || line == "\r") continue;
-      size_t k = 0;
-      const char* p = line.data();
-      const char* end = line.data() + line.size();
-      if (end > p && end[-1] == '\r') --end;
-      bool extra = false;
-      for (;;) {
-        if (k == width_) {
-          extra = true;
-          break;
+      if (line.empty()) continue;
+      if (line.find('"') != std::string::npos) {
+        quoted_row(line, &row);  // RFC 4180 quoting: the general splitter
+      } else {
+        size_t k = 0;
+        const char* p = line.data();
+        const char* end = line.data() + line.size();
+        bool extra = false;
+        for (;;) {
+          if (k == width_) {
+            extra = true;
+            break;
+          }
+          const char* comma = static_cast<const char*>(std::memchr(p, ',', end - p));
+          const char* stop = comma ? comma : end;
+          double v = 0;
+          if (!ParseFiniteNumber(p, stop, &v))
+            throw InputError(where() + ": column " + std::to_string(k + 1) + ": " + NumberProblem(std::string(p, stop)));
+          row[k++] = v;
+          if (!comma) break;
+          p = comma + 1;
         }
-        const char* comma = static_cast<const char*>(std::memchr(p, ',', end - p));
-        const char* stop = comma ? comma : end;
-        double v = 0;
-        if (!ParseFiniteNumber(p, stop, &v))
-          throw InputError(where() + ": column " + std::to_string(k + 1) + ": '" + std::string(p, stop) +
-                           "' is not a finite number");
-        row[k++] = v;
-        if (!comma) break;
-        p = comma + 1;
+        if (k != width_ || extra) width_problem(extra ? width_ + 1 : k);
       }
-      if (k != width_ || extra)
-        throw InputError(where() + ": row has " + (extra ? "more than " + std::to_string(width_) : std::to_string(k)) +
-                         " values, header has " + std::to_string(width_));
       t->push_back(row[time_col_]);
       for (int c : cols_) values.push_back(factor_ * row[c]);
       lines_.push_back(line_);
@@ -151,46 +153,53 @@ class RecordReader {
   const std::vector<int>& lines() const { return lines_; }
 
  private:
+  [[noreturn]] void width_problem(size_t got) const {
+    throw InputError(where() + ": row has " + (got > width_ ? "more than " + std::to_string(width_) : std::to_string(got)) +
+                     " values, header has " + std::to_string(width_));
+  }
+  void quoted_row(const std::string& line, std::vector<double>* row) const {
+    const std::vector<std::string> cells = SplitCsvLine(line, where());
+    if (cells.size() != width_) width_problem(cells.size());
+    for (size_t k = 0; k < width_; ++k) {
+      const std::string& cell = cells[k];
+      if (!ParseFiniteNumber(cell.data(), cell.data() + cell.size(), &(*row)[k]))
+        throw InputError(where() + ": column " + std::to_string(k + 1) + ": " + NumberProblem(cell));
+    }
+  }
   // The next complete line. Following a file, at its end: with rows in hand
   // (`have_rows`) the chunk ends there (they are analysed now: the latency
-  // stays within a block), else it waits for more.
+  // stays within a block), else it waits for more; a line without its end
+  // yet is kept (by the line reader) until the rest arrives.
   bool next_line(std::string* line, bool have_rows = false) {
     auto last_data = std::chrono::steady_clock::now();
+    size_t pending = lines_in_->pending();
     for (;;) {
-      std::string part;
-      if (std::getline(*in_, part)) {
-        if (!in_->eof()) {
-          *line = pending_ + part;
-          pending_.clear();
-          ++line_;
-          return true;
-        }
-        pending_ += part;  // no line end yet: the writer is in the middle of it
-        last_data = std::chrono::steady_clock::now();
+      const LineReader::Status s = lines_in_->read(line);
+      if (s == LineReader::Status::kLine) {
+        line_ = lines_in_->line_number();
+        return true;
       }
       if (!follow_ || have_rows ||
           (idle_ > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - last_data).count() >= idle_)) {
-        if (follow_ && have_rows) {
-          in_->clear();
-          return false;
-        }
-        if (pending_.empty()) return false;
-        *line = pending_;  // the last line, without its end
-        pending_.clear();
-        ++line_;
+        if (follow_ && have_rows) return false;
+        if (!lines_in_->next(line)) return false;  // the last line, without its end
+        line_ = lines_in_->line_number();
         return true;
       }
-      in_->clear();
+      if (lines_in_->pending() != pending) {  // part of a line came: the file grows
+        pending = lines_in_->pending();
+        last_data = std::chrono::steady_clock::now();
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   }
   std::string file_;
   std::ifstream own_;
   std::istream* in_ = nullptr;
+  std::unique_ptr<LineReader> lines_in_;
   double factor_;
   bool follow_ = false;
   double idle_ = 0.0;
-  std::string pending_;
   size_t width_ = 0;
   int time_col_ = 0;
   std::vector<int> cols_;
@@ -203,28 +212,26 @@ class RecordReader {
 // and direction (1 or -1) optional; other columns ignored.
 std::vector<WimVehicle> ReadReference(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file + ": cannot be read");
+  LineReader lines(in, file);
   std::string line;
-  int number = 0;
   std::vector<std::string> header;
-  while (header.empty() && std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (!line.empty()) header = SplitCsvLine(line, file + ":" + std::to_string(number));
-  }
+  while (header.empty() && lines.next(&line))
+    if (!line.empty()) header = SplitCsvLine(line, lines.where());
   if (header.empty()) throw InputError(file + ": empty (expected a header: time,speed,axles,spacing_1,...)");
+  const int header_line = lines.line_number();
   auto column = [&](const std::string& name, bool required) {
     const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end() && required) throw InputError(file + ":1: no column '" + name + "'");
+    if (it == header.end() && required)
+      throw InputError(file + ":" + std::to_string(header_line) + ": no column '" + name + "'");
     return it == header.end() ? -1 : static_cast<int>(it - header.begin());
   };
   const int ct = column("time", true), cs = column("speed", true), ca = column("axles", true);
   const int cp = column("presence", false), cd = column("direction", false);
   std::vector<WimVehicle> out;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  while (lines.next(&line)) {
     if (line.empty()) continue;
-    const std::string where = file + ":" + std::to_string(number);
+    const std::string where = lines.where();
     const std::vector<std::string> cells = SplitCsvLine(line, where);
     if (cells.size() != header.size())
       throw InputError(where + ": " + std::to_string(cells.size()) + " fields, the header has " + std::to_string(header.size()));
@@ -232,22 +239,28 @@ std::vector<WimVehicle> ReadReference(const std::string& file) {
       double v = 0;
       const std::string& cell = cells[c];
       if (!ParseFiniteNumber(cell.data(), cell.data() + cell.size(), &v))
-        throw InputError(where + ": " + name + ": '" + cell + "' is not a finite number");
+        throw InputError(where + ": " + name + ": " + NumberProblem(cell));
       return v;
+    };
+    auto whole_at = [&](int c, const std::string& name, double lo, double hi) {
+      const double a = number_at(c, name);
+      if (!(a >= lo && a <= hi && a == std::floor(a)))
+        throw InputError(where + ": " + name + " must be a whole number " + FormatDouble(lo) + ".." + FormatDouble(hi) +
+                         " (got " + Excerpt(cells[c]) + ")");
+      return static_cast<int>(a);
     };
     WimVehicle v;
     v.time = number_at(ct, "time");
     v.speed = number_at(cs, "speed");
-    const double a = number_at(ca, "axles");
-    if (!(a >= 1 && a <= 20 && a == std::floor(a))) throw InputError(where + ": axles must be a whole number 1..20");
-    const int axles = static_cast<int>(a);
+    const int axles = whole_at(ca, "axles", 1, 20);
     for (int k = 1; k <= axles; ++k) {
       const std::string w = "axle_weight_" + std::to_string(k), sp = "spacing_" + std::to_string(k);
       v.weights.push_back(number_at(column(w, true), w));
       if (k < axles) v.spacing.push_back(number_at(column(sp, true), sp));
     }
     for (double w : v.weights) v.gross += w;
-    if (cp >= 0) v.presence = static_cast<int>(number_at(cp, "presence"));
+    // presence: how many vehicles were on the bridge with it (1: alone).
+    if (cp >= 0) v.presence = whole_at(cp, "presence", 0, 1000);
     if (cd >= 0) {
       const double d = number_at(cd, "direction");
       if (d != 1 && d != -1) throw InputError(where + ": direction must be 1 (forward) or -1 (backward)");
@@ -257,6 +270,8 @@ std::vector<WimVehicle> ReadReference(const std::string& file) {
     if (!out.empty() && !(v.time > out.back().time)) throw InputError(where + ": times must increase");
     out.push_back(v);
   }
+  if (out.empty())
+    throw InputError(file + ": no vehicles (only a header): a reference list needs at least one weighed vehicle");
   return out;
 }
 
@@ -363,6 +378,18 @@ StreamSummary StreamRecord(const WimSetup& setup, const Ranks& ranks, bool quiet
         size_t m = r;
         while (m + 1 < t.size() && std::abs((t[m + 1] - t[m]) - step) <= 0.02 * step) ++m;
         sum.dt = (t[m] - last_t) / static_cast<double>(m - r + 1);
+        // Two samples at least between the closest axles at the top speed
+        // (0.8 m at 40 m/s by default: 20 ms): a coarser record cannot
+        // separate axles; a time column in milliseconds reads as a step
+        // of about a second.
+        const WimSettings& s = setup.settings;
+        const double limit = 0.5 * s.min_axle_spacing / s.max_speed;
+        if (sum.dt > limit)
+          throw InputError(reader.where(line) + ": time step " + FormatNumber(sum.dt) + " s: the closest axles (" +
+                           FormatNumber(s.min_axle_spacing) + " m at " + FormatNumber(s.max_speed) +
+                           " m/s) pass in " + FormatNumber(2 * limit) + " s, so the record needs a step of at most " +
+                           FormatNumber(limit) + " s" +
+                           (sum.dt >= 0.1 && sum.dt <= 20 ? " (is the time column in milliseconds? give it in seconds)" : ""));
       } else if (step > 1.5 * sum.dt) {
         // A gap: the stream so far ends; the next starts after it.
         stream->feed(t[begin], y.middleRows(begin, r - begin));

@@ -61,7 +61,11 @@ InfluenceTable ConfigInfluence(const Config& config, bool unit, double step, std
     throw InputError(config.source_file + ": outputs: influence needs at least one output "
                      "(sections, deflections or gauges)");
   std::vector<WheelLoad> loads;
-  double length = config.bridge.extent().end() - config.bridge.extent().start();
+  // Over the whole deck: a skewed deck's lanes off the centre line start and
+  // end up to `overhang` (width/2 tan(skew)) before and after its centre
+  // line's ends (a load off the deck adds nothing).
+  const BridgeExtent extent = config.bridge.extent();
+  double length = extent.far_end() - extent.near_end();
   if (unit) {
     double y = config.bridge.width / 2;
     if (!config.vehicles.empty() && config.vehicles[0].centreline_y)
@@ -75,8 +79,11 @@ InfluenceTable ConfigInfluence(const Config& config, bool unit, double step, std
     for (const auto& w : loads) last = std::max(last, w.offset);
     length += last;
   }
-  // Counted in double first: a tiny step must not overflow an int.
-  const double count = std::ceil(length / step - 1e-9);
+  // Counted in double first: a tiny step must not overflow an int. The grid
+  // keeps the structure's start (the first support, a left overhang's tip)
+  // on it; a skewed deck's corners before it take `before` more steps.
+  const double before = std::ceil((extent.start() - extent.near_end()) / step - 1e-9);
+  const double count = before + std::ceil((length - (extent.start() - extent.near_end())) / step - 1e-9);
   if (!(count <= 1e7)) {
     char what[120];
     std::snprintf(what, sizeof what, "--step: %.3g load positions (more than 1e7); use a larger step", count);
@@ -84,10 +91,12 @@ InfluenceTable ConfigInfluence(const Config& config, bool unit, double step, std
   }
   const int steps = static_cast<int>(count);
   std::vector<double> positions;
-  // Front-axle positions from the structure's start (0 at the first support;
-  // a left overhang's tip before it) over the length and the overhangs.
-  const BridgeExtent extent = config.bridge.extent();
-  for (int k = 0; k <= steps; ++k) positions.push_back(extent.start() + std::min(length, k * step));
+  // Front-axle positions from the deck's start (0 at the first support on
+  // the centre line; a left overhang's tip or a skewed deck's corner before
+  // it) over the length and the overhangs.
+  const double last = extent.near_end() + length;
+  for (int k = 0; k <= steps; ++k)
+    positions.push_back(std::max(extent.near_end(), std::min(last, extent.start() + (k - before) * step)));
 
   const auto model = BuildBridgeModel(config.bridge, RequiredMeshLinesX(config.outputs));
   const auto compiled = CompileOutputs(*model, config.outputs);

@@ -52,34 +52,58 @@ InfluenceLineTable ModelLines(const Config& config, const std::vector<std::strin
   std::vector<std::string> columns;
   const double span = config.bridge.extent().length();
   const InfluenceTable it = ConfigInfluence(lane, true, std::min(0.05, span / 400), &columns);
+  // The weighing takes lines from the first support line to the last (its
+  // detectors sit at their ends): a skewed deck's rows beyond them go.
+  const BridgeExtent extent = config.bridge.extent();
+  std::vector<Eigen::Index> rows;
+  for (size_t k = 0; k < it.position.size(); ++k)
+    if (it.position[k] >= extent.start() - 1e-12 && it.position[k] <= extent.end() + 1e-12)
+      rows.push_back(static_cast<Eigen::Index>(k));
   InfluenceLineTable t;
-  t.x = it.position;
+  for (Eigen::Index k : rows) t.x.push_back(it.position[k]);
   t.values.resize(static_cast<Eigen::Index>(t.x.size()), static_cast<int>(channels.size()));
   for (size_t c = 0; c < channels.size(); ++c) {
     int found = -1;
     for (size_t k = 0; k < columns.size(); ++k)
       if (columns[k].compare(columns[k].find(':') + 1, std::string::npos, channels[c]) == 0) found = static_cast<int>(k);
-    t.values.col(static_cast<int>(c)) = it.values.col(found);
+    for (size_t r = 0; r < rows.size(); ++r) t.values(static_cast<Eigen::Index>(r), static_cast<int>(c)) = it.values(rows[r], found);
     t.channels.push_back(channels[c]);
   }
   return t;
 }
 
 // Calibrated influence lines from an influence_lines.csv (x from 0 to the
-// span, a column per channel).
+// span, a column per channel), or `brvean influence`'s influence.csv as it
+// is written: its `position` column for x, a channel found as `KIND:NAME`
+// (moment:mid) when no column is named NAME alone, and rows beyond the
+// span's ends (a skewed deck's lane runs past its support lines) dropped.
 InfluenceLineTable FileLines(const std::string& file, const std::vector<std::string>& channels, double span) {
   const CsvTable f = ReadCsv(file);
-  const int cx = f.require_column("x");
+  const int cx = f.column("x") >= 0 ? f.column("x") : f.column("position");
+  if (cx < 0) throw InputError(f.file + ": no column 'x' (or 'position', as brvean influence writes)");
   RequireIncreasing(f, cx);
-  const Eigen::Index n = f.values.rows();
-  if (n < 3 || std::abs(f.values(0, cx)) > 1e-6 * span || std::abs(f.values(n - 1, cx) - span) > 1e-6 * span)
-    throw InputError(f.file + ": column 'x' must run from 0 to the span (" + FormatNumber(span) + " m)");
+  const double tol = 1e-6 * span;
+  std::vector<Eigen::Index> rows;
+  for (Eigen::Index r = 0; r < f.values.rows(); ++r)
+    if (f.values(r, cx) >= -tol && f.values(r, cx) <= span + tol) rows.push_back(r);
+  const Eigen::Index n = static_cast<Eigen::Index>(rows.size());
+  if (n < 3 || std::abs(f.values(rows.front(), cx)) > tol || std::abs(f.values(rows.back(), cx) - span) > tol)
+    throw InputError(f.file + ": column '" + f.header[static_cast<size_t>(cx)] + "' must run from 0 to the span (" +
+                     FormatNumber(span) + " m)");
   InfluenceLineTable t;
-  for (Eigen::Index r = 0; r < n; ++r) t.x.push_back(f.values(r, cx));
+  for (Eigen::Index r : rows) t.x.push_back(f.values(r, cx));
   t.values.resize(n, static_cast<int>(channels.size()));
   for (size_t c = 0; c < channels.size(); ++c) {
+    int col = f.column(channels[c]);
+    for (size_t k = 0; col < 0 && k < f.header.size(); ++k) {
+      const std::string& h = f.header[k];
+      const size_t colon = h.find(':');
+      if (colon != std::string::npos && h.compare(colon + 1, std::string::npos, channels[c]) == 0)
+        col = static_cast<int>(k);
+    }
+    if (col < 0) col = f.require_column(channels[c]);  // its message
     t.channels.push_back(channels[c]);
-    t.values.col(static_cast<int>(c)) = f.values.col(f.require_column(channels[c]));
+    for (Eigen::Index r = 0; r < n; ++r) t.values(r, static_cast<int>(c)) = f.values(rows[static_cast<size_t>(r)], col);
   }
   return t;
 }
@@ -256,7 +280,7 @@ void ReadLanes(const ConfigDocument& doc, const MapReader& wim, double reach, Wi
 }  // namespace
 
 WimSetup LoadWim(const ConfigDocument& doc) {
-  const Context ctx{&doc.file, &doc.overridden};
+  const Context ctx{&doc.file, &doc.overridden, &doc.origins};
   const MapReader top(ctx, doc.root, "", TopLevelKeys());
   WimSetup setup;
   setup.config = ParseConfig(doc);

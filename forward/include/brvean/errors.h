@@ -16,11 +16,21 @@ namespace brvean {
 // escaped (\n, \xNN) so that every message stays one printable line. (Found
 // by the config fuzzer: yaml-cpp's "unknown escape character" quotes the
 // offending byte, a newline among them.)
+// A message is also cut at kMaxMessage bytes (a backstop: the readers quote
+// at most ~80 bytes of a cell, but a 10 MB name must never make a 10 MB line).
+constexpr size_t kMaxMessage = 1000;
 inline std::string OneLineMessage(const std::string& message) {
   static const char* hex = "0123456789abcdef";
   std::string out;
-  out.reserve(message.size());
+  out.reserve(message.size() < kMaxMessage ? message.size() : kMaxMessage);
   for (const char ch : message) {
+    if (out.size() >= kMaxMessage) {
+      size_t n = kMaxMessage;
+      while (n > 0 && (static_cast<unsigned char>(out[n]) & 0xC0) == 0x80) --n;  // not inside a UTF-8 character
+      out.resize(n);
+      out += "\xE2\x80\xA6 (message cut at 1000 bytes)";
+      break;
+    }
     const auto c = static_cast<unsigned char>(ch);
     if (c == '\n') {
       out += "\\n";
