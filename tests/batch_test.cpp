@@ -5,7 +5,10 @@
 // stopped batch resumes, a calibration that does not converge is a row with
 // that status and exit 1.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -177,6 +180,59 @@ TEST_F(BatchTest, CalibrationRowThatDoesNotConvergeIsReported) {
   EXPECT_NE(table[2].back().find("did not converge"), std::string::npos);
   for (const char* row : {"row_0001", "row_0002"})
     EXPECT_TRUE(fs::exists(dir_ / "out" / row / "calibrated.yaml")) << row;
+}
+
+// The output directory holds one batch's results: a second batch into it
+// while one runs is refused (the claim's flock, held here by the test); a
+// different batch first removes the other's summary and row folders (with a
+// message) and never leaves them beside its own; the same batch resumes and
+// removes the staging directories that a killed run left in a row folder;
+// a manifest column that would set the record besides `record` is refused.
+TEST_F(BatchTest, OneBatchPerDirectoryAndNoLitter) {
+  Record("rec0.csv", 8.0);
+  Record("rec1.csv", 10.0);
+  std::ofstream(dir_ / "id.yaml") << brvean_test::kSmallDeck << kAnalysis << kIdentification;
+  std::ofstream(dir_ / "a.csv") << "id,record,speed\na,rec0.csv,8.0\nb,rec1.csv,10.0\n";
+  std::ofstream(dir_ / "b.csv") << "id,record,speed\nx,rec1.csv,10.0\n";
+  std::string err, out;
+  ASSERT_EQ(Run("batch a.csv id.yaml -o out -q", &err), 0) << err;
+  // A process that has ended: its pid names the litter of a killed run.
+  ASSERT_EQ(std::system(("sh -c 'echo $$ > " + (dir_ / "dead.pid").string() + "'").c_str()), 0);
+  const std::string dead = Slurp(dir_ / "dead.pid").substr(0, Slurp(dir_ / "dead.pid").find('\n'));
+  const fs::path litter = dir_ / "out" / "a" / (".brvean-staging-" + dead + "-0");
+  fs::create_directories(litter);
+  std::ofstream(litter / "forces.csv") << "half";
+  ASSERT_EQ(Run("batch a.csv id.yaml -o out", &err, &out), 0) << err;
+  EXPECT_NE(out.find("2 rows (2 resumed)"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(litter));
+  // Another batch: A's rows and summary go before B writes.
+  ASSERT_EQ(Run("batch b.csv id.yaml -o out", &err, &out), 0) << err;
+  EXPECT_NE(err.find("held another batch's results: removed them (batch.csv, 2 row folders)"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "a"));
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "b"));
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "x" / "batch_row.yaml"));
+  EXPECT_EQ(Table(Slurp(dir_ / "out" / "batch.csv")).size(), 2u);
+  // A batch running into the directory (its claim locked): refused, nothing changed.
+  const std::string before = Slurp(dir_ / "out" / "batch.csv");
+  {
+    const int fd = open((dir_ / "out" / ".brvean-batch").c_str(), O_RDWR);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);
+    EXPECT_EQ(Run("batch a.csv id.yaml -o out", &err), 2);
+    EXPECT_NE(err.find("another batch is running into this directory"), std::string::npos) << err;
+    close(fd);
+  }
+  EXPECT_EQ(Slurp(dir_ / "out" / "batch.csv"), before);
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "x" / "batch_row.yaml"));
+  // The record named twice.
+  std::ofstream(dir_ / "c.csv") << "record,identification.measured.file\nrec0.csv,rec1.csv\n";
+  EXPECT_EQ(Run("batch c.csv id.yaml -o out2", &err), 2);
+  EXPECT_NE(err.find("c.csv:1: column 'identification.measured.file' would override the record column"),
+            std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "out2"));
+  // -j -1 is not a number of threads.
+  EXPECT_EQ(Run("batch a.csv id.yaml -o out3 -j -1", &err), 2);
+  EXPECT_FALSE(fs::exists(dir_ / "out3"));
 }
 
 }  // namespace

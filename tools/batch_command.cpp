@@ -12,6 +12,14 @@
 //  - A rerun skips the rows whose folder holds a batch_row.yaml with the same
 //    fingerprint (brvean's version, the command, the config after --set, the
 //    row's manifest cells): a stopped batch resumes where it was.
+//  - The output directory is claimed for the batch's life by `.brvean-batch`
+//    (flock: a second batch into it is refused, exit 2) holding the
+//    fingerprint of the whole batch (the rows' fingerprints and ids): a
+//    different batch into a directory that holds another's results first
+//    removes them (batch.csv, batch.yaml and every row folder with a
+//    batch_row.yaml not of this batch), with a message, so the directory
+//    never holds one batch's summary beside another's rows. Temporaries of
+//    killed runs in the row folders are removed (OutputSet's rule).
 //  - A row that fails (no convergence, a fit that cannot be made) is a row
 //    with status `failed` and its message; the others go on; the exit status
 //    is then 1. Calibrations that do not converge keep their files (status
@@ -21,8 +29,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <map>
 #include <mutex>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include "batch_manifest.h"
 #include "brvean/calibration.h"
@@ -199,6 +213,35 @@ class Batch {
 
   const Manifest& manifest() const { return manifest_; }
 
+  // The whole batch's fingerprint: every row's, with its id.
+  uint64_t batch_fingerprint() const {
+    std::string text;
+    for (size_t r = 0; r < manifest_.rows.size(); ++r)
+      text += manifest_.rows[r].id + " " + std::to_string(fingerprint(r)) + "\n";
+    return Fingerprint(text);
+  }
+
+  // Whether `folder` of the output directory is a row folder (it holds a
+  // batch_row.yaml) that is not of this batch: no row of that id, or
+  // another fingerprint.
+  bool foreign_row(const std::filesystem::path& folder) const {
+    if (!std::filesystem::exists(folder / "batch_row.yaml")) return false;
+    const auto it = row_of_id_.find(folder.filename().string());
+    if (it == row_of_id_.end()) return true;
+    RowSummary s;
+    std::FILE* f = std::fopen((folder / "batch_row.yaml").c_str(), "rb");
+    if (!f) return true;
+    std::string text;
+    char buf[4096];
+    for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
+    std::fclose(f);
+    return !Deserialise(text, fingerprint(it->second), &s);
+  }
+
+  void index_ids() {
+    for (size_t r = 0; r < manifest_.rows.size(); ++r) row_of_id_[manifest_.rows[r].id] = r;
+  }
+
  private:
   static std::string Number(double v) { return std::isnan(v) ? "" : FormatDouble(v); }
   static std::string Quoted(const std::string& s) {
@@ -253,7 +296,56 @@ class Batch {
   std::string section_, base_text_;
   ConfigDocument doc_;
   std::vector<std::string> parameters_;
+  std::map<std::string, size_t> row_of_id_;
   std::mutex doc_mutex_, print_mutex_;
+};
+
+// The claim on the output directory (see the top of this file): an flock'ed
+// `.brvean-batch` holding the batch's fingerprint for as long as it runs.
+class BatchClaim {
+ public:
+  BatchClaim(const std::string& dir, const Batch& batch, bool quiet) {
+    namespace fs = std::filesystem;
+    const fs::path path = fs::path(dir) / ".brvean-batch";
+    fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw InputError(path.string() + ": cannot open the batch's claim: " + std::strerror(errno));
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      close(fd_);
+      throw InputError(dir + ": another batch is running into this directory (" + path.string() +
+                       " is locked); wait for it or give another -o");
+    }
+    char buf[64] = {0};
+    const ssize_t got = pread(fd_, buf, sizeof buf - 1, 0);
+    const std::string held = got > 0 ? std::string(buf, static_cast<size_t>(got)) : "";
+    char mine[32];
+    std::snprintf(mine, sizeof mine, "%016llx\n", static_cast<unsigned long long>(batch.batch_fingerprint()));
+    std::error_code ec;
+    const bool had_results = fs::exists(fs::path(dir) / "batch.csv", ec) || !held.empty();
+    if (held != mine && had_results) {
+      // Another batch's results (or a stopped one's rows): removed first.
+      size_t removed = 0;
+      for (const char* name : {"batch.csv", "batch.yaml"}) fs::remove(fs::path(dir) / name, ec);
+      for (const auto& e : fs::directory_iterator(dir, ec))
+        if (e.is_directory(ec) && batch.foreign_row(e.path())) {
+          fs::remove_all(e.path(), ec);
+          ++removed;
+        }
+      if (!quiet)
+        std::fprintf(stderr, "batch: %s held another batch's results: removed them (batch.csv, %zu row folders)\n",
+                     dir.c_str(), removed);
+    }
+    if (held != mine && (ftruncate(fd_, 0) != 0 || pwrite(fd_, mine, std::strlen(mine), 0) < 0 || fsync(fd_) != 0))
+      throw RunError(path.string() + ": cannot write the batch's claim: " + std::strerror(errno));
+    // Temporaries that killed runs left in this batch's row folders.
+    for (const auto& row : batch.manifest().rows)
+      if (fs::is_directory(fs::path(dir) / row.id, ec)) RemoveStaleTemporaries((fs::path(dir) / row.id).string());
+  }
+  ~BatchClaim() { close(fd_); }
+  BatchClaim(const BatchClaim&) = delete;
+  BatchClaim& operator=(const BatchClaim&) = delete;
+
+ private:
+  int fd_ = -1;
 };
 
 }  // namespace
@@ -271,8 +363,13 @@ int RunBatch(const CommonOptions& common, const BatchOptions& options) {
   // Only the first rank holds the output directory's set (batch.csv,
   // batch.yaml); every rank writes the folders of its rows.
   std::unique_ptr<OutputSet> files;
+  std::unique_ptr<BatchClaim> claim;
+  batch.index_ids();
   ranks.together([&] {
-    if (ranks.rank == 0) files = std::make_unique<OutputSet>(common.output_dir);
+    if (ranks.rank == 0) {
+      files = std::make_unique<OutputSet>(common.output_dir);
+      claim = std::make_unique<BatchClaim>(common.output_dir, batch, common.quiet);
+    }
   });  // the directory exists before any rank writes a folder into it
 
   std::vector<RowSummary> rows(n);

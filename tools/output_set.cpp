@@ -202,6 +202,11 @@ long NumberBetween(const std::string& name, const std::string& head, const std::
   return std::stol(digits);
 }
 
+void RemoveStaleTemporaries(const std::string& directory) {
+  DirectoryLock lock(directory);
+  RemoveStale(directory);
+}
+
 void InstallOutputSignalHandlers() {
   struct sigaction sa;
   std::memset(&sa, 0, sizeof sa);
@@ -297,6 +302,10 @@ void OutputSet::commit() {
       throw RunError((dir / name).string() + ": cannot move output into place: a directory of that name is in the way");
   {
     // The journal: what to finish should this process die during the renames.
+    // Signals are held while its temporary exists: a SIGTERM between its
+    // creation and its rename once left `.brvean-commit.tmpPID` behind (the
+    // handler knows the staging directory, not this file).
+    SignalsHeld held;
     const fs::path journal_temp = dir / (std::string(kJournal) + ".tmp" + std::to_string(getpid()));
     FILE* j = std::fopen(journal_temp.c_str(), "wb");
     if (!j) throw RunError(directory_ + ": cannot write the commit journal: " + std::strerror(errno));
@@ -304,10 +313,18 @@ void OutputSet::commit() {
     for (const std::string& name : names_) text += name + "\n";
     const bool ok = std::fwrite(text.data(), 1, text.size(), j) == text.size() && std::fflush(j) == 0 &&
                     fsync(fileno(j)) == 0;
+    const int write_errno = errno;
     std::fclose(j);
-    if (!ok) throw RunError(directory_ + ": cannot write the commit journal: " + std::strerror(errno));
+    std::error_code ignored;
+    if (!ok) {
+      fs::remove(journal_temp, ignored);
+      throw RunError(directory_ + ": cannot write the commit journal: " + std::strerror(write_errno));
+    }
     fs::rename(journal_temp, dir / kJournal, ec);
-    if (ec) throw RunError(directory_ + ": cannot write the commit journal: " + ec.message());
+    if (ec) {
+      fs::remove(journal_temp, ignored);
+      throw RunError(directory_ + ": cannot write the commit journal: " + ec.message());
+    }
   }
   {
     SignalsHeld held;  // the renames run to the end

@@ -56,6 +56,12 @@ class OutputSet {
   bool committed_ = false;
 };
 
+// Removes, under the directory's lock, the staging directories and
+// temporary files that processes which no longer exist left in `directory`
+// (what every OutputSet does on its own directory; batch calls it on row
+// folders it skips).
+void RemoveStaleTemporaries(const std::string& directory);
+
 // Installs the handlers that clean up staging directories on SIGINT, SIGTERM
 // and SIGHUP and ignores SIGXFSZ (the command line calls it once).
 void InstallOutputSignalHandlers();
