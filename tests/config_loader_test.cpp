@@ -3,12 +3,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "brvean/errors.h"
+#include "brvean/rigid_truck.h"
 #include "config/config_loader.h"
 #include "config/wim_config.h"
 
@@ -240,4 +242,86 @@ wim:
 }
 
 }  // namespace
+// Included vehicles keep their own file and line in every message, and an
+// entry's map beside `include` changes only its keys (deep merge): a config
+// at line 3 including a copy of configs/vehicles/tractor_3s2.yaml.
+TEST(VehicleInclude, MessagesNameTheirFileAndLineAndMapsMerge) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("brvean_include_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ifstream src(std::string(BRVEAN_SOURCE_DIR) + "/configs/vehicles/tractor_3s2.yaml");
+  std::stringstream text;
+  text << src.rdbuf();
+  const std::string vehicle = text.str();
+  auto line_of = [&](const std::string& what) {
+    const size_t at = vehicle.find(what);
+    return 1 + static_cast<int>(std::count(vehicle.begin(), vehicle.begin() + static_cast<long>(at), '\n'));
+  };
+  auto message = [&](const std::string& vehicle_text, const std::string& entry) {
+    std::ofstream(dir / "truck.yaml") << vehicle_text;
+    std::ofstream(dir / "c.yaml") << "bridge: {type: beam, span: 20.0, flexural_rigidity: 1.0e10, mass_per_length: 1.0e4}\n"
+                                     "vehicles:\n"
+                                     "  - {include: truck.yaml, speed: 15.0" + entry + "}\n"
+                                     "analysis: {time_step: 0.01}\n"
+                                     "outputs: {sections: [{name: mid, x: 10.0}]}\n";
+    try {
+      ParseConfig(LoadConfigDocument((dir / "c.yaml").string()));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string truck = (dir / "truck.yaml").string(), config = (dir / "c.yaml").string();
+  // A bad value inside the included file: its file and line.
+  std::string bad = vehicle;
+  bad.replace(bad.find("body_mass: 5200"), 15, "body_mass: -5200");
+  EXPECT_EQ(message(bad, "").rfind(truck + ":" + std::to_string(line_of("body_mass: 5200")) + ": vehicles[0].tractor.body_mass", 0), 0u)
+      << message(bad, "");
+  // An unknown key in it: the same.
+  std::string unknown = vehicle;
+  unknown.replace(unknown.find("  cg_height: 1.1"), 15, "  cg_hieght: 1.1");
+  const std::string m_unknown = message(unknown, "");
+  EXPECT_EQ(m_unknown.rfind(truck + ":" + std::to_string(line_of("  cg_height: 1.1")) + ": ", 0), 0u) << m_unknown;
+  EXPECT_NE(m_unknown.find("cg_hieght"), std::string::npos) << m_unknown;
+  // A bad value of the entry's own: the config's line 3.
+  EXPECT_EQ(message(vehicle, ", direction: sideways").rfind(config + ":3: vehicles[0].direction", 0), 0u)
+      << message(vehicle, ", direction: sideways");
+  // `tractor: {body_mass: 6000}` beside the include changes that key only:
+  // the config parses, with the file's other tractor values.
+  EXPECT_EQ(message(vehicle, ", tractor: {body_mass: 6000}"), "no error");
+  const Config c = ParseConfig(LoadConfigDocument(config));
+  const auto* ts = c.vehicles[0].get<TractorSemitrailerParameters>();
+  ASSERT_NE(ts, nullptr);
+  ASSERT_TRUE(ts->tractor.body_mass.has_value());
+  EXPECT_EQ(*ts->tractor.body_mass, 6000.0);
+  EXPECT_EQ(ts->tractor.axle_mass.size(), 3u);
+  // ... and a bad value there names the config's line.
+  EXPECT_EQ(message(vehicle, ", tractor: {body_mass: -1}").rfind(config + ":3: vehicles[0].tractor.body_mass", 0), 0u)
+      << message(vehicle, ", tractor: {body_mass: -1}");
+  // `--set vehicles[0].include=OTHER` swaps the file under the entry's own
+  // keys: the other file's body mass (5300, not the first file's 5200), the
+  // entry's speed; the entry's own tractor.body_mass still wins over both.
+  std::string other = vehicle;
+  other.replace(other.find("body_mass: 5200"), 15, "body_mass: 5300");
+  std::ofstream(dir / "other.yaml") << other;
+  message(vehicle, "");
+  ConfigDocument doc = LoadConfigDocument(config);
+  ApplyOverride(&doc, "vehicles[0].include=other.yaml");
+  const Config swapped = ParseConfig(doc);
+  EXPECT_EQ(*swapped.vehicles[0].get<TractorSemitrailerParameters>()->tractor.body_mass, 5300.0);
+  EXPECT_EQ(swapped.vehicles[0].speed, 15.0);
+  message(vehicle, ", tractor: {body_mass: 6000}");
+  ConfigDocument own = LoadConfigDocument(config);
+  ApplyOverride(&own, "vehicles[0].include=other.yaml");
+  EXPECT_EQ(*ParseConfig(own).vehicles[0].get<TractorSemitrailerParameters>()->tractor.body_mass, 6000.0);
+  ConfigDocument none = LoadConfigDocument(config);
+  try {
+    ApplyOverride(&none, "vehicles[0].include=absent.yaml");
+    ADD_FAILURE() << "an absent vehicle file was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("absent.yaml"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace brvean

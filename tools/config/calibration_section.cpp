@@ -15,7 +15,7 @@
 namespace brvean {
 
 CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
-  const Context ctx{&doc.file, &doc.overridden};
+  const Context ctx{&doc.file, &doc.overridden, &doc.origins};
   const MapReader top(ctx, doc.root, "", TopLevelKeys());
   const Config base = ParseConfig(doc);
   const MapReader cal = top.map("calibration", CalibrationKeys());

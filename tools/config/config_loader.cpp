@@ -229,6 +229,28 @@ std::string ReadConfigText(const std::string& file, const std::string& what) {
 
 }  // namespace
 
+namespace {
+// The included map's keys into `into` (the entry's, which win): a key the
+// entry lacks is taken whole, its nodes with their marks (the key node too:
+// "unknown key" names its line), and recorded as from `file`; a map both have is
+// merged key by key; otherwise the entry's value stays.
+void MergeIncluded(const YAML::Node& included, const std::string& path, const std::string& file, YAML::Node* into,
+                   std::map<std::string, std::string>* origins) {
+  for (const auto& kv : included) {
+    if (!kv.first.IsScalar()) continue;  // the section reader refuses it by its own rules
+    const std::string key = kv.first.Scalar(), child = path + "." + key;
+    const YAML::Node mine = static_cast<const YAML::Node&>(*into)[key];
+    if (!mine) {
+      into->force_insert(kv.first, kv.second);  // the nodes themselves: their marks stay
+      (*origins)[child] = file;
+    } else if (mine.IsMap() && kv.second.IsMap()) {
+      YAML::Node m = (*into)[key];
+      MergeIncluded(kv.second, child, file, &m, origins);
+    }
+  }
+}
+}  // namespace
+
 // `vehicles[i].include: FILE` (e.g. one of configs/vehicles/): the file's
 // keys, then the entry's own on top (speed, lane, ...: the entry wins). The
 // path is relative to the config; an included file includes nothing.
@@ -253,10 +275,13 @@ void ExpandVehicleIncludes(ConfigDocument* doc) {
     const YAML::Node included = Parse(text, p.string());
     if (!included.IsMap()) throw InputError(p.string() + ": a vehicle file must be a YAML mapping (key: value)");
     if (included["include"]) throw InputError(p.string() + ": include: a vehicle file cannot include another");
+    // The entry (its own marks: messages about it name its line), without
+    // `include`, then the file's keys that it does not set, maps merged.
+    // Nodes are moved, not cloned: YAML::Clone drops their marks (lines).
     YAML::Node merged(YAML::NodeType::Map);
-    for (const auto& kv : included) merged[kv.first.as<std::string>()] = YAML::Clone(kv.second);
     for (const auto& kv : entry)
-      if (kv.first.as<std::string>() != "include") merged[kv.first.as<std::string>()] = YAML::Clone(kv.second);
+      if (!kv.first.IsScalar() || kv.first.Scalar() != "include") merged.force_insert(kv.first, kv.second);
+    MergeIncluded(included, "vehicles[" + std::to_string(i) + "]", p.string(), &merged, &doc->origins);
     vehicles[i] = merged;
   }
 }
@@ -309,6 +334,36 @@ bool IsOptionalSection(const std::string& path) {
   return std::find(sections.begin(), sections.end(), path) != sections.end();
 }
 
+// `vehicles[i].include=FILE` on top of a loaded document: the keys the
+// entry took from its previous file (its origins) are dropped, so the new
+// file's keys come in under the entry's own (speed, lane, ...), as if the
+// config had named it.
+template <class Missing>
+void ReincludeVehicle(ConfigDocument* doc, int i, const std::string& file, Missing missing) {
+  YAML::Node vehicles = doc->root["vehicles"];
+  if (!vehicles.IsSequence() || i >= static_cast<int>(vehicles.size()) || !vehicles[i].IsMap()) throw missing();
+  YAML::Node entry = vehicles[i];
+  const std::string prefix = "vehicles[" + std::to_string(i) + "].";
+  for (auto it = doc->origins.begin(); it != doc->origins.end();) {
+    if (it->first.compare(0, prefix.size(), prefix) != 0) {
+      ++it;
+      continue;
+    }
+    // The origin's keys below the entry: maps all the way (MergeIncluded
+    // recurses into maps only).
+    std::vector<std::string> keys;
+    std::stringstream rest(it->first.substr(prefix.size()));
+    for (std::string k; std::getline(rest, k, '.');) keys.push_back(k);
+    YAML::Node node = entry;
+    for (size_t k = 0; k + 1 < keys.size() && node.IsMap(); ++k)
+      node.reset(static_cast<const YAML::Node&>(node)[keys[k]]);  // const: a missing key is not created
+    if (node.IsMap()) node.remove(keys.back());
+    it = doc->origins.erase(it);
+  }
+  entry["include"] = file;
+  ExpandVehicleIncludes(doc);
+}
+
 }  // namespace
 
 void ApplyOverride(ConfigDocument* doc, const std::string& assignment, const std::string& source) {
@@ -336,6 +391,11 @@ void ApplyOverride(ConfigDocument* doc, const std::string& assignment, const std
       throw InputError(source + " " + path + ": '" + value + "' is not a valid list");
     }
   };
+  if (segments.size() == 2 && segments[0].key == "vehicles" && segments[0].index >= 0 && segments[1].index < 0 &&
+      segments[1].key == "include") {
+    ReincludeVehicle(doc, segments[0].index, value, [&] { return missing(path); });
+    return;
+  }
   YAML::Node node = doc->root;
   std::string walked;
   for (size_t k = 0; k < segments.size(); ++k) {
@@ -366,7 +426,7 @@ void ApplyOverride(ConfigDocument* doc, const std::string& assignment, const std
 }
 
 Config ParseConfig(const ConfigDocument& doc) {
-  const Context ctx{&doc.file, &doc.overridden};
+  const Context ctx{&doc.file, &doc.overridden, &doc.origins};
   const MapReader top(ctx, doc.root, "", TopLevelKeys());
   Config c;
   c.source_file = doc.file;

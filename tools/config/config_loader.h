@@ -26,12 +26,19 @@ struct ConfigDocument {
   // false: keys naming files (road profile, measured record) are refused
   // instead of read; the fuzz harness uses this to stay off the filesystem.
   bool read_files = true;
+  // Values that came from an included vehicle file (vehicles[i].include):
+  // their path ("vehicles[0].tractor.axle_mass") -> that file, so messages
+  // name the file and line they were written in.
+  std::map<std::string, std::string> origins;
 };
 
 ConfigDocument LoadConfigDocument(const std::string& file);
 // `vehicles[i].include: FILE` entries replaced by the file's keys with the
-// entry's own on top (LoadConfigDocument does it; for documents made from
-// strings, with `directory` set for relative paths).
+// entry's own on top, maps merged key by key (a `tractor: {speed...}` in the
+// entry changes those keys of the file's tractor, not the whole map); the
+// file's values keep their file and line for messages (`origins`).
+// LoadConfigDocument does it; for documents made from strings, with
+// `directory` set for relative paths.
 void ExpandVehicleIncludes(ConfigDocument* doc);
 ConfigDocument ConfigDocumentFromString(const std::string& text, const std::string& name);
 

@@ -17,7 +17,7 @@ namespace brvean {
 IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
   const std::vector<std::string> kRegularizationKeys = {"prior", "max_frequency",   "order", "weight",
                                                         "scale", "correlation_time", "roads", "road_classes"};
-  const Context ctx{&doc.file, &doc.overridden};
+  const Context ctx{&doc.file, &doc.overridden, &doc.origins};
   const MapReader top(ctx, doc.root, "", TopLevelKeys());
   IdentificationSetup setup;
   setup.config = ParseConfig(doc);

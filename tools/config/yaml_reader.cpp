@@ -49,7 +49,18 @@ std::string ClosestMatch(const std::string& word, const std::vector<std::string>
 
 void Fail(const Context& ctx, const YAML::Node& node, const std::string& path, const std::string& what) {
   std::ostringstream s;
-  s << *ctx.file;
+  // The file the value was written in: the longest origin that is the path
+  // or contains it.
+  const std::string* file = ctx.file;
+  size_t best = 0;
+  if (ctx.origins)
+    for (const auto& [prefix, origin] : *ctx.origins)
+      if (prefix.size() > best && path.compare(0, prefix.size(), prefix) == 0 &&
+          (path.size() == prefix.size() || path[prefix.size()] == '.' || path[prefix.size()] == '[')) {
+        best = prefix.size();
+        file = &origin;
+      }
+  s << *file;
   const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
   // The value itself or an item/key inside a value given on top of the file.
   auto set_by = ctx.overridden->find(path);

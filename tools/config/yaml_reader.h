@@ -24,6 +24,9 @@ std::string Join(const std::string& path, const std::string& key);
 struct Context {
   const std::string* file;
   const std::map<std::string, std::string>* overridden;
+  // Paths whose values came from another file (an included vehicle file):
+  // path -> file; a message about the path or anything inside it names it.
+  const std::map<std::string, std::string>* origins = nullptr;
 };
 
 [[noreturn]] void Fail(const Context& ctx, const YAML::Node& node, const std::string& path, const std::string& what);
