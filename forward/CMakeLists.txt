@@ -11,6 +11,7 @@ add_library(brvean_forward
   src/hysteretic_spring.cpp
   src/impulse_response.cpp
   src/interaction_solver.cpp
+  src/interrupt.cpp
   src/perturbed_preparation.cpp
   src/influence.cpp
   src/natural_modes.cpp

@@ -8,6 +8,8 @@
 #include <pybind11/stl.h>
 #include <yaml-cpp/yaml.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -15,6 +17,7 @@
 
 #include "brvean/errors.h"
 #include "brvean/influence.h"
+#include "brvean/interrupt.h"
 #include "brvean/interaction_solver.h"
 #include "brvean/natural_modes.h"
 #include "brvean/calibration.h"
@@ -34,11 +37,41 @@ struct ConfigHandle {
   ConfigDocument doc;
 };
 
+// Ctrl-C during a run: the library polls this hook at its time steps with
+// the GIL released. On the interpreter's main thread, at most every 0.2 s,
+// it takes the GIL and runs Python's pending signal handlers; when one
+// raises (KeyboardInterrupt), the run stops (Interrupted) and the handler's
+// exception stays set for the translator below to hand to the caller. Other
+// threads (identification's parallel candidates) only read the decision.
+std::atomic<bool> g_stop{false};
+unsigned long g_main_thread = 0;  // the interpreter's main thread (signals run there only)
+
+bool PythonWantsStop() {
+  if (g_stop.load(std::memory_order_relaxed)) return true;
+  if (PyThread_get_thread_ident() != g_main_thread) return false;
+  using Clock = std::chrono::steady_clock;
+  static Clock::time_point last{};  // main thread only
+  const Clock::time_point now = Clock::now();
+  if (now - last < std::chrono::milliseconds(200)) return false;
+  last = now;
+  py::gil_scoped_acquire gil;
+  if (PyErr_CheckSignals() == 0) return false;
+  g_stop.store(true);
+  return true;
+}
+
 std::string TypeName(py::handle o) { return py::str(py::type::handle_of(o).attr("__name__")); }
 
 // Python value -> YAML node; InputError naming the path for what YAML has no
 // place for.
-YAML::Node ToYaml(py::handle o, const std::string& path) {
+// Deeper than any config (a vehicle's tractor's axle list is 4): a list or
+// dict that contains itself would otherwise recurse until the stack ends.
+constexpr int kMaxDepth = 64;
+
+YAML::Node ToYaml(py::handle o, const std::string& path, int depth = 0) {
+  if (depth > kMaxDepth)
+    throw InputError((path.empty() ? std::string("config") : path) + ": nested more than " +
+                     std::to_string(kMaxDepth) + " deep (a list or dict that contains itself?)");
   if (o.is_none()) return YAML::Node(YAML::NodeType::Null);
   if (py::isinstance<py::bool_>(o)) return YAML::Node(o.cast<bool>() ? "true" : "false");
   if (py::isinstance<py::int_>(o)) return YAML::Node(std::string(py::str(o)));
@@ -55,18 +88,20 @@ YAML::Node ToYaml(py::handle o, const std::string& path) {
       if (!py::isinstance<py::str>(item.first))
         throw InputError(path + ": keys must be strings (got " + TypeName(item.first) + ")");
       const std::string key = item.first.cast<std::string>();
-      map[key] = ToYaml(item.second, path.empty() ? key : path + "." + key);
+      map[key] = ToYaml(item.second, path.empty() ? key : path + "." + key, depth + 1);
     }
     return map;
   }
+  // A 0-d numpy array (numpy.float64(3.0) * numpy.array(1.0)) is one value.
+  if (py::isinstance<py::array>(o) && o.cast<py::array>().ndim() == 0) return ToYaml(o.attr("item")(), path, depth + 1);
   if (py::isinstance<py::list>(o) || py::isinstance<py::tuple>(o) || py::isinstance<py::array>(o)) {
     YAML::Node seq(YAML::NodeType::Sequence);
     size_t k = 0;
-    for (auto item : o) seq.push_back(ToYaml(item, path + "[" + std::to_string(k++) + "]"));
+    for (auto item : o) seq.push_back(ToYaml(item, path + "[" + std::to_string(k++) + "]", depth + 1));
     return seq;
   }
   // numpy scalars and other numbers
-  if (py::hasattr(o, "__float__") && !py::isinstance<py::str>(o)) return ToYaml(py::float_(py::reinterpret_borrow<py::object>(o)), path);
+  if (py::hasattr(o, "__float__") && !py::isinstance<py::str>(o)) return ToYaml(py::float_(py::reinterpret_borrow<py::object>(o)), path, depth);
   throw InputError((path.empty() ? std::string("config") : path) + ": a " + TypeName(o) +
                    " is not a config value (numbers, strings, lists, dicts)");
 }
@@ -379,8 +414,14 @@ PYBIND11_MODULE(_brvean, m) {
       input_error(e.what());
     } catch (const RunError& e) {
       run_error(e.what());
+    } catch (const Interrupted&) {
+      g_stop.store(false);
+      // The signal handler's exception (KeyboardInterrupt) is still set.
+      if (!PyErr_Occurred()) PyErr_SetNone(PyExc_KeyboardInterrupt);
     }
   });
+  g_main_thread = py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
+  SetInterruptHook(&PythonWantsStop);
   py::class_<ConfigHandle>(m, "Config", "A loaded, validated config (load_config)")
       .def_property_readonly("source", [](const ConfigHandle& c) { return c.doc.file; })
       .def_property_readonly("title", [](const ConfigHandle& c) { return c.config.title; })

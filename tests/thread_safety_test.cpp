@@ -7,13 +7,17 @@
 // race these runs contain even when the numbers happen to agree.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <thread>
 
 #include "brvean/force_identification.h"
 #include "brvean/interaction_solver.h"
+#include "brvean/interrupt.h"
 #include "brvean/natural_modes.h"
 #include "brvean/synthetic_record.h"
+#include "brvean/thread_pool.h"
 #include "config/config_loader.h"
 
 namespace brvean {
@@ -108,6 +112,57 @@ TEST(ThreadSafety, IdentificationOnThreadsIsDeterministic) {
     }
     EXPECT_GT(a.unknowns, 100);
   }
+}
+
+// A stop that only the calling thread can see (as Python's signals, which
+// run on the interpreter's main thread): the hook says stop on that thread
+// once `asked`, and from then on everywhere (sticky, as the module's). The
+// calling thread's own job is short; the other job polls for 3 s. The stop
+// asked at 100 ms must reach that job through the calling thread's polls
+// while it waits: Interrupted within 1 s, not after the 3 s job.
+std::atomic<bool> g_asked{false}, g_sticky{false};
+std::thread::id g_caller;
+
+bool CallerHook() {
+  if (g_sticky) return true;
+  if (std::this_thread::get_id() == g_caller && g_asked) g_sticky = true;
+  return g_sticky;
+}
+
+TEST(Interrupt, AStopSeenByTheWaitingThreadReachesTheOthers) {
+  using Clock = std::chrono::steady_clock;
+  g_caller = std::this_thread::get_id();
+  SetInterruptHook(&CallerHook);
+  std::atomic<int> started{0};
+  std::thread asker([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    g_asked = true;
+  });
+  const Clock::time_point t0 = Clock::now();
+  bool interrupted = false;
+  try {
+    ParallelFor(2, 2, [&](size_t) {
+      ++started;
+      if (std::this_thread::get_id() == g_caller) {
+        // Short, once the other job runs (or after 1 s if no second thread).
+        for (int k = 0; k < 200 && started < 2; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        return;
+      }
+      for (int k = 0; k < 600; ++k) {
+        PollInterrupt();
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+    });
+  } catch (const Interrupted&) {
+    interrupted = true;
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  asker.join();
+  SetInterruptHook(nullptr);
+  EXPECT_TRUE(interrupted);
+  EXPECT_EQ(started, 2);
+  EXPECT_LT(seconds, 1.0);
+  std::printf("interrupted after %.3f s (asked at 0.1 s)\n", seconds);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "brvean/errors.h"
+#include "brvean/interrupt.h"
 #include "brvean/outputs.h"
 #include "brvean/sparse_solver.h"
 #include "brvean/thread_pool.h"
@@ -117,6 +118,7 @@ void RunSteps(const Config& config, VehicleSet& vs, BridgeDynamics& bridge, cons
   long iteration_total = 0;
   recorder.record(0, bridge, p);
   for (int k = 1; k <= steps; ++k) {
+    if ((k & 63) == 0) PollInterrupt();  // a stop asked from outside (Python's Ctrl-C)
     sites.step_sites(k, &step_sites);
     for (size_t v = 0; v < vs.vehicles.size(); ++v) {
       const int n = vs.vehicles[v]->wheel_count(), o = vs.first_wheel[v];

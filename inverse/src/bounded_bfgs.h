@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 
+#include "brvean/interrupt.h"
 #include "brvean/linear_algebra.h"
 
 namespace brvean::identification {
@@ -44,6 +45,7 @@ Vector BoundedBfgs(FG&& fg, Vector x0, const Vector& lo, const Vector& hi, doubl
   Matrix b = Matrix::Identity(n, n);
   bool scaled = false, fresh = true;  // fresh: B is the identity
   while (*evals < max_evals) {
+    PollInterrupt();  // a stop asked from outside (Python's Ctrl-C)
     std::vector<int> free;
     for (int i = 0; i < n; ++i)
       if (!((x(i) <= lo(i) && g(i) > 0) || (x(i) >= hi(i) && g(i) < 0))) free.push_back(i);

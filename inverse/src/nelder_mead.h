@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "brvean/interrupt.h"
 #include "brvean/linear_algebra.h"
 
 namespace brvean::identification {
@@ -23,6 +24,7 @@ Vector NelderMead(F&& f, Vector x0, const Vector& step, double tol, int max_eval
   *evals += n + 1;
   std::vector<int> order(n + 1);
   while (*evals < max_evals) {
+    PollInterrupt();  // a stop asked from outside (Python's Ctrl-C)
     for (int i = 0; i <= n; ++i) order[i] = i;
     std::sort(order.begin(), order.end(), [&](int a, int b) { return fx[a] < fx[b]; });
     const int best = order[0], worst = order[n], second = order[n - 1];

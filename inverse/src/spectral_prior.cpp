@@ -25,6 +25,7 @@
 #include <cmath>
 
 #include "brvean/errors.h"
+#include "brvean/interrupt.h"
 #include "brvean/spectrum.h"
 #include "identification.h"
 
@@ -209,6 +210,7 @@ class SparseLineLearning {
 // One posterior: H = beta X_a^T X_a + diag(prec), mu = beta H^-1 X_a^T W y,
 // the residual and the log evidence at the current hyperparameters.
 void SparseLineLearning::posterior() {
+  PollInterrupt();  // a stop asked from outside (Python's Ctrl-C), once per dense solve
   idx_.clear();
   for (int j = 0; j < lb_->cols; ++j)
     if (active_[lb_->line_of(j)]) idx_.push_back(j);

@@ -44,6 +44,7 @@
 #include <functional>
 
 #include "brvean/errors.h"
+#include "brvean/interrupt.h"
 #include "brvean/thread_pool.h"
 #include "bounded_bfgs.h"
 #include "identification.h"
@@ -205,6 +206,7 @@ Matrix PriorCorrelation(const NormalEquations& ne, const Hyper& h) {
 // P^-1 G^-1 P^-1 (Woodbury), and P^-1 -> Q as the means' prior widens. The
 // noise scale, at its maximum, moves nothing to first order.
 double LogEvidence(const NormalEquations& ne, const Hyper& h, Posterior* out, bool gradient = false) {
+  PollInterrupt();  // one evaluation is a few dense factorizations: a stop asked from outside is seen here
   const int u = static_cast<int>(ne.rhs.size()), n = static_cast<int>(ne.blocks.size());
   const double var = std::pow(h.amplitude * ne.weight_mean, 2);
   const Matrix c = PriorCorrelation(ne, h);

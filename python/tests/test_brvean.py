@@ -134,6 +134,63 @@ def test_bad_dicts_and_overrides():
     assert issubclass(brvean.InputError, ValueError)
 
 
+def test_values_python_makes_easily():
+    beam = {"type": "beam", "span": 20.0, "flexural_rigidity": 1e10, "mass_per_length": 5000}
+    # A list that contains itself: one line naming where, not a stack overflow.
+    loop = [1.0]
+    loop.append(loop)
+    with pytest.raises(brvean.InputError, match=r"nested more than 64 deep"):
+        brvean.load_config({"bridge": {**beam, "span": loop}})
+    deep = {}
+    d = deep
+    for _ in range(100):
+        d["a"] = {}
+        d = d["a"]
+    with pytest.raises(brvean.InputError, match=r"^a\.a\.a.*nested more than 64 deep"):
+        brvean.load_config(deep)
+    # A 0-d numpy array (what arithmetic on numpy scalars often returns) is
+    # the number it holds: the same config as the float.
+    as_array = brvean.load_config({"bridge": {**beam, "span": np.array(20.0)}})
+    as_float = brvean.load_config({"bridge": beam})
+    assert as_array.yaml() == as_float.yaml()
+
+
+INTERRUPT_SCRIPT = """
+import signal, sys, threading, time, os
+import brvean
+cfg = brvean.load_config(sys.argv[1], overrides=sys.argv[3:])
+t0 = time.perf_counter()
+threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+try:
+    getattr(brvean, sys.argv[2])(cfg)
+    print("finished", time.perf_counter() - t0)
+except KeyboardInterrupt:
+    print("interrupted", time.perf_counter() - t0)
+"""
+
+
+@pytest.mark.parametrize("call,config,overrides,bound", [
+    # A full-FE run at a 0.2 ms step (8 s here): the library polls every 64
+    # steps, the hook looks at most every 0.2 s, so KeyboardInterrupt comes
+    # within about 0.2 s (0.12 s measured); 0.5 s leaves the noisy machine
+    # slack.
+    ("simulate", "ma_tau_wai.yaml", ["analysis.method=full", "analysis.time_step=0.0002"], 0.5),
+    # Identification (2.8 s here): its dense solves are polled at each
+    # evidence evaluation and each line-learning step, and the thread that
+    # waits for the parallel candidates polls every 50 ms (0.15-0.45 s
+    # measured at 0.5, 1, 1.5 and 2 s).
+    ("identify", "ma_tau_wai_identify.yaml", [], 0.8),
+])
+def test_ctrl_c_stops_a_run(call, config, overrides, bound):
+    # SIGINT 1 s into the run must raise KeyboardInterrupt within `bound` s.
+    r = subprocess.run([sys.executable, "-c", INTERRUPT_SCRIPT, os.path.join(SOURCE, "configs", config), call,
+                        *overrides], capture_output=True, text=True, timeout=300)
+    print(call, r.stdout, r.stderr)
+    word, seconds = r.stdout.split()
+    assert word == "interrupted"
+    assert 1.0 <= float(seconds) < 1.0 + bound
+
+
 def test_two_threads_give_the_sequential_results():
     cfg = brvean.load_config(MTW, overrides=["analysis.method=full", "analysis.time_step=0.002"])
     brvean.simulate(cfg)  # one-time costs (lazy symbol binding, first allocations) out of the timing
