@@ -584,6 +584,8 @@ std::vector<Case> Catalogue() {
            {"batch_empty_manifest", "", "empty", "m.csv"},
            {"batch_header_only", "record\n", "no records", "m.csv"},
            {"batch_bad_record_in_a_row", "record\nrec.csv\nbad.csv\n", "bad.csv:3", "m.csv:3"},
+           // Every row's config values are checked before any record is read.
+           {"batch_config_values_before_records", "record,speed\nbad.csv,10\nrec.csv,-3\n", "vehicles[0].speed", "m.csv:3"},
            {"batch_column_overrides_the_record", "record,identification.measured.file\nrec.csv,bad.csv\n",
             "would override the record column", "m.csv:1"},
            {"batch_bom_and_crlf_then_ragged", "\xEF\xBB\xBFrecord,speed\r\nrec.csv\r\n", "1 fields, the header has 2", "m.csv:2"},

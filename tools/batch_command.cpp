@@ -124,8 +124,19 @@ class Batch {
     base_text_ = std::string("brvean ") + BRVEAN_VERSION + "\n" + options.command + "\n" + YAML::Dump(doc_.root);
   }
 
-  // Every row's config and record, read and checked (InputError names the row).
+  // Every row's config and record, read and checked (InputError names the
+  // row). First every row's config without its section (the values the
+  // cells set: a bad speed in the last of 1e5 rows is found in seconds),
+  // then each row's section with its record read.
   void check_all() {
+    for (size_t r = 0; r < manifest_.rows.size(); ++r) {
+      if (manifest_.rows[r].overrides.empty()) continue;  // the base config, checked with row 0 below
+      try {
+        ParseConfig(row_document(r));
+      } catch (const InputError& e) {
+        throw InputError(manifest_.where(manifest_.rows[r]) + " (" + manifest_.rows[r].id + "): " + e.what());
+      }
+    }
     for (size_t r = 0; r < manifest_.rows.size(); ++r) {
       const ConfigDocument d = row_document(r);
       try {
