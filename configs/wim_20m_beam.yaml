@@ -1,8 +1,8 @@
 # Bridge weigh-in-motion on the 20 m beam of the seed's Table 1 (EI, mass;
-# 2% damping an ASSUMPTION) with five strain-gauge stations read as bending
-# moments: two axle detectors 0.5 m from the supports (their influence lines
-# rise over 0.5 m: one sharp box per axle in the derivative, docs/wim.md) and
-# three weighing sections at the quarter points and midspan.
+# 2% damping an ASSUMPTION) with five channels: the two support reactions
+# (load cells under the bearings) as the axle detectors (their influence
+# lines step under each axle: one sharp event per axle in the derivative,
+# docs/wim.md) and three bending sections at the quarter points and midspan.
 # The shipped record (datasets/wim/beam20_2min/, 2 minutes of traffic, 2%
 # noise, drift) was made by tools/scripts/make_wim_dataset.sh with brvean's
 # own forward model on a 4x finer mesh (80 elements, full FE, 1/2048 s) and
