@@ -341,6 +341,11 @@ py::dict IdentifyPy(const ConfigHandle& c) {
     k["speed"] = run.kinematics.speed;
     k["entry_time"] = run.kinematics.entry_time;
     k["axle_offsets"] = run.kinematics.axle_offsets;
+    if (setup.estimate.lateral) {
+      k["centreline_y"] = run.kinematics.centreline_y;
+      k["centreline_y_std"] = run.kinematics.centreline_y_std;
+      k["warning"] = run.kinematics.warning;
+    }
     out["estimated"] = k;
   }
   return out;

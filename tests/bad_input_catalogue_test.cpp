@@ -474,6 +474,15 @@ std::vector<Case> Catalogue() {
   k.push_back({"identify_estimate_unknown", "identify",
                {{"c.yaml", id + "  estimate: [speed, weight]\n"}, {"rec.csv", rec}}, "",
                "'weight' is not one of speed, spacing, entry_time", "identification.estimate[1]"});
+  k.push_back({"identify_estimate_lateral_on_a_beam", "identify",
+               {{"c.yaml",
+                 "bridge: {type: beam, span: 20.0, flexural_rigidity: 1.4e10, mass_per_length: 8600, bottom_fibre: "
+                 "0.6, mesh: {longitudinal: 20}}\n"
+                 "outputs: {sections: [{name: mid, x: 10.0}], gauges: [{name: g1, x: 5.0}]}\n"
+                 "vehicles: [{model: moving_force, speed: 10, axle_load: [5e4], axle_offsets: [0]}]\n"
+                 "analysis: {time_step: 0.01}\n" + kIdentification + "  estimate: [lateral]\n"},
+                {"rec.csv", rec}},
+               "", "lateral needs a slab_on_girder deck", "identification.estimate[0]"});
   k.push_back({"identify_estimate_not_list", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
                "--set identification.estimate=speed", "expected a list", "(--set): identification.estimate"});
   std::string dead_record = "time,moment:mid,g1\n";

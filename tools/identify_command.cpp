@@ -254,6 +254,11 @@ void WriteIdentifyFiles(const IdentificationSetup& setup, const IdentifyRun& run
     if (est.speed) y << YAML::Key << "speed" << YAML::Value << kin.speed;
     y << YAML::Key << "entry_time" << YAML::Value << kin.entry_time;
     if (est.spacing) y << YAML::Key << "axle_offsets" << YAML::Value << YAML::Flow << kin.axle_offsets;
+    if (est.lateral) {
+      y << YAML::Key << "centreline_y" << YAML::Value << kin.centreline_y;
+      y << YAML::Key << "centreline_y_std" << YAML::Value << kin.centreline_y_std;
+      if (!kin.warning.empty()) y << YAML::Key << "warning" << YAML::Value << kin.warning;
+    }
     y << YAML::Key << "residual_initial" << YAML::Value << kin.residual_initial;
     y << YAML::Key << "residual_final" << YAML::Value << kin.residual_final;
     y << YAML::Key << "method" << YAML::Value
@@ -321,10 +326,13 @@ int RunIdentify(const CommonOptions& common) {
   if (run.estimated && !common.quiet) {
     std::printf("estimate: speed %.4g m/s, entry time %.4g s, axle offsets", kin.speed, kin.entry_time);
     for (double o : kin.axle_offsets) std::printf(" %.4g", o);
+    if (setup.estimate.lateral) std::printf(" m, centre line y %.3f +- %.3f", kin.centreline_y, kin.centreline_y_std);
     std::printf(" m; influence-line residual %.4g -> %.4g (%d evaluations, %.2f s)\n", kin.residual_initial,
                 kin.residual_final, kin.evaluations, kin.seconds);
   }
   const IdentificationResult& r = run.result;
+  if (run.estimated && !kin.warning.empty() && !common.quiet)
+    std::fprintf(stderr, "brvean: warning: identification.estimate: %s\n", kin.warning.c_str());
   if (!r.warning.empty() && !common.quiet) std::fprintf(stderr, "brvean: warning: %s\n", r.warning.c_str());
   WriteIdentifyFiles(setup, run, &files);
   files.commit();

@@ -6,7 +6,7 @@ namespace brvean {
 IdentifyRun RunIdentification(IdentificationSetup* setup) {
   IdentifyRun run;
   const KinematicsEstimate& est = setup->estimate;
-  run.estimated = est.speed || est.spacing || est.entry_time;
+  run.estimated = est.speed || est.spacing || est.entry_time || est.lateral;
   if (run.estimated) {
     Config updated;
     run.kinematics = EstimateAxleKinematics(setup->config, setup->record, est, &updated);

@@ -271,6 +271,26 @@ def test_example_calibrate_and_predict():
     assert abs(float(design.split(",")[-1].split("%")[0])) > 10.0, design
 
 
+def test_lateral_estimate_equals_the_cli_and_warns():
+    # The shipped record's gauges are series circuits over all girders: the
+    # position is not in the record, and both the CLI and Python must say so
+    # (the same position, std dev and warning).
+    import yaml
+    path = os.path.join(SOURCE, "configs", "ma_tau_wai_identify.yaml")
+    overrides = ["identification.method=moses", "identification.estimate=[lateral]"]
+    with tempfile.TemporaryDirectory() as out:
+        args = ["identify", path, "-q", "-o", out]
+        for o in overrides:
+            args += ["--set", o]
+        assert cli(*args).returncode == 0
+        summary = yaml.safe_load(open(os.path.join(out, "identification.yaml")))["estimated"]
+    r = brvean.identify(brvean.load_config(path, overrides=overrides))["estimated"]
+    assert abs(r["centreline_y"] - summary["centreline_y"]) < 1e-9
+    assert abs(r["centreline_y_std"] / summary["centreline_y_std"] - 1) < 1e-9
+    assert r["centreline_y_std"] > 1.0  # a uniform position over the deck: range / sqrt(12) = 2.1 m
+    assert "do not determine the lateral position" in r["warning"] and r["warning"] == summary["warning"]
+
+
 @pytest.mark.parametrize("method", ["moses", "smooth", "known_vehicle"])
 def test_identify_equals_the_cli(method):
     import yaml

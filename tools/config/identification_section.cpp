@@ -109,14 +109,17 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
   }
   if (id.has("estimate")) {
     const YAML::Node list = id.get("estimate");
-    if (!list.IsSequence()) id.fail("estimate", "expected a list of speed, spacing, entry_time");
+    if (!list.IsSequence()) id.fail("estimate", "expected a list of speed, spacing, entry_time, lateral");
     for (size_t k = 0; k < list.size(); ++k) {
       const std::string where = id.path("estimate") + "[" + std::to_string(k) + "]";
       const std::string item = ToString(ctx, list[k], where);
       if (item == "speed") setup.estimate.speed = true;
       else if (item == "spacing") setup.estimate.spacing = true;
       else if (item == "entry_time") setup.estimate.entry_time = true;
-      else Fail(ctx, list[k], where, "'" + item + "' is not one of speed, spacing, entry_time");
+      else if (item == "lateral") setup.estimate.lateral = true;
+      else Fail(ctx, list[k], where, "'" + item + "' is not one of speed, spacing, entry_time, lateral");
+      if (item == "lateral" && setup.config.bridge.type != BridgeType::kSlabOnGirder)
+        Fail(ctx, list[k], where, "lateral needs a slab_on_girder deck (a beam has no transverse position)");
     }
     if (setup.config.vehicles.size() != 1)
       id.fail("estimate", "needs exactly one vehicle in the config (got " + std::to_string(setup.config.vehicles.size()) + ")");

@@ -324,19 +324,32 @@ InfluenceLineTable CalibrateInfluenceLines(const Config& config, const MeasuredR
 // Nelder-Mead refinement over everything asked for. When the entry time is
 // not estimated, the time the front axle reaches the span (x = 0, where an
 // axle detector at the joint would see it) is held at its configured value.
+// `lateral` (slab-on-girder decks): the vehicle's centre line y from the
+// girders' share of the response (the B-WIM lateral position), by a grid and
+// golden-section search over the positions that keep its wheels on the deck,
+// between two rounds of the kinematics fit; its std dev from the residual's
+// profile (the interval where the squared residual stays within one
+// residual variance of its minimum, that variance taken from the residual
+// itself and widened for its correlation in time, so that model error and
+// dynamics widen it as noise would); `warning` when the interval reaches a
+// deck edge or other positions fit as well.
 struct KinematicsEstimate {
   bool speed = false, spacing = false, entry_time = false;  // what to estimate
+  bool lateral = false;
 };
 struct KinematicsResult {
   double speed = 0.0, entry_time = 0.0;
   std::vector<double> axle_offsets;  // behind the front axle, first 0
+  double centreline_y = NAN, centreline_y_std = NAN;  // m, with `lateral`
+  std::string warning;  // `lateral` not determined by the record's channels
   double residual_initial = 0.0, residual_final = 0.0;  // weighted residual norms
   int evaluations = 0;
   double seconds = 0.0;
 };
 // Returns the estimate; `updated` (if given) receives `config` with the
 // estimated values substituted (vehicles[0].speed, entry_time, axle_spacing
-// or axle_offsets). InputError for more than one vehicle.
+// or axle_offsets, centreline_y). InputError for more than one vehicle, and
+// for `lateral` on a beam.
 KinematicsResult EstimateAxleKinematics(const Config& config, const MeasuredRecord& record,
                                         const KinematicsEstimate& what, Config* updated = nullptr);
 
