@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "brvean/config.h"
+#include "brvean/errors.h"
 #include "brvean/linear_algebra.h"
 
 namespace brvean {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "brvean/bridge_model.h"
+#include "brvean/errors.h"
 #include "brvean/outputs.h"
 #include "brvean/trajectory.h"
 

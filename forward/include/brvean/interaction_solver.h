@@ -14,6 +14,7 @@
 
 #include "brvean/bridge_model.h"
 #include "brvean/config.h"
+#include "brvean/errors.h"
 #include "brvean/natural_modes.h"
 #include "brvean/outputs.h"
 #include "brvean/sparse_solver.h"

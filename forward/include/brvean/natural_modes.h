@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "brvean/bridge_model.h"
+#include "brvean/errors.h"
 #include "brvean/sparse_solver.h"
 
 namespace brvean {

@@ -26,6 +26,7 @@
 #pragma once
 
 #include "brvean/bridge_model.h"
+#include "brvean/errors.h"
 #include "brvean/sections.h"
 
 namespace brvean {

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "brvean/config.h"
+#include "brvean/errors.h"
 #include "brvean/hysteretic_spring.h"
 #include "brvean/newmark.h"
 #include "brvean/trajectory.h"

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "brvean/config.h"
+#include "brvean/errors.h"
 #include "brvean/interaction_solver.h"
 #include "brvean/linear_algebra.h"
 #include "brvean/model_adequacy.h"

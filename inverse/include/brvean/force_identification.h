@@ -27,6 +27,7 @@
 #include <utility>
 #include <vector>
 
+#include "brvean/errors.h"
 #include "brvean/model_adequacy.h"
 #include "brvean/record.h"
 #include "brvean/config.h"

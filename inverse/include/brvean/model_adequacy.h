@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "brvean/errors.h"
 #include "brvean/linear_algebra.h"
 
 namespace brvean {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "brvean/errors.h"
 #include "brvean/interaction_solver.h"
 #include "brvean/linear_algebra.h"
 

@@ -39,6 +39,7 @@
 #include <string>
 #include <vector>
 
+#include "brvean/errors.h"
 #include "brvean/force_identification.h"
 #include "brvean/linear_algebra.h"
 
