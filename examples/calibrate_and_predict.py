@@ -35,7 +35,10 @@ channels = ["d_q1", "d_mid", "d_q3", "a_mid"]
 
 def model(elements, speed, ei, kt, fine, **extra):
     """The 20 m beam (seed Table 1) with the control truck on a class B road
-    (the road is known here, as in the seed paper's calibration)."""
+    (the road is known here, as in the seed paper's calibration). The modal
+    model keeps 9 modes (the 9th at ~410 Hz: the 1 ms step resolves it,
+    where 30 modes reach 6 kHz and draw the solver's time-step warning);
+    the static correction carries the rest."""
     return dict({
         "bridge": {"type": "beam", "span": 20.0, "flexural_rigidity": ei, "mass_per_length": 8613.5,
                    "mesh": {"longitudinal": elements}, "damping": {"ratio": 0.02, "modes": [1, 2]}},
@@ -45,7 +48,7 @@ def model(elements, speed, ei, kt, fine, **extra):
         "vehicles": [{"include": truck, "speed": speed, "tire_stiffness": [kt, kt]}],
         "road": {"approach": 20.0, "roughness": {"model": "iso8608", "class": "B", "seed": 3}},
         "analysis": ({"time_step": 0.0005, "method": "full", "free_vibration": 0.5} if fine else
-                     {"time_step": 0.001, "method": "modal", "modes": 30, "free_vibration": 0.5}),
+                     {"time_step": 0.001, "method": "modal", "modes": 9, "free_vibration": 0.5}),
     }, **extra)
 
 

@@ -183,6 +183,24 @@ py::dict SimulatePy(const ConfigHandle& c) {
   std::vector<double> f(r.natural_frequencies_hz.data(), r.natural_frequencies_hz.data() + r.natural_frequencies_hz.size());
   summary["natural_frequencies_hz"] = Array(f);
   summary["warnings"] = r.warnings;
+  summary["duration"] = r.time.empty() ? 0.0 : r.time.back();
+  py::dict outputs;  // summary.yaml's outputs: extremes, their times, static peak, amplification
+  for (size_t o = 0; o < r.output_columns.size(); ++o) {
+    const auto col = r.outputs.col(static_cast<int>(o));
+    Eigen::Index imax = 0, imin = 0;
+    py::dict e;
+    e["max"] = col.maxCoeff(&imax);
+    e["min"] = col.minCoeff(&imin);
+    e["time_of_max"] = r.time[imax];
+    e["time_of_min"] = r.time[imin];
+    const OutputPeaks peaks = PeaksOf(r, static_cast<int>(o));
+    e["static_peak"] = peaks.static_peak;
+    // An acceleration has no static part, and no amplification (as summary.yaml).
+    if (peaks.static_peak != 0 || r.output_columns[o].rfind("acceleration:", 0) != 0)
+      e["dynamic_amplification"] = peaks.amplification();
+    outputs[py::str(r.output_columns[o])] = e;
+  }
+  summary["outputs"] = outputs;
   py::dict statics;
   for (size_t o = 0; o < r.output_columns.size(); ++o)
     statics[py::str(r.output_columns[o])] = Column(r.static_outputs, static_cast<Eigen::Index>(o));
@@ -191,6 +209,7 @@ py::dict SimulatePy(const ConfigHandle& c) {
   out["static_response"] = statics;
   out["wheel_forces"] = forces;
   out["vehicle_response"] = Table(r.time, r.vehicle_columns, r.vehicle_response);
+  out["warnings"] = r.warnings;  // every result's warnings, a list (the package issues them too)
   if (!r.envelopes.empty()) {  // outputs.envelopes: envelopes.csv's columns
     const Envelopes& e = r.envelopes;
     py::dict env;
@@ -327,7 +346,12 @@ py::dict IdentifyPy(const ConfigHandle& c) {
     out["static_weight_std"] = std_dev;
     out["dynamic_error_expected"] = dynamic;
   }
-  out["warning"] = r.warning;
+  out["warning"] = r.warning;  // kept: the result's own warning as one string ("" for none)
+  std::vector<std::string> warnings;  // every result's warnings, a list (the package issues them too)
+  if (run.estimated && !run.kinematics.warning.empty())
+    warnings.push_back("identification.estimate: " + run.kinematics.warning);
+  if (!r.warning.empty()) warnings.push_back(r.warning);
+  out["warnings"] = warnings;
   if (setup.spec.baseline != Baseline::kNone) {  // identification.yaml's baseline
     py::dict b;
     b["removed"] = r.baseline.method;
@@ -452,5 +476,5 @@ PYBIND11_MODULE(_brvean, m) {
   m.def("calibrate", &CalibratePy, py::arg("config"),
         "Fits the config's calibration parameters to its record: 'parameters' (initial, estimate, std_dev, "
         "bounds per path), costs, iterations and 'calibrated' (a Config for predictions).");
-  m.def("version", [] { return std::string("0.1.0"); });
+  m.def("version", [] { return std::string(BRVEAN_VERSION); }, "The project version (the CLI's brvean --version).");
 }

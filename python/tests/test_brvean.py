@@ -58,6 +58,42 @@ def test_simulate_equals_the_cli_files(name, overrides):
             assert list(run[table].keys()) == list(expected.keys())
             for column, values in expected.items():
                 assert np.array_equal(run[table][column], values), (table, column)
+        # The summary's peaks and amplifications are summary.yaml's (written
+        # with 10 significant digits: equal to 1e-9).
+        import yaml
+        summary = yaml.safe_load(open(os.path.join(out, "summary.yaml")))
+        assert run["summary"]["outputs"].keys() == summary["outputs"].keys()
+        for column, expected in summary["outputs"].items():
+            mine = run["summary"]["outputs"][column]
+            assert mine.keys() == expected.keys(), column
+            for key, value in expected.items():
+                assert abs(mine[key] - value) <= 1e-9 * max(1e-30, abs(value)), (column, key)
+        assert run["warnings"] == summary.get("warnings", [])
+
+
+def test_warnings_are_issued_and_listed():
+    # A time step too coarse for the modes kept: simulate warns (the CLI's
+    # warning), the result lists it, and Python's warnings module sees one
+    # brvean.BrveanWarning per item, from the caller's line.
+    import warnings
+    config = brvean.load_config({"bridge": {"type": "beam", "span": 20.0, "flexural_rigidity": 1.0e10,
+                                            "mass_per_length": 5000, "mesh": {"longitudinal": 20}},
+                                 "vehicles": [{"model": "moving_force", "speed": 20.0, "axle_load": [1e5],
+                                               "axle_offsets": [0.0]}],
+                                 "outputs": {"sections": [{"name": "mid", "x": 10.0}]},
+                                 "analysis": {"time_step": 0.005, "method": "modal", "modes": 20}})
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        run = brvean.simulate(config)
+    assert run["warnings"] and all("time_step" in w for w in run["warnings"])
+    issued = [w for w in caught if issubclass(w.category, brvean.BrveanWarning)]
+    assert [str(w.message) for w in issued] == run["warnings"]
+    assert all(w.filename == __file__ for w in issued)
+
+
+def test_version_is_the_projects():
+    version = cli("--version").stdout.split()[1]
+    assert brvean.__version__ == brvean.version() == version
 
 
 def test_config_from_a_dict_and_overrides_as_a_dict():
