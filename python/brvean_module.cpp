@@ -24,7 +24,9 @@
 #include "config/calibration_config.h"
 #include "config/config_loader.h"
 #include "identify_run.h"
+#include "csv_table.h"
 #include "output_set.h"
+#include "spectrum_table.h"
 
 namespace py = pybind11;
 
@@ -428,6 +430,90 @@ py::dict CalibratePy(const ConfigHandle& c) {
   return out;
 }
 
+// spectrum: the CLI's spectrum command on a table given as a dict of
+// equal-length 1-d arrays with "time" (simulate's "response", say) or as a
+// CSV file's path.
+py::dict SpectrumPy(py::object table, py::object columns, const std::string& window, const std::string& detrend,
+                    int pad, int peaks, double fmin, double fmax) {
+  SpectrumCommandOptions o;
+  if (!columns.is_none()) {
+    if (py::isinstance<py::str>(columns)) throw InputError("columns: expected a list of column names, not one string");
+    for (py::handle c : columns) o.columns.push_back(py::str(c));
+  }
+  o.window = window;
+  o.detrend = detrend;
+  o.pad = pad;
+  o.peaks = peaks;
+  o.f_min = fmin;
+  o.f_max = fmax;
+  std::vector<double> time;
+  std::vector<std::string> names;
+  Matrix values;
+  std::vector<int> lines;
+  std::string source = "<dict>";
+  if (py::isinstance<py::str>(table) || py::hasattr(table, "__fspath__")) {
+    const CsvTable t = ReadCsv(py::str(py::module_::import("os").attr("fspath")(table)));
+    const int ct = t.require_column("time");
+    RequireIncreasing(t, ct);
+    time.assign(t.values.col(ct).data(), t.values.col(ct).data() + t.values.rows());
+    names = t.header;
+    values = t.values;
+    lines = t.lines;
+    source = t.file;
+  } else if (py::isinstance<py::dict>(table)) {
+    const py::dict d = table.cast<py::dict>();
+    if (!d.contains("time")) throw InputError("<dict>: no 'time' entry (the samples' times, s)");
+    std::vector<std::vector<double>> cols;
+    for (auto item : d) {
+      const std::string name = py::str(item.first);
+      py::array_t<double, py::array::c_style | py::array::forcecast> a;
+      try {
+        a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(item.second);
+      } catch (const py::error_already_set&) {
+      }
+      if (!a || a.ndim() != 1) throw InputError("<dict>: '" + name + "' is not a 1-d array of numbers");
+      cols.emplace_back(a.data(), a.data() + a.size());
+      names.push_back(name);
+      if (cols.back().size() != cols.front().size())
+        throw InputError("<dict>: '" + name + "' has " + std::to_string(cols.back().size()) + " samples, '" +
+                         names.front() + "' " + std::to_string(cols.front().size()));
+    }
+    values.resize(static_cast<Eigen::Index>(cols.front().size()), static_cast<Eigen::Index>(cols.size()));
+    for (size_t c = 0; c < cols.size(); ++c) {
+      values.col(static_cast<Eigen::Index>(c)) = Eigen::Map<const Vector>(cols[c].data(), values.rows());
+      if (names[c] == "time") time = cols[c];
+    }
+  } else {
+    throw InputError("spectrum: expected a dict of arrays with 'time' or a CSV file's path, got " + TypeName(table));
+  }
+  SpectraTable s;
+  {
+    py::gil_scoped_release release;
+    s = ComputeSpectra(time, names, values, o, source, lines);
+  }
+  py::dict spectrum;  // spectrum.csv
+  spectrum["frequency"] = Column(s.frequency, 0);
+  for (size_t c = 0; c < s.columns.size(); ++c)
+    spectrum[py::str(s.columns[c])] = Column(s.density, static_cast<Eigen::Index>(c));
+  py::dict peak_lists;  // spectrum.yaml's peaks
+  for (size_t c = 0; c < s.columns.size(); ++c) {
+    py::list l;
+    for (const SpectralPeak& p : s.peaks[c]) {
+      py::dict e;
+      e["frequency_hz"] = p.frequency;
+      e["density"] = p.density;
+      l.append(e);
+    }
+    peak_lists[py::str(s.columns[c])] = l;
+  }
+  py::dict out;
+  out["spectrum"] = spectrum;
+  out["peaks"] = peak_lists;
+  out["sampling_hz"] = 1.0 / s.dt;
+  out["resolution_hz"] = s.resolution;
+  return out;
+}
+
 }  // namespace
 }  // namespace brvean
 
@@ -476,5 +562,13 @@ PYBIND11_MODULE(_brvean, m) {
   m.def("calibrate", &CalibratePy, py::arg("config"),
         "Fits the config's calibration parameters to its record: 'parameters' (initial, estimate, std_dev, "
         "bounds per path), costs, iterations and 'calibrated' (a Config for predictions).");
+  m.def("spectrum", &SpectrumPy, py::arg("table"), py::arg("columns") = py::none(), py::arg("window") = "hann",
+        py::arg("detrend") = "linear", py::arg("pad") = 4, py::arg("peaks") = 5, py::arg("fmin") = 0.0,
+        py::arg("fmax") = 0.0,
+        "Auto-spectra (the CLI's spectrum): `table` a dict of 1-d arrays with 'time' (e.g. simulate(...)['response']) "
+        "or a CSV file's path; `columns` (default all but time and front_x:*), `window` hann | none, `detrend` "
+        "linear | mean | none, `pad` 1-64, `peaks` 1-100, `fmin` / `fmax` (Hz, 0: defaults). Returns 'spectrum' "
+        "(spectrum.csv: 'frequency' and one density per column, units^2/Hz one-sided), 'peaks' (per column a list of "
+        "{frequency_hz, density}), 'sampling_hz', 'resolution_hz'.");
   m.def("version", [] { return std::string(BRVEAN_VERSION); }, "The project version (the CLI's brvean --version).");
 }

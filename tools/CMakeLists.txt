@@ -16,7 +16,7 @@ target_include_directories(brvean_config PUBLIC ${PROJECT_SOURCE_DIR}/inverse/in
 target_link_libraries(brvean_config PUBLIC brvean_forward brvean_io yaml-cpp)
 
 # The commands' work shared by the CLI and the Python module.
-add_library(brvean_commands identify_run.cpp)
+add_library(brvean_commands identify_run.cpp spectrum_table.cpp)
 target_link_libraries(brvean_commands PUBLIC brvean_config brvean_inverse)
 
 # Runs across processes (distributed.h): MPI when found (Debian:

@@ -17,11 +17,11 @@ so Python threads simulate in parallel; Ctrl-C stops a run.
 import warnings as _warnings
 
 from . import _brvean
-from ._brvean import Config, InputError, RunError, influence, load_config, modes, version  # noqa: F401
+from ._brvean import Config, InputError, RunError, influence, load_config, modes, spectrum, version  # noqa: F401
 
 __version__ = version()
 __all__ = ["BrveanWarning", "Config", "InputError", "RunError", "calibrate", "identify", "influence",
-           "load_config", "modes", "simulate", "version", "__version__"]
+           "load_config", "modes", "simulate", "spectrum", "version", "__version__"]
 
 
 class BrveanWarning(UserWarning):

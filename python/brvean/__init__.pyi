@@ -45,4 +45,9 @@ def calibrate(config: Config) -> Result:
     """Keys: parameters ({path: {initial, estimate, std_dev, bounds}}),
     cost_initial, cost_final, iterations, model_adequacy, warnings,
     calibrated (Config), ..."""
+def spectrum(table: Union[Mapping[str, Any], str, os.PathLike], columns: Optional[Sequence[str]] = ...,
+             window: str = ..., detrend: str = ..., pad: int = ..., peaks: int = ..., fmin: float = ...,
+             fmax: float = ...) -> Result:
+    """Keys: spectrum (Table: frequency and one density per column), peaks
+    ({column: [{frequency_hz, density}]}), sampling_hz, resolution_hz."""
 def version() -> str: ...

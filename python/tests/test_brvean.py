@@ -71,6 +71,39 @@ def test_simulate_equals_the_cli_files(name, overrides):
         assert run["warnings"] == summary.get("warnings", [])
 
 
+def test_spectrum_equals_the_cli():
+    # The CLI's spectrum of a simulated response.csv, and brvean.spectrum of
+    # the same run's response dict (the same values, bit for bit: the CSV's
+    # 17 digits) and of the CSV file: the same spectra, bit for bit, and the
+    # same peaks (spectrum.yaml's 8 digits).
+    import yaml
+    path = os.path.join(SOURCE, "configs", "table1_20m_beam.yaml")
+    with tempfile.TemporaryDirectory() as out:
+        assert cli("simulate", path, "-q", "-o", out).returncode == 0
+        csv = os.path.join(out, "response.csv")
+        assert cli("spectrum", csv, "-q", "-o", os.path.join(out, "s"), "--detrend", "mean", "--pad", "2").returncode == 0
+        expected = read_csv(os.path.join(out, "s", "spectrum.csv"))
+        peaks = yaml.safe_load(open(os.path.join(out, "s", "spectrum.yaml")))["peaks"]
+        run = brvean.simulate(brvean.load_config(path))
+        for table in (run["response"], csv):
+            mine = brvean.spectrum(table, detrend="mean", pad=2)
+            assert list(mine["spectrum"].keys()) == list(expected.keys())
+            for column, values in expected.items():
+                assert np.array_equal(mine["spectrum"][column], values), column
+            for column, listed in peaks.items():
+                assert len(mine["peaks"][column]) == len(listed)
+                for a, b in zip(mine["peaks"][column], listed):
+                    assert abs(a["frequency_hz"] / b["frequency_hz"] - 1) < 1e-7
+    with pytest.raises(brvean.InputError, match="window"):
+        brvean.spectrum(run["response"], window="hamming")
+    with pytest.raises(brvean.InputError, match="no column 'nope'"):
+        brvean.spectrum(run["response"], columns=["nope"])
+    with pytest.raises(brvean.InputError, match="samples"):
+        brvean.spectrum({"time": np.arange(10.0), "x": np.zeros(9)})
+    with pytest.raises(brvean.InputError, match="not uniform"):
+        brvean.spectrum({"time": np.array([0, 1, 2, 3, 4, 5, 6, 8.0]), "x": np.zeros(8)})
+
+
 def test_warnings_are_issued_and_listed():
     # A time step too coarse for the modes kept: simulate warns (the CLI's
     # warning), the result lists it, and Python's warnings module sees one
