@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -380,12 +381,44 @@ py::dict IdentifyPy(const ConfigHandle& c) {
 // `calibrate` of a config with a `calibration` section: per parameter its
 // initial value, estimate, std dev and bounds; costs, iterations; the
 // calibrated config (load_config's input for predictions).
-py::dict CalibratePy(const ConfigHandle& c) {
-  const CalibrationSetup setup = LoadCalibrationForRun(c.doc);
+py::dict CalibratePy(const ConfigHandle& c, py::object progress) {
+  CalibrationSetup setup = LoadCalibrationForRun(c.doc);
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
+    throw InputError("progress: expected a callable taking one dict, got " + TypeName(progress));
+  // progress(dict) after each Gauss-Newton iteration, under the GIL. An
+  // exception it raises stops the fit as Ctrl-C does (the next forward run
+  // sees the stop) and reaches the caller as itself.
+  std::unique_ptr<py::error_already_set> raised;
+  if (!progress.is_none())
+    setup.spec.progress = [&progress, &raised](const CalibrationIteration& it) {
+      py::gil_scoped_acquire gil;
+      if (raised) return;
+      py::dict d;
+      d["iteration"] = it.iteration;
+      d["cost"] = it.cost;
+      d["cost_change"] = it.cost_change;
+      d["step_norm"] = it.step_norm;
+      d["successful"] = it.successful;
+      try {
+        progress(d);
+      } catch (py::error_already_set& e) {
+        raised = std::make_unique<py::error_already_set>(std::move(e));
+        g_stop.store(true);
+      }
+    };
   CalibrationResult r;
-  {
+  try {
     py::gil_scoped_release release;
     r = Calibrate(setup.factory, setup.record, setup.spec);
+  } catch (const Interrupted&) {
+    if (!raised) throw;
+    g_stop.store(false);
+    raised->restore();
+    throw py::error_already_set();
+  }
+  if (raised) {  // raised at the last iteration, after the last forward run
+    raised->restore();
+    throw py::error_already_set();
   }
   py::dict parameters;
   for (size_t j = 0; j < setup.spec.parameters.size(); ++j) {
@@ -559,9 +592,11 @@ PYBIND11_MODULE(_brvean, m) {
   m.def("identify", &IdentifyPy, py::arg("config"),
         "Axle forces from the config's identification record: 'forces' (as forces.csv), "
         "'static_axle_weights', 'gross_weight', 'axle_group_weights', 'fit', ...");
-  m.def("calibrate", &CalibratePy, py::arg("config"),
+  m.def("calibrate", &CalibratePy, py::arg("config"), py::arg("progress") = py::none(),
         "Fits the config's calibration parameters to its record: 'parameters' (initial, estimate, std_dev, "
-        "bounds per path), costs, iterations and 'calibrated' (a Config for predictions).");
+        "bounds per path), costs, iterations and 'calibrated' (a Config for predictions). `progress`: a callable "
+        "given {iteration, cost, cost_change, step_norm, successful} after each iteration; an exception it "
+        "raises stops the fit and reaches the caller.");
   m.def("spectrum", &SpectrumPy, py::arg("table"), py::arg("columns") = py::none(), py::arg("window") = "hann",
         py::arg("detrend") = "linear", py::arg("pad") = 4, py::arg("peaks") = 5, py::arg("fmin") = 0.0,
         py::arg("fmax") = 0.0,

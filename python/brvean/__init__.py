@@ -42,8 +42,8 @@ def identify(config):
     return _issue(_brvean.identify(config))
 
 
-def calibrate(config):
-    return _issue(_brvean.calibrate(config))
+def calibrate(config, progress=None):
+    return _issue(_brvean.calibrate(config, progress))
 
 
 simulate.__doc__ = _brvean.simulate.__doc__

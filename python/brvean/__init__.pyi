@@ -2,7 +2,7 @@
 # Results are dicts of the CLI's files: table name -> {column name -> numpy
 # array}, and summaries of plain values; docs/python.md lists every key.
 import os
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
@@ -41,7 +41,7 @@ def identify(config: Config) -> Result:
     """Keys: forces (Table), static_axle_weights, gross_weight,
     axle_group_weights, fit, prior, model_adequacy, estimated (with
     identification.estimate), warnings (List[str]), warning (str), ..."""
-def calibrate(config: Config) -> Result:
+def calibrate(config: Config, progress: Optional[Callable[[Dict[str, Any]], Any]] = ...) -> Result:
     """Keys: parameters ({path: {initial, estimate, std_dev, bounds}}),
     cost_initial, cost_final, iterations, model_adequacy, warnings,
     calibrated (Config), ..."""

@@ -104,6 +104,32 @@ def test_spectrum_equals_the_cli():
         brvean.spectrum({"time": np.array([0, 1, 2, 3, 4, 5, 6, 8.0]), "x": np.zeros(8)})
 
 
+def test_calibrate_reports_progress_and_stops_when_it_raises():
+    # One call per Ceres iteration, the initial point (iteration 0) included:
+    # iterations + 1 calls, numbered 0.., the cost never rising on a
+    # successful step; the last cost is the result's. An exception from the
+    # callback stops the fit (the next forward run sees the stop) and reaches
+    # the caller as itself; the next calibration runs normally.
+    config = brvean.load_config(os.path.join(SOURCE, "configs", "ma_tau_wai_calibrate.yaml"))
+    seen = []
+    r = brvean.calibrate(config, progress=seen.append)
+    assert [d["iteration"] for d in seen] == list(range(r["iterations"] + 1))
+    assert abs(seen[0]["cost"] / r["cost_initial"] - 1) < 1e-12
+    assert abs(seen[-1]["cost"] / r["cost_final"] - 1) < 1e-12
+
+    class Enough(Exception):
+        pass
+
+    def stop(d):
+        if d["iteration"] >= 1:
+            raise Enough("stop at %d" % d["iteration"])
+    with pytest.raises(Enough, match="stop at 1"):
+        brvean.calibrate(config, progress=stop)
+    assert brvean.calibrate(config)["iterations"] == r["iterations"]
+    with pytest.raises(brvean.InputError, match="progress: expected a callable"):
+        brvean.calibrate(config, progress=3)
+
+
 def test_warnings_are_issued_and_listed():
     # A time step too coarse for the modes kept: simulate warns (the CLI's
     # warning), the result lists it, and Python's warnings module sees one
