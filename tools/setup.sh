@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 PACKAGES="build-essential cmake ninja-build ccache pkg-config libeigen3-dev libceres-dev
   libsuitesparse-dev libfftw3-dev libyaml-cpp-dev libcli11-dev libgtest-dev libspectra-dev
   python3-matplotlib python3-dev python3-pybind11 python3-numpy python3-pytest python3-yaml
-  python3-venv python3-pip python3-setuptools
+  python3-venv python3-pip python3-setuptools python3-pandas
   libopenmpi-dev openmpi-bin"
 missing=""
 for p in $PACKAGES; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done

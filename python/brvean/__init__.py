@@ -21,7 +21,7 @@ from ._brvean import Config, InputError, RunError, influence, load_config, modes
 
 __version__ = version()
 __all__ = ["BrveanWarning", "Config", "InputError", "RunError", "calibrate", "identify", "influence",
-           "load_config", "modes", "simulate", "spectrum", "version", "__version__"]
+           "load_config", "modes", "simulate", "spectrum", "to_frame", "version", "__version__"]
 
 
 class BrveanWarning(UserWarning):
@@ -49,3 +49,21 @@ def calibrate(config, progress=None):
 simulate.__doc__ = _brvean.simulate.__doc__
 identify.__doc__ = _brvean.identify.__doc__
 calibrate.__doc__ = _brvean.calibrate.__doc__
+
+
+def to_frame(table):
+    """A result's table (a dict of equal-length 1-d arrays: simulate's
+    "response", identify's "forces", spectrum's "spectrum", influence's
+    result) as a pandas DataFrame, its columns in the table's order. Needs
+    pandas (not a dependency of brvean: ImportError saying so without it)."""
+    try:
+        import pandas
+    except ImportError as e:
+        raise ImportError("brvean.to_frame needs pandas (Debian: python3-pandas; pip install pandas)") from e
+    if not isinstance(table, dict) or not table:
+        raise InputError("to_frame: expected a non-empty dict of 1-d arrays (a result's table), got %s"
+                         % type(table).__name__)
+    lengths = {name: len(values) for name, values in table.items()}
+    if len(set(lengths.values())) != 1:
+        raise InputError("to_frame: the columns' lengths differ: %s" % lengths)
+    return pandas.DataFrame({name: table[name] for name in table})

@@ -50,4 +50,6 @@ def spectrum(table: Union[Mapping[str, Any], str, os.PathLike], columns: Optiona
              fmax: float = ...) -> Result:
     """Keys: spectrum (Table: frequency and one density per column), peaks
     ({column: [{frequency_hz, density}]}), sampling_hz, resolution_hz."""
+def to_frame(table: Mapping[str, np.ndarray]) -> Any:
+    """The table as a pandas DataFrame (ImportError without pandas)."""
 def version() -> str: ...

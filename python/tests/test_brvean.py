@@ -130,6 +130,24 @@ def test_calibrate_reports_progress_and_stops_when_it_raises():
         brvean.calibrate(config, progress=3)
 
 
+def test_to_frame_with_or_without_pandas():
+    # With pandas: the same columns in the same order, the same values.
+    # Without it: an ImportError that says what to install (pandas is not a
+    # dependency); with it, a dict of unequal columns is an InputError.
+    table = {"time": np.arange(4.0), "moment:mid": np.array([0.0, 2.0, 1.0, 0.5])}
+    try:
+        import pandas  # noqa: F401
+    except ImportError:
+        with pytest.raises(ImportError, match="needs pandas"):
+            brvean.to_frame(table)
+        return
+    frame = brvean.to_frame(table)
+    assert list(frame.columns) == list(table.keys())
+    assert np.array_equal(frame["moment:mid"].to_numpy(), table["moment:mid"])
+    with pytest.raises(brvean.InputError, match="lengths differ"):
+        brvean.to_frame({"time": np.arange(3.0), "x": np.arange(2.0)})
+
+
 def test_warnings_are_issued_and_listed():
     # A time step too coarse for the modes kept: simulate warns (the CLI's
     # warning), the result lists it, and Python's warnings module sees one
