@@ -25,6 +25,7 @@
 #include "config/calibration_config.h"
 #include "config/config_loader.h"
 #include "identify_run.h"
+#include "commands.h"
 #include "csv_table.h"
 #include "output_set.h"
 #include "spectrum_table.h"
@@ -547,6 +548,113 @@ py::dict SpectrumPy(py::object table, py::object columns, const std::string& win
   return out;
 }
 
+// A YAML file's content as Python values (maps -> dict, sequences -> list,
+// scalars -> int, float, bool, None or str), for the commands' summaries.
+py::object FromYaml(const YAML::Node& n) {
+  if (n.IsMap()) {
+    py::dict d;
+    for (const auto& kv : n) d[py::str(kv.first.Scalar())] = FromYaml(kv.second);
+    return std::move(d);
+  }
+  if (n.IsSequence()) {
+    py::list l;
+    for (const auto& v : n) l.append(FromYaml(v));
+    return std::move(l);
+  }
+  if (!n.IsScalar() || n.Scalar() == "~" || n.Scalar() == "null") return py::none();
+  const std::string& t = n.Scalar();
+  if (n.Tag() == "!") return py::str(t);  // quoted: a string whatever it reads like
+  if (t == "true") return py::bool_(true);
+  if (t == "false") return py::bool_(false);
+  char* end = nullptr;
+  const long long i = std::strtoll(t.c_str(), &end, 10);
+  if (!t.empty() && *end == '\0') return py::int_(i);
+  const double x = std::strtod(t.c_str(), &end);
+  if (!t.empty() && *end == '\0') return py::float_(x);
+  if (t == ".nan" || t == "nan") return py::float_(NAN);
+  if (t == ".inf" || t == "inf") return py::float_(INFINITY);
+  if (t == "-.inf" || t == "-inf") return py::float_(-INFINITY);
+  return py::str(t);
+}
+
+py::object ReadYamlPy(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ": " + e.what());
+  }
+  return FromYaml(root);
+}
+
+// One of the CLI's file-writing commands, in-process: `config` a YAML file's
+// path (the commands read their config, manifest and records as files),
+// `overrides` its --set strings, the files in `output`, nothing printed.
+// `progress(done, total)` (sweep, batch) runs under the GIL from the worker
+// threads; an exception it raises stops the command (the Ctrl-C path) and
+// reaches the caller as itself. Returns the command's exit status.
+template <class Run>
+int RunCommandPy(const std::string& config, const std::string& output, const std::vector<std::string>& overrides,
+                 py::object progress, Run run) {
+  CommonOptions common;
+  common.config = config;
+  common.output_dir = output;
+  common.overrides = overrides;
+  common.quiet = true;
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
+    throw InputError("progress: expected a callable taking (done, total), got " + TypeName(progress));
+  std::unique_ptr<py::error_already_set> raised;
+  if (!progress.is_none())
+    common.progress = [&progress, &raised](size_t done, size_t total) {
+      py::gil_scoped_acquire gil;
+      if (raised) return;
+      try {
+        progress(done, total);
+      } catch (py::error_already_set& e) {
+        raised = std::make_unique<py::error_already_set>(std::move(e));
+        g_stop.store(true);
+      }
+    };
+  int status = 0;
+  try {
+    py::gil_scoped_release release;
+    status = run(common);
+  } catch (const Interrupted&) {
+    if (!raised) throw;
+    g_stop.store(false);
+    raised->restore();
+    throw py::error_already_set();
+  }
+  if (raised) {  // at the last run: the command finished, the callback's error still stands
+    raised->restore();
+    throw py::error_already_set();
+  }
+  return status;
+}
+
+int SweepPy(const std::string& config, const std::vector<std::string>& vary, const std::string& output, int jobs,
+            const std::vector<std::string>& overrides, py::object progress) {
+  if (jobs < 0) throw InputError("jobs: must be >= 0 (0: every core)");
+  return RunCommandPy(config, output, overrides, progress,
+                      [&](const CommonOptions& c) { return RunSweep(c, vary, jobs); });
+}
+
+int BatchPy(const std::string& config, const std::string& manifest, const std::string& output,
+            const std::string& command, int jobs, const std::vector<std::string>& overrides, py::object progress) {
+  if (jobs < 0) throw InputError("jobs: must be >= 0 (0: every core)");
+  if (command != "identify" && command != "calibrate")
+    throw InputError("command: '" + command + "' is not one of identify, calibrate");
+  BatchOptions o;
+  o.manifest = manifest;
+  o.command = command;
+  o.jobs = jobs;
+  return RunCommandPy(config, output, overrides, progress, [&](const CommonOptions& c) { return RunBatch(c, o); });
+}
+
+int WimPy(const std::string& config, const std::string& output, const std::vector<std::string>& overrides) {
+  return RunCommandPy(config, output, overrides, py::none(), [&](const CommonOptions& c) { return RunWim(c); });
+}
+
 }  // namespace
 }  // namespace brvean
 
@@ -605,5 +713,11 @@ PYBIND11_MODULE(_brvean, m) {
         "linear | mean | none, `pad` 1-64, `peaks` 1-100, `fmin` / `fmax` (Hz, 0: defaults). Returns 'spectrum' "
         "(spectrum.csv: 'frequency' and one density per column, units^2/Hz one-sided), 'peaks' (per column a list of "
         "{frequency_hz, density}), 'sampling_hz', 'resolution_hz'.");
+  m.def("_sweep", &SweepPy, py::arg("config"), py::arg("vary"), py::arg("output"), py::arg("jobs"),
+        py::arg("overrides"), py::arg("progress"));
+  m.def("_batch", &BatchPy, py::arg("config"), py::arg("manifest"), py::arg("output"), py::arg("command"),
+        py::arg("jobs"), py::arg("overrides"), py::arg("progress"));
+  m.def("_wim", &WimPy, py::arg("config"), py::arg("output"), py::arg("overrides"));
+  m.def("_read_yaml", &ReadYamlPy, py::arg("path"));
   m.def("version", [] { return std::string(BRVEAN_VERSION); }, "The project version (the CLI's brvean --version).");
 }

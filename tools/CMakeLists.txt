@@ -15,9 +15,13 @@ target_include_directories(brvean_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(brvean_config PUBLIC ${PROJECT_SOURCE_DIR}/inverse/include)
 target_link_libraries(brvean_config PUBLIC brvean_forward brvean_io yaml-cpp)
 
-# The commands' work shared by the CLI and the Python module.
-add_library(brvean_commands identify_run.cpp spectrum_table.cpp)
-target_link_libraries(brvean_commands PUBLIC brvean_config brvean_inverse)
+# The commands, shared by the CLI (main.cpp: the command line) and the
+# Python module.
+add_library(brvean_commands identify_run.cpp spectrum_table.cpp commands.cpp simulate_command.cpp
+  spectrum_command.cpp calibrate_command.cpp identify_command.cpp sweep_command.cpp sweep_journal.cpp
+  batch_command.cpp batch_manifest.cpp wim_command.cpp)
+target_compile_definitions(brvean_commands PRIVATE BRVEAN_VERSION="${PROJECT_VERSION}")
+target_link_libraries(brvean_commands PUBLIC brvean_config brvean_inverse brvean_io brvean_distributed)
 
 # Runs across processes (distributed.h): MPI when found (Debian:
 # libopenmpi-dev), else the same commands on one process. MPI lives in the
@@ -41,8 +45,7 @@ else()
   message(STATUS "brvean: built without MPI (sweep and batch use the local cores)")
 endif()
 
-add_executable(brvean main.cpp commands.cpp simulate_command.cpp spectrum_command.cpp calibrate_command.cpp
-  identify_command.cpp sweep_command.cpp sweep_journal.cpp batch_command.cpp batch_manifest.cpp wim_command.cpp)
+add_executable(brvean main.cpp)
 target_compile_definitions(brvean PRIVATE BRVEAN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(brvean PRIVATE brvean_commands brvean_config brvean_inverse brvean_io brvean_distributed CLI11::CLI11)
 set_target_properties(brvean PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

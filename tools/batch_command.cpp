@@ -41,6 +41,7 @@
 #include "batch_manifest.h"
 #include "brvean/calibration.h"
 #include "brvean/errors.h"
+#include "brvean/interrupt.h"
 #include "brvean/thread_pool.h"
 #include "command_files.h"
 #include "commands.h"
@@ -180,6 +181,8 @@ class Batch {
       else calibrate(d, &files, &s);
       files.write_text("batch_row.yaml", Serialise(s, fingerprint(r)));
       files.commit();
+    } catch (const Interrupted&) {
+      throw;  // a stop (Python's Ctrl-C) ends the batch, not this row
     } catch (const std::exception& e) {
       s = RowSummary();
       s.message = e.what();
@@ -392,7 +395,14 @@ int RunBatch(const CommonOptions& common, const BatchOptions& options) {
   }
   ranks.barrier();  // every rank has seen the folders as they were before any is written
   const int threads = PoolThreads(mine.size(), options.jobs > 0 ? options.jobs : ranks.default_threads());
-  ParallelFor(mine.size(), threads, [&](size_t k) { rows[mine[k]] = batch.run(mine[k]); });
+  std::mutex progress_mutex;
+  size_t finished = resumed;
+  ParallelFor(mine.size(), threads, [&](size_t k) {
+    rows[mine[k]] = batch.run(mine[k]);
+    if (!common.progress) return;
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    common.progress(++finished, resumed + mine.size());
+  });
 
   // The first rank gathers the rows the others ran.
   std::map<size_t, std::string> ran;

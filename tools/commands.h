@@ -2,6 +2,7 @@
 // status. main.cpp owns the command line; these own the work and the files.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,10 @@ struct CommonOptions {
   std::string output_dir = "out";
   std::vector<std::string> overrides;  // --set PATH=VALUE
   bool quiet = false;
+  // sweep and batch: called (under a lock, from any of the worker threads)
+  // each time a run or row is done, with the number done (a resumed run's
+  // earlier ones included) and the total. The Python module's `progress`.
+  std::function<void(size_t done, size_t total)> progress;
 };
 
 struct ModesOptions {

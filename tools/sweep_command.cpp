@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "brvean/errors.h"
+#include "brvean/interrupt.h"
 #include "brvean/interaction_solver.h"
 #include "brvean/thread_pool.h"
 #include "commands.h"
@@ -157,10 +158,12 @@ std::vector<size_t> RunsCheckedFirst(const SweepPlan& plan) {
 // second), elsewhere a line every 10 s or each 10% of the runs.
 class SweepProgress {
  public:
-  SweepProgress(size_t total, size_t already, bool quiet)
-      : total_(total), already_(already), done_(already), quiet_(quiet), tty_(isatty(fileno(stderr))) {}
+  SweepProgress(size_t total, size_t already, bool quiet, std::function<void(size_t, size_t)> report)
+      : total_(total), already_(already), done_(already), quiet_(quiet), tty_(isatty(fileno(stderr))),
+        report_(std::move(report)) {}
   void finished_one() {
     const size_t d = ++done_;
+    if (report_) report_(d, total_);
     const auto now = std::chrono::steady_clock::now();
     const double since = std::chrono::duration<double>(now - last_).count();
     const size_t tenth = std::max<size_t>(1, total_ / 10);
@@ -179,6 +182,7 @@ class SweepProgress {
  private:
   size_t total_, already_, done_;
   bool quiet_, tty_;
+  std::function<void(size_t, size_t)> report_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_ = start_;
 };
 
@@ -295,7 +299,7 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
                  all_pending.size(), ranks.size - all_pending.size());
   const int threads = PoolThreads(pending.size(), jobs > 0 ? jobs : ranks.default_threads());
   SweepProgress progress(pending.size() + (total - all_pending.size()), total - all_pending.size(),
-                         common.quiet || ranks.rank != 0);
+                         common.quiet || ranks.rank != 0, common.progress);
   std::mutex mutex;
   ranks.together([&] {  // a failed run stops every rank (after its current runs), the journals kept
     ParallelFor(pending.size(), threads, [&](size_t p) {
@@ -313,6 +317,8 @@ int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, 
         }
       } catch (const InputError& e) {
         throw InputError("sweep run " + std::to_string(i) + " (" + plan.describe(i) + "): " + e.what());
+      } catch (const Interrupted&) {
+        throw;  // a stop (Python's Ctrl-C, a progress callback's exception), not a failed run
       } catch (const std::exception& e) {
         throw RunError("sweep run " + std::to_string(i) + " (" + plan.describe(i) + ") failed: " + e.what());
       }

@@ -14,14 +14,19 @@ calibrate has "warnings" (a list of str); each is also issued as a
 brvean.BrveanWarning through Python's warnings module. Runs release the GIL,
 so Python threads simulate in parallel; Ctrl-C stops a run.
 """
+import csv as _csv
+import os as _os
 import warnings as _warnings
+
+import numpy as _np
 
 from . import _brvean
 from ._brvean import Config, InputError, RunError, influence, load_config, modes, spectrum, version  # noqa: F401
 
 __version__ = version()
 __all__ = ["BrveanWarning", "Config", "InputError", "RunError", "calibrate", "identify", "influence",
-           "load_config", "modes", "simulate", "spectrum", "to_frame", "version", "__version__"]
+           "load_config", "modes", "simulate", "spectrum", "sweep", "batch", "wim", "to_frame", "version",
+           "__version__"]
 
 
 class BrveanWarning(UserWarning):
@@ -67,3 +72,102 @@ def to_frame(table):
     if len(set(lengths.values())) != 1:
         raise InputError("to_frame: the columns' lengths differ: %s" % lengths)
     return pandas.DataFrame({name: table[name] for name in table})
+
+
+# ---- the file-writing commands: sweep, batch, wim (run in-process, quiet;
+# their files in `output`, as the CLI's; the result reads them back)
+
+def _config_path(config, command):
+    if isinstance(config, Config):
+        raise InputError("%s reads its config from a file: pass the YAML file's path (and overrides=...), "
+                         "not a loaded Config" % command)
+    try:
+        return _os.fspath(config)
+    except TypeError:
+        raise InputError("%s: config: expected a YAML file's path, got %s" % (command, type(config).__name__))
+
+
+def _override_text(value):
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_override_text(v) for v in value) + "]"
+    return str(value)
+
+
+def _overrides(overrides):
+    if overrides is None:
+        return []
+    if isinstance(overrides, dict):
+        return ["%s=%s" % (k, _override_text(v)) for k, v in overrides.items()]
+    if isinstance(overrides, str):
+        raise InputError("overrides: expected a dict or a list of 'path=value', not one string")
+    return [str(o) for o in overrides]
+
+
+def _read_csv(path):
+    """A CSV the commands wrote: column -> numpy array where every cell is a
+    number (an empty cell NaN), else a list of str."""
+    with open(path, newline="") as f:
+        rows = list(_csv.reader(f))
+    if not rows:
+        return {}
+    header, body = rows[0], rows[1:]
+    table = {}
+    for c, name in enumerate(header):
+        cells = [r[c] if c < len(r) else "" for r in body]
+        try:
+            table[name] = _np.array([float(x) if x != "" else _np.nan for x in cells])
+        except ValueError:
+            table[name] = cells
+    return table
+
+
+def _files(output, csv_name, yaml_names):
+    result = {"output": output}
+    path = _os.path.join(output, csv_name)
+    if _os.path.exists(path):
+        result["table"] = _read_csv(path)
+    for key, name in yaml_names.items():
+        path = _os.path.join(output, name)
+        if _os.path.exists(path):
+            result[key] = _brvean._read_yaml(path)
+    return result
+
+
+def sweep(config, vary, output, jobs=0, overrides=None, progress=None):
+    """The CLI's sweep: `config` a YAML file's path, `vary` a list of
+    "PATH=LO:HI:N" (or "PATH=a,b,c"), the files in `output` (resumed there
+    as the CLI resumes). `progress(done, total)` after each run. Returns
+    status (the exit status), output, table (sweep.csv), summary (sweep.yaml)."""
+    if isinstance(vary, str):
+        vary = [vary]
+    status = _brvean._sweep(_config_path(config, "sweep"), list(vary), _os.fspath(output), jobs,
+                            _overrides(overrides), progress)
+    result = _files(_os.fspath(output), "sweep.csv", {"summary": "sweep.yaml"})
+    result["status"] = status
+    return result
+
+
+def batch(config, manifest, output, command="identify", jobs=0, overrides=None, progress=None):
+    """The CLI's batch: `config` and `manifest` files' paths, `command`
+    identify or calibrate, the files in `output` (a folder per row, resumed
+    as the CLI resumes). `progress(done, total)` after each row. Returns
+    status (0 when every row is ok), output, table (batch.csv: numeric
+    columns as arrays, id/record/status/message as lists), summary
+    (batch.yaml)."""
+    status = _brvean._batch(_config_path(config, "batch"), _os.fspath(manifest), _os.fspath(output), command, jobs,
+                            _overrides(overrides), progress)
+    result = _files(_os.fspath(output), "batch.csv", {"summary": "batch.yaml"})
+    result["status"] = status
+    return result
+
+
+def wim(config, output, overrides=None):
+    """The CLI's wim on the config's record: the files in `output`. Returns
+    status, output, table (vehicles.csv), summary (wim.yaml) and, with a
+    reference list, accuracy (accuracy.yaml)."""
+    status = _brvean._wim(_config_path(config, "wim"), _os.fspath(output), _overrides(overrides))
+    result = _files(_os.fspath(output), "vehicles.csv", {"summary": "wim.yaml", "accuracy": "accuracy.yaml"})
+    result["status"] = status
+    return result

@@ -52,4 +52,14 @@ def spectrum(table: Union[Mapping[str, Any], str, os.PathLike], columns: Optiona
     ({column: [{frequency_hz, density}]}), sampling_hz, resolution_hz."""
 def to_frame(table: Mapping[str, np.ndarray]) -> Any:
     """The table as a pandas DataFrame (ImportError without pandas)."""
+PathLike = Union[str, os.PathLike]
+Overrides = Optional[Union[Mapping[str, Any], Sequence[str]]]
+def sweep(config: PathLike, vary: Union[str, Sequence[str]], output: PathLike, jobs: int = ...,
+          overrides: Overrides = ..., progress: Optional[Callable[[int, int], Any]] = ...) -> Result:
+    """Keys: status, output, table (sweep.csv), summary (sweep.yaml)."""
+def batch(config: PathLike, manifest: PathLike, output: PathLike, command: str = ..., jobs: int = ...,
+          overrides: Overrides = ..., progress: Optional[Callable[[int, int], Any]] = ...) -> Result:
+    """Keys: status, output, table (batch.csv), summary (batch.yaml)."""
+def wim(config: PathLike, output: PathLike, overrides: Overrides = ...) -> Result:
+    """Keys: status, output, table (vehicles.csv), summary (wim.yaml), accuracy."""
 def version() -> str: ...

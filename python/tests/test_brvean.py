@@ -148,6 +148,77 @@ def test_to_frame_with_or_without_pandas():
         brvean.to_frame({"time": np.arange(3.0), "x": np.arange(2.0)})
 
 
+def test_sweep_batch_wim_equal_the_cli():
+    # The file-writing commands from Python write the CLI's files, bit for
+    # bit (timings aside), and return them read back; progress(done, total)
+    # is called once per run or row, done counting up to total.
+    import yaml
+    with tempfile.TemporaryDirectory() as out:
+        config = os.path.join(SOURCE, "configs", "table1_20m_beam.yaml")
+        vary = ["vehicles[0].speed=5:25:5"]
+        assert cli("sweep", config, "--vary", vary[0], "-q", "-o", os.path.join(out, "cli_sweep")).returncode == 0
+        calls = []
+        r = brvean.sweep(config, vary, os.path.join(out, "py_sweep"), progress=lambda d, t: calls.append((d, t)))
+        assert r["status"] == 0
+        assert sorted(calls) == [(d, 5) for d in range(1, 6)]
+        assert open(os.path.join(out, "cli_sweep", "sweep.csv")).read() == open(os.path.join(out, "py_sweep",
+                                                                                           "sweep.csv")).read()
+        expected = read_csv(os.path.join(out, "cli_sweep", "sweep.csv"))
+        for column, values in expected.items():
+            assert np.array_equal(r["table"][column], values), column
+        cli_summary = yaml.safe_load(open(os.path.join(out, "cli_sweep", "sweep.yaml")))
+        assert r["summary"]["runs"] == cli_summary["runs"] == 5
+
+        manifest = os.path.join(out, "m.csv")
+        record = os.path.join(SOURCE, "datasets", "ma_tau_wai", "test3_synthetic.csv")
+        with open(manifest, "w") as f:
+            f.write("id,record,speed\na,%s,8.0\nb,%s,8.1\n" % (record, record))
+        identify = os.path.join(SOURCE, "configs", "ma_tau_wai_identify.yaml")
+        assert cli("batch", manifest, identify, "--set", "identification.method=moses", "-q",
+                   "-o", os.path.join(out, "cli_batch")).returncode == 0
+        rows = []
+        b = brvean.batch(identify, manifest, os.path.join(out, "py_batch"), overrides={"identification.method": "moses"},
+                         progress=lambda d, t: rows.append((d, t)))
+        assert b["status"] == 0 and sorted(rows) == [(1, 2), (2, 2)]
+        assert open(os.path.join(out, "cli_batch", "batch.csv")).read() == open(os.path.join(out, "py_batch",
+                                                                                           "batch.csv")).read()
+        assert b["table"]["id"] == ["a", "b"] and b["table"]["status"] == ["ok", "ok"]
+        assert b["table"]["speed"].tolist() == [8.0, 8.1]
+        assert b["summary"]["ok"] == 2
+
+        wim_config = os.path.join(SOURCE, "configs", "wim_20m_beam.yaml")
+        assert cli("wim", wim_config, "-q", "-o", os.path.join(out, "cli_wim")).returncode == 0
+        w = brvean.wim(wim_config, os.path.join(out, "py_wim"))
+        assert w["status"] == 0
+        assert open(os.path.join(out, "cli_wim", "vehicles.csv")).read() == open(os.path.join(out, "py_wim",
+                                                                                            "vehicles.csv")).read()
+        assert w["accuracy"] == yaml.safe_load(open(os.path.join(out, "cli_wim", "accuracy.yaml")))
+        assert len(w["table"]["gross_weight"]) > 0
+
+
+def test_sweep_progress_that_raises_stops_it_and_writes_nothing():
+    # An exception from progress stops the sweep (the runs see the stop) and
+    # reaches the caller as itself; no sweep.csv is committed, and the same
+    # call afterwards resumes and completes.
+    class Enough(Exception):
+        pass
+
+    def stop(done, total):
+        if done >= 2:
+            raise Enough("stop at %d of %d" % (done, total))
+    config = os.path.join(SOURCE, "configs", "table1_20m_beam.yaml")
+    with tempfile.TemporaryDirectory() as out:
+        with pytest.raises(Enough, match="of 8"):
+            brvean.sweep(config, ["vehicles[0].speed=5:26:8"], out, jobs=1, progress=stop)
+        assert not os.path.exists(os.path.join(out, "sweep.csv"))
+        r = brvean.sweep(config, ["vehicles[0].speed=5:26:8"], out, jobs=1)
+        assert r["status"] == 0 and len(r["table"]["vehicles[0].speed"]) == 8
+    with pytest.raises(brvean.InputError, match="reads its config from a file"):
+        brvean.sweep(brvean.load_config(config), ["vehicles[0].speed=5:25:5"], "unused")
+    with pytest.raises(brvean.InputError, match="command"):
+        brvean.batch(config, "m.csv", "unused", command="simulate")
+
+
 def test_warnings_are_issued_and_listed():
     # A time step too coarse for the modes kept: simulate warns (the CLI's
     # warning), the result lists it, and Python's warnings module sees one
