@@ -346,7 +346,12 @@ cfg = brvean.load_config(sys.argv[1], overrides=sys.argv[3:])
 t0 = time.perf_counter()
 threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
 try:
-    getattr(brvean, sys.argv[2])(cfg)
+    if sys.argv[2] == "sweep":  # a file-writing command: the config's path, an output directory
+        import tempfile
+        with tempfile.TemporaryDirectory() as out:
+            brvean.sweep(sys.argv[1], ["vehicles[0].speed=5:30:60"], out, overrides=sys.argv[3:])
+    else:
+        getattr(brvean, sys.argv[2])(cfg)
     print("finished", time.perf_counter() - t0)
 except KeyboardInterrupt:
     print("interrupted", time.perf_counter() - t0)
@@ -364,6 +369,9 @@ except KeyboardInterrupt:
     # waits for the parallel candidates polls every 50 ms (0.15-0.45 s
     # measured at 0.5, 1, 1.5 and 2 s).
     ("identify", "ma_tau_wai_identify.yaml", [], 0.8),
+    # A 60-run full-FE sweep (tens of seconds) on the worker threads: each
+    # run polls as simulate does, and the stop reaches every thread.
+    ("sweep", "ma_tau_wai.yaml", ["analysis.method=full"], 0.8),
 ])
 def test_ctrl_c_stops_a_run(call, config, overrides, bound):
     # SIGINT 1 s into the run must raise KeyboardInterrupt within `bound` s.
