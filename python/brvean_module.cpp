@@ -651,8 +651,9 @@ int BatchPy(const std::string& config, const std::string& manifest, const std::s
   return RunCommandPy(config, output, overrides, progress, [&](const CommonOptions& c) { return RunBatch(c, o); });
 }
 
-int WimPy(const std::string& config, const std::string& output, const std::vector<std::string>& overrides) {
-  return RunCommandPy(config, output, overrides, py::none(), [&](const CommonOptions& c) { return RunWim(c); });
+int WimPy(const std::string& config, const std::string& output, const std::vector<std::string>& overrides,
+          py::object progress) {
+  return RunCommandPy(config, output, overrides, progress, [&](const CommonOptions& c) { return RunWim(c); });
 }
 
 }  // namespace
@@ -717,7 +718,7 @@ PYBIND11_MODULE(_brvean, m) {
         py::arg("overrides"), py::arg("progress"));
   m.def("_batch", &BatchPy, py::arg("config"), py::arg("manifest"), py::arg("output"), py::arg("command"),
         py::arg("jobs"), py::arg("overrides"), py::arg("progress"));
-  m.def("_wim", &WimPy, py::arg("config"), py::arg("output"), py::arg("overrides"));
+  m.def("_wim", &WimPy, py::arg("config"), py::arg("output"), py::arg("overrides"), py::arg("progress"));
   m.def("_read_yaml", &ReadYamlPy, py::arg("path"));
   m.def("version", [] { return std::string(BRVEAN_VERSION); }, "The project version (the CLI's brvean --version).");
 }

@@ -15,7 +15,9 @@ struct CommonOptions {
   bool quiet = false;
   // sweep and batch: called (under a lock, from any of the worker threads)
   // each time a run or row is done, with the number done (a resumed run's
-  // earlier ones included) and the total. The Python module's `progress`.
+  // earlier ones included) and the total; wim: after each chunk of the
+  // record, with its bytes read and its size (0, 0 for standard input or
+  // --follow). The Python module's `progress`.
   std::function<void(size_t done, size_t total)> progress;
 };
 

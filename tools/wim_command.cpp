@@ -88,7 +88,11 @@ class RecordReader {
     if (file == "-") {
       in_ = &std::cin;
     } else {
-      own_.open(file, std::ios::binary);
+      own_.open(file, std::ios::binary | std::ios::ate);
+      if (own_) {
+        size_ = static_cast<size_t>(std::max<std::streamoff>(0, own_.tellg()));
+        own_.seekg(0);
+      }
       in_ = &own_;
     }
     if (!*in_) throw InputError(file_ + ": cannot be read");
@@ -106,6 +110,14 @@ class RecordReader {
     };
     time_col_ = find("time");
     for (const auto& c : channels) cols_.push_back(find(c));
+  }
+  // The record's size in bytes, and how far it has been read (to within the
+  // reader's block): 0, 0 for standard input or a record that still grows.
+  size_t bytes() const { return in_ == &own_ && !follow_ ? size_ : 0; }
+  size_t bytes_read() {
+    if (bytes() == 0) return 0;
+    const std::streamoff at = own_.tellg();
+    return at < 0 ? size_ : std::min(size_, static_cast<size_t>(at));
   }
   // Up to `max_rows` rows into t, y; false at the end of the file.
   bool read(size_t max_rows, std::vector<double>* t, Matrix* y) {
@@ -195,6 +207,7 @@ class RecordReader {
   }
   std::string file_;
   std::ifstream own_;
+  size_t size_ = 0;
   std::istream* in_ = nullptr;
   std::unique_ptr<LineReader> lines_in_;
   double factor_;
@@ -334,7 +347,8 @@ struct StreamSummary {
 // Streams the record through WimStream (a new stream after each gap),
 // handing out the vehicles this rank's blocks find as they are found.
 StreamSummary StreamRecord(const WimSetup& setup, const Ranks& ranks, bool quiet, const WimOptions& options,
-                           const std::function<void(const WimVehicle&)>& emit) {
+                           const std::function<void(const WimVehicle&)>& emit,
+                           const std::function<void(size_t, size_t)>& progress) {
   StreamSummary sum;
   const double factor = setup.units == "microstrain" ? 1e-6 : 1.0;
   if (setup.record == "-" && !options.follow)
@@ -412,6 +426,7 @@ StreamSummary StreamRecord(const WimSetup& setup, const Ranks& ranks, bool quiet
     // Row `begin` is where this chunk's part of the current stream starts.
     stream->feed(t[begin], y.middleRows(begin, t.size() - begin));
     flush();
+    if (progress && ranks.rank == 0) progress(reader.bytes_read(), reader.bytes());
     const auto now = std::chrono::steady_clock::now();
     if (!quiet && ranks.rank == 0 && std::chrono::duration<double>(now - last_report).count() > 10.0) {
       last_report = now;
@@ -496,7 +511,7 @@ int RunWim(const CommonOptions& common, const WimOptions& options) {
       const std::string row = VehicleRow(v, setup.settings);
       if (std::fwrite(row.data(), 1, row.size(), out) != row.size() || std::fflush(out) != 0)
         throw RunError(common.output_dir + "/vehicles.csv: cannot write: " + std::strerror(errno));
-    });
+    }, common.progress);
     if (out) {
       closer.f = nullptr;
       if (std::fclose(out) != 0) throw RunError(common.output_dir + "/vehicles.csv: cannot write: " + std::strerror(errno));

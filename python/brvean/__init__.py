@@ -163,11 +163,12 @@ def batch(config, manifest, output, command="identify", jobs=0, overrides=None, 
     return result
 
 
-def wim(config, output, overrides=None):
-    """The CLI's wim on the config's record: the files in `output`. Returns
+def wim(config, output, overrides=None, progress=None):
+    """The CLI's wim on the config's record: the files in `output`.
+    `progress(bytes_read, size)` after each chunk of the record. Returns
     status, output, table (vehicles.csv), summary (wim.yaml) and, with a
     reference list, accuracy (accuracy.yaml)."""
-    status = _brvean._wim(_config_path(config, "wim"), _os.fspath(output), _overrides(overrides))
+    status = _brvean._wim(_config_path(config, "wim"), _os.fspath(output), _overrides(overrides), progress)
     result = _files(_os.fspath(output), "vehicles.csv", {"summary": "wim.yaml", "accuracy": "accuracy.yaml"})
     result["status"] = status
     return result

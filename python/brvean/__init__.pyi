@@ -60,6 +60,7 @@ def sweep(config: PathLike, vary: Union[str, Sequence[str]], output: PathLike, j
 def batch(config: PathLike, manifest: PathLike, output: PathLike, command: str = ..., jobs: int = ...,
           overrides: Overrides = ..., progress: Optional[Callable[[int, int], Any]] = ...) -> Result:
     """Keys: status, output, table (batch.csv), summary (batch.yaml)."""
-def wim(config: PathLike, output: PathLike, overrides: Overrides = ...) -> Result:
+def wim(config: PathLike, output: PathLike, overrides: Overrides = ...,
+        progress: Optional[Callable[[int, int], Any]] = ...) -> Result:
     """Keys: status, output, table (vehicles.csv), summary (wim.yaml), accuracy."""
 def version() -> str: ...

@@ -188,8 +188,13 @@ def test_sweep_batch_wim_equal_the_cli():
 
         wim_config = os.path.join(SOURCE, "configs", "wim_20m_beam.yaml")
         assert cli("wim", wim_config, "-q", "-o", os.path.join(out, "cli_wim")).returncode == 0
-        w = brvean.wim(wim_config, os.path.join(out, "py_wim"))
+        read = []
+        w = brvean.wim(wim_config, os.path.join(out, "py_wim"), progress=lambda d, t: read.append((d, t)))
         assert w["status"] == 0
+        # bytes read, rising to the record's size (the shipped 2-minute record)
+        size = os.path.getsize(os.path.join(SOURCE, "datasets", "wim", "beam20_2min", "record.csv"))
+        assert len(read) > 1 and all(t == size for _, t in read)
+        assert [d for d, _ in read] == sorted(d for d, _ in read) and read[-1][0] == size
         assert open(os.path.join(out, "cli_wim", "vehicles.csv")).read() == open(os.path.join(out, "py_wim",
                                                                                             "vehicles.csv")).read()
         assert w["accuracy"] == yaml.safe_load(open(os.path.join(out, "cli_wim", "accuracy.yaml")))
