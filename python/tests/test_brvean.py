@@ -244,6 +244,23 @@ def test_warnings_are_issued_and_listed():
     assert all(w.filename == __file__ for w in issued)
 
 
+def test_type_stub_names_every_public_function():
+    # The shipped stub parses, and every name in __all__ (but __version__,
+    # a variable) is a function or class there with the same parameters.
+    import ast
+    import inspect
+    stub = ast.parse(open(os.path.join(SOURCE, "python", "brvean", "__init__.pyi")).read())
+    declared = {n.name: n for n in stub.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+    for name in brvean.__all__:
+        if name == "__version__":
+            continue
+        assert name in declared, name
+        obj = getattr(brvean, name)
+        if isinstance(declared[name], ast.FunctionDef) and inspect.isfunction(obj):
+            stub_args = [a.arg for a in declared[name].args.args]
+            assert stub_args == list(inspect.signature(obj).parameters), name
+
+
 def test_version_is_the_projects():
     version = cli("--version").stdout.split()[1]
     assert brvean.__version__ == brvean.version() == version
