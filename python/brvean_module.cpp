@@ -348,6 +348,7 @@ py::dict IdentifyPy(const ConfigHandle& c) {
       dynamic[py::str(r.axle_columns[a])] = r.dynamic_error_expected[a];
     }
     out["static_weight_std"] = std_dev;
+    out["expected_errors_valid"] = r.expected_errors_valid;
     out["dynamic_error_expected"] = dynamic;
   }
   out["warning"] = r.warning;  // kept: the result's own warning as one string ("" for none)

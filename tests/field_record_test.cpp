@@ -361,3 +361,58 @@ TEST(FieldRecords, ShippedExampleSetAsDocumented) {
 
 }  // namespace
 }  // namespace brvean
+namespace brvean {
+namespace {
+
+// The known-vehicle prior's expected errors under model error. The 3S2 on
+// the partially fixed structure (80 elements, full FE, 0.5 ms, 2% noise),
+// six road and noise draws, identified with the prior on a model with the
+// right supports but the coarser mesh and modal method (the model error
+// that remains after calibration): the realised static errors over their
+// stated std devs must have mean z^2 in [0.7, 1.5], and the realised
+// dynamic-part errors over the expected ones a mean in [0.7, 1.3] (measured
+// 1.09 and 0.97). With the pinned design model (misfit 4.2 times the
+// noise; measured mean z^2 296, static errors 35-113% against stated
+// 4-9%) the check fails and the errors are flagged as not valid, with a
+// warning: no stated number there may be taken for an uncertainty.
+TEST(FieldRecords, KnownVehicleExpectedErrorsCoverTheTruthOrSayTheyCannot) {
+  double z2 = 0, ratio = 0;
+  int n = 0;
+  constexpr int kDraws = 6;
+  for (int seed = 1; seed <= kDraws; ++seed) {
+    const FieldRecord five = Record(RestraintText(kRestraint), "tractor_3s2", 18.0, 10 + seed, 20 + seed);
+    const Config model =
+        ParseConfig(Document(BeamText(false, RestraintText(kRestraint), kEi, "tractor_3s2", 18.0, 10 + seed)));
+    IdentificationSpec spec;
+    spec.prior = ForcePrior::kKnownVehicle;
+    const IdentificationResult id = IdentifyForces(model, five.record, spec);
+    EXPECT_TRUE(id.expected_errors_valid);
+    std::vector<double> loads;
+    for (const auto& a : AxleLayoutOf(model.vehicles[0], model.bridge).axles) loads.push_back(a.load);
+    const std::vector<AxleScore> scores = ScoreIdentification(five.run, id, loads);
+    for (size_t a = 0; a < loads.size(); ++a) {
+      const double z = (id.static_weights[a] - loads[a]) / id.static_weight_std[a];
+      z2 += z * z;
+      ratio += scores[a].dynamic_error / id.dynamic_error_expected[a];
+      ++n;
+    }
+  }
+  std::printf("known-vehicle prior, calibrated supports: mean z^2 of the static weights %.2f, realised / expected "
+              "dynamic-part error %.2f (%d axle estimates)\n", z2 / n, ratio / n, n);
+  EXPECT_GT(z2 / n, 0.7);
+  EXPECT_LT(z2 / n, 1.5);
+  EXPECT_GT(ratio / n, 0.7);
+  EXPECT_LT(ratio / n, 1.3);
+
+  const FieldRecord five = Record(RestraintText(kRestraint), "tractor_3s2", 18.0, 11, 21);
+  const Config pinned = ParseConfig(Document(BeamText(false, "", kEi, "tractor_3s2", 18.0, 11)));
+  IdentificationSpec spec;
+  spec.prior = ForcePrior::kKnownVehicle;
+  const IdentificationResult id = IdentifyForces(pinned, five.record, spec);
+  EXPECT_FALSE(id.adequacy.adequate);
+  EXPECT_FALSE(id.expected_errors_valid);
+  EXPECT_NE(id.warning.find("expected errors assume the model explains the record"), std::string::npos) << id.warning;
+}
+
+}  // namespace
+}  // namespace brvean

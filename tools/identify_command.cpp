@@ -131,10 +131,11 @@ void WriteKnownVehiclePrior(const IdentificationResult& r, YAML::Emitter& y) {
     y << YAML::EndMap;
   }
   y << YAML::EndMap;
+  y << YAML::Key << "expected_errors_valid" << YAML::Value << r.expected_errors_valid;
   y << YAML::Key << "expected_errors_note" << YAML::Value
     << "the posterior's: each axle's static weight std dev (N) and its dynamic part's expected error (a fraction of "
        "the dynamic part's RMS), if the forces were Gaussian with the simulated roads' covariances at dynamic_scale "
-       "(an assumption; model error not included)";
+       "(an assumption; model error not included: false expected_errors_valid when the model-adequacy check fails)";
   y << YAML::EndMap;
 }
 

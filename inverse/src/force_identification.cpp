@@ -326,6 +326,16 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   res.adequacy = AssessAdequacy(res.channels, res.measured, res.fit,
                                 record.noise.empty() ? std::vector<double>{} : sigma, "identification");
   if (!res.adequacy.adequate) AddWarning(&res, res.adequacy.warning);
+  if (!res.adequacy.adequate && !res.static_weight_std.empty()) {
+    // The posterior's errors count the noise and the prior's forces, not
+    // the model's error: a misfit of several times the noise is model error
+    // they cannot see (a pinned model of a partially fixed beam: stated
+    // static std devs 4-9%, realised errors 35-113%). No inflation of them
+    // by the misfit covered it (x4.2 in std dev still left mean z^2 ~ 17).
+    res.expected_errors_valid = false;
+    AddWarning(&res, "the known-vehicle prior's expected errors assume the model explains the record and do not hold "
+                     "here (expected_errors_valid: false): calibrate the model on a known truck first");
+  }
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }
