@@ -163,9 +163,20 @@ OutputPeaks PeaksOf(const SimulationResult& result, int o) {
 }
 
 std::shared_ptr<const Matrix> PreparedBridge::full_flexibility(const std::vector<int>& w) const {
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    auto it = flexibility_cache_.find(w);
+    if (it != flexibility_cache_.end() && it->second.full) return it->second.full;
+  }
+  // The solve outside the lock, so that other lookups (other wheel-site
+  // sets, the site tables) do not wait for it. Two threads asking for the
+  // same set at once both solve (the solver takes several at once); the
+  // first stored is kept, and the two are the same bits (the same
+  // arithmetic on the same factor).
+  auto solved = std::make_shared<const Matrix>(k_solver.solve_unit_columns(w));
   std::lock_guard<std::mutex> lock(cache_mutex_);
   Flexibility& entry = flexibility_cache_[w];
-  if (!entry.full) entry.full = std::make_shared<const Matrix>(k_solver.solve_unit_columns(w));
+  if (!entry.full) entry.full = std::move(solved);
   return entry.full;
 }
 
