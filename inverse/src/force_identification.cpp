@@ -213,6 +213,24 @@ double RelativePercentageError(const Vector& identified, const Vector& truth) {
   return 100.0 * (identified - truth).norm() / truth.norm();
 }
 
+namespace {
+// The fit's residual against the noise (model_adequacy.h), its warning, and
+// what it means for the known-vehicle prior's expected errors: they count
+// the noise and the prior's forces, not the model's error, so a misfit of
+// several times the noise is model error they cannot see, and scaling them
+// by the misfit does not cover it (docs/identification.md, the known-vehicle
+// prior under model error): they are marked not valid instead.
+void CheckAdequacy(const std::vector<double>& sigma, IdentificationResult* res) {
+  res->adequacy = AssessAdequacy(res->channels, res->measured, res->fit, sigma, "identification");
+  if (res->adequacy.adequate) return;
+  AddWarning(res, res->adequacy.warning);
+  if (res->static_weight_std.empty()) return;
+  res->expected_errors_valid = false;
+  AddWarning(res, "the known-vehicle prior's expected errors assume the model explains the record and do not hold "
+                  "here (expected_errors_valid: false): calibrate the model on a known truck first");
+}
+}  // namespace
+
 IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& given,
                                     const IdentificationSpec& spec) {
   const auto start = std::chrono::steady_clock::now();
@@ -323,19 +341,7 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   res.fit.resize(nt, nc);
   for (int k = 0; k < nt; ++k)
     for (int c = 0; c < nc; ++c) res.fit(k, c) = fit(k * nc + c);
-  res.adequacy = AssessAdequacy(res.channels, res.measured, res.fit,
-                                record.noise.empty() ? std::vector<double>{} : sigma, "identification");
-  if (!res.adequacy.adequate) AddWarning(&res, res.adequacy.warning);
-  if (!res.adequacy.adequate && !res.static_weight_std.empty()) {
-    // The posterior's errors count the noise and the prior's forces, not
-    // the model's error: a misfit of several times the noise is model error
-    // they cannot see (a pinned model of a partially fixed beam: stated
-    // static std devs 4-9%, realised errors 35-113%). No inflation of them
-    // by the misfit covered it (x4.2 in std dev still left mean z^2 ~ 17).
-    res.expected_errors_valid = false;
-    AddWarning(&res, "the known-vehicle prior's expected errors assume the model explains the record and do not hold "
-                     "here (expected_errors_valid: false): calibrate the model on a known truck first");
-  }
+  CheckAdequacy(record.noise.empty() ? std::vector<double>{} : sigma, &res);
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }

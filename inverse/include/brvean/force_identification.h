@@ -258,10 +258,10 @@ struct IdentificationResult {
   // (N) and its dynamic part's expected error (a fraction of the dynamic
   // part's expected RMS), under the prior's assumptions (Gaussian, the
   // simulated roads' covariances at the fitted scale); empty otherwise.
-  // They hold where the model explains the record (on the field benchmark
-  // with the calibrated model the realised errors' mean z^2 is about 1);
-  // where the model-adequacy check fails they understate the errors many
-  // times over, and expected_errors_valid is false (with a warning).
+  // They hold where the model explains the record; where the model-adequacy
+  // check fails they understate the errors many times over
+  // (docs/identification.md), and expected_errors_valid is false (with a
+  // warning).
   std::vector<double> static_weight_std, dynamic_error_expected;
   bool expected_errors_valid = true;
   int evidence_evaluations = 0;  // the vehicle prior's evidence evaluations (those of the search and of Laplace's Hessian with the gradient)
