@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -380,48 +381,75 @@ py::dict IdentifyPy(const ConfigHandle& c) {
   return out;
 }
 
+// A Python progress callback given to a run: called from the library's
+// threads (which hold no GIL) under the GIL. An exception it raises is kept
+// and stops the run as Ctrl-C does (the next poll sees g_stop); run() then
+// raises it to the caller as itself, and clears the stop so that it does
+// not reach the next call.
+class ProgressCallback {
+ public:
+  ProgressCallback(py::object fn, const char* takes) : fn_(std::move(fn)) {
+    if (!fn_.is_none() && !PyCallable_Check(fn_.ptr()))
+      throw InputError(std::string("progress: expected a callable taking ") + takes + ", got " + TypeName(fn_));
+  }
+  bool given() const { return !fn_.is_none(); }
+  // invoke(fn) under the GIL, unless an earlier call raised.
+  template <class Invoke>
+  void call(Invoke invoke) {
+    py::gil_scoped_acquire gil;
+    if (raised_) return;
+    try {
+      invoke(fn_);
+    } catch (py::error_already_set& e) {
+      raised_ = std::make_unique<py::error_already_set>(std::move(e));
+      g_stop.store(true);
+    }
+  }
+  // work() without the GIL; the callback's exception, if it raised one,
+  // instead of the stop it caused (or of the result, when it raised after
+  // the run's last poll).
+  template <class Work>
+  auto run(Work work) -> decltype(work()) {
+    std::optional<decltype(work())> out;
+    try {
+      py::gil_scoped_release release;
+      out = work();
+    } catch (const Interrupted&) {
+      if (!raised_) throw;
+    }
+    if (raised_) {
+      g_stop.store(false);
+      raised_->restore();
+      throw py::error_already_set();
+    }
+    return std::move(*out);
+  }
+
+ private:
+  py::object fn_;
+  std::unique_ptr<py::error_already_set> raised_;
+};
+
 // `calibrate` of a config with a `calibration` section: per parameter its
 // initial value, estimate, std dev and bounds; costs, iterations; the
 // calibrated config (load_config's input for predictions).
 py::dict CalibratePy(const ConfigHandle& c, py::object progress) {
   CalibrationSetup setup = LoadCalibrationForRun(c.doc);
-  if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
-    throw InputError("progress: expected a callable taking one dict, got " + TypeName(progress));
-  // progress(dict) after each Gauss-Newton iteration, under the GIL. An
-  // exception it raises stops the fit as Ctrl-C does (the next forward run
-  // sees the stop) and reaches the caller as itself.
-  std::unique_ptr<py::error_already_set> raised;
-  if (!progress.is_none())
-    setup.spec.progress = [&progress, &raised](const CalibrationIteration& it) {
-      py::gil_scoped_acquire gil;
-      if (raised) return;
-      py::dict d;
-      d["iteration"] = it.iteration;
-      d["cost"] = it.cost;
-      d["cost_change"] = it.cost_change;
-      d["step_norm"] = it.step_norm;
-      d["successful"] = it.successful;
-      try {
-        progress(d);
-      } catch (py::error_already_set& e) {
-        raised = std::make_unique<py::error_already_set>(std::move(e));
-        g_stop.store(true);
-      }
+  // progress(dict) after each Gauss-Newton iteration.
+  ProgressCallback callback(progress, "one dict");
+  if (callback.given())
+    setup.spec.progress = [&callback](const CalibrationIteration& it) {
+      callback.call([&](const py::object& f) {
+        py::dict d;
+        d["iteration"] = it.iteration;
+        d["cost"] = it.cost;
+        d["cost_change"] = it.cost_change;
+        d["step_norm"] = it.step_norm;
+        d["successful"] = it.successful;
+        f(d);
+      });
     };
-  CalibrationResult r;
-  try {
-    py::gil_scoped_release release;
-    r = Calibrate(setup.factory, setup.record, setup.spec);
-  } catch (const Interrupted&) {
-    if (!raised) throw;
-    g_stop.store(false);
-    raised->restore();
-    throw py::error_already_set();
-  }
-  if (raised) {  // raised at the last iteration, after the last forward run
-    raised->restore();
-    throw py::error_already_set();
-  }
+  const CalibrationResult r = callback.run([&] { return Calibrate(setup.factory, setup.record, setup.spec); });
   py::dict parameters;
   for (size_t j = 0; j < setup.spec.parameters.size(); ++j) {
     py::dict p;
@@ -481,21 +509,15 @@ py::dict SpectrumPy(py::object table, py::object columns, const std::string& win
   o.peaks = peaks;
   o.f_min = fmin;
   o.f_max = fmax;
-  std::vector<double> time;
-  std::vector<std::string> names;
-  Matrix values;
-  std::vector<int> lines;
-  std::string source = "<dict>";
+  SpectraTable s;
   if (py::isinstance<py::str>(table) || py::hasattr(table, "__fspath__")) {
-    const CsvTable t = ReadCsv(py::str(py::module_::import("os").attr("fspath")(table)));
-    const int ct = t.require_column("time");
-    RequireIncreasing(t, ct);
-    time.assign(t.values.col(ct).data(), t.values.col(ct).data() + t.values.rows());
-    names = t.header;
-    values = t.values;
-    lines = t.lines;
-    source = t.file;
+    const std::string file = py::str(py::module_::import("os").attr("fspath")(table));
+    py::gil_scoped_release release;
+    s = SpectraOfCsv(file, o);
   } else if (py::isinstance<py::dict>(table)) {
+    std::vector<double> time;
+    std::vector<std::string> names;
+    Matrix values;
     const py::dict d = table.cast<py::dict>();
     if (!d.contains("time")) throw InputError("<dict>: no 'time' entry (the samples' times, s)");
     std::vector<std::vector<double>> cols;
@@ -518,13 +540,10 @@ py::dict SpectrumPy(py::object table, py::object columns, const std::string& win
       values.col(static_cast<Eigen::Index>(c)) = Eigen::Map<const Vector>(cols[c].data(), values.rows());
       if (names[c] == "time") time = cols[c];
     }
+    py::gil_scoped_release release;
+    s = ComputeSpectra(time, names, values, o, "<dict>");
   } else {
     throw InputError("spectrum: expected a dict of arrays with 'time' or a CSV file's path, got " + TypeName(table));
-  }
-  SpectraTable s;
-  {
-    py::gil_scoped_release release;
-    s = ComputeSpectra(time, names, values, o, source, lines);
   }
   py::dict spectrum;  // spectrum.csv
   spectrum["frequency"] = Column(s.frequency, 0);
@@ -602,34 +621,12 @@ int RunCommandPy(const std::string& config, const std::string& output, const std
   common.output_dir = output;
   common.overrides = overrides;
   common.quiet = true;
-  if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
-    throw InputError("progress: expected a callable taking (done, total), got " + TypeName(progress));
-  std::unique_ptr<py::error_already_set> raised;
-  if (!progress.is_none())
-    common.progress = [&progress, &raised](size_t done, size_t total) {
-      py::gil_scoped_acquire gil;
-      if (raised) return;
-      try {
-        progress(done, total);
-      } catch (py::error_already_set& e) {
-        raised = std::make_unique<py::error_already_set>(std::move(e));
-        g_stop.store(true);
-      }
+  ProgressCallback callback(progress, "(done, total)");
+  if (callback.given())
+    common.progress = [&callback](size_t done, size_t total) {
+      callback.call([&](const py::object& f) { f(done, total); });
     };
-  int status = 0;
-  try {
-    py::gil_scoped_release release;
-    status = run(common);
-  } catch (const Interrupted&) {
-    if (!raised) throw;
-    g_stop.store(false);
-    raised->restore();
-    throw py::error_already_set();
-  }
-  if (raised) {  // at the last run: the command finished, the callback's error still stands
-    raised->restore();
-    throw py::error_already_set();
-  }
+  const int status = callback.run([&] { return run(common); });
   return status;
 }
 

@@ -14,11 +14,7 @@
 namespace brvean {
 
 int RunSpectrum(const CommonOptions& common, const SpectrumCommandOptions& o) {
-  const CsvTable t = ReadCsv(common.config);
-  const int ct = t.require_column("time");
-  RequireIncreasing(t, ct);  // with the file's line (ComputeSpectra knows samples only)
-  const std::vector<double> time(t.values.col(ct).data(), t.values.col(ct).data() + t.values.rows());
-  const SpectraTable s = ComputeSpectra(time, t.header, t.values, o, t.file, t.lines);
+  const SpectraTable s = SpectraOfCsv(common.config, o);
   OutputSet files(common.output_dir);
   const int rows = static_cast<int>(s.frequency.size()), nc = static_cast<int>(s.columns.size());
   Matrix table(rows, nc + 1);
@@ -29,7 +25,7 @@ int RunSpectrum(const CommonOptions& common, const SpectrumCommandOptions& o) {
   files.write_csv("spectrum.csv", header, table);
   YAML::Emitter y;
   y.SetDoublePrecision(8);
-  y << YAML::BeginMap << YAML::Key << "source" << YAML::Value << t.file;
+  y << YAML::BeginMap << YAML::Key << "source" << YAML::Value << s.source;
   y << YAML::Key << "sampling_hz" << YAML::Value << 1.0 / s.dt;
   y << YAML::Key << "resolution_hz" << YAML::Value << s.resolution;
   y << YAML::Key << "window" << YAML::Value << o.window << YAML::Key << "detrend" << YAML::Value << o.detrend;
@@ -46,7 +42,7 @@ int RunSpectrum(const CommonOptions& common, const SpectrumCommandOptions& o) {
   files.write_text("spectrum.yaml", std::string(y.c_str()) + "\n");
   files.commit();
   if (!common.quiet) {
-    std::printf("spectrum: %ld samples at %.6g Hz, resolution %.4g Hz (padded)\n", static_cast<long>(time.size()),
+    std::printf("spectrum: %ld samples at %.6g Hz, resolution %.4g Hz (padded)\n", static_cast<long>(s.samples),
                 1.0 / s.dt, s.resolution);
     for (int c = 0; c < nc; ++c) {
       std::printf("  %-24s", s.columns[c].c_str());

@@ -5,6 +5,7 @@
 
 #include "brvean/errors.h"
 #include "brvean/record.h"
+#include "csv_table.h"
 
 namespace brvean {
 
@@ -40,6 +41,8 @@ SpectraTable ComputeSpectra(const std::vector<double>& time, const std::vector<s
   if (n < 8) throw InputError(source + ": a spectrum needs at least 8 samples");
   UniformTimeStep(time, lines, source, "time step is not uniform (the FFT needs uniform sampling)");
   SpectraTable out;
+  out.source = source;
+  out.samples = time.size();
   out.dt = (time[n - 1] - time[0]) / static_cast<double>(n - 1);
   std::vector<int> cols;
   if (o.columns.empty()) {
@@ -77,6 +80,14 @@ SpectraTable ComputeSpectra(const std::vector<double>& time, const std::vector<s
     out.peaks.push_back(kept);
   }
   return out;
+}
+
+SpectraTable SpectraOfCsv(const std::string& file, const SpectrumCommandOptions& options) {
+  const CsvTable t = ReadCsv(file);
+  const int ct = t.require_column("time");
+  RequireIncreasing(t, ct);  // with the file's line (ComputeSpectra knows samples only)
+  const std::vector<double> time(t.values.col(ct).data(), t.values.col(ct).data() + t.values.rows());
+  return ComputeSpectra(time, t.header, t.values, options, t.file, t.lines);
 }
 
 }  // namespace brvean

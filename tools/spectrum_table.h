@@ -13,6 +13,8 @@
 namespace brvean {
 
 struct SpectraTable {
+  std::string source;                // the table's file (or what the caller named it)
+  size_t samples = 0;
   double dt = 0.0;                   // s, the table's step
   std::vector<std::string> columns;  // analysed, in order
   Vector frequency;                  // Hz, up to f_max
@@ -29,5 +31,8 @@ struct SpectraTable {
 SpectraTable ComputeSpectra(const std::vector<double>& time, const std::vector<std::string>& names,
                             const Matrix& values, const SpectrumCommandOptions& options, const std::string& source,
                             const std::vector<int>& lines = {});
+
+// The same of a CSV file with a `time` column (the spectrum command's input).
+SpectraTable SpectraOfCsv(const std::string& file, const SpectrumCommandOptions& options);
 
 }  // namespace brvean

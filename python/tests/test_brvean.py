@@ -218,6 +218,16 @@ def test_sweep_progress_that_raises_stops_it_and_writes_nothing():
         assert not os.path.exists(os.path.join(out, "sweep.csv"))
         r = brvean.sweep(config, ["vehicles[0].speed=5:26:8"], out, jobs=1)
         assert r["status"] == 0 and len(r["table"]["vehicles[0].speed"]) == 8
+    # Raised at the last run, after the runs' last poll: the sweep completes,
+    # the exception still reaches the caller, and the stop it asked for does
+    # not leak into the next call.
+    def last(done, total):
+        if done == total:
+            raise Enough("at the end")
+    with tempfile.TemporaryDirectory() as out:
+        with pytest.raises(Enough, match="at the end"):
+            brvean.sweep(config, ["vehicles[0].speed=5:25:3"], out, jobs=1, progress=last)
+    assert len(brvean.simulate(brvean.load_config(config))["response"]["time"]) > 100
     with pytest.raises(brvean.InputError, match="reads its config from a file"):
         brvean.sweep(brvean.load_config(config), ["vehicles[0].speed=5:25:5"], "unused")
     with pytest.raises(brvean.InputError, match="command"):
