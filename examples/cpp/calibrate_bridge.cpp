@@ -14,7 +14,7 @@
 #include "example_bridge.h"
 
 int main() {
-  try {
+  return example::Run([] {
     const double design = 14.45e9, built = 1.15 * design;
     brvean::Config structure = example::Crossing(15.0, built);
     structure.bridge.mesh_longitudinal = 80;
@@ -31,18 +31,15 @@ int main() {
     spec.parameters = {{"bridge.flexural_rigidity", design, 0.5 * design, 2.0 * design}};
     const brvean::CalibrationResult r = brvean::Calibrate(model, record, spec);
     const double ei = r.estimate[0], sd = r.std_dev[0];
-    std::printf("EI %.4g +- %.2g N m^2 (structure %.4g, design %.4g): %+.2f%%, %.2f std devs; %d iterations, "
-                "adequacy ratio %.2f%s\n",
-                ei, sd, built, design, 100 * (ei / built - 1), (ei - built) / sd, r.iterations, r.adequacy.ratio,
-                r.adequacy.adequate ? "" : " (the model does not explain the record)");
+    std::printf(
+        "EI %.4g +- %.2g N m^2 (structure %.4g, design %.4g): %+.2f%%, %.2f std devs; %d "
+        "iterations, "
+        "adequacy ratio %.2f%s\n",
+        ei, sd, built, design, 100 * (ei / built - 1), (ei - built) / sd, r.iterations,
+        r.adequacy.ratio, r.adequacy.adequate ? "" : " (the model does not explain the record)");
     for (const std::string& w : r.warnings) std::printf("warning: %s\n", w.c_str());
-    const bool ok = std::abs(ei - built) < 3 * sd && std::abs(ei / built - 1) < 0.02 && r.adequacy.adequate;
+    const bool ok =
+        std::abs(ei - built) < 3 * sd && std::abs(ei / built - 1) < 0.02 && r.adequacy.adequate;
     return ok ? 0 : 1;
-  } catch (const brvean::InputError& e) {
-    std::fprintf(stderr, "input error: %s\n", e.what());
-    return 2;
-  } catch (const brvean::RunError& e) {
-    std::fprintf(stderr, "run error: %s\n", e.what());
-    return 1;
-  }
+  });
 }

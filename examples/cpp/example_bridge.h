@@ -8,6 +8,8 @@
 
 #include <brvean/forward.h>
 
+#include <cstdio>
+
 namespace example {
 
 inline brvean::Config Beam(double flexural_rigidity = 14.45e9) {
@@ -54,6 +56,22 @@ inline brvean::Config Crossing(double speed, double flexural_rigidity = 14.45e9)
   c.road.roughness.iso_class = "A";
   c.road.roughness.seed = 7;
   return c;
+}
+
+// An example's main: body()'s exit status, or 2 for bad input (InputError:
+// its message names the struct field) and 1 for a run that could not finish
+// (RunError), each with its one line on stderr.
+template <class Body>
+int Run(Body body) {
+  try {
+    return body();
+  } catch (const brvean::InputError& e) {
+    std::fprintf(stderr, "input error: %s\n", e.what());
+    return 2;
+  } catch (const brvean::RunError& e) {
+    std::fprintf(stderr, "run error: %s\n", e.what());
+    return 1;
+  }
 }
 
 }  // namespace example

@@ -16,42 +16,40 @@
 #include "example_bridge.h"
 
 int main() {
-  try {
+  return example::Run([] {
     const double g = brvean::kGravity, weighbridge[2] = {6520 * g, 8860 * g};
     brvean::Config structure = example::Crossing(15.0);
     structure.bridge.mesh_longitudinal = 80;
     structure.analysis.method = brvean::SolverMethod::kFull;
     structure.analysis.time_step = 0.001;
     const brvean::SimulationResult truth = brvean::Simulate(structure);
-    const brvean::MeasuredRecord record = brvean::MakeSyntheticRecord(truth, {"g1", "g2", "g3"}, 200, 0.02, 2);
+    const brvean::MeasuredRecord record =
+        brvean::MakeSyntheticRecord(truth, {"g1", "g2", "g3"}, 200, 0.02, 2);
 
-    const brvean::Config model = example::Crossing(15.0);  // where the axles are; masses and springs unused
+    const brvean::Config model =
+        example::Crossing(15.0);  // where the axles are; masses and springs unused
     const brvean::IdentificationResult moses = brvean::IdentifyStaticWeights(model, record);
-    const brvean::IdentificationResult dynamic = brvean::IdentifyForces(model, record, brvean::IdentificationSpec{});
+    const brvean::IdentificationResult dynamic =
+        brvean::IdentifyForces(model, record, brvean::IdentificationSpec{});
     const std::vector<brvean::AxleScore> scores =
         brvean::ScoreIdentification(truth, dynamic, {weighbridge[0], weighbridge[1]});
     bool ok = true;
     for (int a = 0; a < 2; ++a) {
       const double e = moses.static_weights[a] / weighbridge[a] - 1;
-      std::printf("%s: Moses %.1f kg (%+.2f%%), dynamic identification's mean %.1f kg, its dynamic part's "
-                  "error %.2f of the true dynamic RMS %.2f kN\n",
-                  moses.axle_columns[a].c_str(), moses.static_weights[a] / g, 100 * e,
-                  dynamic.static_weights[a] / g, scores[a].dynamic_error, scores[a].dynamic_rms / 1e3);
+      std::printf(
+          "%s: Moses %.1f kg (%+.2f%%), dynamic identification's mean %.1f kg, its dynamic part's "
+          "error %.2f of the true dynamic RMS %.2f kN\n",
+          moses.axle_columns[a].c_str(), moses.static_weights[a] / g, 100 * e,
+          dynamic.static_weights[a] / g, scores[a].dynamic_error, scores[a].dynamic_rms / 1e3);
       ok = ok && std::abs(e) < 0.03;
     }
     const double gross = moses.gross_weight / (weighbridge[0] + weighbridge[1]) - 1;
     std::printf("gross %+.2f%%; %s prior; adequacy ratio %.2f\n", 100 * gross,
                 dynamic.prior == brvean::ForcePrior::kVehicle    ? "vehicle"
                 : dynamic.prior == brvean::ForcePrior::kSpectral ? "spectral"
-                                                                  : "smooth",
+                                                                 : "smooth",
                 dynamic.adequacy.ratio);
     if (!dynamic.warning.empty()) std::printf("warning: %s\n", dynamic.warning.c_str());
     return ok && std::abs(gross) < 0.01 ? 0 : 1;
-  } catch (const brvean::InputError& e) {
-    std::fprintf(stderr, "input error: %s\n", e.what());
-    return 2;
-  } catch (const brvean::RunError& e) {
-    std::fprintf(stderr, "run error: %s\n", e.what());
-    return 1;
-  }
+  });
 }

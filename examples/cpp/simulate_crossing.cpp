@@ -11,7 +11,7 @@
 #include "example_bridge.h"
 
 int main() {
-  try {
+  return example::Run([] {
     const double g = brvean::kGravity, span = 20.0;
     // Closed form: the static midspan moment's largest value over positions.
     const double loads[2] = {6520 * g, 8860 * g}, offsets[2] = {0.0, 4.6};
@@ -27,19 +27,22 @@ int main() {
     for (double speed : {1.0, 20.0}) {
       const brvean::SimulationResult r = brvean::Simulate(example::Crossing(speed));
       const auto& cols = r.output_columns;
-      const int mid = static_cast<int>(std::find(cols.begin(), cols.end(), "moment:mid") - cols.begin());
-      const double dynamic = r.outputs.col(mid).maxCoeff(), stat = r.static_outputs.col(mid).maxCoeff();
-      std::printf("%4.0f m/s: midspan moment %.4g N m, static %.4g N m (closed form %.4g), amplification %.3f, "
-                  "%zu steps\n",
-                  speed, dynamic, stat, closed, dynamic / stat, r.time.size());
+      const int mid =
+          static_cast<int>(std::find(cols.begin(), cols.end(), "moment:mid") - cols.begin());
+      const double dynamic = r.outputs.col(mid).maxCoeff(),
+                   stat = r.static_outputs.col(mid).maxCoeff();
+      std::printf(
+          "%4.0f m/s: midspan moment %.4g N m, static %.4g N m (closed form %.4g), amplification "
+          "%.3f, "
+          "%zu steps\n",
+          speed, dynamic, stat, closed, dynamic / stat, r.time.size());
       if (std::abs(stat / closed - 1) > 0.01) {
-        std::fprintf(stderr, "static peak %.6g differs from the closed form %.6g by more than 1%%\n", stat, closed);
+        std::fprintf(stderr,
+                     "static peak %.6g differs from the closed form %.6g by more than 1%%\n", stat,
+                     closed);
         return 1;
       }
     }
     return 0;
-  } catch (const brvean::InputError& e) {  // bad structs: the message names the field
-    std::fprintf(stderr, "input error: %s\n", e.what());
-    return 2;
-  }
+  });
 }
