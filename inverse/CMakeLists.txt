@@ -8,6 +8,7 @@ add_library(brvean_inverse
   src/force_identification.cpp
   src/identification_score.cpp
   src/identification_bound.cpp
+  src/instrumentation_plan.cpp
   src/kinematics.cpp
   src/model_adequacy.cpp
   src/known_vehicle_prior.cpp

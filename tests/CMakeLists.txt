@@ -70,6 +70,7 @@ brvean_test_executable(brvean_slow_tests slow
   dynamic_load_test.cpp
   field_record_test.cpp
   lateral_position_test.cpp
+  instrumentation_plan_test.cpp
 )
 
 # Thread safety, a separate small executable so that tools/tsan.sh can build

@@ -658,6 +658,43 @@ std::vector<Case> Catalogue() {
        })
     k.push_back({name, "wim", {{"c.yaml", config}, {"r.csv", record}, {"ref.csv", "time,axles\n1,2\n"}}, "", expect,
                  where});
+  // ---- plan: the section, its channels, rates, search and the road it needs
+  const std::string plan_base =
+      "bridge: {type: beam, span: 20.0, flexural_rigidity: 1.4e10, mass_per_length: 8600, mesh: {longitudinal: 10}}\n"
+      "outputs: {sections: [{name: q1, x: 5.0}, {name: mid, x: 10.0}], accelerations: [{name: acc, x: 10.0}]}\n"
+      "vehicles: [{include: " + std::string(BRVEAN_SOURCE_DIR) + "/configs/vehicles/control_truck.yaml, speed: 15}]\n"
+      "road: {approach: 10.0, roughness: {model: iso8608, class: B, seed: 3}}\n"
+      "analysis: {time_step: 0.002, method: modal, modes: 10}\n";
+  const std::string plan = plan_base + "plan:\n  channels: [q1, mid]\n";
+  for (const auto& [name, config, args, expect, where] : std::vector<std::tuple<std::string, std::string, std::string,
+                                                                                 std::string, std::string>>{
+           {"plan_without_section", plan_base, "", "needs a plan section", "c.yaml"},
+           {"plan_unknown_key", plan + "  gauges: 5\n", "", "gauges", "plan.gauges"},
+           {"plan_unknown_channel", Replace(plan, "[q1, mid]", "[q1, q2]"), "", "'q2' is not an output", "plan"},
+           {"plan_acceleration", Replace(plan, "[q1, mid]", "[q1, acc]"), "", "no static response", "plan"},
+           {"plan_channel_twice", Replace(plan, "[q1, mid]", "[q1, q1]"), "", "listed twice", "plan"},
+           {"plan_rate_above_record_rate", plan + "  rate: 2000\n", "", "must not exceed record_rate", "plan.rate"},
+           {"plan_roads_one", plan + "  roads: 1\n", "", "2", "plan.roads"},
+           {"plan_noise_negative", plan + "  noise: -0.02\n", "", "fraction", "plan.noise"},
+           {"plan_noise_unknown_kind", plan + "  noise: {strian: 1e-6}\n", "", "strian", "plan.noise"},
+           {"plan_budget_beyond_candidates", plan + "  search: {candidates: [q1, mid], budget: 3}\n", "", "2",
+            "plan.search.budget"},
+           {"plan_search_without_budget", plan + "  search: {candidates: [q1, mid]}\n", "", "how many",
+            "plan.search.budget"},
+           {"plan_unknown_criterion", plan + "  search: {candidates: [q1, mid], budget: 1, criterion: cost}\n", "",
+            "dynamic, static", "plan.search.criterion"},
+           {"plan_calibration_without_section", plan + "  calibration: true\n", "", "calibration section",
+            "plan.calibration"},
+           {"plan_road_without_roughness", Replace(plan, ", roughness: {model: iso8608, class: B, seed: 3}", ""), "",
+            "brvean plan simulates the vehicle on other roads", "c.yaml: road.roughness"},
+           {"plan_moving_force",
+            Replace(plan, "{include: " + std::string(BRVEAN_SOURCE_DIR) + "/configs/vehicles/control_truck.yaml, speed: 15}",
+                    "{model: moving_force, speed: 15, axle_load: [5e4], axle_offsets: [0]}"),
+            "", "needs the vehicle's dynamics", "c.yaml: vehicles"},
+           {"plan_not_a_number_by_set", plan, "--set plan.record_rate=fast", "expected a number",
+            "(--set): plan.record_rate"},
+       })
+    k.push_back({name, "plan", {{"c.yaml", config}}, args, expect, where});
   return k;
 }
 

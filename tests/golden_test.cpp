@@ -2,7 +2,8 @@
 // executable a user runs:
 //  - ShippedConfig/*: every config in configs/ run as shipped with the
 //    command it is written for (a `calibration:` section -> calibrate, an
-//    `identification:` section -> identify, otherwise simulate): exit 0, every
+//    `identification:` section -> identify, `wim:` -> wim, `plan:` -> plan,
+//    otherwise simulate): exit 0, every
 //    documented output file written, no NaN or inf in them (forces.csv is NaN off
 //    the span by design), and their digest equal to the stored one;
 //  - GoldenCase/*: the other commands and models on shipped data (modes,
@@ -54,6 +55,7 @@ std::vector<std::string> FilesOf(const std::string& command) {
   if (command == "spectrum") return {"spectrum.csv", "spectrum.yaml"};
   if (command == "sweep") return {"sweep.csv", "sweep.yaml"};
   if (command == "wim") return {"vehicles.csv", "wim.yaml", "accuracy.yaml"};
+  if (command == "plan") return {"plan.yaml", "plan_noise.csv", "plan_gauges.csv"};
   return {};
 }
 
@@ -100,6 +102,7 @@ TEST_P(ShippedConfig, RunsAsShippedAndMatchesGolden) {
   if (yaml.find("\ncalibration:") != std::string::npos) command = "calibrate";
   else if (yaml.find("\nidentification:") != std::string::npos) command = "identify";
   else if (yaml.find("\nwim:") != std::string::npos) command = "wim";
+  else if (yaml.find("\nplan:") != std::string::npos) command = "plan";
   CheckGolden("shipped_" + name, RunCase({name, command, "configs/" + name + ".yaml", ""}));
 }
 

@@ -18,7 +18,7 @@ target_link_libraries(brvean_config PUBLIC brvean_forward brvean_io yaml-cpp)
 # The commands, shared by the CLI (main.cpp: the command line) and the
 # Python module.
 add_library(brvean_commands identify_run.cpp spectrum_table.cpp commands.cpp simulate_command.cpp
-  spectrum_command.cpp calibrate_command.cpp identify_command.cpp sweep_command.cpp sweep_journal.cpp
+  plan_command.cpp spectrum_command.cpp calibrate_command.cpp identify_command.cpp sweep_command.cpp sweep_journal.cpp
   batch_command.cpp batch_manifest.cpp wim_command.cpp)
 target_compile_definitions(brvean_commands PRIVATE BRVEAN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(brvean_commands PUBLIC brvean_config brvean_inverse brvean_io brvean_distributed)

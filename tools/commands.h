@@ -59,6 +59,8 @@ int RunWim(const CommonOptions& common, const WimOptions& options = {});
 int RunCalibrate(const CommonOptions& common);
 int RunIdentify(const CommonOptions& common);
 int RunSweep(const CommonOptions& common, const std::vector<std::string>& vary, int jobs);
+// brvean plan: the expected errors of a sensor layout (section plan).
+int RunPlan(const CommonOptions& common);
 int RunSpectrum(const CommonOptions& common, const SpectrumCommandOptions& options);
 int RunModes(const CommonOptions& common, const ModesOptions& options);
 int RunInfluence(const CommonOptions& common, const InfluenceOptions& options);

@@ -88,6 +88,8 @@ int main(int argc, char** argv) {
                 "as vehicles are found");
   wim->add_option("--idle", wim_opt.idle, "with --follow: stop when the record has not grown for this many s (0: never)")
       ->check(CLI::Range(0.0, 1e6));
+  auto* plan = app.add_subcommand("plan", "expected accuracy of a sensor layout before the field test (section plan)");
+  AddCommon(plan, &common, "CONFIG");
   auto* batch = app.add_subcommand("batch", "identify or calibrate every record of a manifest");
   batch->add_option("MANIFEST", batch_opt.manifest, "CSV: a 'record' column, optional id, speed, entry_time, config paths")
       ->required();
@@ -125,6 +127,7 @@ int main(int argc, char** argv) {
     if (*sweep) return brvean::RunSweep(common, sweep_vary, jobs);
     if (*batch) return brvean::RunBatch(common, batch_opt);
     if (*wim) return brvean::RunWim(common, wim_opt);
+    if (*plan) return brvean::RunPlan(common);
   } catch (const brvean::PeerFailed& e) {
     return e.status;  // the failing process printed the error
   } catch (const brvean::InputError& e) {

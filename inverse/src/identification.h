@@ -193,8 +193,9 @@ int RunAxleColumn(const SimulationResult& run, const AxleWindow& ax);
 Matrix JointForceCovariance(const std::vector<const SimulationResult*>& runs, const std::vector<AxleWindow>& axles,
                             const std::vector<double>& time, double dt, int unknowns);
 // The InputErrors alone (roads 1 - 64; classes A - H, each once, an ISO 8608
-// road; a random road; a vehicle with dynamics).
-void CheckKnownVehicle(const Config& config, int roads, const std::vector<std::string>& classes = {});
+// road; a random road; a vehicle with dynamics); `who` the messages' subject.
+void CheckKnownVehicle(const Config& config, int roads, const std::vector<std::string>& classes = {},
+                       const std::string& who = "the known-vehicle prior");
 // The known-vehicle prior's candidates: one per class of `classes` (the
 // config's road.roughness at that ISO 8608 class), or the config's road
 // alone when it is empty; each with its roads' covariance. `classes` as

@@ -229,7 +229,8 @@ Matrix JointForceCovariance(const std::vector<const SimulationResult*>& runs,
   return cov;
 }
 
-void CheckKnownVehicle(const Config& config, int roads, const std::vector<std::string>& classes) {
+void CheckKnownVehicle(const Config& config, int roads, const std::vector<std::string>& classes,
+                       const std::string& who) {
   if (roads < 1 || roads > 64)
     throw InputError("IdentificationSpec::known_vehicle_roads (" + std::to_string(roads) +
                      ") must be 1 - 64");
@@ -249,13 +250,13 @@ void CheckKnownVehicle(const Config& config, int roads, const std::vector<std::s
         "iso8608 (the classes' roads share its seed, tyre patch and random_level)");
   if (model != RoughnessModel::kIso8608 && model != RoughnessModel::kPsd)
     throw InputError(config.source_file +
-                     ": road.roughness: the known-vehicle prior simulates the vehicle on other "
+                     ": road.roughness: " + who + " simulates the vehicle on other "
                      "roads of this roughness: give model iso8608 or psd (the class or PSD the "
                      "road is thought to have)");
   for (const VehicleConfig& v : config.vehicles)
     if (v.model == "moving_force")
       throw InputError(config.source_file +
-                       ": vehicles: the known-vehicle prior needs the vehicle's dynamics (a "
+                       ": vehicles: " + who + " needs the vehicle's dynamics (a "
                        "moving_force vehicle has none): give its masses, springs and tyres");
 }
 

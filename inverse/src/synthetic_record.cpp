@@ -16,9 +16,14 @@ std::vector<double> RecordNoiseLevels(const MeasuredRecord& clean, double e_p) {
 
 void AddRecordNoise(MeasuredRecord* r, double e_p, unsigned long long seed) {
   if (e_p <= 0) return;
+  AddNoiseLevels(r, RecordNoiseLevels(*r, e_p), seed);
+}
+
+void AddNoiseLevels(MeasuredRecord* r, const std::vector<double>& levels, unsigned long long seed) {
+  if (levels.size() != static_cast<size_t>(r->values.cols()))
+    throw InputError("AddNoiseLevels: one noise level per channel (" + std::to_string(r->values.cols()) + ")");
   std::mt19937_64 rng(seed);
   auto uniform = [&] { return (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53; };  // (0, 1)
-  const std::vector<double> levels = RecordNoiseLevels(*r, e_p);
   for (Eigen::Index c = 0; c < r->values.cols(); ++c) {
     const double level = levels[c];
     for (Eigen::Index k = 0; k < r->values.rows(); ++k) {

@@ -22,8 +22,10 @@ struct CalibrationSetup {
   std::vector<std::string> warnings;  // printed by calibrate, written to calibration.yaml
 };
 
-// Throws InputError naming the file, line and key.
-CalibrationSetup LoadCalibration(const ConfigDocument& doc);
+// Throws InputError naming the file, line and key. `without_record`: the
+// measured record is neither required nor read (record left empty; brvean
+// plan simulates one).
+CalibrationSetup LoadCalibration(const ConfigDocument& doc, bool without_record = false);
 
 // Reads a measured record (CSV with `time` and the channel columns) and
 // converts it to SI. `units`: strain | microstrain | si.

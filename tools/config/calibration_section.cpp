@@ -14,7 +14,7 @@
 
 namespace brvean {
 
-CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
+CalibrationSetup LoadCalibration(const ConfigDocument& doc, bool without_record) {
   const Context ctx{&doc.file, &doc.overridden, &doc.origins};
   const MapReader top(ctx, doc.root, "", TopLevelKeys());
   const Config base = ParseConfig(doc);
@@ -24,7 +24,8 @@ CalibrationSetup LoadCalibration(const ConfigDocument& doc) {
 
   // measured
   std::string units;
-  setup.record = ParseMeasured(ctx, cal.map("measured", {"file", "units", "channels", "noise"}), doc, base, &units);
+  if (!without_record)
+    setup.record = ParseMeasured(ctx, cal.map("measured", {"file", "units", "channels", "noise"}), doc, base, &units);
 
   // time shift
   if (cal.has("time_shift")) {

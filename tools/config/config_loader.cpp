@@ -153,7 +153,8 @@ YAML::Node NearestNode(const YAML::Node& root, std::string path) {
 
 const std::vector<std::string>& TopLevelKeys() {
   static const std::vector<std::string> kKeys = {"title",   "bridge",  "vehicles",    "road",
-                                                 "analysis", "outputs", "calibration", "identification", "wim"};
+                                                 "analysis", "outputs", "calibration", "identification", "wim",
+                                                 "plan"};
   return kKeys;
 }
 

@@ -11,4 +11,5 @@ set(BRVEAN_CONFIG_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/calibration_section.cpp
   ${CMAKE_CURRENT_LIST_DIR}/identification_section.cpp
   ${CMAKE_CURRENT_LIST_DIR}/wim_section.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/plan_section.cpp
 )

@@ -18,6 +18,10 @@ MeasuredRecord MakeSyntheticRecord(const SimulationResult& run, const std::vecto
 // Adds noise to a record in place (same convention).
 void AddRecordNoise(MeasuredRecord* record, double noise_fraction, unsigned long long seed);
 
+// Adds white Gaussian noise of the given std dev per channel (SI), the same
+// generator and draw order: AddRecordNoise is this with RecordNoiseLevels.
+void AddNoiseLevels(MeasuredRecord* record, const std::vector<double>& levels, unsigned long long seed);
+
 // The noise std dev per channel that AddRecordNoise gives a record whose
 // values are `clean`: noise_fraction x the channel's mean |value| (what a
 // caller states as MeasuredRecord::noise).
