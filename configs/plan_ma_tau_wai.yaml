@@ -7,8 +7,10 @@
 # The bridge, vehicle and road are those of configs/ma_tau_wai.yaml (where
 # every number's source is given); the analysis is modal (the plan's model
 # simulates the vehicle on `roads` roads).
-# ASSUMPTION: gauge noise 0.5 microstrain RMS per sample at 1 kHz (a foil gauge
-# on a 24-bit bridge amplifier, typically 0.2 - 1 microstrain); state your own.
+# ASSUMPTIONS (state your own): gauge noise 0.5 microstrain RMS per sample at
+# 1 kHz (a foil gauge on a 24-bit bridge amplifier, typically 0.2 - 1
+# microstrain); load cells under the bearings 200 N RMS (0.1% of a 200 kN
+# cell's range).
 bridge:
   type: slab_on_girder
   span: 28.0
@@ -81,13 +83,14 @@ outputs:
     - {name: ch7, x: 24.516, girders: all}
     - {name: entry, x: 1.0, girders: all}
     - {name: exit, x: 27.0, girders: all}
+  reactions: [{name: r0, support: 0}, {name: r1, support: 1}]
 plan:
   channels: [ch1, ch2, ch3, ch4, ch5, ch6, ch7]   # the seed paper's layout
-  noise: {strain: 0.5e-6}
+  noise: {strain: 0.5e-6, reaction: 200}
   record_rate: 1000
   rate: 200
   roads: 8
   search:
     candidates: [g1x1, g1x2, g1x3, g1x4, g2x1, g2x2, g2x3, g2x4, g3x1, g3x2, g3x3, g3x4, g4x1, g4x2, g4x3, g4x4, g5x1, g5x2, g5x3, g5x4]
     budget: 5
-  wim: {detectors: [entry, exit]}
+  wim: {detectors: [entry, exit, r0, r1]}   # near-support gauges, and load cells under the bearings

@@ -654,6 +654,10 @@ int WimPy(const std::string& config, const std::string& output, const std::vecto
   return RunCommandPy(config, output, overrides, progress, [&](const CommonOptions& c) { return RunWim(c); });
 }
 
+int PlanPy(const std::string& config, const std::string& output, const std::vector<std::string>& overrides) {
+  return RunCommandPy(config, output, overrides, py::none(), [&](const CommonOptions& c) { return RunPlan(c); });
+}
+
 }  // namespace
 }  // namespace brvean
 
@@ -717,6 +721,7 @@ PYBIND11_MODULE(_brvean, m) {
   m.def("_batch", &BatchPy, py::arg("config"), py::arg("manifest"), py::arg("output"), py::arg("command"),
         py::arg("jobs"), py::arg("overrides"), py::arg("progress"));
   m.def("_wim", &WimPy, py::arg("config"), py::arg("output"), py::arg("overrides"), py::arg("progress"));
+  m.def("_plan", &PlanPy, py::arg("config"), py::arg("output"), py::arg("overrides"));
   m.def("_read_yaml", &ReadYamlPy, py::arg("path"));
   m.def("version", [] { return std::string(BRVEAN_VERSION); }, "The project version (the CLI's brvean --version).");
 }

@@ -13,8 +13,10 @@ FAST="--set analysis.method=modal --set analysis.free_vibration=0.2"
 "$BRVEAN" simulate "$CFG" -q -o "$OUT/run" $FAST
 "$BRVEAN" spectrum "$OUT/run/response.csv" -q -o "$OUT/run"
 "$BRVEAN" sweep "$CFG" -q -o "$OUT/sweep" $FAST --vary "vehicles[0].speed=8:12:2" --vary road.roughness.seed=1:2:2
+"$BRVEAN" plan "$SRC/configs/plan_ma_tau_wai.yaml" -q -o "$OUT/plan" --set plan.simulated_tests=0 \
+  --set plan.rate=50 --set plan.roads=2 --set plan.search.budget=2
 "$SRC/tools/plot.py" "$OUT" > "$OUT/log"
-for f in run/response run/spectrum run/modes sweep/sweep; do
+for f in run/response run/spectrum run/modes sweep/sweep plan/plan; do
   for ext in png svg; do
     test -s "$OUT/$f.$ext" || { echo "missing $f.$ext"; cat "$OUT/log"; exit 1; }
   done

@@ -57,20 +57,15 @@ void WriteDetectors(const PlanSpec& s, const std::vector<PlanDetector>& detector
     << YAML::Value << s.wim_threshold;
   y << YAML::Key << "smallest_axle_note" << YAML::Value
     << "N: the lightest axle whose detector signal (the channel's smoothed derivative) reaches "
-       "`threshold` robust "
-       "std devs of the detector's noise, at the vehicle's speed; an axle must be found at both "
-       "detectors";
-  double worst = 0;
+       "`threshold` robust std devs of the detector's noise, at the vehicle's speed (wim pairs an "
+       "axle's entry and exit events: the larger of the two detectors' limits holds)";
   y << YAML::Key << "detectors" << YAML::Value << YAML::BeginSeq;
   for (const PlanDetector& d : detectors) {
-    worst = std::max(worst, d.smallest_axle);
     y << YAML::Flow << YAML::BeginMap << YAML::Key << "channel" << YAML::Value << d.channel
       << YAML::Key << "noise" << YAML::Value << d.noise << YAML::Key << "smallest_axle"
       << YAML::Value << d.smallest_axle << YAML::EndMap;
   }
-  y << YAML::EndSeq;
-  y << YAML::Key << "smallest_axle" << YAML::Value << worst;
-  y << YAML::EndMap;
+  y << YAML::EndSeq << YAML::EndMap;
 }
 
 void WriteCalibration(const PlanCalibration& c, YAML::Emitter& y) {

@@ -13,6 +13,8 @@ Scans DIR (recursively) for brvean output files and writes, next to each:
   mode_shapes.csv-> modes.png/svg: deck deflection contours of the first modes
   sweep.csv      -> sweep.png/svg: dynamic amplification vs the first varied
       value, mean and 5-95% band over the second (e.g. roughness seeds)
+  plan_noise.csv (+ plan_gauges.csv) -> plan.png/svg: brvean plan's expected
+      errors against the noise level and, with a search, the number of gauges
 Uses Debian's python3-matplotlib (tools/setup.sh installs it).
 """
 import argparse
@@ -25,6 +27,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 UNITS = {"moment": "N·m", "deflection": "m", "strain": "µε", "axle": "kN", "wheel": "kN"}
 
@@ -227,6 +230,32 @@ def plot_sweep(d):
     save(fig, os.path.join(d, "sweep"))
 
 
+def plot_plan(d):
+    _, noise = read_csv(os.path.join(d, "plan_noise.csv"))
+    gauges_path = os.path.join(d, "plan_gauges.csv")
+    panels = 2 if os.path.exists(gauges_path) else 1
+    fig, axes = plt.subplots(1, panels, figsize=(5 * panels, 4), squeeze=False)
+    series = [("dynamic_error_known_vehicle", "dynamic part, known vehicle (fraction of its RMS)"),
+              ("static_error_mean", "static axle weight (fraction)"), ("gross_weight_error", "gross weight (fraction)")]
+
+    def draw(ax, x, c, xlabel):
+        for i, (name, label) in enumerate(series):
+            ax.plot(x, c[name], "o-", color=f"C{i}", label=label)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("expected RMS error (–)")
+        ax.set_yscale("log")  # static weights' errors are 1-2 decades below the dynamic part's
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=8)
+
+    draw(axes[0][0], noise["noise_factor"], noise, "noise (multiple of the stated)")
+    axes[0][0].set_xscale("log")
+    if panels == 2:
+        _, g = read_csv(gauges_path)
+        draw(axes[0][1], g["channels"], g, "gauges (the search's best of each size)")
+        axes[0][1].xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
+    save(fig, os.path.join(d, "plan"))
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("dir")
@@ -238,7 +267,7 @@ def main():
     done = 0
     for root, _, files in os.walk(a.dir):
         jobs = [("response.csv", plot_response), ("fit.csv", plot_fit), ("spectrum.csv", plot_spectrum),
-                ("mode_shapes.csv", plot_modes), ("sweep.csv", plot_sweep)]
+                ("mode_shapes.csv", plot_modes), ("sweep.csv", plot_sweep), ("plan_noise.csv", plot_plan)]
         for name, fn in jobs:
             if name in files:
                 fn(root)

@@ -25,7 +25,7 @@ from ._brvean import Config, InputError, RunError, influence, load_config, modes
 
 __version__ = version()
 __all__ = ["BrveanWarning", "Config", "InputError", "RunError", "calibrate", "identify", "influence",
-           "load_config", "modes", "simulate", "spectrum", "sweep", "batch", "wim", "to_frame", "version",
+           "load_config", "modes", "plan", "simulate", "spectrum", "sweep", "batch", "wim", "to_frame", "version",
            "__version__"]
 
 
@@ -159,6 +159,20 @@ def batch(config, manifest, output, command="identify", jobs=0, overrides=None, 
     status = _brvean._batch(_config_path(config, "batch"), _os.fspath(manifest), _os.fspath(output), command, jobs,
                             _overrides(overrides), progress)
     result = _files(_os.fspath(output), "batch.csv", {"summary": "batch.yaml"})
+    result["status"] = status
+    return result
+
+
+def plan(config, output, overrides=None):
+    """The CLI's plan (the expected accuracy of the config's plan.channels,
+    and the search): the files in `output`. Returns status, output, summary
+    (plan.yaml), table (plan_noise.csv) and, with a search, gauges
+    (plan_gauges.csv)."""
+    status = _brvean._plan(_config_path(config, "plan"), _os.fspath(output), _overrides(overrides))
+    result = _files(_os.fspath(output), "plan_noise.csv", {"summary": "plan.yaml"})
+    gauges = _os.path.join(_os.fspath(output), "plan_gauges.csv")
+    if _os.path.exists(gauges):
+        result["gauges"] = _read_csv(gauges)
     result["status"] = status
     return result
 

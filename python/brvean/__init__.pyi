@@ -60,6 +60,8 @@ def sweep(config: PathLike, vary: Union[str, Sequence[str]], output: PathLike, j
 def batch(config: PathLike, manifest: PathLike, output: PathLike, command: str = ..., jobs: int = ...,
           overrides: Overrides = ..., progress: Optional[Callable[[int, int], Any]] = ...) -> Result:
     """Keys: status, output, table (batch.csv), summary (batch.yaml)."""
+def plan(config: PathLike, output: PathLike, overrides: Overrides = ...) -> Result:
+    """Keys: status, output, summary (plan.yaml), table (plan_noise.csv), gauges (plan_gauges.csv)."""
 def wim(config: PathLike, output: PathLike, overrides: Overrides = ...,
         progress: Optional[Callable[[int, int], Any]] = ...) -> Result:
     """Keys: status, output, table (vehicles.csv), summary (wim.yaml), accuracy."""

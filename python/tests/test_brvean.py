@@ -201,6 +201,36 @@ def test_sweep_batch_wim_equal_the_cli():
         assert len(w["table"]["gross_weight"]) > 0
 
 
+def test_plan_equals_the_cli_and_refuses_bad_input():
+    # brvean.plan writes the CLI's files (timings aside) and returns them read
+    # back; a bad section is an InputError with the CLI's one line.
+    import yaml
+    config = os.path.join(tempfile.mkdtemp(), "plan.yaml")
+    with open(config, "w") as f:
+        f.write("bridge: {type: beam, span: 20.0, flexural_rigidity: 14.45e9, mass_per_length: 8613.5, "
+                "mesh: {longitudinal: 20}}\n"
+                "outputs: {sections: [{name: q1, x: 5.0}, {name: mid, x: 10.0}, {name: q3, x: 15.0}]}\n"
+                "vehicles: [{include: %s, speed: 15}]\n"
+                "road: {approach: 20.0, roughness: {model: iso8608, class: B, seed: 7}}\n"
+                "analysis: {time_step: 0.001, method: modal, modes: 20}\n"
+                "plan: {channels: [q1, mid], roads: 4, simulated_tests: 1, search: {candidates: [q1, mid, q3], "
+                "budget: 2}}\n" % os.path.join(SOURCE, "configs", "vehicles", "control_truck.yaml"))
+    with tempfile.TemporaryDirectory() as out:
+        assert cli("plan", config, "-q", "-o", os.path.join(out, "cli")).returncode == 0
+        r = brvean.plan(config, os.path.join(out, "py"))
+        assert r["status"] == 0
+        for name in ("plan_noise.csv", "plan_gauges.csv"):
+            assert open(os.path.join(out, "cli", name)).read() == open(os.path.join(out, "py", name)).read()
+        cli_yaml = yaml.safe_load(open(os.path.join(out, "cli", "plan.yaml")))
+        for key in ("proposed", "search", "noise_curve"):
+            assert r["summary"][key] == cli_yaml[key], key
+        assert len(r["gauges"]["channels"]) == 2
+        assert r["summary"]["search"]["chosen"]["channels"][0].startswith("moment:")
+        with pytest.raises(brvean.InputError, match="plan.roads"):
+            brvean.plan(config, os.path.join(out, "bad"), overrides={"plan.roads": 1})
+        assert not os.path.exists(os.path.join(out, "bad", "plan.yaml"))
+
+
 def test_sweep_progress_that_raises_stops_it_and_writes_nothing():
     # An exception from progress stops the sweep (the runs see the stop) and
     # reaches the caller as itself; no sweep.csv is committed, and the same
