@@ -691,6 +691,11 @@ std::vector<Case> Catalogue() {
             Replace(plan, "{include: " + std::string(BRVEAN_SOURCE_DIR) + "/configs/vehicles/control_truck.yaml, speed: 15}",
                     "{model: moving_force, speed: 15, axle_load: [5e4], axle_offsets: [0]}"),
             "", "needs the vehicle's dynamics", "c.yaml: vehicles"},
+           {"plan_speed_zero", plan + "  speeds: [10, 0]\n", "", "(0, 150]", "plan.speeds[1]"},
+           {"plan_vehicle_file_missing", plan + "  vehicles: [{include: nowhere.yaml}]\n", "",
+            "vehicle file not found", "plan.vehicles[0].include"},
+           {"plan_vehicles_not_a_list", plan + "  vehicles: control_truck\n", "", "expected a list",
+            "plan.vehicles"},
            {"plan_not_a_number_by_set", plan, "--set plan.record_rate=fast", "expected a number",
             "(--set): plan.record_rate"},
        })

@@ -90,21 +90,21 @@ TEST(Plan, ErrorsBehaveAsPosteriorAndLeastSquaresMust) {
   ASSERT_EQ(r.greedy.size(), 3u);
   for (size_t k = 1; k < r.greedy.size(); ++k)
     for (size_t a = 0; a < 2; ++a)
-      EXPECT_LE(r.greedy[k].axles[a].dynamic_known_vehicle,
-                r.greedy[k - 1].axles[a].dynamic_known_vehicle + 1e-9);
+      EXPECT_LE(r.greedy[k].scenarios[0].axles[a].dynamic_known_vehicle,
+                r.greedy[k - 1].scenarios[0].axles[a].dynamic_known_vehicle + 1e-9);
   EXPECT_LE(r.chosen.criterion, r.proposed.criterion);
   ASSERT_EQ(r.noise_curve.size(), 5u);
   for (size_t a = 0; a < 2; ++a) {
-    EXPECT_NEAR(r.noise_curve[3].axles[a].dynamic_known_vehicle, 1.0,
-                0.01);                                                 // the prior's own error
-    EXPECT_LT(r.noise_curve[4].axles[a].dynamic_known_vehicle, 0.02);  // noise 1e-4 x
-    EXPECT_LT(r.noise_curve[0].axles[a].dynamic_known_vehicle,
-              r.noise_curve[1].axles[a].dynamic_known_vehicle);
-    EXPECT_LT(r.noise_curve[1].axles[a].dynamic_known_vehicle,
-              r.noise_curve[2].axles[a].dynamic_known_vehicle);
-    const double e05 = std::pow(r.noise_curve[0].axles[a].static_error, 2);
-    const double e1 = std::pow(r.noise_curve[1].axles[a].static_error, 2);
-    const double e2 = std::pow(r.noise_curve[2].axles[a].static_error, 2);
+    EXPECT_NEAR(r.noise_curve[3].scenarios[0].axles[a].dynamic_known_vehicle, 1.0,
+                0.01);  // the prior's own error
+    EXPECT_LT(r.noise_curve[4].scenarios[0].axles[a].dynamic_known_vehicle, 0.02);  // noise 1e-4 x
+    EXPECT_LT(r.noise_curve[0].scenarios[0].axles[a].dynamic_known_vehicle,
+              r.noise_curve[1].scenarios[0].axles[a].dynamic_known_vehicle);
+    EXPECT_LT(r.noise_curve[1].scenarios[0].axles[a].dynamic_known_vehicle,
+              r.noise_curve[2].scenarios[0].axles[a].dynamic_known_vehicle);
+    const double e05 = std::pow(r.noise_curve[0].scenarios[0].axles[a].static_error, 2);
+    const double e1 = std::pow(r.noise_curve[1].scenarios[0].axles[a].static_error, 2);
+    const double e2 = std::pow(r.noise_curve[2].scenarios[0].axles[a].static_error, 2);
     // On the line through (0.25, e05) and (1, e1), m^2 = 4 gives e2.
     const double slope = (e1 - e05) / 0.75;
     EXPECT_NEAR(e2, e1 + 3 * slope, 1e-9 * e2);
@@ -132,15 +132,15 @@ TEST(Plan, ExpectedErrorsMatchSimulatedFieldTests) {
   PlanSpec s = ThreeMoments();
   s.simulated_tests = 8;
   const PlanResult plan = PlanInstrumentation(model, s);
-  ASSERT_EQ(plan.proposed.axles.size(), 2u);
+  ASSERT_EQ(plan.proposed.scenarios[0].axles.size(), 2u);
   const std::vector<std::string> channels = {"moment:q1", "moment:mid", "moment:q3"};
   IdentificationSpec spec;
   spec.prior = ForcePrior::kKnownVehicle;
   spec.known_vehicle_roads = 16;
   const int tests = 12;
   std::vector<double> static_sq(2, 0.0), dyn_err(2, 0.0), dyn_norm(2, 0.0), auto_err(2, 0.0);
-  std::vector<double> loads = {plan.proposed.axles[0].static_load,
-                               plan.proposed.axles[1].static_load};
+  std::vector<double> loads = {plan.proposed.scenarios[0].axles[0].static_load,
+                               plan.proposed.scenarios[0].axles[1].static_load};
   for (int t = 0; t < tests; ++t) {
     const SimulationResult run = Simulate(Beam(80, SolverMethod::kFull, 0.0005, 101 + t));
     MeasuredRecord rec = MakeSyntheticRecord(run, channels, 1000, 0.0, 1);
@@ -168,11 +168,11 @@ TEST(Plan, ExpectedErrorsMatchSimulatedFieldTests) {
   }
   for (int a = 0; a < 2; ++a) {
     const double realised_static = std::sqrt(static_sq[a]),
-                 expected_static = plan.proposed.axles[a].static_error;
+                 expected_static = plan.proposed.scenarios[0].axles[a].static_error;
     const double realised_dynamic = std::sqrt(dyn_err[a] / dyn_norm[a]);
-    const double expected_dynamic = plan.proposed.axles[a].dynamic_known_vehicle;
+    const double expected_dynamic = plan.proposed.scenarios[0].axles[a].dynamic_known_vehicle;
     const double realised_auto = std::sqrt(auto_err[a] / dyn_norm[a]);
-    const double simulated_auto = plan.proposed.axles[a].dynamic_default_prior;
+    const double simulated_auto = plan.proposed.scenarios[0].axles[a].dynamic_default_prior;
     std::printf(
         "axle %d: static RMS error realised %.4f expected %.4f; dynamic realised %.3f expected "
         "%.3f; "
@@ -288,6 +288,56 @@ TEST(Plan, CalibrationStdDevMatchesTheSpreadOfCalibrations) {
   EXPECT_LT(spread / stated, 1.8);
 }
 
+// Scenarios (vehicles x speeds): each scenario of one plan equals the plan
+// of that vehicle at that speed alone (the same numbers: the bookkeeping
+// adds nothing), and the layout's figures are the scenarios' means (the
+// gross error their RMS). Noise in SI, so that it does not follow the
+// first scenario's response.
+TEST(Plan, ScenariosEqualTheirOwnPlans) {
+  const Config model = Beam(20, SolverMethod::kModal, 0.001, 7);
+  PlanSpec s = ThreeMoments();
+  s.roads = 3;
+  s.simulated_tests = 0;
+  s.noise_si["moment"] = 3000.0;
+  const Config three = [&] {
+    ConfigDocument doc = ConfigDocumentFromString(
+        "bridge: {type: beam, span: 20.0, flexural_rigidity: 1e10, mass_per_length: 8000}\n"
+        "vehicles: [{include: vehicles/rigid_3axle.yaml, speed: 10}]\n",
+        std::string(BRVEAN_SOURCE_DIR) + "/configs/plan_test.yaml");
+    ExpandVehicleIncludes(&doc);
+    return ParseConfig(doc);
+  }();
+  s.vehicles = {model.vehicles[0], three.vehicles[0]};
+  s.vehicle_names = {"control_truck", "rigid_3axle"};
+  s.speeds = {10.0, 20.0};
+  const PlanResult all = PlanInstrumentation(model, s);
+  ASSERT_EQ(all.proposed.scenarios.size(), 4u);
+  double dynamic = 0, gross2 = 0;
+  for (int k = 0; k < 4; ++k) {
+    const PlanScenario& sc = all.proposed.scenarios[k];
+    Config alone = model;
+    alone.vehicles = {s.vehicles[k / 2]};
+    alone.vehicles[0].speed = s.speeds[k % 2];
+    PlanSpec one = ThreeMoments();
+    one.roads = 3;
+    one.simulated_tests = 0;
+    one.noise_si["moment"] = 3000.0;
+    const PlanScenario& own = PlanInstrumentation(alone, one).proposed.scenarios[0];
+    EXPECT_EQ(sc.vehicle, s.vehicle_names[k / 2]);
+    EXPECT_EQ(sc.speed, s.speeds[k % 2]);
+    ASSERT_EQ(sc.axles.size(), own.axles.size());
+    EXPECT_EQ(sc.axles.size(), k < 2 ? 2u : 3u);
+    for (size_t a = 0; a < sc.axles.size(); ++a) {
+      EXPECT_NEAR(sc.axles[a].static_error, own.axles[a].static_error, 1e-12);
+      EXPECT_NEAR(sc.axles[a].dynamic_known_vehicle, own.axles[a].dynamic_known_vehicle, 1e-12);
+    }
+    dynamic += sc.dynamic_mean / 4;
+    gross2 += sc.gross_error * sc.gross_error / 4;
+  }
+  EXPECT_NEAR(all.proposed.dynamic_mean, dynamic, 1e-12);
+  EXPECT_NEAR(all.proposed.gross_error, std::sqrt(gross2), 1e-12);
+}
+
 TEST(Plan, BadSpecsAreInputErrors) {
   const Config model = Beam(20, SolverMethod::kModal, 0.001, 7);
   auto expect_input_error = [&](PlanSpec s, const std::string& part) {
@@ -318,6 +368,9 @@ TEST(Plan, BadSpecsAreInputErrors) {
   s = ThreeMoments();
   s.noise_fraction = NAN;
   expect_input_error(s, "noise must be a fraction");
+  s = ThreeMoments();
+  s.speeds = {15.0, -1.0};
+  expect_input_error(s, "speeds must be in (0, 150]");
   Config moving = model;
   moving.vehicles[0].model = "moving_force";
   s = ThreeMoments();

@@ -16,6 +16,23 @@
 namespace brvean {
 namespace {
 
+void WriteAxles(const std::vector<PlanAxle>& axles, YAML::Emitter& y) {
+  y << YAML::Key << "axles" << YAML::Value << YAML::BeginSeq;
+  for (const PlanAxle& a : axles) {
+    y << YAML::Flow << YAML::BeginMap << YAML::Key << "axle" << YAML::Value << a.axle;
+    y << YAML::Key << "static_load" << YAML::Value << a.static_load;
+    y << YAML::Key << "static_error" << YAML::Value << a.static_error;
+    y << YAML::Key << "dynamic_rms" << YAML::Value << a.dynamic_rms;
+    y << YAML::Key << "dynamic_error_known_vehicle" << YAML::Value << a.dynamic_known_vehicle;
+    if (std::isfinite(a.dynamic_default_prior))
+      y << YAML::Key << "dynamic_error_default_prior" << YAML::Value << a.dynamic_default_prior;
+    y << YAML::EndMap;
+  }
+  y << YAML::EndSeq;
+}
+
+// A layout: its channels and the means over the scenarios, then each
+// scenario's own numbers.
 void WriteLayout(const PlanLayout& l, YAML::Emitter& y) {
   y << YAML::BeginMap;
   y << YAML::Key << "channels" << YAML::Value << YAML::Flow << l.channels;
@@ -25,15 +42,15 @@ void WriteLayout(const PlanLayout& l, YAML::Emitter& y) {
   y << YAML::Key << "gross_weight_class" << YAML::Value << l.gross_class;
   y << YAML::Key << "static_error_mean" << YAML::Value << l.static_mean;
   y << YAML::Key << "dynamic_error_mean" << YAML::Value << l.dynamic_mean;
-  y << YAML::Key << "axles" << YAML::Value << YAML::BeginSeq;
-  for (const PlanAxle& a : l.axles) {
-    y << YAML::Flow << YAML::BeginMap << YAML::Key << "axle" << YAML::Value << a.axle;
-    y << YAML::Key << "static_load" << YAML::Value << a.static_load;
-    y << YAML::Key << "static_error" << YAML::Value << a.static_error;
-    y << YAML::Key << "dynamic_rms" << YAML::Value << a.dynamic_rms;
-    y << YAML::Key << "dynamic_error_known_vehicle" << YAML::Value << a.dynamic_known_vehicle;
-    if (std::isfinite(a.dynamic_default_prior))
-      y << YAML::Key << "dynamic_error_default_prior" << YAML::Value << a.dynamic_default_prior;
+  y << YAML::Key << "scenarios" << YAML::Value << YAML::BeginSeq;
+  for (const PlanScenario& sc : l.scenarios) {
+    y << YAML::BeginMap << YAML::Key << "vehicle" << YAML::Value << sc.vehicle;
+    y << YAML::Key << "speed" << YAML::Value << sc.speed;
+    y << YAML::Key << "gross_weight_error" << YAML::Value << sc.gross_error;
+    y << YAML::Key << "gross_weight_class" << YAML::Value << sc.gross_class;
+    y << YAML::Key << "static_error_mean" << YAML::Value << sc.static_mean;
+    y << YAML::Key << "dynamic_error_mean" << YAML::Value << sc.dynamic_mean;
+    WriteAxles(sc.axles, y);
     y << YAML::EndMap;
   }
   y << YAML::EndSeq << YAML::EndMap;
@@ -62,7 +79,8 @@ void WriteDetectors(const PlanSpec& s, const std::vector<PlanDetector>& detector
   y << YAML::Key << "detectors" << YAML::Value << YAML::BeginSeq;
   for (const PlanDetector& d : detectors) {
     y << YAML::Flow << YAML::BeginMap << YAML::Key << "channel" << YAML::Value << d.channel
-      << YAML::Key << "noise" << YAML::Value << d.noise << YAML::Key << "smallest_axle"
+      << YAML::Key << "vehicle" << YAML::Value << d.vehicle << YAML::Key << "speed" << YAML::Value
+      << d.speed << YAML::Key << "noise" << YAML::Value << d.noise << YAML::Key << "smallest_axle"
       << YAML::Value << d.smallest_axle << YAML::EndMap;
   }
   y << YAML::EndSeq << YAML::EndMap;
@@ -91,13 +109,17 @@ void PrintLayout(const char* label, const PlanLayout& l) {
   std::printf("%s: %zu channels, gross %.2f%% (%s), static %.2f%%, dynamic %.3f known vehicle\n",
               label, l.channels.size(), 100 * l.gross_error, l.gross_class.c_str(),
               100 * l.static_mean, l.dynamic_mean);
-  for (const PlanAxle& a : l.axles)
-    std::printf(
-        "  %-10s static %6.2f%%  dynamic %.3f known vehicle, %.3f default prior (simulated); "
-        "dynamic RMS "
-        "%.3g kN\n",
-        a.axle.c_str(), 100 * a.static_error, a.dynamic_known_vehicle, a.dynamic_default_prior,
-        a.dynamic_rms / 1e3);
+  for (const PlanScenario& sc : l.scenarios) {
+    if (l.scenarios.size() > 1)
+      std::printf(" %s at %.4g m/s: gross %.2f%% (%s)\n", sc.vehicle.c_str(), sc.speed,
+                  100 * sc.gross_error, sc.gross_class.c_str());
+    for (const PlanAxle& a : sc.axles)
+      std::printf(
+          "  %-10s static %6.2f%%  dynamic %.3f known vehicle, %.3f default prior "
+          "(simulated); dynamic RMS %.3g kN\n",
+          a.axle.c_str(), 100 * a.static_error, a.dynamic_known_vehicle, a.dynamic_default_prior,
+          a.dynamic_rms / 1e3);
+  }
 }
 
 }  // namespace
@@ -179,8 +201,8 @@ int RunPlan(const CommonOptions& common) {
       PrintLayout("chosen", r.chosen);
     }
     for (const PlanDetector& d : r.detectors)
-      std::printf("wim detector %s: smallest axle %.3g kN\n", d.channel.c_str(),
-                  d.smallest_axle / 1e3);
+      std::printf("wim detector %s (%s, %.4g m/s): smallest axle %.3g kN\n", d.channel.c_str(),
+                  d.vehicle.c_str(), d.speed, d.smallest_axle / 1e3);
     if (calibration)
       for (const PlanCalibrationParameter& p : calibration->parameters)
         std::printf("calibration %s: %.6g +- %.3g (%.2f%%)%s\n", p.path.c_str(), p.value, p.std_dev,

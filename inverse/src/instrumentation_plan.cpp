@@ -42,6 +42,8 @@ Matrix SymmetricRoot(const Matrix& cov) {
 // Everything a layout's score is assembled from, per channel of the union
 // of the proposed layout and the candidates, computed once.
 struct Pieces {
+  std::string vehicle;  // the scenario's label and speed
+  double speed = 0;
   std::vector<std::string> channels;  // output columns
   std::vector<double> sigma;          // noise per sample at the record rate (SI)
   std::vector<AxleLine> lines;        // every vehicle's axles, in AxleWindows' order
@@ -169,66 +171,91 @@ namespace {
 
 class Planner {
  public:
-  Planner(const Config& config, const PlanSpec& spec, Pieces pieces)
-      : config_(config), spec_(spec), p_(std::move(pieces)) {}
+  Planner(const PlanSpec& spec, std::vector<Pieces> scenarios)
+      : spec_(spec), scenarios_(std::move(scenarios)) {}
 
-  // The layout of channels `chosen` (indices into the pieces) at noise x factor.
-  PlanLayout Score(const std::vector<int>& chosen, double factor) {
-    ++evaluations_;
-    PlanLayout out;
-    out.noise_factor = factor;
-    const int na = static_cast<int>(p_.lines.size());
-    for (int c : chosen)
-      out.channels.push_back(p_.channels[c]), out.noise.push_back(factor * p_.sigma[c]);
+  // One scenario's errors for the channels `chosen` (indices into the
+  // pieces' channels) at noise x factor.
+  PlanScenario ScoreScenario(const Pieces& p, const std::vector<int>& chosen, double factor) const {
+    PlanScenario out;
+    out.vehicle = p.vehicle;
+    out.speed = p.speed;
+    const int na = static_cast<int>(p.lines.size());
     // Moses: w_k = N^-1 sum_c B_c^T y_ck / s_c^2, N = sum_c B_c^T B_c / s_c^2.
-    Matrix n = Matrix::Zero(na, na), rhs = Matrix::Zero(na, p_.runs);
+    Matrix n = Matrix::Zero(na, na), rhs = Matrix::Zero(na, p.runs);
     for (int c : chosen) {
-      const double w = 1.0 / std::pow(factor * p_.sigma[c], 2);
-      n += w * p_.static_gram[c];
-      rhs += w * p_.static_rhs[c];
+      const double w = 1.0 / std::pow(factor * p.sigma[c], 2);
+      n += w * p.static_gram[c];
+      rhs += w * p.static_rhs[c];
     }
     const Eigen::LDLT<Matrix> ldlt(n);
     const bool separable = ldlt.info() == Eigen::Success && ldlt.isPositive() &&
                            ldlt.vectorD().minCoeff() > 1e-12 * ldlt.vectorD().maxCoeff();
     const Matrix cov =
         separable ? Matrix(ldlt.solve(Matrix::Identity(na, na))) : Matrix::Constant(na, na, NAN);
-    const Matrix w = separable ? Matrix(ldlt.solve(rhs)) : Matrix::Constant(na, p_.runs, NAN);
+    const Matrix w = separable ? Matrix(ldlt.solve(rhs)) : Matrix::Constant(na, p.runs, NAN);
     double gross_load = 0, gross_bias = 0;
-    for (int a = 0; a < na; ++a) gross_load += p_.lines[a].load;
-    for (int r = 0; r < p_.runs; ++r) {
+    for (int a = 0; a < na; ++a) gross_load += p.lines[a].load;
+    for (int r = 0; r < p.runs; ++r) {
       double e = 0;
-      for (int a = 0; a < na; ++a) e += w(a, r) - p_.lines[a].load;
-      gross_bias += e * e / p_.runs;
+      for (int a = 0; a < na; ++a) e += w(a, r) - p.lines[a].load;
+      gross_bias += e * e / p.runs;
     }
     out.gross_error = std::sqrt(gross_bias + cov.sum()) / gross_load;
     out.gross_class = ExpectedGrossClass(out.gross_error, spec_.confidence);
     // The dynamic parts.
-    Matrix sns = Matrix::Zero(p_.unknowns, p_.unknowns);
-    for (int c : chosen) sns += p_.joint_sns[c] * (p_.block / std::pow(factor * p_.sigma[c], 2));
-    const std::vector<double> known = PosteriorDynamic(sns, p_.joint_root, p_);
+    Matrix sns = Matrix::Zero(p.unknowns, p.unknowns);
+    for (int c : chosen) sns += p.joint_sns[c] * (p.block / std::pow(factor * p.sigma[c], 2));
+    const std::vector<double> known = PosteriorDynamic(sns, p.joint_root, p);
     for (int a = 0; a < na; ++a) {
       PlanAxle ax;
-      ax.axle = p_.axle_names[a];
-      ax.static_load = p_.lines[a].load;
+      ax.axle = p.axle_names[a];
+      ax.static_load = p.lines[a].load;
       double bias = 0;
-      for (int r = 0; r < p_.runs; ++r) bias += std::pow(w(a, r) - ax.static_load, 2) / p_.runs;
+      for (int r = 0; r < p.runs; ++r) bias += std::pow(w(a, r) - ax.static_load, 2) / p.runs;
       ax.static_error = std::sqrt(bias + cov(a, a)) / ax.static_load;
-      ax.dynamic_rms = std::sqrt(p_.dynamic_power[a]);
+      ax.dynamic_rms = std::sqrt(p.dynamic_power[a]);
       ax.dynamic_known_vehicle = known[a];
       out.static_mean += ax.static_error / na;
       out.dynamic_mean += ax.dynamic_known_vehicle / na;
       out.axles.push_back(ax);
     }
+    return out;
+  }
+
+  // The layout over every scenario.
+  PlanLayout Score(const std::vector<int>& chosen, double factor) {
+    ++evaluations_;
+    PlanLayout out;
+    out.noise_factor = factor;
+    const Pieces& first = scenarios_.front();
+    for (int c : chosen)
+      out.channels.push_back(first.channels[c]), out.noise.push_back(factor * first.sigma[c]);
+    double gross2 = 0;
+    const double n = static_cast<double>(scenarios_.size());
+    for (const Pieces& p : scenarios_) {
+      out.scenarios.push_back(ScoreScenario(p, chosen, factor));
+      const PlanScenario& sc = out.scenarios.back();
+      gross2 += sc.gross_error * sc.gross_error / n;
+      out.static_mean += sc.static_mean / n;
+      out.dynamic_mean += sc.dynamic_mean / n;
+    }
+    out.gross_error = std::sqrt(gross2);
+    out.gross_class = ExpectedGrossClass(out.gross_error, spec_.confidence);
     out.criterion = spec_.criterion == PlanCriterion::kStatic ? out.static_mean : out.dynamic_mean;
     if (!std::isfinite(out.criterion)) out.criterion = INFINITY;
     return out;
   }
 
   int Index(const std::string& column) const {
-    return static_cast<int>(std::find(p_.channels.begin(), p_.channels.end(), column) -
-                            p_.channels.begin());
+    const std::vector<std::string>& c = scenarios_.front().channels;
+    return static_cast<int>(std::find(c.begin(), c.end(), column) - c.begin());
   }
-  const Pieces& pieces() const { return p_; }
+  size_t most_axles() const {
+    size_t n = 0;
+    for (const Pieces& p : scenarios_) n = std::max(n, p.lines.size());
+    return n;
+  }
   int evaluations() const { return evaluations_; }
 
   // The criterion of each trial layout, on the threads (each evaluation
@@ -278,9 +305,8 @@ class Planner {
   }
 
  private:
-  const Config& config_;
   const PlanSpec& spec_;
-  Pieces p_;
+  std::vector<Pieces> scenarios_;
   std::atomic<int> evaluations_{0};
 };
 
@@ -322,19 +348,19 @@ MeasuredRecord PlanChannels(const Config& config, const PlanSpec& spec, const Si
 // layout's noise drawn (seeded): the realised RMS error of each axle's
 // dynamic part, sqrt(sum ||d_hat - d||^2 / sum ||d||^2), into the layout.
 void SimulateDefaultPrior(const Config& config, const PreparedBridge& prepared,
-                          const PlanSpec& spec, PlanLayout* layout) {
-  std::vector<double> err(layout->axles.size(), 0.0), norm(layout->axles.size(), 0.0);
+                          const PlanSpec& spec, const PlanLayout& layout, PlanScenario* scenario) {
+  std::vector<double> err(scenario->axles.size(), 0.0), norm(scenario->axles.size(), 0.0);
   std::vector<double> loads;
-  for (const PlanAxle& a : layout->axles) loads.push_back(a.static_load);
+  for (const PlanAxle& a : scenario->axles) loads.push_back(a.static_load);
   IdentificationSpec id_spec;
   id_spec.rate_hz = spec.rate_hz;
   for (int t = 0; t < spec.simulated_tests; ++t) {
     Config c = config;
     c.road.roughness.seed = config.road.roughness.seed + 101 + t;
     const SimulationResult run = Simulate(c, &prepared);
-    MeasuredRecord rec = MakeSyntheticRecord(run, layout->channels, spec.record_rate_hz, 0.0, 1);
-    AddNoiseLevels(&rec, layout->noise, 1000 + static_cast<unsigned long long>(t));
-    rec.noise = layout->noise;
+    MeasuredRecord rec = MakeSyntheticRecord(run, layout.channels, spec.record_rate_hz, 0.0, 1);
+    AddNoiseLevels(&rec, layout.noise, 1000 + static_cast<unsigned long long>(t));
+    rec.noise = layout.noise;
     const std::vector<AxleScore> scores =
         ScoreIdentification(run, IdentifyForces(config, rec, id_spec), loads);
     for (size_t a = 0; a < scores.size() && a < err.size(); ++a) {
@@ -344,7 +370,7 @@ void SimulateDefaultPrior(const Config& config, const PreparedBridge& prepared,
     }
   }
   for (size_t a = 0; a < err.size(); ++a)
-    layout->axles[a].dynamic_default_prior = norm[a] > 0 ? std::sqrt(err[a] / norm[a]) : NAN;
+    scenario->axles[a].dynamic_default_prior = norm[a] > 0 ? std::sqrt(err[a] / norm[a]) : NAN;
 }
 
 // The smallest axle each WIM detector finds: the detector is the smoothed
@@ -354,8 +380,8 @@ void SimulateDefaultPrior(const Config& config, const PreparedBridge& prepared,
 // sigma ||h|| (h the filter's response to a unit sample), and a unit axle
 // load (the first axle's wheel lines, the vehicle's speed) raises it to a
 // peak |D1|: P_min = threshold sigma ||h|| / |D1|.
-void DetectorLimits(const Config& config, const PreparedBridge& prepared, const PlanSpec& spec,
-                    int n, const std::vector<double>& sigma,
+void DetectorLimits(const Config& config, const std::string& label, const PreparedBridge& prepared,
+                    const PlanSpec& spec, int n, const std::vector<double>& sigma,
                     const std::vector<std::string>& columns, PlanResult* res) {
   MeasuredRecord probe;
   probe.file = "(plan)";
@@ -387,6 +413,8 @@ void DetectorLimits(const Config& config, const PreparedBridge& prepared, const 
             .maxCoeff();
     PlanDetector d;
     d.channel = columns[c];
+    d.vehicle = label;
+    d.speed = config.vehicles[0].speed;
     d.noise = sigma[c];
     d.smallest_axle = peak > 0 ? spec.wim_threshold * sigma[c] * gain / peak : INFINITY;
     res->detectors.push_back(d);
@@ -399,6 +427,15 @@ void ValidatePlanSpec(const Config& config, const PlanSpec& spec) {
   ValidateConfig(config);
   const std::string where = config.source_file + ": plan: ";
   if (config.vehicles.empty()) throw InputError(where + "the config has no vehicle to plan for");
+  if (spec.speeds.size() > 16 || spec.vehicles.size() > 16)
+    throw InputError(where + "at most 16 speeds and 16 vehicles (each pair is a scenario)");
+  for (double v : spec.speeds)
+    if (!(v > 0 && v <= 150)) throw InputError(where + "speeds must be in (0, 150] m/s");
+  for (const VehicleConfig& v : spec.vehicles.empty() ? config.vehicles : spec.vehicles)
+    if (!spec.speeds.empty() && v.has_speed_profile())
+      throw InputError(
+          where +
+          "speeds: a vehicle with a speed_profile keeps its own speeds; drop one of the two");
   if (spec.channels.empty() && spec.candidates.empty())
     throw InputError(where + "give channels (the proposed layout) or search.candidates");
   if (!(spec.record_rate_hz > 0 && spec.record_rate_hz <= 1e6))
@@ -444,24 +481,51 @@ void ValidatePlanSpec(const Config& config, const PlanSpec& spec) {
   CheckKnownVehicle(config, spec.roads, {}, "brvean plan");
 }
 
-PlanResult PlanInstrumentation(const Config& config, const PlanSpec& spec) {
-  ValidatePlanSpec(config, spec);
-  const auto start = std::chrono::steady_clock::now();
-  const int threads = spec.threads > 0 ? spec.threads : HardwareThreads();
-  const auto prepared = PrepareBridge(config);
-  const SimulationResult nominal_run = Simulate(config, prepared.get());
-  // The channels: the layout's and the candidates', as output columns.
+namespace {
+
+struct Scenario {
+  std::string label;
+  Config config;
+};
+
+// Each vehicle (the spec's, or the config's together) at each speed.
+std::vector<Scenario> Scenarios(const Config& config, const PlanSpec& spec) {
+  std::vector<Scenario> out;
+  const std::vector<double> speeds = spec.speeds.empty() ? std::vector<double>{NAN} : spec.speeds;
+  const size_t vehicles = spec.vehicles.empty() ? 1 : spec.vehicles.size();
+  for (size_t v = 0; v < vehicles; ++v)
+    for (double speed : speeds) {
+      Scenario s{spec.vehicles.empty()           ? "config"
+                 : v < spec.vehicle_names.size() ? spec.vehicle_names[v]
+                                                 : "vehicle " + std::to_string(v + 1),
+                 config};
+      if (!spec.vehicles.empty()) s.config.vehicles = {spec.vehicles[v]};
+      if (!std::isnan(speed))
+        for (VehicleConfig& vc : s.config.vehicles) vc.speed = speed;
+      out.push_back(std::move(s));
+    }
+  return out;
+}
+
+// The pieces of one scenario: the vehicle on `roads` roads of the class (on
+// the threads, each its own seed), Moses' and the dynamic part's.
+Pieces BuildPieces(const Scenario& sc, const PlanSpec& spec, const PreparedBridge& prepared,
+                   const MeasuredRecord& channels, int threads) {
+  const Config& config = sc.config;
   Pieces p;
+  p.vehicle = sc.label;
+  p.speed = config.vehicles[0].speed;
+  p.channels = channels.channels;
+  p.sigma = channels.noise;
+  const SimulationResult nominal_run = Simulate(config, &prepared);
   MeasuredRecord nominal =
-      PlanChannels(config, spec, nominal_run, {&spec.channels, &spec.candidates});
-  p.channels = nominal.channels;
-  p.sigma = nominal.noise;
-  // The vehicle on `roads` other roads of the class, on the threads (each its own seed).
+      MakeSyntheticRecord(nominal_run, p.channels, spec.record_rate_hz, 0.0, 1);
+  nominal.noise = p.sigma;
   std::vector<SimulationResult> runs(spec.roads);
   ParallelFor(spec.roads, threads, [&](size_t k) {
     Config c = config;
     c.road.roughness.seed = config.road.roughness.seed + 1 + static_cast<long>(k);
-    runs[k] = Simulate(c, prepared.get());
+    runs[k] = Simulate(c, &prepared);
   });
   p.runs = spec.roads;
   std::vector<MeasuredRecord> clean;
@@ -472,25 +536,53 @@ PlanResult PlanInstrumentation(const Config& config, const PlanSpec& spec) {
       p.lines.push_back(a);
       p.axle_names.push_back("axle:" + std::to_string(v) + ":" + std::to_string(a.number));
     }
-  AddStaticPieces(config, *prepared, nominal, clean, &p);
-  AddDynamicPieces(config, *prepared, nominal, runs, spec, threads, &p);
-  Planner planner(config, spec, std::move(p));
+  AddStaticPieces(config, prepared, nominal, clean, &p);
+  AddDynamicPieces(config, prepared, nominal, runs, spec, threads, &p);
+  return p;
+}
+
+}  // namespace
+
+PlanResult PlanInstrumentation(const Config& config, const PlanSpec& spec) {
+  ValidatePlanSpec(config, spec);
+  const auto start = std::chrono::steady_clock::now();
+  const int threads = spec.threads > 0 ? spec.threads : HardwareThreads();
+  const auto prepared = PrepareBridge(config);
+  const std::vector<Scenario> scenarios = Scenarios(config, spec);
+  for (const Scenario& sc : scenarios) {
+    ValidateConfig(sc.config);
+    CheckKnownVehicle(sc.config, spec.roads, {}, "brvean plan");
+  }
+  // The channels (the layout's and the candidates', as output columns) and
+  // their noise, from the first scenario's crossing.
+  const SimulationResult first_run = Simulate(scenarios.front().config, prepared.get());
+  const MeasuredRecord channels =
+      PlanChannels(config, spec, first_run, {&spec.channels, &spec.candidates});
+  std::vector<Pieces> pieces;
+  for (const Scenario& sc : scenarios)
+    pieces.push_back(BuildPieces(sc, spec, *prepared, channels, threads));
+  Planner planner(spec, std::move(pieces));
   PlanResult res;
   std::vector<int> layout, candidates;
   for (const std::string& c : spec.channels)
-    layout.push_back(planner.Index(ColumnOf(nominal_run.output_columns, c)));
+    layout.push_back(planner.Index(ColumnOf(first_run.output_columns, c)));
   for (const std::string& c : spec.candidates)
-    candidates.push_back(planner.Index(ColumnOf(nominal_run.output_columns, c)));
+    candidates.push_back(planner.Index(ColumnOf(first_run.output_columns, c)));
   if (!layout.empty()) res.proposed = planner.Score(layout, 1.0);
   if (!candidates.empty()) planner.Search(candidates, threads, &res);
-  if (spec.simulated_tests > 0) {
-    if (!layout.empty()) SimulateDefaultPrior(config, *prepared, spec, &res.proposed);
-    if (!candidates.empty()) SimulateDefaultPrior(config, *prepared, spec, &res.chosen);
+  for (size_t k = 0; k < scenarios.size() && spec.simulated_tests > 0; ++k) {
+    if (!layout.empty())
+      SimulateDefaultPrior(scenarios[k].config, *prepared, spec, res.proposed,
+                           &res.proposed.scenarios[k]);
+    if (!candidates.empty())
+      SimulateDefaultPrior(scenarios[k].config, *prepared, spec, res.chosen,
+                           &res.chosen.scenarios[k]);
   }
   if (!spec.wim_detectors.empty()) {
-    const MeasuredRecord detectors = PlanChannels(config, spec, nominal_run, {&spec.wim_detectors});
-    DetectorLimits(config, *prepared, spec, static_cast<int>(detectors.time.size()),
-                   detectors.noise, detectors.channels, &res);
+    const MeasuredRecord detectors = PlanChannels(config, spec, first_run, {&spec.wim_detectors});
+    for (const Scenario& sc : scenarios)
+      DetectorLimits(sc.config, sc.label, *prepared, spec, static_cast<int>(detectors.time.size()),
+                     detectors.noise, detectors.channels, &res);
   }
   std::vector<int> curve = layout;
   if (curve.empty())
@@ -501,7 +593,7 @@ PlanResult PlanInstrumentation(const Config& config, const PlanSpec& spec) {
     res.warnings.push_back(
         "the layout cannot separate the axles' static weights (too few channels, or channels "
         "whose influence lines are proportional)");
-  if (static_cast<int>(main.channels.size()) < static_cast<int>(planner.pieces().lines.size()))
+  if (main.channels.size() < planner.most_axles())
     res.warnings.push_back("fewer channels than axles: the dynamic parts rest on the prior");
   res.evaluations = planner.evaluations();
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

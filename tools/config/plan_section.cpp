@@ -1,4 +1,6 @@
 // The `plan` section: see plan_config.h.
+#include <filesystem>
+
 #include "brvean/errors.h"
 #include "config/plan_config.h"
 #include "config/sections.h"
@@ -39,6 +41,49 @@ void ReadNoise(const MapReader& plan, PlanSpec* spec) {
           m.number(kinds[k], Positive("SI std dev per sample: strain e.g. 2e-6, moment N m"));
 }
 
+// plan.vehicles: entries as in the config's vehicles list (an include of the
+// vehicle library, a model with its keys), read by the vehicles' own reader
+// on a copy of the document whose vehicles they are; each labelled by its
+// include file's stem, else its model.
+void ReadVehicles(const ConfigDocument& doc, const MapReader& plan, PlanSpec* spec) {
+  const YAML::Node list = plan.get("vehicles");
+  if (!list) return;
+  if (!list.IsSequence() || list.size() == 0)
+    plan.fail(
+        "vehicles",
+        "expected a list of vehicles (as the config's vehicles: {include: vehicles/x.yaml, ...})");
+  ConfigDocument copy = doc;
+  copy.root = YAML::Clone(doc.root);
+  YAML::Node vehicles = YAML::Clone(list);
+  // Each entry without a speed drives at the config's first vehicle's
+  // (plan.speeds, if given, replaces it anyway).
+  const YAML::Node own = doc.root["vehicles"];
+  for (size_t k = 0; k < vehicles.size(); ++k)
+    if (vehicles[k].IsMap() && !vehicles[k]["speed"] && own && own.IsSequence() && own.size() > 0 &&
+        own[0]["speed"])
+      vehicles[k]["speed"] = own[0]["speed"];
+  copy.root["vehicles"] = vehicles;
+  copy.root.remove("plan");
+  Config c;
+  try {
+    ExpandVehicleIncludes(&copy);
+    c = ParseConfig(copy);
+  } catch (const InputError& e) {
+    // The vehicles' own reader names them vehicles[i]: they are plan.vehicles[i].
+    std::string m = e.what();
+    const size_t at = m.find(": vehicles[");
+    if (at != std::string::npos) m.replace(at, 11, ": plan.vehicles[");
+    throw InputError(m);
+  }
+  spec->vehicles = c.vehicles;
+  for (size_t k = 0; k < list.size(); ++k) {
+    std::string label = c.vehicles[k].model;
+    if (list[k].IsMap() && list[k]["include"] && list[k]["include"].IsScalar())
+      label = std::filesystem::path(list[k]["include"].as<std::string>()).stem().string();
+    spec->vehicle_names.push_back(label);
+  }
+}
+
 }  // namespace
 
 PlanSetup LoadPlan(const ConfigDocument& doc) {
@@ -50,7 +95,8 @@ PlanSetup LoadPlan(const ConfigDocument& doc) {
     top.fail("plan", "brvean plan needs a plan section (channels, noise, ...; docs/plan.md)");
   const MapReader plan =
       top.map("plan", {"channels", "noise", "record_rate", "rate", "roads", "noise_factors",
-                       "confidence", "search", "threads", "simulated_tests", "wim", "calibration"});
+                       "confidence", "search", "threads", "simulated_tests", "wim", "calibration",
+                       "speeds", "vehicles"});
   PlanSpec& s = setup.spec;
   s.channels = Names(plan, "channels");
   ReadNoise(plan, &s);
@@ -65,6 +111,13 @@ PlanSetup LoadPlan(const ConfigDocument& doc) {
         plan.list("noise_factors", Range{0, 1e6, true, true, "multiples of the noise"});
   s.confidence = plan.number("confidence", Range{0.5, 1, true, true, "e.g. 0.95"}, s.confidence);
   s.threads = plan.integer("threads", 0, 4096, 0);
+  if (plan.has("speeds")) {
+    s.speeds = plan.list("speeds", Range{0, 150, true, false, "m/s"});
+    if (s.speeds.empty() || s.speeds.size() > 16)
+      plan.fail("speeds", "expected 1 to 16 speeds (m/s)");
+  }
+  ReadVehicles(doc, plan, &s);
+  if (s.vehicles.size() > 16) plan.fail("vehicles", "at most 16 vehicles");
   s.simulated_tests = plan.integer("simulated_tests", 0, 64, s.simulated_tests);
   if (plan.has("wim")) {
     const MapReader wim = plan.map("wim", {"detectors", "smoothing", "threshold"});

@@ -78,6 +78,13 @@ struct PlanSpec {
   std::vector<std::string> wim_detectors;
   double wim_smoothing = 0.004, wim_threshold = 8.0;
   int threads = 0;  // 0: all cores
+  // Scenarios: each of `vehicles` (empty: the config's vehicles, together)
+  // at each of `speeds` (m/s; empty: the vehicle's own), alone on the
+  // bridge; layouts are scored by the mean over the scenarios. The noise of
+  // a channel given as a fraction is that of the first scenario's response.
+  std::vector<VehicleConfig> vehicles;
+  std::vector<std::string> vehicle_names;  // labels of `vehicles` (empty: vehicle 1, 2, ..)
+  std::vector<double> speeds;
 };
 
 struct PlanAxle {
@@ -92,20 +99,34 @@ struct PlanAxle {
   double dynamic_default_prior = NAN;
 };
 
-struct PlanLayout {
-  std::vector<std::string> channels;
-  std::vector<double> noise;  // per channel, SI per sample at record_rate_hz
-  double noise_factor = 1.0;
+// One vehicle at one speed.
+struct PlanScenario {
+  std::string vehicle;  // its label ("config": the config's vehicles)
+  double speed = 0;     // m/s (the first vehicle's)
   std::vector<PlanAxle> axles;
   double gross_error = 0;   // expected RMS error of the gross weight, fraction
   std::string gross_class;  // COST 323 class of the gross weight ("E": none met)
   double static_mean = 0,
          dynamic_mean = 0;  // means over axles (static_error, dynamic_known_vehicle)
+};
+
+struct PlanLayout {
+  std::vector<std::string> channels;
+  std::vector<double> noise;  // per channel, SI per sample at record_rate_hz
+  double noise_factor = 1.0;
+  std::vector<PlanScenario> scenarios;
+  // Over the scenarios: the gross error's RMS and its class, the means of
+  // static_mean and dynamic_mean, and the search's criterion (one of them).
+  double gross_error = 0;
+  std::string gross_class;
+  double static_mean = 0, dynamic_mean = 0;
   double criterion = 0;
 };
 
 struct PlanDetector {
   std::string channel;
+  std::string vehicle;  // the scenario's
+  double speed = 0;
   double noise = 0;          // SI per sample
   double smallest_axle = 0;  // N: the lightest axle the detector finds at the vehicle's speed
 };
