@@ -263,6 +263,75 @@ TEST(Wim, StreamWeighsAStaticRecordAndDoesNotDependOnChunks) {
   }
 }
 
+// The stated limit of detection against the filter's own arithmetic and
+// against the stream itself. Reactions as detectors, white noise of 500 (N,
+// N m) per sample at dt = 1/512 s, smoothing s = 4 ms, threshold 8. The
+// detector is the smoothed derivative, the kernel k_j = -t_j g(t_j) / sum
+// t_j^2 g(t_j) (t_j = j dt, g the Gaussian of scale s, |t| <= 4 s): on
+// white noise its std dev is sigma ||k|| (the sum taken here; the
+// continuous ||h||^2 = dt / (4 sqrt(pi) s^3) gives the same 32.8 kN/s within
+// 0.1%). On traffic the detector's robust scale is wider (the reactions'
+// slopes under the trucks, 1 / L per N at speed v), and the stream's
+// threshold with it: the limit is stated from the scale measured. An axle steps onto the entry support (R0 jumps from 0 to 1), so a
+// unit axle's detector peak is the kernel's one-sided sum sum_{t_j > 0} |k_j|
+// (the step between two samples: within a few % of that), at any speed:
+// P_min = 8 sigma ||k|| / sum_{t_j > 0} |k_j|. Three-axle trucks (60 kN, X,
+// 80 kN at 0, 3, 6 m, 20 m/s) then keep their middle axle at X = 1.6 P_min
+// (an event of 12.8 noise std devs: missed with probability ~1e-6 a truck)
+// and lose it at X = 0.5 P_min (4 std devs: above 8 at 4 std devs of noise
+// over the event's few samples, ~1e-4).
+TEST(Wim, StatedDetectionLimitHoldsOnTheStream) {
+  const double L = 20, dt = 1.0 / 512, sigma = 500;
+  const WimSettings s = Settings(L);
+  auto record = [&](double middle, unsigned seed) {
+    std::vector<Truck> trucks;
+    for (int k = 0; k < 8 && middle > 0; ++k)
+      trucks.push_back({5.0 + 12.0 * k, 20.0, 1, {0, 3.0, 6.0}, {60e3, middle, 80e3}});
+    const int n = static_cast<int>(105.0 / dt);
+    Matrix y = StaticRecord(trucks, L, dt, n, 0.0, 0.0, seed);
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> normal;
+    for (Eigen::Index k = 0; k < y.rows(); ++k)
+      for (int c = 0; c < 5; ++c) y(k, c) += sigma * normal(rng);
+    WimStream stream(s, Lines(L), dt);
+    stream.feed(0.0, y);
+    stream.finish();
+    return std::make_pair(stream.take(), stream.entry_detector_noise());
+  };
+  // The detector's scale on noise alone, then on traffic (where the
+  // reactions' slopes under the trucks widen the detector's robust scale:
+  // the stream's threshold and so its limit follow it).
+  const double quiet = record(0.0, 3).second;
+  const double noise = record(10e3, 3).second;
+  const int half = static_cast<int>(std::ceil(4 * s.smoothing / dt));
+  double ramp = 0, k2 = 0, one_side = 0;
+  for (int j = -half; j <= half; ++j) {
+    const double t = j * dt, k = -t * std::exp(-0.5 * t * t / (s.smoothing * s.smoothing));
+    ramp += -k * t;
+    k2 += k * k;
+    one_side += j > 0 ? std::abs(k) : 0.0;
+  }
+  const double gain = std::sqrt(k2) / ramp, peak = one_side / ramp;
+  EXPECT_NEAR(quiet, sigma * gain, 0.03 * sigma * gain);
+  EXPECT_GT(noise, quiet);
+  const double limit = WimSmallestAxle(s, Lines(L), dt, true, noise, 20.0);
+  const double closed = s.threshold * noise / peak;
+  std::printf("detector noise %.4g without traffic (closed form %.4g), %.4g with; smallest axle %.4g N (closed "
+              "form %.4g N)\n",
+              quiet, sigma * gain, noise, limit, closed);
+  EXPECT_NEAR(limit, closed, 0.05 * closed);
+  EXPECT_NEAR(WimSmallestAxle(s, Lines(L), dt, false, noise, 20.0), limit, 0.05 * limit);  // the exit's fall: a step too
+  for (const double factor : {1.6, 0.5}) {
+    const auto found = record(factor * limit, 11).first;
+    ASSERT_EQ(found.size(), 8u) << factor;
+    int three = 0;
+    for (const WimVehicle& v : found) three += v.weights.size() == 3;
+    std::printf("middle axle %.1f x the limit: found on %d of 8 trucks\n", factor, three);
+    if (factor > 1) EXPECT_EQ(three, 8);
+    else EXPECT_EQ(three, 0);
+  }
+}
+
 TEST(Wim, StreamFindsMeetingTrafficInBothDirections) {
   // Two lanes on the beam, opposite directions, static loads through the
   // closed-form lines, 1% noise: a backward truck's axle `o` behind its

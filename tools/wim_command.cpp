@@ -342,6 +342,7 @@ std::string AccuracyYaml(const WimAccuracy& a, double pi0, const std::string& re
 struct StreamSummary {
   long samples = 0, gaps = 0;
   double dt = 0;
+  std::vector<WimStream::BlockNoise> noise;  // the detectors' noise per analysed block (WimStream)
 };
 
 // Streams the record through WimStream (a new stream after each gap),
@@ -409,6 +410,7 @@ StreamSummary StreamRecord(const WimSetup& setup, const Ranks& ranks, bool quiet
         stream->feed(t[begin], y.middleRows(begin, r - begin));
         stream->finish();
         flush();
+        for (const auto& b : stream->detector_noise()) sum.noise.push_back(b);
         block_base += stream->blocks() + 1;
         stream.reset();
         begin = r;
@@ -436,7 +438,46 @@ StreamSummary StreamRecord(const WimSetup& setup, const Ranks& ranks, bool quiet
   if (!stream) throw InputError(setup.record + ": fewer than two samples");
   stream->finish();
   flush();
+  for (const auto& b : stream->detector_noise()) sum.noise.push_back(b);
   return sum;
+}
+
+// The detectors' limit of detection (WimSmallestAxle) at the speed range's
+// ends and the weighed vehicles' median speed, from the record's own
+// detector noise (the median over the analysed blocks, every process's).
+void WriteDetectorLimits(const WimSetup& setup, const StreamSummary& sum, const std::vector<WimVehicle>& all,
+                         YAML::Emitter& e) {
+  auto median = [](std::vector<double> v) -> double {
+    v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+    if (v.empty()) return NAN;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  const WimSettings& s = setup.settings;
+  std::vector<double> speeds = {s.min_speed};
+  std::vector<double> seen;
+  for (const WimVehicle& v : all) seen.push_back(v.speed);
+  if (!seen.empty()) speeds.push_back(median(seen));
+  speeds.push_back(s.max_speed);
+  e << YAML::Key << "detector_limits" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "note" << YAML::Value
+    << "smallest_axle (N): the lightest axle whose detector event reaches `threshold` robust std devs of the "
+       "detector's noise measured on this record, at each speed (the speed range's ends and the weighed "
+       "vehicles' median); an axle must be found at both detectors";
+  for (const bool entry : {true, false}) {
+    std::vector<double> values;
+    for (const auto& b : sum.noise) values.push_back(entry ? b.entry : b.exit);
+    const double noise = median(values);
+    e << YAML::Key << (entry ? "entry" : "exit") << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "noise" << YAML::Value << noise;
+    e << YAML::Key << "smallest_axle" << YAML::Value << YAML::BeginSeq;
+    for (double v : speeds)
+      e << YAML::Flow << YAML::BeginMap << YAML::Key << "speed" << YAML::Value << v << YAML::Key << "axle"
+        << YAML::Value << (std::isfinite(noise) ? WimSmallestAxle(s, setup.lines, sum.dt, entry, noise, v) : NAN)
+        << YAML::EndMap;
+    e << YAML::EndSeq << YAML::EndMap;
+  }
+  e << YAML::EndMap;
 }
 
 // A vehicle as text and back (%.17g: the doubles round-trip), for MPI.
@@ -523,7 +564,25 @@ int RunWim(const CommonOptions& common, const WimOptions& options) {
     std::map<long, size_t> count;
     for (const WimVehicle& v : all) mine[static_cast<size_t>(v.block) * 100000 + count[v.block]++] = Pack(v);
     const std::map<size_t, std::string> merged = ranks.gather(mine);
+    // The detectors' noise of every rank's blocks, by block: the stated
+    // limits are the same for any number of processes.
+    std::map<size_t, std::string> my_noise;
+    for (const auto& b : sum.noise) {
+      std::string t;
+      AppendDouble(&t, b.entry);
+      t += " ";
+      AppendDouble(&t, b.exit);
+      my_noise[static_cast<size_t>(b.block)] = t;
+    }
+    const std::map<size_t, std::string> all_noise = ranks.gather(my_noise);
     if (ranks.rank != 0) return ranks.broadcast_status(0);
+    sum.noise.clear();
+    for (const auto& [block, text] : all_noise) {
+      WimStream::BlockNoise b;
+      b.block = static_cast<long>(block);
+      std::sscanf(text.c_str(), "%lf %lf", &b.entry, &b.exit);
+      sum.noise.push_back(b);
+    }
     all.clear();
     std::string text = VehicleHeader();
     for (const auto& [key, packed] : merged) {
@@ -545,6 +604,7 @@ int RunWim(const CommonOptions& common, const WimOptions& options) {
     << setup.settings.channels[setup.settings.entry_channel] << YAML::Key << "exit" << YAML::Value
     << setup.settings.channels[setup.settings.exit_channel] << YAML::EndMap;
   if (ranks.size > 1) e << YAML::Key << "processes" << YAML::Value << ranks.size;
+  WriteDetectorLimits(setup, sum, all, e);
   e << YAML::Key << "wall_time_s" << YAML::Value << wall << YAML::EndMap;
   files->write_text("wim.yaml", std::string(e.c_str()) + "\n");
   WimAccuracy accuracy;

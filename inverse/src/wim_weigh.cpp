@@ -267,7 +267,8 @@ bool Ghost(const WimVehicle& v) {
 // [b N, (b + 1) N) and is analysed on the rows [b N - M, (b + 1) N + M) (the
 // margin M covers a slow vehicle's whole crossing): its result depends on
 // those samples only, however the stream was fed or split (MPI blocks).
-std::vector<WimVehicle> WimStream::analyse(Eigen::Index w0, Eigen::Index w1) const {
+std::vector<WimVehicle> WimStream::analyse(Eigen::Index w0, Eigen::Index w1, double* entry_noise,
+                                           double* exit_noise) const {
   const Eigen::Index r0 = w0 - buffer_index_, n = w1 - w0;
   const Matrix y = buffer_.middleRows(r0, n);
   const double t0 = time0_ + w0 * dt_;
@@ -300,6 +301,8 @@ std::vector<WimVehicle> WimStream::analyse(Eigen::Index w0, Eigen::Index w1) con
                   DetectAxleBoxes(out_signal, t0, dt_, 0.5 * s_.threshold)};
   };
   Events forward = events(entry, exit), backward;
+  DetectAxleBoxes(entry, t0, dt_, s_.threshold, entry_noise);  // the scales alone, for the limit of detection
+  DetectAxleBoxes(exit, t0, dt_, s_.threshold, exit_noise);
 
   if (s_.both_directions) {
     backward = events(-exit, -entry);
@@ -373,11 +376,13 @@ void WimStream::process(bool final) {
       const Eigen::Index w0 = std::max<Eigen::Index>(0, owned0 - margin_rows_);
       const Eigen::Index w1 = std::min(end, owned1 + margin_rows_);
       const double from = time0_ + (owned0 - 0.5) * dt_, to = time0_ + (owned1 - 0.5) * dt_;
-      for (WimVehicle& v : analyse(w0, w1))
+      double entry_noise = NAN, exit_noise = NAN;
+      for (WimVehicle& v : analyse(w0, w1, &entry_noise, &exit_noise))
         if (v.time >= from && v.time < to && !v.weights.empty()) {
           v.block = id;
           out_.push_back(v);
         }
+      noise_.push_back({id, entry_noise, exit_noise});
     }
     processed_ += static_cast<double>(std::min(owned1, end) - owned0) * dt_;
     ++block_;
@@ -390,6 +395,49 @@ void WimStream::process(bool final) {
       buffer_index_ += drop;
     }
   }
+}
+
+namespace {
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+}  // namespace
+
+double WimStream::entry_detector_noise() const {
+  std::vector<double> v;
+  for (const BlockNoise& b : noise_) v.push_back(b.entry);
+  return Median(v);
+}
+double WimStream::exit_detector_noise() const {
+  std::vector<double> v;
+  for (const BlockNoise& b : noise_) v.push_back(b.exit);
+  return Median(v);
+}
+
+double WimSmallestAxle(const WimSettings& s, const InfluenceLineTable& lines, double dt, bool entry,
+                       double detector_noise, double speed) {
+  if (!(speed > 0) || !(dt > 0) || lines.x.size() < 2)
+    throw InputError("WimSmallestAxle: a positive speed and step and an influence line");
+  const int c = entry ? s.entry_channel : s.exit_channel;
+  // The unit axle's signal: the line along x = v t, zero off the span, with
+  // half a second of zeros either side (the filters' ends).
+  const double span = lines.x.back() - lines.x.front();
+  const int pad = static_cast<int>(std::ceil(0.5 / dt));
+  const int n = static_cast<int>(std::ceil(span / speed / dt)) + 2 * pad;
+  Vector y = Vector::Zero(n);
+  for (int k = 0; k < n; ++k) {
+    const double x = lines.x.front() + (k - pad) * dt * speed;
+    if (x < lines.x.front() || x > lines.x.back()) continue;
+    const auto it = std::upper_bound(lines.x.begin(), lines.x.end(), x);
+    const size_t j = std::min<size_t>(std::max<size_t>(it - lines.x.begin(), 1), lines.x.size() - 1) - 1;
+    const double f = (x - lines.x[j]) / (lines.x[j + 1] - lines.x[j]);
+    y(k) = (1 - f) * lines.values(static_cast<Eigen::Index>(j), c) + f * lines.values(static_cast<Eigen::Index>(j + 1), c);
+  }
+  const Vector d = SmoothedDerivative(NotchFiltered(y, dt, s.notch_hz, s.notch_q), dt, s.smoothing);
+  const double peak = entry ? d.maxCoeff() : -d.minCoeff();
+  return peak > 0 ? s.threshold * detector_noise / peak : INFINITY;
 }
 
 void WimStream::set_blocks(long base, std::function<bool(long)> keep) {

@@ -203,10 +203,20 @@ class WimStream {
   void set_blocks(long base, std::function<bool(long)> keep);
   // Blocks passed so far (analysed or not).
   long blocks() const { return static_cast<long>(block_); }
+  // The detectors' noise per analysed block: each detector signal's robust
+  // std dev (DetectAxleBoxes' MAD scale), in the detector's units (channel
+  // units / s); and its median over the blocks (NaN before any block).
+  struct BlockNoise {
+    long block = 0;
+    double entry = 0, exit = 0;
+  };
+  const std::vector<BlockNoise>& detector_noise() const { return noise_; }
+  double entry_detector_noise() const;
+  double exit_detector_noise() const;
 
  private:
   void process(bool final);
-  std::vector<WimVehicle> analyse(Eigen::Index w0, Eigen::Index w1) const;
+  std::vector<WimVehicle> analyse(Eigen::Index w0, Eigen::Index w1, double* entry_noise, double* exit_noise) const;
   WimSettings s_;
   InfluenceLineTable lines_, opposite_;
   double dt_;
@@ -221,7 +231,17 @@ class WimStream {
   std::function<bool(long)> keep_;
   double processed_ = 0.0;
   std::vector<WimVehicle> out_;
+  std::vector<BlockNoise> noise_;
 };
+
+// The lightest axle a detector finds (N) at `speed`: `threshold` x the
+// detector's noise (entry_detector_noise, ...) over the detector's peak for
+// a unit axle load crossing at that speed (its influence line of `lines`
+// sampled at dt, through the stream's notches and smoothed derivative;
+// the entry detector's rise, the exit's fall). The noise-based limit of
+// detection; the weighing needs the axle found at both detectors.
+double WimSmallestAxle(const WimSettings& s, const InfluenceLineTable& lines, double dt, bool entry,
+                       double detector_noise, double speed);
 
 // COST 323 (European specification on WIM of road vehicles, 1999/2002)
 // tolerances delta (%) of the classes A(5), B+(7), B(10), C(15), D+(20),
