@@ -73,18 +73,21 @@ Mean Score(const std::string& vehicle, ForcePrior prior = ForcePrior::kAuto, con
   return ScoreSpec(vehicle, spec, road, road, speed, out);
 }
 
-// Measured (mean over axles): control truck static errors <= 0.44%, dynamic
-// error 0.251, correlation 0.967; three-axle truck static <= 1.8%, dynamic
-// error 0.849, correlation 0.702.
+// Measured (mean over axles, the default prior, which picks the vehicle
+// prior here): control truck static errors <= 0.75%, dynamic error 0.137,
+// correlation 0.990; three-axle truck static <= 0.95%, dynamic error 0.285,
+// correlation 0.959 (the tandem's split identified since the vehicle prior
+// joined auto; before it, 0.849 / 0.702). Asserted at about 1.4x the
+// measured errors: a change that loses 40% of the accuracy fails.
 TEST(DynamicLoads, BaselineOnTheBeam) {
   const Mean two = Score("control_truck");
   EXPECT_LT(two.static_error, 0.01);
-  EXPECT_LT(two.dynamic_error, 0.30);
-  EXPECT_GT(two.correlation, 0.95);
+  EXPECT_LT(two.dynamic_error, 0.19);
+  EXPECT_GT(two.correlation, 0.97);
   const Mean three = Score("rigid_3axle");
-  EXPECT_LT(three.static_error, 0.03);
-  EXPECT_LT(three.dynamic_error, 1.0);  // measured 0.849: the tandem's split is not identified
-  EXPECT_GT(three.correlation, 0.6);    // measured 0.702
+  EXPECT_LT(three.static_error, 0.015);
+  EXPECT_LT(three.dynamic_error, 0.40);
+  EXPECT_GT(three.correlation, 0.92);
 }
 
 // The spectral prior where it failed worst on bench_dynamic_loads' cases:
