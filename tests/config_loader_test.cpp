@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "brvean/errors.h"
+#include "brvean/interaction_solver.h"
+#include "brvean/natural_modes.h"
 #include "brvean/rigid_truck.h"
 #include "config/config_loader.h"
 #include "config/wim_config.h"
@@ -324,4 +326,89 @@ TEST(VehicleInclude, MessagesNameTheirFileAndLineAndMapsMerge) {
   fs::remove_all(dir);
 }
 
+}  // namespace brvean
+
+namespace brvean {
+namespace {
+
+// `detector_notch: auto` on a deck picks the mode that rings in the
+// detectors, not merely the lowest in the band. On the Ma Tau Wai deck
+// (configs/ma_tau_wai.yaml) with its support reactions as detectors, the
+// lowest mode in 10-80 Hz is in-plane (15.48 Hz: no vertical reaction). The
+// truth, computed here independently of the loader's ranking: a 100 kN
+// moving force crosses the lane (y = 2.648 m) at 22.5 m/s (the default
+// speed range's middle), and the reactions' derivative in the free
+// vibration after it leaves, its amplitude spectrum at each mode's
+// frequency (a direct DFT): auto must choose a mode that rings with at
+// least half the strongest's amplitude (modes 2.4% apart share the ringing:
+// the notch's 5% band covers both), where the lowest mode rings with less
+// than a fifth.
+TEST(WimConfig, AutoNotchIsTheModeThatRingsInTheDetectors) {
+  const std::string mtw = std::string(BRVEAN_SOURCE_DIR) + "/configs/ma_tau_wai.yaml";
+  std::ifstream in(mtw);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string full = text.str();
+  const std::string bridge = full.substr(full.find("\nbridge:") + 1, full.find("\nvehicles:") - full.find("\nbridge:"));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("brvean_wim_notch_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "r.csv") << "time,r0,mid,r1\n0,0,0,0\n0.01,0,0,0\n";
+  const std::string outputs =
+      "outputs:\n  sections: [{name: mid, x: 14.0}]\n  reactions: [{name: r0, support: 0}, {name: r1, support: 1}]\n";
+  std::ofstream(dir / "c.yaml") << bridge << outputs
+                                << "wim:\n  measured: {file: r.csv, channels: [r0, mid, r1]}\n"
+                                   "  detectors: {entry: r0, exit: r1}\n  lane_y: 2.648\n";
+  const WimSetup w = LoadWim(LoadConfigDocument((dir / "c.yaml").string()));
+  ASSERT_EQ(w.settings.notch_hz.size(), 1u);
+  // The truth: the run and its spectrum.
+  std::ofstream(dir / "run.yaml")
+      << bridge << outputs
+      << "vehicles: [{model: moving_force, speed: 22.5, axle_offsets: [0], axle_load: [1e5], centreline_y: 2.648}]\n"
+         "road: {approach: 5.0}\n"
+         "analysis: {time_step: 0.001, method: modal, modes: 30, free_vibration: 1.5}\n";
+  const Config run_config = LoadConfig((dir / "run.yaml").string(), {});
+  std::filesystem::remove_all(dir);
+  const SimulationResult run = Simulate(run_config);
+  const double leave = (5.0 + 28.0) / 22.5 + 0.05;  // the force leaves the span (its approach 5 m)
+  // The amplitude spectrum of the two reactions' derivative after the force
+  // leaves (Hann window, direct DFT), summed over the two.
+  auto amplitude = [&](double f) {
+    double total = 0;
+    for (const char* name : {"reaction:r0", "reaction:r1"}) {
+      const int c = static_cast<int>(std::find(run.output_columns.begin(), run.output_columns.end(), name) -
+                                     run.output_columns.begin());
+      double re = 0, im = 0;
+      const double t1 = run.time.back();
+      for (size_t k = 1; k + 1 < run.time.size(); ++k) {
+        if (run.time[k] < leave) continue;
+        const double rate = (run.outputs(static_cast<Eigen::Index>(k + 1), c) -
+                             run.outputs(static_cast<Eigen::Index>(k - 1), c)) / (run.time[k + 1] - run.time[k - 1]);
+        const double hann = 0.5 - 0.5 * std::cos(2 * M_PI * (run.time[k] - leave) / (t1 - leave));
+        re += hann * rate * std::cos(2 * M_PI * f * run.time[k]);
+        im += hann * rate * std::sin(2 * M_PI * f * run.time[k]);
+      }
+      total += std::hypot(re, im);
+    }
+    return total;
+  };
+  const Vector modes = SolveNaturalModes(*BuildBridgeModel(run_config.bridge, {}), 12, false).frequencies_hz();
+  double strongest = 0, chosen = 0, lowest = -1;
+  for (Eigen::Index m = 0; m < modes.size(); ++m) {
+    if (modes(m) < 10.0 || modes(m) > 80.0) continue;
+    const double a = amplitude(modes(m));
+    std::printf("mode %.3f Hz: ringing %.4g\n", modes(m), a);
+    strongest = std::max(strongest, a);
+    if (lowest < 0) lowest = a;
+    if (std::abs(modes(m) - w.settings.notch_hz[0]) < 1e-9) chosen = a;
+  }
+  std::printf("auto notch %.3f Hz: ringing %.3g of the strongest\n", w.settings.notch_hz[0], chosen / strongest);
+  // The chosen mode rings with at least half the strongest's amplitude; the
+  // lowest in the band (the old rule's) with less than a fifth.
+  EXPECT_GT(chosen, 0.5 * strongest);
+  EXPECT_LT(lowest, 0.2 * strongest);
+  EXPECT_GT(w.settings.notch_hz[0], 15.6);  // not the in-plane 15.48 Hz mode the lowest-in-band rule took
+}
+
+}  // namespace
 }  // namespace brvean

@@ -6,6 +6,8 @@
 #include "brvean/errors.h"
 #include "brvean/influence.h"
 #include "brvean/natural_modes.h"
+#include "brvean/outputs.h"
+#include "brvean/record.h"
 #include "config/sections.h"
 #include "config/wim_config.h"
 #include "csv_table.h"
@@ -108,15 +110,76 @@ InfluenceLineTable FileLines(const std::string& file, const std::vector<std::str
   return t;
 }
 
-// `detector_notch: auto`: the model bridge's lowest natural frequency
-// between 10 Hz and 2 / (2 pi smoothing), if any (see LoadWim).
-std::vector<double> ModelNotch(const Config& config, double smoothing) {
+// `detector_notch: auto`: of the model bridge's modes between 10 Hz and
+// 2 / (2 pi smoothing), the one that rings most in the detectors. Each
+// mode's response to a unit load crossing the lane at the speed range's
+// middle is integrated as its own oscillator (mass-normalised: q'' + 2 zeta
+// w q' + w^2 q = phi_m(x(t)), zeta the bridge's damping ratio), its
+// quasi-static part phi_m / w^2 taken out: the ringing r_m. The detector
+// reads it through c_m (its functional on phi_m: the stiffness part minus
+// w^2 the inertia part for a reaction) and differentiates it: the score is
+// the RMS of c_m r_m' over the crossing and 0.5 s after, each detector's
+// scores normalised by its largest, summed over the two. On the 20 m beam
+// that is the second mode (20.35 Hz, the lowest in the band); on a deck it
+// passes over transverse modes whose total reaction is nearly nil. The
+// lane's centre line stands for its wheel lines (an ASSUMPTION of the
+// ranking, not of the notch).
+std::vector<double> ModelNotch(const Config& config, const WimSettings& s, double lane_y) {
   const auto model = BuildBridgeModel(config.bridge, RequiredMeshLinesX(config.outputs));
-  const Vector f = SolveNaturalModes(*model, 12, false).frequencies_hz();
-  const double top = 2.0 / (2 * M_PI * smoothing);
-  for (Eigen::Index k = 0; k < f.size(); ++k)
-    if (f(k) >= 10.0 && f(k) <= top) return {f(k)};
-  return {};
+  const NaturalModes modes = SolveNaturalModes(*model, 12, false);
+  const Vector f = modes.frequencies_hz();
+  const double top = 2.0 / (2 * M_PI * s.smoothing);
+  const std::vector<CompiledOutput> outputs = CompileOutputs(*model, config.outputs);
+  auto functional = [&](const std::string& name) -> const ResponseFunctional* {
+    for (const CompiledOutput& o : outputs)
+      if (OutputColumnMatches(o.column, name)) return &o.functional;
+    return nullptr;
+  };
+  const ResponseFunctional* detectors[2] = {functional(s.channels[s.entry_channel]),
+                                            functional(s.channels[s.exit_channel])};
+  const BridgeExtent extent = config.bridge.extent();
+  const double v = 0.5 * (s.min_speed + s.max_speed), zeta = config.bridge.damping.ratio;
+  std::vector<Eigen::Index> band;
+  std::vector<double> ringing;  // RMS of r_m' per unit c_m
+  for (Eigen::Index m = 0; m < f.size(); ++m) {
+    if (f(m) < 10.0 || f(m) > top) continue;
+    band.push_back(m);
+    const double w = 2 * M_PI * f(m), dt = 1.0 / (40 * f(m));
+    const int steps = static_cast<int>((extent.length() / v + 0.5) / dt);
+    auto load = [&](double t) {
+      const double x = extent.start() + v * t;
+      if (x > extent.end()) return 0.0;
+      const LoadSite site = model->vertical_load(x, lane_y);
+      return site.on_bridge ? site.load.dot(modes.shapes.col(m)) : 0.0;
+    };
+    // Semi-implicit (symplectic) Euler at 40 steps a period: stable, and
+    // enough to rank the modes.
+    double q = 0, qd = 0, sum = 0;
+    for (int k = 0; k < steps; ++k) {
+      const double t = k * dt, p = load(t);
+      qd += dt * (p - 2 * zeta * w * qd - w * w * q);
+      q += dt * qd;
+      const double ring_rate = qd - (load(t + dt) - p) / dt / (w * w);
+      sum += ring_rate * ring_rate / steps;
+    }
+    ringing.push_back(std::sqrt(sum));
+  }
+  if (band.empty()) return {};
+  std::vector<double> score(band.size(), 0.0);
+  for (const ResponseFunctional* d : detectors) {
+    if (!d) continue;
+    std::vector<double> own(band.size());
+    for (size_t i = 0; i < band.size(); ++i) {
+      const Eigen::Index m = band[i];
+      const double w = 2 * M_PI * f(m);
+      const double c = d->row.dot(modes.shapes.col(m)) - w * w * d->row_acceleration.dot(modes.shapes.col(m));
+      own[i] = std::abs(c) * ringing[i];
+    }
+    const double largest = *std::max_element(own.begin(), own.end());
+    for (size_t i = 0; i < band.size(); ++i) score[i] += largest > 0 ? own[i] / largest : 0.0;
+  }
+  const size_t best = static_cast<size_t>(std::max_element(score.begin(), score.end()) - score.begin());
+  return {f(band[best])};
 }
 
 // wim.measured: the record file, its units and channels (outputs of the config).
@@ -193,9 +256,10 @@ void ReadTuning(const ConfigDocument& doc, const MapReader& wim, WimSetup* out) 
     s.max_speed = r[1];
   }
   s.max_axle_spacing = wim.number("max_axle_spacing", Between(1, 50, "m"), s.max_axle_spacing);
-  // The detectors' notches: `auto` (default) the model bridge's natural
+  // The detectors' notches: `auto` (default) of the model bridge's natural
   // frequencies between 10 Hz and 2 / (2 pi smoothing) (80 Hz at 4 ms, the
-  // band where the smoothed derivative passes them), the lowest; `none`; or
+  // band where the smoothed derivative passes them), the one that rings
+  // most in the detectors (ModelNotch, chosen in LoadWim); `none`; or
   // a list in Hz (from the measured record's spectrum: a real bridge's
   // frequencies differ from its model's). ASSUMPTION: the 10 Hz floor (the
   // first bending mode's ringing is slow, its derivative small beside an
@@ -208,8 +272,7 @@ void ReadTuning(const ConfigDocument& doc, const MapReader& wim, WimSetup* out) 
   if (notch && notch.IsSequence()) {
     s.notch_hz = wim.list("detector_notch", Between(0.1, 1e5, "Hz"));
   } else if (wim.choice("detector_notch", {"auto", "none"}, "auto") == "auto") {
-    s.notch_hz = ModelNotch(setup.config, s.smoothing);
-    s.notch_from_model = true;
+    s.notch_from_model = true;  // chosen in LoadWim once the lane is known (ModelNotch)
   }
   s.block = wim.number("block", Between(1, 3600, "s"), s.block);
   if (wim.has("reference")) {
@@ -294,6 +357,12 @@ WimSetup LoadWim(const ConfigDocument& doc) {
   const double reach = ReadDetectors(wim, &setup);
   ReadTuning(doc, wim, &setup);
   ReadLanes(doc, wim, reach, &setup);
+  if (setup.settings.notch_from_model) {
+    const bool deck = setup.config.bridge.type != BridgeType::kBeam;
+    const double lane_y = wim.has("lane_y") ? doc.root["wim"]["lane_y"].as<double>()
+                                            : deck ? 0.5 * setup.config.bridge.width : 0.0;
+    setup.settings.notch_hz = ModelNotch(setup.config, setup.settings, lane_y);
+  }
   ValidateWimSettings(setup.settings);
   return setup;
 }
