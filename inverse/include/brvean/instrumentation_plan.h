@@ -1,8 +1,9 @@
 // Planning an instrumentation: the accuracy a sensor layout will give
 // before the field test (`brvean plan`).
 //
-// For the config's bridge and vehicle(s) at their speed, on roads of the
-// config's roughness (ISO 8608 class or PSD), a layout of channels (the
+// For the config's bridge and each scenario (a vehicle at a speed: the
+// config's, or PlanSpec::vehicles x speeds), on roads of the config's
+// roughness (ISO 8608 class or PSD), a layout of channels (the
 // config's outputs, each with a noise std dev per sample at the logger's
 // rate) is scored by the expected errors per axle of
 //  - the static weight and the gross weight from Moses' influence-line fit
@@ -18,14 +19,13 @@
 //    bound) when the vehicle is known and the road is one more road of the
 //    class: the prior is the joint force covariance of the vehicle on
 //    `roads` simulated roads (what `identify`'s known-vehicle prior uses);
-//    and the same when only each axle's own force spectrum is known
-//    (axles independent; an estimator that does not know the vehicle's
-//    joint dynamics cannot expect better);
 //  - the realised error of `identify`'s default prior (which knows neither
 //    the vehicle nor the road) on `simulated_tests` crossings of the model,
 //    for the proposed and the chosen layouts (a small sample: its spread
 //    is ~1 / sqrt(2 tests x axles));
-//  - for WIM, each axle detector's smallest detectable axle (below);
+//  - for WIM, each axle detector's smallest detectable axle: `threshold`
+//    x the noise through the detector's smoothed derivative (sigma ||h||)
+//    over the detector's peak for a unit axle at the scenario's speed;
 //  - the gross weight's COST 323 accuracy class implied by its expected
 //    error (normal errors, mean 0, many vehicles: share within +-delta =
 //    erf(delta / (sqrt 2 s)) against the confidence pi0).
