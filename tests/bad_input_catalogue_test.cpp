@@ -492,6 +492,13 @@ std::vector<Case> Catalogue() {
   k.push_back({"identify_baseline_unknown", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
                "--set identification.measured.baseline=quadratic", "is not one of",
                "identification.measured.baseline"});
+  k.push_back({"identify_gains_count", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
+               "--set identification.measured.gains=[1.0,1.0,1.0]", "values (one per channel), got 3",
+               "identification.measured.gains"});
+  k.push_back({"identify_gain_zero", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
+               "--set identification.measured.gains=0", "a gain near 1", "identification.measured.gains"});
+  k.push_back({"identify_offset_not_a_number", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
+               "--set identification.measured.offsets=zero", "", "identification.measured.offsets"});
   k.push_back({"identify_lines_not_for_tikhonov", "identify",
                {{"c.yaml", id + "  influence_lines: calibrate\n"}, {"rec.csv", rec}}, "", "only used by method: moses",
                "identification.influence_lines"});

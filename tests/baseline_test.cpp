@@ -90,9 +90,9 @@ TEST(ChannelScreen, DeadAndClippedChannelsAreLeftOut) {
     const double s = std::sin(2 * M_PI * k / 97.0) + 0.01 * std::cos(1.7 * k);
     r.time.push_back(0.01 * k);
     r.values(k, 0) = s;
-    r.values(k, 1) = 0.25;                    // a dead gauge
-    r.values(k, 2) = std::min(s, 0.8);        // the amplifier's limit at 0.8
-    r.values(k, 3) = std::max(s, -0.9);       // clipped at the bottom
+    r.values(k, 1) = 0.25;               // a dead gauge
+    r.values(k, 2) = std::min(s, 0.8);   // the amplifier's limit at 0.8
+    r.values(k, 3) = std::max(s, -0.9);  // clipped at the bottom
   }
   EXPECT_TRUE(HasUnusableChannels(r));
   const std::vector<std::string> w = ScreenChannels(&r);
@@ -108,6 +108,36 @@ TEST(ChannelScreen, DeadAndClippedChannelsAreLeftOut) {
   MeasuredRecord d = r;
   d.values.setConstant(1.0);
   EXPECT_THROW(ScreenChannels(&d), InputError);
+}
+
+// Channel corrections (CorrectChannels) undo what a calibration found: a
+// record made as gain x response + offset comes back as the response (to
+// round-off), its stated noise divided by the gain; a gain that is not
+// positive, a non-finite offset or a wrong count is an input error from the
+// library, the record untouched.
+TEST(ChannelCorrections, UndoGainAndOffset) {
+  MeasuredRecord r;
+  r.channels = {"a", "b"};
+  r.noise = {2.0, 3.0};
+  r.values.resize(50, 2);
+  Matrix truth(50, 2);
+  for (int k = 0; k < 50; ++k) {
+    r.time.push_back(0.01 * k);
+    truth(k, 0) = std::sin(0.3 * k);
+    truth(k, 1) = std::cos(0.2 * k);
+  }
+  r.values.col(0) = 0.97 * truth.col(0).array() + 0.5;
+  r.values.col(1) = 1.03 * truth.col(1).array() - 0.25;
+  MeasuredRecord bad = r;
+  EXPECT_THROW(CorrectChannels(&bad, {0.97}, {}), InputError);
+  EXPECT_THROW(CorrectChannels(&bad, {0.97, 0.0}, {}), InputError);
+  EXPECT_THROW(CorrectChannels(&bad, {0.97, -1.0}, {}), InputError);
+  EXPECT_THROW(CorrectChannels(&bad, {}, {0.0, NAN}), InputError);
+  EXPECT_EQ(bad.values, r.values);
+  CorrectChannels(&r, {0.97, 1.03}, {0.5, -0.25});
+  EXPECT_LT((r.values - truth).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_NEAR(r.noise[0], 2.0 / 0.97, 1e-14);
+  EXPECT_NEAR(r.noise[1], 3.0 / 1.03, 1e-14);
 }
 
 }  // namespace

@@ -62,8 +62,8 @@ double BeamFrequency(const TBeam& c, double second_moment) {
 TEST(EccentricGirder, TBeamFrequencyFollowsCompositeInertia) {
   const TBeam c;
   const double d = c.area * c.e / (c.b * c.t + c.area);
-  const double ic = c.b * std::pow(c.t, 3) / 12 + c.b * c.t * d * d + c.inertia +
-                    c.area * std::pow(c.e - d, 2);
+  const double ic =
+      c.b * std::pow(c.t, 3) / 12 + c.b * c.t * d * d + c.inertia + c.area * std::pow(c.e - d, 2);
   const double expected = BeamFrequency(c, ic);
   EXPECT_NEAR(ModelFrequency(c), expected, 0.02 * expected);
   // Without the A d^2 terms the frequency would be far lower: the test can tell.
@@ -99,6 +99,35 @@ TEST(EccentricGirder, BottomFibreStrainFollowsCompositeSection) {
   const double expected = moment * (c.e + 0.4 - dc) / (c.youngs * ic);
   EXPECT_NEAR(model.section_moment(c.span / 4).evaluate(d), moment, 1e-6 * moment);
   EXPECT_NEAR(model.gauge_strain(c.span / 4, {0}).evaluate(d), expected, 0.02 * expected);
+}
+
+// An upstand (e < 0: the girder above the deck, a parapet or kerb). The
+// structure mirrored through the deck's mid-plane is the downstand one (the
+// slab is symmetric about it), so every natural frequency must be the same
+// to round-off; and the composite-section strain at the upstand's lower
+// fibre z = e + c (below the mid-plane, here -0.2 m: above it) is
+// M (z - d) / (E I_c) with d = A e / (b t + A) < 0, the same plane-sections
+// formula as above (2%).
+TEST(EccentricGirder, UpstandIsTheMirrorOfTheDownstand) {
+  TBeam down, up;
+  up.e = -down.e;
+  const NaturalModes a = SolveNaturalModes(SlabGirderModel(Spec(down)), 6, false);
+  const NaturalModes b = SolveNaturalModes(SlabGirderModel(Spec(up)), 6, false);
+  ASSERT_EQ(a.omega.size(), b.omega.size());
+  for (int k = 0; k < a.omega.size(); ++k) EXPECT_NEAR(b.omega(k) / a.omega(k), 1.0, 1e-9) << k;
+  const SlabGirderModel model(Spec(up));
+  SparseSpdSolver solver;
+  ASSERT_TRUE(solver.factor(model.stiffness()));
+  const double p = 1.0e5;
+  const Vector d = solver.solve(
+      Vector(p * model.vertical_load(up.span / 2, up.b / 2).load.dense(model.dof_count())));
+  const double dc = up.area * up.e / (up.b * up.t + up.area);
+  const double ic = up.b * std::pow(up.t, 3) / 12 + up.b * up.t * dc * dc + up.inertia +
+                    up.area * std::pow(up.e - dc, 2);
+  const double moment = p * up.span / 8;
+  const double expected = moment * (up.e + 0.4 - dc) / (up.youngs * ic);
+  EXPECT_GT(expected, 0.0);  // tension: below the composite centroid
+  EXPECT_NEAR(model.gauge_strain(up.span / 4, {0}).evaluate(d), expected, 0.02 * expected);
 }
 
 }  // namespace

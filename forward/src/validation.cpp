@@ -62,7 +62,12 @@ void CheckGirders(const BridgeConfig& b, Checker& c) {
     if (!(g.y[k] >= 0 && g.y[k] <= b.width)) c.fail(p, "girder lines must lie on the deck (0 <= y <= width)");
     if (k > 0 && !(g.y[k] > g.y[k - 1])) c.fail(p, "girder positions must be strictly increasing");
   }
-  c.per_girder(g.eccentricity, n, "bridge.girders.eccentricity", false);
+  // Signed: negative is an upstand above the mid-plane (a parapet, a kerb).
+  if (g.eccentricity.size() != n)
+    c.fail("bridge.girders.eccentricity",
+           "expected " + std::to_string(n) + " values (one per girder), got " + std::to_string(g.eccentricity.size()));
+  else
+    for (size_t k = 0; k < n; ++k) c.finite(g.eccentricity[k], "bridge.girders.eccentricity[" + std::to_string(k) + "]");
   c.per_girder(g.area, n, "bridge.girders.area", true);
   c.per_girder(g.inertia, n, "bridge.girders.inertia", true);
   c.per_girder(g.inertia_lateral, n, "bridge.girders.inertia_lateral", true);

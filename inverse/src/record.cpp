@@ -9,19 +9,43 @@
 
 namespace brvean {
 
+void CorrectChannels(MeasuredRecord* record, const std::vector<double>& gains,
+                     const std::vector<double>& offsets) {
+  const size_t n = record->channels.size();
+  for (const auto& [v, what] : {std::pair{&gains, "gains"}, std::pair{&offsets, "offsets"}})
+    if (!v->empty() && v->size() != n)
+      throw InputError(std::string("channel ") + what + ": expected " + std::to_string(n) +
+                       " values (one per channel), got " + std::to_string(v->size()));
+  for (size_t c = 0; c < gains.size(); ++c)
+    if (!(std::isfinite(gains[c]) && gains[c] > 0))
+      throw InputError("channel gains: " + record->channels[c] +
+                       "'s gain must be positive and finite");
+  for (size_t c = 0; c < offsets.size(); ++c)
+    if (!std::isfinite(offsets[c]))
+      throw InputError("channel offsets: " + record->channels[c] + "'s offset must be finite");
+  for (size_t c = 0; c < n; ++c) {
+    const double offset = offsets.empty() ? 0.0 : offsets[c], gain = gains.empty() ? 1.0 : gains[c];
+    const Eigen::Index col = static_cast<Eigen::Index>(c);
+    record->values.col(col) = (record->values.col(col).array() - offset) / gain;
+    if (c < record->noise.size()) record->noise[c] /= gain;
+  }
+}
+
 std::vector<double> ChannelNoise(const MeasuredRecord& record, int block) {
-  const int nc = static_cast<int>(record.channels.size()), nr = static_cast<int>(record.values.rows());
+  const int nc = static_cast<int>(record.channels.size()),
+            nr = static_cast<int>(record.values.rows());
   std::vector<double> sigma(nc);
   for (int c = 0; c < nc; ++c) {
     sigma[c] = record.noise.empty() ? 0.01 * std::sqrt(record.values.col(c).squaredNorm() / nr)
                                     : record.noise[c] / std::sqrt(static_cast<double>(block));
-    if (!(sigma[c] > 0)) throw InputError(record.file + ": channel '" + record.channels[c] + "' is all zeros");
+    if (!(sigma[c] > 0))
+      throw InputError(record.file + ": channel '" + record.channels[c] + "' is all zeros");
   }
   return sigma;
 }
 
-double UniformTimeStep(const std::vector<double>& time, const std::vector<int>& lines, const std::string& file,
-                       const std::string& why) {
+double UniformTimeStep(const std::vector<double>& time, const std::vector<int>& lines,
+                       const std::string& file, const std::string& why) {
   const size_t n = time.size();
   if (n < 2) throw InputError(file + ": needs at least two samples");
   std::vector<double> steps(n - 1);
@@ -32,10 +56,12 @@ double UniformTimeStep(const std::vector<double>& time, const std::vector<int>& 
   for (size_t k = 1; k < n; ++k)
     if (!(std::abs(steps[k - 1] - dt) <= 1e-3 * dt)) {
       char what[160];
-      std::snprintf(what, sizeof what, " (a step of %.6g s after %.6g s; the record's step is %.6g s)", steps[k - 1],
+      std::snprintf(what, sizeof what,
+                    " (a step of %.6g s after %.6g s; the record's step is %.6g s)", steps[k - 1],
                     time[k - 1], dt);
-      throw InputError(file + ":" + std::to_string(k < lines.size() ? lines[k] : static_cast<int>(k) + 2) + ": " + why +
-                       what);
+      throw InputError(file + ":" +
+                       std::to_string(k < lines.size() ? lines[k] : static_cast<int>(k) + 2) +
+                       ": " + why + what);
     }
   return dt;
 }
@@ -63,8 +89,10 @@ std::string ChannelDefect(const Vector& v) {
     }
     if (at >= need && longest >= 3) {
       char buf[160];
-      std::snprintf(buf, sizeof buf, "clipped: %ld samples at its %s value %.6g (%ld in a row), a recorder's limit",
-                    static_cast<long>(at), extreme == hi ? "largest" : "smallest", extreme, static_cast<long>(longest));
+      std::snprintf(buf, sizeof buf,
+                    "clipped: %ld samples at its %s value %.6g (%ld in a row), a recorder's limit",
+                    static_cast<long>(at), extreme == hi ? "largest" : "smallest", extreme,
+                    static_cast<long>(longest));
       return buf;
     }
   }
@@ -87,9 +115,11 @@ std::vector<std::string> ScreenChannels(MeasuredRecord* record) {
     if (why.empty())
       keep.push_back(c);
     else
-      warnings.push_back(record->file + ": channel '" + record->channels[c] + "' is " + why + ": left out");
+      warnings.push_back(record->file + ": channel '" + record->channels[c] + "' is " + why +
+                         ": left out");
   }
-  if (keep.empty()) throw InputError(record->file + ": no usable channel (" + warnings.front() + ")");
+  if (keep.empty())
+    throw InputError(record->file + ": no usable channel (" + warnings.front() + ")");
   if (keep.size() == static_cast<size_t>(record->values.cols())) return warnings;
   Matrix values(record->values.rows(), static_cast<Eigen::Index>(keep.size()));
   std::vector<std::string> channels;
@@ -111,7 +141,8 @@ RecordSampling SamplingOf(const SimulationResult& run, const MeasuredRecord& rec
     int column = -1;
     for (size_t c = 0; c < run.output_columns.size() && column < 0; ++c)
       if (OutputColumnMatches(run.output_columns[c], ch)) column = static_cast<int>(c);
-    if (column < 0) throw InputError(record.file + ": channel '" + ch + "' is not an output of the config");
+    if (column < 0)
+      throw InputError(record.file + ": channel '" + ch + "' is not an output of the config");
     r.columns.push_back(column);
   }
   const int n = static_cast<int>(run.time.size());

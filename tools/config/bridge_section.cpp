@@ -24,7 +24,7 @@ void ParseGirders(const MapReader& r, double width, GirderConfig* g) {
   for (size_t k = 1; k < g->y.size(); ++k)
     if (g->y[k] <= g->y[k - 1]) r.fail("y", "girder positions must be strictly increasing");
   const size_t n = g->count();
-  g->eccentricity = r.per_item("eccentricity", n, Between(0, 20, "SI units expected (m)"), "girder");
+  g->eccentricity = r.per_item("eccentricity", n, Between(-20, 20, "SI units expected (m)"), "girder");
   g->area = r.per_item("area", n, Between(1e-6, 100, "SI units expected (m^2)"), "girder");
   g->inertia = r.per_item("inertia", n, Between(1e-12, 1e3, "SI units expected (m^4)"), "girder");
   g->inertia_lateral =

@@ -23,8 +23,19 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
   setup.config = ParseConfig(doc);
   const MapReader id = top.map("identification", {"measured", "method", "regularization", "rate_hz", "estimate", "influence_lines", "influence_line_intervals"});
   std::string units;
-  const MapReader measured = id.map("measured", {"file", "units", "channels", "noise", "baseline"});
+  const MapReader measured = id.map("measured", {"file", "units", "channels", "noise", "baseline", "gains", "offsets"});
   setup.record = ParseMeasured(ctx, measured, doc, setup.config, &units);
+  // Gains and offsets a calibration found (calibration.yaml's channel_gains
+  // and channel_offsets, offsets in SI as written there), undone before
+  // anything else sees the record.
+  const size_t channels = setup.record.channels.size();
+  const std::vector<double> gains =
+      measured.has("gains") ? measured.per_item("gains", channels, Between(0.1, 10, "a gain near 1"), "channel")
+                            : std::vector<double>{};
+  const std::vector<double> offsets =
+      measured.has("offsets") ? measured.per_item("offsets", channels, Between(-1e12, 1e12, "SI"), "channel")
+                              : std::vector<double>{};
+  CorrectChannels(&setup.record, gains, offsets);
   const std::string baseline = measured.choice("baseline", {"none", "linear", "auto"}, "none");
   setup.spec.baseline = baseline == "linear" ? Baseline::kLinear : baseline == "auto" ? Baseline::kAuto : Baseline::kNone;
   setup.method = id.choice("method", {"tikhonov", "moses"}, "tikhonov");

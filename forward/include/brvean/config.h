@@ -25,7 +25,9 @@ struct DeckConfig {
 // (a scalar in the YAML applies to every girder).
 struct GirderConfig {
   std::vector<double> y;             // transverse position of each girder line
-  std::vector<double> eccentricity;  // deck mid-plane to girder centroid (downward)
+  // Deck mid-plane to girder centroid, downward; negative: an upstand above
+  // the deck (a parapet or kerb as a beam along x).
+  std::vector<double> eccentricity;
   std::vector<double> area;
   std::vector<double> inertia;          // vertical bending, about own centroid
   std::vector<double> inertia_lateral;  // lateral bending, about own vertical axis

@@ -64,6 +64,14 @@ std::vector<std::string> ScreenChannels(MeasuredRecord* record);
 // Whether ScreenChannels would leave any channel out (the record unchanged).
 bool HasUnusableChannels(const MeasuredRecord& record);
 
+// Undoes per-channel gains and offsets known from a calibration (calibrate's
+// channel_gains / channel_offsets: the model's channel = gain x response +
+// offset): channel c becomes (value - offset_c) / gain_c, and a stated noise
+// noise_c / gain_c. Either list may be empty (none); otherwise one value per
+// channel, SI. InputError for a count that is not the channel count, a gain
+// that is not positive and finite, or an offset that is not finite.
+void CorrectChannels(MeasuredRecord* record, const std::vector<double>& gains, const std::vector<double>& offsets);
+
 // The model's response for the record's channels at the record's times.
 Matrix SampleChannels(const SimulationResult& run, const MeasuredRecord& record, double shift);
 
