@@ -69,6 +69,7 @@ brvean_test_executable(brvean_slow_tests slow
   force_identification_test.cpp
   dynamic_load_test.cpp
   field_record_test.cpp
+  field_deck_test.cpp
   lateral_position_test.cpp
   instrumentation_plan_test.cpp
 )
