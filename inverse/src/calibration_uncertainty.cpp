@@ -140,11 +140,23 @@ void DiscretizationError(Evaluator& ev, const double* x, const Eigen::SelfAdjoin
   }
   const double richardson = kRatio * kRatio / (kRatio * kRatio - 1);
   for (int p = 0; p < np; ++p) res->discretization_error[p] = richardson * std::abs(delta(p)) * ev.scale(p);
+  // The time shift and the channels' gains and offsets shift with the mesh
+  // too (a gain takes up a girder strain the coarse mesh gets wrong).
+  const int shift = nx - np - static_cast<int>(res->extra_std_dev.size());  // 1 with a time shift
+  if (shift == 1) res->time_shift_discretization_error = richardson * std::abs(delta(np)) * ev.scale(np);
+  res->extra_discretization_error.assign(res->extra_std_dev.size(), 0.0);
+  for (size_t e = 0; e < res->extra_std_dev.size(); ++e) {
+    const int i = np + shift + static_cast<int>(e);
+    res->extra_discretization_error[e] = richardson * std::abs(delta(i)) * ev.scale(i);
+  }
 }
 
 void CombineUncertainty(const CalibrationSpec& spec, CalibrationResult* res) {
   const int np = static_cast<int>(spec.parameters.size());
   for (int j = 0; j < np; ++j) res->std_dev[j] = std::hypot(res->std_dev_noise[j], res->discretization_error[j]);
+  res->time_shift_std_dev = std::hypot(res->time_shift_std_dev, res->time_shift_discretization_error);
+  for (size_t e = 0; e < res->extra_discretization_error.size(); ++e)
+    res->extra_std_dev[e] = std::hypot(res->extra_std_dev[e], res->extra_discretization_error[e]);
   for (int j = 0; j < np; ++j) {
     const CalibrationParameter& p = spec.parameters[j];
     const bool poor = p.relative_check ? !(res->std_dev[j] < 0.25 * std::abs(res->estimate[j]))

@@ -120,11 +120,14 @@ struct CalibrationResult {
   double time_shift = 0.0, time_shift_std_dev = 0.0;
   // Per channel (CalibrationSpec::channel_gains / channel_offsets; empty
   // when not fitted): estimate and std dev (noise, with the residuals'
-  // correlation factor).
+  // correlation factor, combined with the discretisation error as the
+  // parameters' are). The time shift's std dev likewise.
   std::vector<double> channel_gain, channel_gain_std_dev, channel_offset, channel_offset_std_dev;
   // Std dev of the unknowns after the parameters and the time shift (the
-  // gains, then the offsets), SI.
-  std::vector<double> extra_std_dev;
+  // gains, then the offsets), SI; and their discretisation errors (zero
+  // without the check), the time shift's too.
+  std::vector<double> extra_std_dev, extra_discretization_error;
+  double time_shift_discretization_error = 0.0;
   Matrix correlation;  // over parameters (+ time shift, + gains, + offsets, if fitted)
   bool covariance_ok = false;
   std::vector<std::string> poorly_determined;
