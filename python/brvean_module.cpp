@@ -25,11 +25,11 @@
 #include "brvean/calibration.h"
 #include "config/calibration_config.h"
 #include "config/config_loader.h"
-#include "identify_run.h"
-#include "commands.h"
-#include "csv_table.h"
-#include "output_set.h"
-#include "spectrum_table.h"
+#include "cli/identify_run.h"
+#include "cli/commands.h"
+#include "io/csv_table.h"
+#include "io/output_set.h"
+#include "cli/spectrum_table.h"
 
 namespace py = pybind11;
 

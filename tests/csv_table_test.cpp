@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "brvean/errors.h"
-#include "csv_table.h"
+#include "io/csv_table.h"
 
 namespace brvean {
 namespace {
@@ -146,7 +146,7 @@ TEST(LineReader, OneNumberGrammarAndShortMessages) {
 #include <cstdlib>
 #include <random>
 
-#include "output_set.h"
+#include "io/output_set.h"
 
 namespace brvean {
 namespace {

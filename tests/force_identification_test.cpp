@@ -24,7 +24,7 @@
 #include "brvean/synthetic_record.h"
 #include "config/calibration_config.h"
 #include "config/config_loader.h"
-#include "csv_table.h"
+#include "io/csv_table.h"
 
 namespace brvean {
 namespace {

@@ -5,8 +5,8 @@
 include(${PROJECT_SOURCE_DIR}/tools/config/sources.cmake)
 add_library(brvean_fuzz_config STATIC
   ${BRVEAN_CONFIG_SOURCES}
-  ${PROJECT_SOURCE_DIR}/tools/csv_table.cpp
-  ${PROJECT_SOURCE_DIR}/tools/output_set.cpp)
+  ${PROJECT_SOURCE_DIR}/tools/io/csv_table.cpp
+  ${PROJECT_SOURCE_DIR}/tools/io/output_set.cpp)
 target_include_directories(brvean_fuzz_config PUBLIC ${PROJECT_SOURCE_DIR}/tools ${PROJECT_SOURCE_DIR}/inverse/include)
 target_link_libraries(brvean_fuzz_config PUBLIC brvean_forward yaml-cpp)
 

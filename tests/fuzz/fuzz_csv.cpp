@@ -14,7 +14,7 @@
 
 #include "brvean/errors.h"
 #include "config/calibration_config.h"
-#include "csv_table.h"
+#include "io/csv_table.h"
 
 namespace {
 [[noreturn]] void Finding(const std::string& what) {

@@ -12,7 +12,7 @@
 #include "brvean/errors.h"
 #include "brvean/validation.h"
 #include "config/sections.h"
-#include "csv_table.h"
+#include "io/csv_table.h"
 
 namespace brvean {
 

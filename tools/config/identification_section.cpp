@@ -10,7 +10,7 @@
 #include "brvean/trajectory.h"
 #include "config/calibration_config.h"
 #include "config/sections.h"
-#include "csv_table.h"
+#include "io/csv_table.h"
 
 namespace brvean {
 

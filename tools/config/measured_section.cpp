@@ -6,7 +6,7 @@
 #include "brvean/outputs.h"
 #include "config/calibration_config.h"
 #include "config/sections.h"
-#include "csv_table.h"
+#include "io/csv_table.h"
 
 namespace brvean {
 

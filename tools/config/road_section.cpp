@@ -3,7 +3,7 @@
 #include <filesystem>
 
 #include "config/sections.h"
-#include "csv_table.h"
+#include "io/csv_table.h"
 
 namespace brvean {
 

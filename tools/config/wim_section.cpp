@@ -10,7 +10,7 @@
 #include "brvean/record.h"
 #include "config/sections.h"
 #include "config/wim_config.h"
-#include "csv_table.h"
+#include "io/csv_table.h"
 
 namespace brvean {
 namespace {

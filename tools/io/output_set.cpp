@@ -1,5 +1,5 @@
 // Atomic output sets. See output_set.h.
-#include "output_set.h"
+#include "io/output_set.h"
 
 #include <fcntl.h>
 #include <signal.h>

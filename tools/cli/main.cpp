@@ -8,10 +8,10 @@
 
 #include "brvean/calibration.h"
 #include "brvean/errors.h"
-#include "commands.h"
-#include "distributed.h"
-#include "output_set.h"
-#include "process_memory.h"
+#include "cli/commands.h"
+#include "parallel/distributed.h"
+#include "io/output_set.h"
+#include "cli/process_memory.h"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // distributed.h: MPI through the module libbrvean_mpi.so (mpi_module.h),
 // loaded when an MPI launcher started the process; one process otherwise.
-#include "distributed.h"
+#include "parallel/distributed.h"
 
 #include <dlfcn.h>
 #include <unistd.h>
@@ -15,7 +15,7 @@
 
 #include "brvean/errors.h"
 #include "brvean/thread_pool.h"
-#include "mpi_module.h"
+#include "parallel/mpi_module.h"
 
 namespace brvean {
 namespace {

@@ -1,5 +1,5 @@
 // brvean batch's manifest: see batch_manifest.h.
-#include "batch_manifest.h"
+#include "cli/batch_manifest.h"
 
 #include <cctype>
 #include <filesystem>
@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "brvean/errors.h"
-#include "csv_table.h"
+#include "io/csv_table.h"
 
 namespace brvean {
 namespace {

@@ -7,11 +7,11 @@
 
 #include "brvean/errors.h"
 #include "brvean/force_identification.h"
-#include "command_files.h"
-#include "commands.h"
+#include "cli/command_files.h"
+#include "cli/commands.h"
 #include "config/calibration_config.h"
-#include "identify_run.h"
-#include "output_set.h"
+#include "cli/identify_run.h"
+#include "io/output_set.h"
 
 namespace brvean {
 namespace {

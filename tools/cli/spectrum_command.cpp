@@ -6,10 +6,10 @@
 
 #include "brvean/errors.h"
 #include "brvean/record.h"
-#include "commands.h"
-#include "csv_table.h"
-#include "output_set.h"
-#include "spectrum_table.h"
+#include "cli/commands.h"
+#include "io/csv_table.h"
+#include "io/output_set.h"
+#include "cli/spectrum_table.h"
 
 namespace brvean {
 

@@ -1,5 +1,5 @@
 // modes and influence commands.
-#include "commands.h"
+#include "cli/commands.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -16,7 +16,7 @@
 #include "brvean/outputs.h"
 #include "brvean/slab_girder_model.h"
 #include "config/config_loader.h"
-#include "output_set.h"
+#include "io/output_set.h"
 
 namespace brvean {
 namespace {

@@ -38,17 +38,17 @@
 #include <sys/file.h>
 #include <unistd.h>
 
-#include "batch_manifest.h"
+#include "cli/batch_manifest.h"
 #include "brvean/calibration.h"
 #include "brvean/errors.h"
 #include "brvean/interrupt.h"
 #include "brvean/thread_pool.h"
-#include "command_files.h"
-#include "commands.h"
+#include "cli/command_files.h"
+#include "cli/commands.h"
 #include "config/config_loader.h"
-#include "distributed.h"
-#include "output_set.h"
-#include "sweep_journal.h"
+#include "parallel/distributed.h"
+#include "io/output_set.h"
+#include "cli/sweep_journal.h"
 
 namespace brvean {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "brvean/linear_algebra.h"
 #include "brvean/spectrum.h"
-#include "commands.h"
+#include "cli/commands.h"
 
 namespace brvean {
 

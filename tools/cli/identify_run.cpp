@@ -1,5 +1,5 @@
 // The work of brvean identify. See identify_run.h.
-#include "identify_run.h"
+#include "cli/identify_run.h"
 
 namespace brvean {
 

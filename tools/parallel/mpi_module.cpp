@@ -2,7 +2,7 @@
 // unit that includes mpi.h.
 #include <mpi.h>
 
-#include "mpi_module.h"
+#include "parallel/mpi_module.h"
 
 namespace {
 

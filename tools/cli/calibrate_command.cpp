@@ -6,10 +6,10 @@
 
 #include "brvean/calibration.h"
 #include "brvean/errors.h"
-#include "command_files.h"
-#include "commands.h"
+#include "cli/command_files.h"
+#include "cli/commands.h"
 #include "config/calibration_config.h"
-#include "output_set.h"
+#include "io/output_set.h"
 
 namespace brvean {
 

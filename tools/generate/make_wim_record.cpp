@@ -39,7 +39,7 @@
 #include "brvean/thread_pool.h"
 #include "brvean/trajectory.h"
 #include "config/config_loader.h"
-#include "output_set.h"
+#include "io/output_set.h"
 
 namespace {
 

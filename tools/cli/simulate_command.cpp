@@ -7,9 +7,9 @@
 
 #include "brvean/errors.h"
 #include "brvean/interaction_solver.h"
-#include "commands.h"
+#include "cli/commands.h"
 #include "config/config_loader.h"
-#include "output_set.h"
+#include "io/output_set.h"
 
 namespace brvean {
 namespace {

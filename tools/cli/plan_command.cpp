@@ -9,9 +9,9 @@
 
 #include "brvean/errors.h"
 #include "brvean/instrumentation_plan.h"
-#include "commands.h"
+#include "cli/commands.h"
 #include "config/plan_config.h"
-#include "output_set.h"
+#include "io/output_set.h"
 
 namespace brvean {
 namespace {

@@ -22,12 +22,12 @@
 
 #include "brvean/errors.h"
 #include "brvean/wim.h"
-#include "commands.h"
+#include "cli/commands.h"
 #include "config/wim_config.h"
 #include "config/yaml_reader.h"
-#include "csv_table.h"
-#include "distributed.h"
-#include "output_set.h"
+#include "io/csv_table.h"
+#include "parallel/distributed.h"
+#include "io/output_set.h"
 
 namespace brvean {
 namespace {

@@ -15,7 +15,7 @@
 #include "brvean/interaction_solver.h"
 #include "brvean/synthetic_record.h"
 #include "config/config_loader.h"
-#include "output_set.h"
+#include "io/output_set.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"make_record: synthetic measured records from the brvean forward model"};

@@ -21,11 +21,11 @@
 #include "brvean/interrupt.h"
 #include "brvean/interaction_solver.h"
 #include "brvean/thread_pool.h"
-#include "commands.h"
+#include "cli/commands.h"
 #include "config/config_loader.h"
-#include "output_set.h"
-#include "distributed.h"
-#include "sweep_journal.h"
+#include "io/output_set.h"
+#include "parallel/distributed.h"
+#include "cli/sweep_journal.h"
 
 namespace brvean {
 namespace {

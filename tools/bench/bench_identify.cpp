@@ -12,7 +12,7 @@
 #include "brvean/interaction_solver.h"
 #include "brvean/synthetic_record.h"
 #include "config/calibration_config.h"
-#include "process_memory.h"
+#include "cli/process_memory.h"
 
 using namespace brvean;
 

@@ -8,8 +8,8 @@
 
 #include "brvean/calibration.h"
 #include "config/calibration_config.h"
-#include "identify_run.h"
-#include "output_set.h"
+#include "cli/identify_run.h"
+#include "io/output_set.h"
 
 namespace brvean {
 

@@ -1,5 +1,5 @@
 // CSV reader. See csv_table.h.
-#include "csv_table.h"
+#include "io/csv_table.h"
 
 #include <cctype>
 #include <cerrno>
@@ -15,7 +15,7 @@
 #include <sstream>
 
 #include "brvean/errors.h"
-#include "output_set.h"
+#include "io/output_set.h"
 
 namespace brvean {
 namespace {

@@ -1,11 +1,11 @@
-#include "spectrum_table.h"
+#include "cli/spectrum_table.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "brvean/errors.h"
 #include "brvean/record.h"
-#include "csv_table.h"
+#include "io/csv_table.h"
 
 namespace brvean {
 

@@ -1,5 +1,5 @@
 // Resumable sweeps. See sweep_journal.h.
-#include "sweep_journal.h"
+#include "cli/sweep_journal.h"
 
 #include <fcntl.h>
 #include <sys/file.h>
