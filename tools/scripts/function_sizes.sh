@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Lists the functions in forward/ and inverse/ longer than LINES lines
+# Lists the functions in forward/, inverse/, tools/ and python/ longer than LINES lines
 # (clang-tidy's readability-function-size: lines from the opening to the
 # closing brace, comments and blank lines included), longest first, and exits
 # 1 if any is. Usage: tools/scripts/function_sizes.sh [LINES] [BUILD_DIR]
@@ -22,10 +22,10 @@ check() {  # one file: "lines  file:line  name" per function over the limit
 }
 export -f check
 export build limit
-found=$(git ls-files 'forward/*.cpp' 'inverse/*.cpp' | xargs -P "$(nproc)" -I{} bash -c 'check {}' | sort -rn)
+found=$(git ls-files 'forward/*.cpp' 'inverse/*.cpp' 'tools/*.cpp' 'python/*.cpp' | xargs -P "$(nproc)" -I{} bash -c 'check {}' | sort -rn)
 if [ -n "$found" ]; then
   echo "functions over $limit lines:"
   echo "$found"
   exit 1
 fi
-echo "function_sizes: no function in forward/ or inverse/ over $limit lines"
+echo "function_sizes: no function in forward/, inverse/, tools/ or python/ over $limit lines"
