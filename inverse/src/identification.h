@@ -138,6 +138,11 @@ struct NormalEquations {
   double weight_mean = 0.0;  // mean static axle weight (N), the prior's amplitude scale
 };
 
+// The square root of a positive semi-definite matrix (eigenvalues clipped
+// at 0), from the lower triangle (symmetrise first where it may not be
+// exactly symmetric). RunError naming `who` if the decomposition fails.
+Matrix SymmetricRoot(const Matrix& cov, const std::string& who);
+
 // A prior on the axle force histories (force_identification.h, ForcePrior).
 class Prior {
  public:

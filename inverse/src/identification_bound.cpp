@@ -17,8 +17,8 @@ using namespace identification;
 namespace {
 
 // TruthBlockMean over the identification samples [first, last].
-Vector BlockAveraged(const SimulationResult& truth, int col, const std::vector<double>& time, int first, int last,
-                     double dt) {
+Vector BlockAveraged(const SimulationResult& truth, int col, const std::vector<double>& time,
+                     int first, int last, double dt) {
   Vector f(last - first + 1);
   size_t j = 0;
   for (int k = first; k <= last; ++k) {
@@ -28,30 +28,25 @@ Vector BlockAveraged(const SimulationResult& truth, int col, const std::vector<d
   return f;
 }
 
-
-// The square root of a positive semi-definite matrix (eigenvalues clipped at 0).
-Matrix SymmetricRoot(const Matrix& cov) {
-  const Eigen::SelfAdjointEigenSolver<Matrix> es(cov);
-  if (es.info() != Eigen::Success) throw RunError("dynamic load bound: eigen decomposition failed");
-  return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
-}
-
 // The joint prior's root: the runs' joint force covariance
 // (JointForceCovariance, identification.h), symmetrised.
-Matrix JointPriorRoot(const std::vector<const SimulationResult*>& runs, const std::vector<AxleWindow>& axles,
-                      const ResampledRecord& r, int unknowns) {
+Matrix JointPriorRoot(const std::vector<const SimulationResult*>& runs,
+                      const std::vector<AxleWindow>& axles, const ResampledRecord& r,
+                      int unknowns) {
   const Matrix cov = JointForceCovariance(runs, axles, r.time, r.dt, unknowns);
-  return SymmetricRoot(0.5 * (cov + cov.transpose()));
+  return SymmetricRoot(0.5 * (cov + cov.transpose()), "dynamic load bound");
 }
 
 }  // namespace
 
 std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredRecord& record,
-                                           const IdentificationSpec& spec, const SimulationResult& truth,
-                                           BoundPrior prior, const std::vector<SimulationResult>* statistics) {
+                                           const IdentificationSpec& spec,
+                                           const SimulationResult& truth, BoundPrior prior,
+                                           const std::vector<SimulationResult>* statistics) {
   ValidateConfig(config);
   if (record.noise.size() != record.channels.size())
-    throw InputError(record.file + ": the dynamic load bound needs each channel's noise (MeasuredRecord::noise)");
+    throw InputError(record.file +
+                     ": the dynamic load bound needs each channel's noise (MeasuredRecord::noise)");
   const auto prepared = PrepareBridge(config);
   const std::vector<const ResponseFunctional*> rows = ChannelFunctionals(*prepared, record, false);
   const int nc = static_cast<int>(rows.size());
@@ -60,7 +55,8 @@ std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredR
   int unknowns = 0;
   const std::vector<AxleWindow> axles = AxleWindows(config, r.time, &unknowns);
   // N = A^T W^2 A.
-  const MovingForceOperator a_mat = BuildMovingForceOperator(*prepared, config, rows, axles, r.time, r.dt, unknowns);
+  const MovingForceOperator a_mat =
+      BuildMovingForceOperator(*prepared, config, rows, axles, r.time, r.dt, unknowns);
   Vector weight(nc), rhs;
   for (int c = 0; c < nc; ++c) weight(c) = 1.0 / sigma[c];
   const Matrix normal = MovingForceGram(a_mat, weight, r.values, &rhs, HardwareThreads());
@@ -72,7 +68,8 @@ std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredR
   for (size_t a = 0; a < axles.size(); ++a) {
     const AxleWindow& ax = axles[a];
     const int len = ax.length();
-    const Vector f = BlockAveraged(truth, RunAxleColumn(truth, ax), r.time, ax.first, ax.last, r.dt);
+    const Vector f =
+        BlockAveraged(truth, RunAxleColumn(truth, ax), r.time, ax.first, ax.last, r.dt);
     whole[a] = f;
     dynamic[a] = f.array() - f.mean();
     if (prior == BoundPrior::kJointAxles) continue;  // the joint root below
@@ -83,7 +80,7 @@ std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredR
     Matrix cov(len, len);
     for (int i = 0; i < len; ++i)
       for (int j = 0; j < len; ++j) cov(i, j) = acov(std::abs(i - j)) + wide * wide;
-    s_half.block(ax.column, ax.column, len, len) = SymmetricRoot(cov);
+    s_half.block(ax.column, ax.column, len, len) = SymmetricRoot(cov, "dynamic load bound");
   }
   if (prior == BoundPrior::kJointAxles) {
     std::vector<const SimulationResult*> runs;
@@ -101,7 +98,8 @@ std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredR
   const Matrix qs = es.eigenvectors().transpose() * s_half;
   const Vector inv = (1.0 + es.eigenvalues().cwiseMax(0.0).array()).inverse().matrix();
   const Matrix posterior = qs.transpose() * inv.asDiagonal() * qs;
-  const Vector estimate = posterior * rhs;  // the posterior mean (prior mean 0, each axle's mean free)
+  const Vector estimate =
+      posterior * rhs;  // the posterior mean (prior mean 0, each axle's mean free)
   std::vector<DynamicBound> out;
   for (size_t a = 0; a < axles.size(); ++a) {
     const AxleWindow& ax = axles[a];
@@ -124,6 +122,14 @@ std::vector<DynamicBound> DynamicLoadBound(const Config& config, const MeasuredR
     out.push_back(b);
   }
   return out;
+}
+
+Matrix identification::SymmetricRoot(const Matrix& cov, const std::string& who) {
+  const Eigen::SelfAdjointEigenSolver<Matrix> es(cov);
+  if (es.info() != Eigen::Success)
+    throw RunError(who + ": eigen decomposition of a force covariance failed");
+  return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
+         es.eigenvectors().transpose();
 }
 
 }  // namespace brvean

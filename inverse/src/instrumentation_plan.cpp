@@ -31,13 +31,7 @@ std::string ColumnOf(const std::vector<std::string>& columns, const std::string&
   return "";
 }
 
-Matrix SymmetricRoot(const Matrix& cov) {
-  const Eigen::SelfAdjointEigenSolver<Matrix> es(0.5 * (cov + cov.transpose()));
-  if (es.info() != Eigen::Success)
-    throw RunError("plan: eigen decomposition of a force covariance failed");
-  return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
-         es.eigenvectors().transpose();
-}
+Matrix Symmetric(const Matrix& m) { return 0.5 * (m + m.transpose()); }
 
 // Everything a layout's score is assembled from, per channel of the union
 // of the proposed layout and the candidates, computed once.
@@ -110,8 +104,8 @@ void AddDynamicPieces(const Config& config, const PreparedBridge& prepared,
   p->axles = AxleWindows(config, r.time, &p->unknowns);
   std::vector<const SimulationResult*> pointers;
   for (const SimulationResult& run : runs) pointers.push_back(&run);
-  p->joint_root =
-      SymmetricRoot(JointForceCovariance(pointers, p->axles, r.time, r.dt, p->unknowns));
+  p->joint_root = SymmetricRoot(
+      Symmetric(JointForceCovariance(pointers, p->axles, r.time, r.dt, p->unknowns)), "plan");
   const Matrix c = p->joint_root * p->joint_root;
   for (const AxleWindow& ax : p->axles) {
     const int len = ax.length();
