@@ -414,6 +414,32 @@ TEST(FieldRecords, DriftRemovedWhereTheBridgeIsUnloaded) {
   EXPECT_LT(std::abs(f.gross), 0.015);
 }
 
+// Gains and offsets found by a calibration, given to identify
+// (identification.measured.gains / offsets): a record written as gain x
+// response + offset reads back as the response (to the CSV's 17 digits),
+// and the identification equals that of the uncorrected record's source.
+TEST(FieldRecords, IdentifyUndoesCalibratedGainsAndOffsets) {
+  const std::string dir = std::string(BRVEAN_SOURCE_DIR) + "/configs/field/";
+  const IdentificationSetup plain =
+      LoadIdentification(LoadConfigDocument(dir + "beam20_identify.yaml"));
+  MeasuredRecord gained = plain.record;
+  const double gain[3] = {0.97, 1.03, 1.01}, offset[3] = {4e-7, -2e-7, 1e-7};
+  for (int c = 0; c < 3; ++c)
+    gained.values.col(c) = (gain[c] * gained.values.col(c)).array() + offset[c];
+  const std::string file = WriteRecord(gained, "gained_3s2.csv");
+  ConfigDocument doc = LoadConfigDocument(dir + "beam20_identify.yaml");
+  ApplyOverride(&doc, "identification.measured.file=" + file);
+  ApplyOverride(&doc, "identification.measured.gains=[0.97, 1.03, 1.01]");
+  ApplyOverride(&doc, "identification.measured.offsets=[4e-7, -2e-7, 1e-7]");
+  const IdentificationSetup corrected = LoadIdentification(doc);
+  ASSERT_EQ(corrected.record.values.rows(), plain.record.values.rows());
+  const double scale = plain.record.values.cwiseAbs().maxCoeff();
+  EXPECT_LT((corrected.record.values - plain.record.values).cwiseAbs().maxCoeff(), 1e-14 * scale);
+  const IdentificationResult a = IdentifyForces(plain.config, plain.record, plain.spec);
+  const IdentificationResult b = IdentifyForces(corrected.config, corrected.record, corrected.spec);
+  EXPECT_NEAR(b.gross_weight / a.gross_weight, 1.0, 1e-9);
+}
+
 // The shipped example set (configs/field/, datasets/field/) does what
 // docs/calibration.md says: the pinned fit warns, the restrained one passes
 // with the values written into beam20_identify.yaml (to their 6 digits),

@@ -337,6 +337,17 @@ void WriteIdentifyFiles(const IdentificationSetup& setup, const IdentifyRun& run
   y << YAML::BeginMap;
   y << YAML::Key << "method" << YAML::Value << setup.method;
   y << YAML::Key << "record" << YAML::Value << setup.record.file;
+  if (!setup.channel_gains.empty() || !setup.channel_offsets.empty()) {
+    y << YAML::Key << "channel_corrections" << YAML::Value << YAML::BeginMap;
+    for (size_t c = 0; c < setup.record.channels.size(); ++c) {
+      y << YAML::Key << setup.record.channels[c] << YAML::Value << YAML::Flow << YAML::BeginMap;
+      if (!setup.channel_gains.empty()) y << YAML::Key << "gain" << YAML::Value << setup.channel_gains[c];
+      if (!setup.channel_offsets.empty()) y << YAML::Key << "offset" << YAML::Value << setup.channel_offsets[c];
+      y << YAML::EndMap;
+    }
+    y << YAML::Key << "note" << YAML::Value << "undone before identifying: (value - offset) / gain, offsets in SI";
+    y << YAML::EndMap;
+  }
   WriteWeights(setup, r, y);
   if (run.estimated) WriteEstimated(setup.estimate, run.kinematics, y);
   const bool spectral = !moses && r.prior == ForcePrior::kSpectral;

@@ -56,6 +56,9 @@ struct IdentificationSetup {
   std::string influence_lines = "model";  // model | calibrate | a file (read into `table`)
   InfluenceLineTable table;
   int influence_line_intervals = 0;  // calibrate: intervals of the span (default ~2 m each)
+  // measured.gains / measured.offsets (SI), already undone in `record`;
+  // empty when not given.
+  std::vector<double> channel_gains, channel_offsets;
 };
 
 // The `identification` section. Throws InputError naming file, line, key.

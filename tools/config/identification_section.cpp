@@ -214,6 +214,8 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
           ? measured.per_item("offsets", channels, Between(-1e12, 1e12, "SI"), "channel")
           : std::vector<double>{};
   CorrectChannels(&setup.record, gains, offsets);
+  setup.channel_gains = gains;
+  setup.channel_offsets = offsets;
   const std::string baseline = measured.choice("baseline", {"none", "linear", "auto"}, "none");
   setup.spec.baseline = baseline == "linear" ? Baseline::kLinear
                         : baseline == "auto" ? Baseline::kAuto
