@@ -499,6 +499,9 @@ std::vector<Case> Catalogue() {
                "--set identification.measured.gains=0", "a gain near 1", "identification.measured.gains"});
   k.push_back({"identify_offset_not_a_number", "identify", {{"c.yaml", id}, {"rec.csv", rec}},
                "--set identification.measured.offsets=zero", "", "identification.measured.offsets"});
+  k.push_back({"identify_discretization_check_moses", "identify",
+               {{"c.yaml", id + "  method: moses\n  discretization_check: true\n"}, {"rec.csv", rec}}, "",
+               "applies to method: tikhonov", "identification.discretization_check"});
   k.push_back({"identify_lines_not_for_tikhonov", "identify",
                {{"c.yaml", id + "  influence_lines: calibrate\n"}, {"rec.csv", rec}}, "", "only used by method: moses",
                "identification.influence_lines"});

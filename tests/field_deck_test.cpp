@@ -359,3 +359,44 @@ TEST(FieldDeck, CalibrateOnTheKnownTruckThenIdentify) {
 
 }  // namespace
 }  // namespace brvean
+namespace brvean {
+namespace {
+
+// The identification's discretisation check (CheckDiscretization) on the
+// 3-axle truck's record of a deck without field error (56 x 20, full FE).
+// The 28 x 10 model's gross weight is about 20% off there and the 42 x 15
+// model's about 1% (docs/calibration.md, mesh convergence on decks): each
+// check must state a gross-weight error of the size of the realised one
+// (between half and three times it: a Richardson estimate from one
+// refinement, not a bound), and the 28 x 10 model must be said not to be
+// converged.
+TEST(FieldDeck, DiscretizationCheckSaysWhenTheMeshIsTooCoarse) {
+  Deck d;
+  d.vehicle = kThreeAxle;
+  d.speed = 12.0;
+  d.y = 5.9;
+  d.road_seed = 5;
+  FieldRecord f;
+  f.run = Simulate(ParseConfig(Document(Replace(DeckText(d), "method: modal", "method: full"))));
+  f.record = MakeSyntheticRecord(f.run, kChannels, 200, 0.02, 2);
+  for (const char* mesh :
+       {"longitudinal: 28, transverse: 10", "longitudinal: 42, transverse: 15"}) {
+    const Config model =
+        ParseConfig(Document(Replace(DeckText(d), "longitudinal: 56, transverse: 20", mesh)));
+    const IdentificationResult id = IdentifyForces(model, f.record, IdentificationSpec{});
+    const DiscretizationCheck c = CheckDiscretization(model, f.record, IdentificationSpec{}, id);
+    const Scores s = Score(f, id, model);
+    double true_gross = 0;
+    for (const auto& a : AxleLayoutOf(model.vehicles[0], model.bridge).axles) true_gross += a.load;
+    const double stated = c.gross_weight_error / true_gross;
+    std::printf("%s: gross error %+.2f%% (stated %.2f%%), worst axle %.2f%%; %s\n", mesh,
+                100 * s.gross, 100 * stated, 100 * s.worst_static,
+                c.warning.empty() ? "converged" : c.warning.c_str());
+    EXPECT_GT(stated, 0.5 * std::abs(s.gross)) << mesh;
+    EXPECT_LT(stated, 3.0 * std::abs(s.gross)) << mesh;
+    if (std::string(mesh).find("28") != std::string::npos) EXPECT_FALSE(c.warning.empty());
+  }
+}
+
+}  // namespace
+}  // namespace brvean

@@ -307,6 +307,27 @@ void WriteEstimated(const KinematicsEstimate& est, const KinematicsResult& kin, 
   y << YAML::EndMap;
 }
 
+// identification.yaml's `discretization_check`: the weights' shift on the refined mesh.
+void WriteDiscretization(const IdentificationResult& r, const DiscretizationCheck& c,
+                         YAML::Emitter& y) {
+  y << YAML::Key << "discretization_check" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "refined_mesh" << YAML::Value << YAML::Flow << YAML::BeginSeq
+    << c.mesh_longitudinal;
+  if (c.mesh_transverse > 0) y << c.mesh_transverse;
+  y << YAML::EndSeq;
+  y << YAML::Key << "refined_time_step" << YAML::Value << c.time_step;
+  y << YAML::Key << "gross_weight_error" << YAML::Value << c.gross_weight_error;
+  y << YAML::Key << "static_axle_weight_errors" << YAML::Value << YAML::BeginMap;
+  for (size_t a = 0; a < c.static_weight_error.size() && a < r.axle_columns.size(); ++a)
+    y << YAML::Key << r.axle_columns[a] << YAML::Value << c.static_weight_error[a];
+  y << YAML::EndMap;
+  y << YAML::Key << "converged" << YAML::Value << c.warning.empty();
+  y << YAML::Key << "note" << YAML::Value
+    << "the weights' shift on the mesh refined 1.5x both ways at half the time step, times 1.8 "
+       "(Richardson), N";
+  y << YAML::EndMap;
+}
+
 // identification.yaml's `baseline`: the drift removed.
 void WriteBaseline(const IdentificationResult& r, YAML::Emitter& y) {
   y << YAML::Key << "baseline" << YAML::Value << YAML::BeginMap;
@@ -341,11 +362,14 @@ void WriteIdentifyFiles(const IdentificationSetup& setup, const IdentifyRun& run
     y << YAML::Key << "channel_corrections" << YAML::Value << YAML::BeginMap;
     for (size_t c = 0; c < setup.record.channels.size(); ++c) {
       y << YAML::Key << setup.record.channels[c] << YAML::Value << YAML::Flow << YAML::BeginMap;
-      if (!setup.channel_gains.empty()) y << YAML::Key << "gain" << YAML::Value << setup.channel_gains[c];
-      if (!setup.channel_offsets.empty()) y << YAML::Key << "offset" << YAML::Value << setup.channel_offsets[c];
+      if (!setup.channel_gains.empty())
+        y << YAML::Key << "gain" << YAML::Value << setup.channel_gains[c];
+      if (!setup.channel_offsets.empty())
+        y << YAML::Key << "offset" << YAML::Value << setup.channel_offsets[c];
       y << YAML::EndMap;
     }
-    y << YAML::Key << "note" << YAML::Value << "undone before identifying: (value - offset) / gain, offsets in SI";
+    y << YAML::Key << "note" << YAML::Value
+      << "undone before identifying: (value - offset) / gain, offsets in SI";
     y << YAML::EndMap;
   }
   WriteWeights(setup, r, y);
@@ -378,6 +402,7 @@ void WriteIdentifyFiles(const IdentificationSetup& setup, const IdentifyRun& run
   if (!moses) y << YAML::Key << "rate_hz" << YAML::Value << setup.spec.rate_hz;
   if (!moses) WriteAdequacy(r.adequacy, &y);
   if (setup.spec.baseline != Baseline::kNone) WriteBaseline(r, y);
+  if (run.checked) WriteDiscretization(r, run.discretization, y);
   if (!r.warning.empty()) y << YAML::Key << "warning" << YAML::Value << r.warning;
   if (!moses && !spectral) {
     y << YAML::Key << "curves" << YAML::Value << YAML::BeginMap;

@@ -21,12 +21,21 @@ IdentifyRun RunIdentification(IdentificationSetup* setup) {
   if (moses) baseline = RemoveBaseline(setup->config, setup->spec.baseline, &setup->record);
   run.calibrated_lines = moses && setup->influence_lines == "calibrate";
   if (run.calibrated_lines)
-    run.lines = CalibrateInfluenceLines(setup->config, setup->record, setup->influence_line_intervals);
+    run.lines =
+        CalibrateInfluenceLines(setup->config, setup->record, setup->influence_line_intervals);
   const InfluenceLineTable* table =
-      run.calibrated_lines ? &run.lines : (moses && setup->influence_lines != "model" ? &setup->table : nullptr);
+      run.calibrated_lines ? &run.lines
+                           : (moses && setup->influence_lines != "model" ? &setup->table : nullptr);
   run.result = moses ? IdentifyStaticWeights(setup->config, setup->record, table)
                      : IdentifyForces(setup->config, setup->record, setup->spec);
   if (moses) run.result.baseline = baseline;
+  if (setup->discretization_check && !moses) {
+    run.checked = true;
+    run.discretization = CheckDiscretization(setup->config, setup->record, setup->spec, run.result);
+    const std::string& w = run.discretization.warning;
+    if (!w.empty())
+      run.result.warning = run.result.warning.empty() ? w : run.result.warning + "; " + w;
+  }
   return run;
 }
 

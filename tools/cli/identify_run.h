@@ -15,6 +15,8 @@ struct IdentifyRun {
   bool calibrated_lines = false;  // Moses' lines calibrated from this record
   InfluenceLineTable lines;
   IdentificationResult result;
+  bool checked = false;  // identification.discretization_check ran
+  DiscretizationCheck discretization;
 };
 
 // Updates setup->config with the estimated kinematics, if estimated.

@@ -59,6 +59,7 @@ struct IdentificationSetup {
   // measured.gains / measured.offsets (SI), already undone in `record`;
   // empty when not given.
   std::vector<double> channel_gains, channel_offsets;
+  bool discretization_check = false;  // identification.discretization_check (tikhonov)
 };
 
 // The `identification` section. Throws InputError naming file, line, key.

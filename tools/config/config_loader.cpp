@@ -20,9 +20,16 @@ namespace brvean {
 // of the other commands needs it, and that parser needs the inverse layer.
 const std::vector<std::string>& CalibrationKeys() {
   static const std::vector<std::string> keys = {
-      "measured",        "time_shift",    "parameters",      "loss",           "max_iterations",
-      "threads",         "discretization_check", "profile_jacobian", "bridge_jacobian", "channel_gains",
-      "channel_offsets", "channel_gain_std"};
+      "measured",        "time_shift",    "parameters",           "loss",
+      "max_iterations",  "threads",       "discretization_check", "profile_jacobian",
+      "bridge_jacobian", "channel_gains", "channel_offsets",      "channel_gain_std"};
+  return keys;
+}
+
+const std::vector<std::string>& IdentificationKeys() {
+  static const std::vector<std::string> keys = {
+      "measured", "method",          "regularization",           "rate_hz",
+      "estimate", "influence_lines", "influence_line_intervals", "discretization_check"};
   return keys;
 }
 
@@ -30,11 +37,8 @@ namespace {
 
 // Sections that other commands read; here only their keys are checked.
 void CheckKeysOnly(const MapReader& top) {
-  if (top.has("calibration"))
-    top.map("calibration", CalibrationKeys());
-  if (top.has("identification"))
-    top.map("identification", {"measured", "method", "regularization", "rate_hz", "estimate", "influence_lines",
-                               "influence_line_intervals"});
+  if (top.has("calibration")) top.map("calibration", CalibrationKeys());
+  if (top.has("identification")) top.map("identification", IdentificationKeys());
 }
 
 // YAML is UTF-8 text: the line and byte of the first invalid sequence (a
@@ -44,9 +48,14 @@ int InvalidUtf8Line(const std::string& text, unsigned char* byte) {
   for (size_t i = 0; i < text.size();) {
     const auto c = static_cast<unsigned char>(text[i]);
     if (c == '\n') ++line;
-    const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
+    const int extra = c < 0x80           ? 0
+                      : (c >> 5) == 0x6  ? 1
+                      : (c >> 4) == 0xE  ? 2
+                      : (c >> 3) == 0x1E ? 3
+                                         : -1;
     bool ok = extra >= 0 && i + extra < text.size() && !(c == 0xC0 || c == 0xC1 || c > 0xF4);
-    for (int k = 1; ok && k <= extra; ++k) ok = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    for (int k = 1; ok && k <= extra; ++k)
+      ok = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
     if (!ok) {
       *byte = c;
       return line;
@@ -73,9 +82,12 @@ int SecondDocumentLine(const std::string& text) {
     if (!l.empty() && l.back() == '\r') l.pop_back();
     ++line;
     at = eol + 1;
-    auto marker = [&](const char* m) { return l.compare(0, 3, m) == 0 && (l.size() == 3 || l[3] == ' ' || l[3] == '\t'); };
+    auto marker = [&](const char* m) {
+      return l.compare(0, 3, m) == 0 && (l.size() == 3 || l[3] == ' ' || l[3] == '\t');
+    };
     const size_t first = l.find_first_not_of(" \t");
-    const bool content = first != std::string::npos && l[first] != '#' && !(first == 0 && l[0] == '%');
+    const bool content =
+        first != std::string::npos && l[first] != '#' && !(first == 0 && l[0] == '%');
     if (marker("---")) {
       if (begun || ended) return line;
       begun = true;
@@ -93,7 +105,8 @@ YAML::Node Parse(const std::string& text, const std::string& name) {
   unsigned char byte = 0;
   if (const int line = InvalidUtf8Line(text, &byte)) {
     char what[160];
-    std::snprintf(what, sizeof what, ":%d: not UTF-8 text (byte 0x%02X); a config is UTF-8 (save it as UTF-8)", line,
+    std::snprintf(what, sizeof what,
+                  ":%d: not UTF-8 text (byte 0x%02X); a config is UTF-8 (save it as UTF-8)", line,
                   byte);
     throw InputError(name + what);
   }
@@ -101,7 +114,8 @@ YAML::Node Parse(const std::string& text, const std::string& name) {
     const YAML::Node root = YAML::Load(text);
     if (const int line = SecondDocumentLine(text)) {
       std::ostringstream s;
-      s << name << ":" << line << ": a second YAML document (after '---' or '...'): a config is one document";
+      s << name << ":" << line
+        << ": a second YAML document (after '---' or '...'): a config is one document";
       throw InputError(s.str());
     }
     return root;
@@ -152,9 +166,9 @@ YAML::Node NearestNode(const YAML::Node& root, std::string path) {
 }  // namespace
 
 const std::vector<std::string>& TopLevelKeys() {
-  static const std::vector<std::string> kKeys = {"title",   "bridge",  "vehicles",    "road",
-                                                 "analysis", "outputs", "calibration", "identification", "wim",
-                                                 "plan"};
+  static const std::vector<std::string> kKeys = {
+      "title",   "bridge",      "vehicles",       "road", "analysis",
+      "outputs", "calibration", "identification", "wim",  "plan"};
   return kKeys;
 }
 
@@ -168,7 +182,8 @@ YAML::Node NodeAt(const YAML::Node& root, const std::string& path) {
     YAML::Node next;
     next.reset(child);
     if (s.index >= 0) {
-      if (!next.IsSequence() || s.index >= static_cast<int>(next.size())) return YAML::Node(YAML::NodeType::Undefined);
+      if (!next.IsSequence() || s.index >= static_cast<int>(next.size()))
+        return YAML::Node(YAML::NodeType::Undefined);
       const YAML::Node item = static_cast<const YAML::Node&>(next)[s.index];
       next.reset(item);
     }
@@ -189,14 +204,15 @@ double NumericValueAt(const ConfigDocument& doc, const std::string& path) {
     const YAML::Node first = static_cast<const YAML::Node&>(n)[0];
     n.reset(first);
   }
-  if (!n || !n.IsScalar()) throw InputError("path '" + path + "' names no numeric value in " + doc.file);
+  if (!n || !n.IsScalar())
+    throw InputError("path '" + path + "' names no numeric value in " + doc.file);
   try {
     return n.as<double>();
   } catch (const YAML::Exception&) {
-    throw InputError("path '" + path + "' names '" + n.Scalar() + "', not a number, in " + doc.file);
+    throw InputError("path '" + path + "' names '" + n.Scalar() + "', not a number, in " +
+                     doc.file);
   }
 }
-
 
 ConfigDocument ConfigDocumentFromString(const std::string& text, const std::string& name) {
   ConfigDocument doc;
@@ -218,13 +234,15 @@ std::string ReadConfigText(const std::string& file, const std::string& what) {
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(file, ec);
   if (!ec && size > kMaxConfigBytes)
-    throw InputError(file + ": " + what + " of " + std::to_string(size >> 20) + " MB (more than 16 MB): not a config");
+    throw InputError(file + ": " + what + " of " + std::to_string(size >> 20) +
+                     " MB (more than 16 MB): not a config");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file + ": cannot open " + what + ": " + std::strerror(errno));
   std::string text(static_cast<size_t>(std::min<std::uintmax_t>(size, kMaxConfigBytes)), '\0');
   in.read(&text[0], static_cast<std::streamsize>(text.size()));
   text.resize(static_cast<size_t>(in.gcount()));
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(file + ": " + what + " is empty");
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw InputError(file + ": " + what + " is empty");
   return text;
 }
 
@@ -235,8 +253,8 @@ namespace {
 // entry lacks is taken whole, its nodes with their marks (the key node too:
 // "unknown key" names its line), and recorded as from `file`; a map both have is
 // merged key by key; otherwise the entry's value stays.
-void MergeIncluded(const YAML::Node& included, const std::string& path, const std::string& file, YAML::Node* into,
-                   std::map<std::string, std::string>* origins) {
+void MergeIncluded(const YAML::Node& included, const std::string& path, const std::string& file,
+                   YAML::Node* into, std::map<std::string, std::string>* origins) {
   for (const auto& kv : included) {
     if (!kv.first.IsScalar()) continue;  // the section reader refuses it by its own rules
     const std::string key = kv.first.Scalar(), child = path + "." + key;
@@ -274,15 +292,19 @@ void ExpandVehicleIncludes(ConfigDocument* doc) {
       throw InputError(where + ": " + e.what());
     }
     const YAML::Node included = Parse(text, p.string());
-    if (!included.IsMap()) throw InputError(p.string() + ": a vehicle file must be a YAML mapping (key: value)");
-    if (included["include"]) throw InputError(p.string() + ": include: a vehicle file cannot include another");
+    if (!included.IsMap())
+      throw InputError(p.string() + ": a vehicle file must be a YAML mapping (key: value)");
+    if (included["include"])
+      throw InputError(p.string() + ": include: a vehicle file cannot include another");
     // The entry (its own marks: messages about it name its line), without
     // `include`, then the file's keys that it does not set, maps merged.
     // Nodes are moved, not cloned: YAML::Clone drops their marks (lines).
     YAML::Node merged(YAML::NodeType::Map);
     for (const auto& kv : entry)
-      if (!kv.first.IsScalar() || kv.first.Scalar() != "include") merged.force_insert(kv.first, kv.second);
-    MergeIncluded(included, "vehicles[" + std::to_string(i) + "]", p.string(), &merged, &doc->origins);
+      if (!kv.first.IsScalar() || kv.first.Scalar() != "include")
+        merged.force_insert(kv.first, kv.second);
+    MergeIncluded(included, "vehicles[" + std::to_string(i) + "]", p.string(), &merged,
+                  &doc->origins);
     vehicles[i] = merged;
   }
 }
@@ -327,11 +349,21 @@ namespace {
 // e.g. identification.regularization.prior=vehicle on a config without
 // regularization. A misspelt map stays "does not exist".
 bool IsOptionalSection(const std::string& path) {
-  static const std::vector<std::string> sections = {
-      "road",            "analysis",        "outputs",          "identification",         "calibration",
-      "wim",             "road.roughness",  "bridge.bearings",  "bridge.mesh",            "bridge.damping",
-      "identification.regularization",      "identification.measured", "calibration.measured",
-      "calibration.loss", "calibration.time_shift"};
+  static const std::vector<std::string> sections = {"road",
+                                                    "analysis",
+                                                    "outputs",
+                                                    "identification",
+                                                    "calibration",
+                                                    "wim",
+                                                    "road.roughness",
+                                                    "bridge.bearings",
+                                                    "bridge.mesh",
+                                                    "bridge.damping",
+                                                    "identification.regularization",
+                                                    "identification.measured",
+                                                    "calibration.measured",
+                                                    "calibration.loss",
+                                                    "calibration.time_shift"};
   return std::find(sections.begin(), sections.end(), path) != sections.end();
 }
 
@@ -342,7 +374,8 @@ bool IsOptionalSection(const std::string& path) {
 template <class Missing>
 void ReincludeVehicle(ConfigDocument* doc, int i, const std::string& file, Missing missing) {
   YAML::Node vehicles = doc->root["vehicles"];
-  if (!vehicles.IsSequence() || i >= static_cast<int>(vehicles.size()) || !vehicles[i].IsMap()) throw missing();
+  if (!vehicles.IsSequence() || i >= static_cast<int>(vehicles.size()) || !vehicles[i].IsMap())
+    throw missing();
   YAML::Node entry = vehicles[i];
   const std::string prefix = "vehicles[" + std::to_string(i) + "].";
   for (auto it = doc->origins.begin(); it != doc->origins.end();) {
@@ -357,7 +390,8 @@ void ReincludeVehicle(ConfigDocument* doc, int i, const std::string& file, Missi
     for (std::string k; std::getline(rest, k, '.');) keys.push_back(k);
     YAML::Node node = entry;
     for (size_t k = 0; k + 1 < keys.size() && node.IsMap(); ++k)
-      node.reset(static_cast<const YAML::Node&>(node)[keys[k]]);  // const: a missing key is not created
+      node.reset(
+          static_cast<const YAML::Node&>(node)[keys[k]]);  // const: a missing key is not created
     if (node.IsMap()) node.remove(keys.back());
     it = doc->origins.erase(it);
   }
@@ -370,7 +404,8 @@ void ReincludeVehicle(ConfigDocument* doc, int i, const std::string& file, Missi
 void ApplyOverride(ConfigDocument* doc, const std::string& assignment, const std::string& source) {
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == assignment.size())
-    throw InputError(source + " '" + assignment + "': expected PATH=VALUE, e.g. vehicles[0].speed=20");
+    throw InputError(source + " '" + assignment +
+                     "': expected PATH=VALUE, e.g. vehicles[0].speed=20");
   const std::string path = assignment.substr(0, eq);
   const std::string value = assignment.substr(eq + 1);
   doc->overridden[path] = source;
@@ -392,8 +427,8 @@ void ApplyOverride(ConfigDocument* doc, const std::string& assignment, const std
       throw InputError(source + " " + path + ": '" + value + "' is not a valid list");
     }
   };
-  if (segments.size() == 2 && segments[0].key == "vehicles" && segments[0].index >= 0 && segments[1].index < 0 &&
-      segments[1].key == "include") {
+  if (segments.size() == 2 && segments[0].key == "vehicles" && segments[0].index >= 0 &&
+      segments[1].index < 0 && segments[1].key == "include") {
     ReincludeVehicle(doc, segments[0].index, value, [&] { return missing(path); });
     return;
   }
@@ -406,7 +441,8 @@ void ApplyOverride(ConfigDocument* doc, const std::string& assignment, const std
     if (!node.IsMap()) throw missing(walked);
     if (!node[s.key]) {
       if (!last_key && s.index < 0 && IsOptionalSection(walked)) {
-        node[s.key] = YAML::Node(YAML::NodeType::Map);  // a documented section the config leaves out
+        node[s.key] =
+            YAML::Node(YAML::NodeType::Map);  // a documented section the config leaves out
       } else {
         if (!last_key) throw missing(walked);
         node[s.key] = as_node();  // a new leaf: the parser decides whether the key is valid

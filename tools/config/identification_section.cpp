@@ -194,9 +194,7 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
   const MapReader top(ctx, doc.root, "", TopLevelKeys());
   IdentificationSetup setup;
   setup.config = ParseConfig(doc);
-  const MapReader id =
-      top.map("identification", {"measured", "method", "regularization", "rate_hz", "estimate",
-                                 "influence_lines", "influence_line_intervals"});
+  const MapReader id = top.map("identification", IdentificationKeys());
   std::string units;
   const MapReader measured =
       id.map("measured", {"file", "units", "channels", "noise", "baseline", "gains", "offsets"});
@@ -221,6 +219,9 @@ IdentificationSetup LoadIdentification(const ConfigDocument& doc) {
                         : baseline == "auto" ? Baseline::kAuto
                                              : Baseline::kNone;
   setup.method = id.choice("method", {"tikhonov", "moses"}, "tikhonov");
+  setup.discretization_check = id.boolean("discretization_check", false);
+  if (setup.discretization_check && setup.method != "tikhonov")
+    id.fail("discretization_check", "applies to method: tikhonov (the time-domain forces)");
   if (id.has("regularization"))
     ParseRegularization(id.map("regularization", kRegularizationKeys), &setup);
   setup.spec.rate_hz = id.number("rate_hz", Between(1, 1e5, "Hz"), 200.0);

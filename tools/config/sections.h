@@ -20,6 +20,7 @@ const std::vector<std::string>& TopLevelKeys();
 // The keys of the calibration section (its parser and the other commands'
 // key check).
 const std::vector<std::string>& CalibrationKeys();
+const std::vector<std::string>& IdentificationKeys();
 
 void ParseBridge(const MapReader& top, BridgeConfig* bridge);
 void ParseVehicle(const Context& ctx, const YAML::Node& node, const std::string& path, const BridgeConfig& bridge,

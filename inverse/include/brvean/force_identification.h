@@ -270,6 +270,28 @@ struct IdentificationResult {
 IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& record,
                                     const IdentificationSpec& spec);
 
+// The identification's sensitivity to the model's discretisation: the same
+// record identified again with the mesh refined 1.5 times both ways and half
+// the time step, each static weight's and the gross weight's shift scaled
+// by Richardson's q^2 / (q^2 - 1) = 1.8 (second order, q = 1.5): an estimate
+// of the error the model's mesh leaves in them. On decks with gauges on
+// single girders under the wheel paths the time-domain forces converge
+// slowly with the mesh (docs/calibration.md, mesh convergence on decks); a
+// model that is not converged for them shows here. `result`: the
+// identification on `config` (its prior is kept for the refined one).
+// Warns when the gross weight moves by more than 1% or an axle by more than
+// 3% of the gross weight's share per axle (ASSUMPTION: the levels the
+// calibrated field benchmark reaches, docs/calibration.md).
+struct DiscretizationCheck {
+  std::vector<double> static_weight_error;  // N, per axle (Richardson-scaled shift)
+  double gross_weight_error = 0.0;          // N
+  int mesh_longitudinal = 0, mesh_transverse = 0;  // the refined mesh
+  double time_step = 0.0;                          // the refined step
+  std::string warning;                             // empty when within the levels
+};
+DiscretizationCheck CheckDiscretization(const Config& config, const MeasuredRecord& record,
+                                        const IdentificationSpec& spec, const IdentificationResult& result);
+
 // Axle groups and vehicles from per-axle static weights (in the order of
 // IdentificationResult::axle_columns: vehicle by vehicle, front axle
 // first): consecutive axles of a vehicle less than `group_spacing` apart
