@@ -366,6 +366,21 @@ py::dict IdentifyPy(const ConfigHandle& c) {
     b["slope"] = r.baseline.slope;
     out["baseline"] = b;
   }
+  if (run.checked) {  // identification.yaml's discretization_check
+    const DiscretizationCheck& c = run.discretization;
+    py::dict d;
+    std::vector<int> mesh = {c.mesh_longitudinal};
+    if (c.mesh_transverse > 0) mesh.push_back(c.mesh_transverse);
+    d["refined_mesh"] = mesh;
+    d["refined_time_step"] = c.time_step;
+    d["gross_weight_error"] = c.gross_weight_error;
+    py::dict axles;
+    for (size_t a = 0; a < c.static_weight_error.size() && a < r.axle_columns.size(); ++a)
+      axles[py::str(r.axle_columns[a])] = c.static_weight_error[a];
+    d["static_axle_weight_errors"] = axles;
+    d["converged"] = c.warning.empty();
+    out["discretization_check"] = d;
+  }
   if (run.estimated) {
     py::dict k;
     k["speed"] = run.kinematics.speed;

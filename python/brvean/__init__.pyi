@@ -40,7 +40,8 @@ def influence(config: Config, unit: bool = ..., step: float = ...) -> Table:
 def identify(config: Config) -> Result:
     """Keys: forces (Table), static_axle_weights, gross_weight,
     axle_group_weights, fit, prior, model_adequacy, estimated (with
-    identification.estimate), warnings (List[str]), warning (str), ..."""
+    identification.estimate), discretization_check (with
+    identification.discretization_check), warnings (List[str]), warning (str), ..."""
 def calibrate(config: Config, progress: Optional[Callable[[Dict[str, Any]], Any]] = ...) -> Result:
     """Keys: parameters ({path: {initial, estimate, std_dev, bounds}}),
     cost_initial, cost_final, iterations, model_adequacy, warnings,

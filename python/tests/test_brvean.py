@@ -581,6 +581,21 @@ def test_identify_equals_the_cli(method):
                 assert abs(r["dynamic_error_expected"][axle] / e["dynamic_part"] - 1) < 1e-9
 
 
+def test_identify_discretization_check_equals_the_cli():
+    import yaml
+    path = os.path.join(SOURCE, "configs", "field", "beam20_identify.yaml")
+    overrides = ["identification.discretization_check=true"]
+    with tempfile.TemporaryDirectory() as out:
+        assert cli("identify", path, "-q", "-o", out, "--set", overrides[0]).returncode == 0
+        summary = yaml.safe_load(open(os.path.join(out, "identification.yaml")))["discretization_check"]
+    r = brvean.identify(brvean.load_config(path, overrides=overrides))["discretization_check"]
+    assert r["refined_mesh"] == summary["refined_mesh"] == [60]  # 40 elements x 1.5
+    assert r["converged"] == summary["converged"]
+    assert abs(r["gross_weight_error"] / summary["gross_weight_error"] - 1) < 1e-9
+    for axle, e in summary["static_axle_weight_errors"].items():
+        assert abs(r["static_axle_weight_errors"][axle] - e) <= 1e-9 * max(abs(e), 1.0), axle
+
+
 def test_calibrate_equals_the_cli():
     import yaml
     path = os.path.join(SOURCE, "configs", "ma_tau_wai_calibrate.yaml")
