@@ -9,28 +9,6 @@
 
 namespace brvean {
 
-void CorrectChannels(MeasuredRecord* record, const std::vector<double>& gains,
-                     const std::vector<double>& offsets) {
-  const size_t n = record->channels.size();
-  for (const auto& [v, what] : {std::pair{&gains, "gains"}, std::pair{&offsets, "offsets"}})
-    if (!v->empty() && v->size() != n)
-      throw InputError(std::string("channel ") + what + ": expected " + std::to_string(n) +
-                       " values (one per channel), got " + std::to_string(v->size()));
-  for (size_t c = 0; c < gains.size(); ++c)
-    if (!(std::isfinite(gains[c]) && gains[c] > 0))
-      throw InputError("channel gains: " + record->channels[c] +
-                       "'s gain must be positive and finite");
-  for (size_t c = 0; c < offsets.size(); ++c)
-    if (!std::isfinite(offsets[c]))
-      throw InputError("channel offsets: " + record->channels[c] + "'s offset must be finite");
-  for (size_t c = 0; c < n; ++c) {
-    const double offset = offsets.empty() ? 0.0 : offsets[c], gain = gains.empty() ? 1.0 : gains[c];
-    const Eigen::Index col = static_cast<Eigen::Index>(c);
-    record->values.col(col) = (record->values.col(col).array() - offset) / gain;
-    if (c < record->noise.size()) record->noise[c] /= gain;
-  }
-}
-
 std::vector<double> ChannelNoise(const MeasuredRecord& record, int block) {
   const int nc = static_cast<int>(record.channels.size()),
             nr = static_cast<int>(record.values.rows());

@@ -3,7 +3,9 @@
 // weighing) and the model's response at the record's times.
 #pragma once
 
+#include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "brvean/errors.h"
@@ -50,7 +52,8 @@ RecordSampling SamplingOf(const SimulationResult& run, const MeasuredRecord& rec
 // InputError naming the file and line of the first sample whose step differs
 // from it by more than 0.1% (a gap, a repeated or missing sample). `lines`:
 // file line of each sample (may be empty: then sample k is line k + 2).
-double UniformTimeStep(const std::vector<double>& time, const std::vector<int>& lines, const std::string& file,
+double UniformTimeStep(const std::vector<double>& time, const std::vector<int>& lines,
+                       const std::string& file,
                        const std::string& why = "time step is not uniform");
 
 // Leaves out the channels a field record cannot use, each with a warning
@@ -70,7 +73,29 @@ bool HasUnusableChannels(const MeasuredRecord& record);
 // noise_c / gain_c. Either list may be empty (none); otherwise one value per
 // channel, SI. InputError for a count that is not the channel count, a gain
 // that is not positive and finite, or an offset that is not finite.
-void CorrectChannels(MeasuredRecord* record, const std::vector<double>& gains, const std::vector<double>& offsets);
+// Inline: the config layer applies it as it reads a record, without
+// linking the inverse library.
+inline void CorrectChannels(MeasuredRecord* record, const std::vector<double>& gains,
+                            const std::vector<double>& offsets) {
+  const size_t n = record->channels.size();
+  for (const auto& [v, what] : {std::pair{&gains, "gains"}, std::pair{&offsets, "offsets"}})
+    if (!v->empty() && v->size() != n)
+      throw InputError(std::string("channel ") + what + ": expected " + std::to_string(n) +
+                       " values (one per channel), got " + std::to_string(v->size()));
+  for (size_t c = 0; c < gains.size(); ++c)
+    if (!(std::isfinite(gains[c]) && gains[c] > 0))
+      throw InputError("channel gains: " + record->channels[c] +
+                       "'s gain must be positive and finite");
+  for (size_t c = 0; c < offsets.size(); ++c)
+    if (!std::isfinite(offsets[c]))
+      throw InputError("channel offsets: " + record->channels[c] + "'s offset must be finite");
+  for (size_t c = 0; c < n; ++c) {
+    const double offset = offsets.empty() ? 0.0 : offsets[c], gain = gains.empty() ? 1.0 : gains[c];
+    const Eigen::Index col = static_cast<Eigen::Index>(c);
+    record->values.col(col) = (record->values.col(col).array() - offset) / gain;
+    if (c < record->noise.size()) record->noise[c] /= gain;
+  }
+}
 
 // The model's response for the record's channels at the record's times.
 Matrix SampleChannels(const SimulationResult& run, const MeasuredRecord& record, double shift);
