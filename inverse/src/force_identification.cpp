@@ -24,21 +24,18 @@ using namespace identification;
 // Per-axle scale of the regulariser: the static weights of Moses' fit of the
 // same record relative to their mean (floored at 5% of the mean so that an
 // axle the static fit sees as empty keeps some freedom).
-std::vector<double> RegularizationScale(const IdentificationResult& moses, size_t axles,
-                                        bool scale_by_weight) {
+std::vector<double> RegularizationScale(const IdentificationResult& moses, size_t axles, bool scale_by_weight) {
   std::vector<double> scale(axles, 1.0);
   if (!scale_by_weight || axles <= 1) return scale;
   double mean = 0;
   for (double w : moses.static_weights) mean += std::abs(w) / moses.static_weights.size();
   if (mean > 0)
-    for (size_t a = 0; a < axles; ++a)
-      scale[a] = std::max(0.05, std::abs(moses.static_weights[a]) / mean);
+    for (size_t a = 0; a < axles; ++a) scale[a] = std::max(0.05, std::abs(moses.static_weights[a]) / mean);
   return scale;
 }
 
 // N = A^T W^2 A, b = A^T W^2 y over the resampled record.
-NormalEquations Normal(const MovingForceOperator& a, const ResampledRecord& r,
-                       const std::vector<double>& sigma) {
+NormalEquations Normal(const MovingForceOperator& a, const ResampledRecord& r, const std::vector<double>& sigma) {
   const int nt = static_cast<int>(r.time.size()), nc = static_cast<int>(sigma.size());
   Vector weight(nc), wy(nt * nc);
   for (int c = 0; c < nc; ++c) weight(c) = 1.0 / sigma[c];
@@ -65,12 +62,10 @@ NormalEquations Normal(const MovingForceOperator& a, const ResampledRecord& r,
 // -> 0.158 / 0.292 (the vehicle prior chosen in 72 of 72); the 7-channel
 // record 1.39 -> 1.82 s (bench_identify; three priors on two cores).
 // docs/identification.md.
-std::vector<std::unique_ptr<Prior>> Candidates(const IdentificationSpec& spec,
-                                               double max_frequency) {
+std::vector<std::unique_ptr<Prior>> Candidates(const IdentificationSpec& spec, double max_frequency) {
   std::vector<std::unique_ptr<Prior>> priors;
   const bool all = spec.prior == ForcePrior::kAuto;
-  if (all || spec.prior == ForcePrior::kSpectral)
-    priors.push_back(MakeSpectralPrior(max_frequency));
+  if (all || spec.prior == ForcePrior::kSpectral) priors.push_back(MakeSpectralPrior(max_frequency));
   if (all || spec.prior == ForcePrior::kSmooth) priors.push_back(MakeSmoothPrior(spec));
   if (all || spec.prior == ForcePrior::kVehicle) priors.push_back(MakeVehiclePrior());
   return priors;
@@ -106,9 +101,8 @@ namespace {
 // with a warning naming why, so that `auto` still answers with the others;
 // a requested prior that fails, or every candidate failing, is the run's
 // failure, with what to change. Returns the index of the chosen one.
-size_t SolveCandidates(const std::vector<std::unique_ptr<Prior>>& priors, const NormalEquations& ne,
-                       bool automatic, std::vector<IdentificationResult>* results,
-                       std::vector<Vector>* forces) {
+size_t SolveCandidates(const std::vector<std::unique_ptr<Prior>>& priors, const NormalEquations& ne, bool automatic,
+                       std::vector<IdentificationResult>* results, std::vector<Vector>* forces) {
   std::vector<std::string> failure(priors.size());
   ParallelFor(priors.size(), HardwareThreads(), [&](size_t p) {
     try {
@@ -124,18 +118,15 @@ size_t SolveCandidates(const std::vector<std::unique_ptr<Prior>>& priors, const 
       index.push_back(p);
       continue;
     }
-    dropped += std::string(dropped.empty() ? "" : "; ") + ForcePriorName(priors[p]->kind()) + " (" +
-               failure[p] + ")";
+    dropped += std::string(dropped.empty() ? "" : "; ") + ForcePriorName(priors[p]->kind()) + " (" + failure[p] + ")";
   }
   if (index.empty())
-    throw RunError(
-        dropped + (automatic ? ": no candidate prior could be solved" : "") +
-        ": check the record against the model (units, channels, vehicle timing) or try another "
-        "identification.regularization.prior");
+    throw RunError(dropped + (automatic ? ": no candidate prior could be solved" : "") +
+                   ": check the record against the model (units, channels, vehicle timing) or try another "
+                   "identification.regularization.prior");
   size_t chosen = index.front();
   for (size_t p : index) {
-    const double c = priors[p]->criterion((*results)[p]),
-                 b = priors[chosen]->criterion((*results)[chosen]);
+    const double c = priors[p]->criterion((*results)[p]), b = priors[chosen]->criterion((*results)[chosen]);
     if (!std::isnan(c) && (std::isnan(b) || c > b)) chosen = p;
   }
   if (!dropped.empty()) AddWarning(&(*results)[chosen], "left out of the comparison: " + dropped);
@@ -151,10 +142,9 @@ void CheckForces(const IdentificationResult& moses, int unknowns, Identification
   // essentially the regulariser's. (Smooth prior only: the spectral prior's
   // forces are few lines by design, its sum gamma counts line coefficients.)
   if (res->prior == ForcePrior::kSmooth && res->effective_parameters < 0.02 * unknowns) {
-    const std::string what =
-        "ill-conditioned or over-regularised: the records determine about " +
-        std::to_string(static_cast<int>(std::lround(res->effective_parameters))) + " of " +
-        std::to_string(unknowns) + " force values; the rest come from the regularisation";
+    const std::string what = "ill-conditioned or over-regularised: the records determine about " +
+                             std::to_string(static_cast<int>(std::lround(res->effective_parameters))) + " of " +
+                             std::to_string(unknowns) + " force values; the rest come from the regularisation";
     AddWarning(res, what);
   }
   // The gross weight of a time-domain identification should agree with the
@@ -165,23 +155,19 @@ void CheckForces(const IdentificationResult& moses, int unknowns, Identification
   if (std::abs(moses.gross_weight) > 0 &&
       std::abs(res->gross_weight - moses.gross_weight) > 0.1 * std::abs(moses.gross_weight)) {
     char buf[256];
-    std::snprintf(
-        buf, sizeof buf,
-        "the gross weight (%.6g N) differs from the static influence-line fit's (%.6g N) by "
-        "%.0f%%: the "
-        "regularisation weight is probably too small (state measured.noise and use weight: "
-        "discrepancy, "
-        "or give a larger weight)",
-        res->gross_weight, moses.gross_weight,
-        100 * std::abs(res->gross_weight - moses.gross_weight) / std::abs(moses.gross_weight));
+    std::snprintf(buf, sizeof buf,
+                  "the gross weight (%.6g N) differs from the static influence-line fit's (%.6g N) by %.0f%%: the "
+                  "regularisation weight is probably too small (state measured.noise and use weight: discrepancy, "
+                  "or give a larger weight)",
+                  res->gross_weight, moses.gross_weight,
+                  100 * std::abs(res->gross_weight - moses.gross_weight) / std::abs(moses.gross_weight));
     AddWarning(res, buf);
   }
 }
 
 // The force samples into the result's table (NaN off the bridge), each
 // axle's mean and the gross weight.
-void StoreForces(const std::vector<AxleWindow>& axles, const Vector& f, int nt,
-                 IdentificationResult* res) {
+void StoreForces(const std::vector<AxleWindow>& axles, const Vector& f, int nt, IdentificationResult* res) {
   res->forces = Matrix::Constant(nt, static_cast<int>(axles.size()), NAN);
   for (size_t a = 0; a < axles.size(); ++a) {
     const AxleWindow& ax = axles[a];
@@ -205,19 +191,16 @@ void StoreForces(const std::vector<AxleWindow>& axles, const Vector& f, int nt,
 // The known-vehicle prior's road classes add one stored covariance each
 // beyond the first (`extra` of them; their solves take the threads in turn,
 // as the three priors do).
-void CheckSystemSize(const MeasuredRecord& record, const ResampledRecord& r, int channels,
-                     int modes, int unknowns, double rate_hz, int extra) {
+void CheckSystemSize(const MeasuredRecord& record, const ResampledRecord& r, int channels, int modes, int unknowns,
+                     double rate_hz, int extra) {
   constexpr double kMaxSystemBytes = 8e9;
   const double n = unknowns, steps = static_cast<double>(r.time.size());
-  const double bytes =
-      8 * ((15.0 + extra) * n * n + 9.0 * modes * steps + (3.0 * modes + channels) * n);
+  const double bytes = 8 * ((15.0 + extra) * n * n + 9.0 * modes * steps + (3.0 * modes + channels) * n);
   if (bytes > kMaxSystemBytes) {
     char what[320];
     std::snprintf(what, sizeof what,
-                  ": identification at %.4g Hz would hold dense matrices of %d x %d unknowns, "
-                  "about %.1f GB (limit "
-                  "%.0f GB): cut the record to the crossing (the axles on the bridge and a few "
-                  "seconds after) or "
+                  ": identification at %.4g Hz would hold dense matrices of %d x %d unknowns, about %.1f GB (limit "
+                  "%.0f GB): cut the record to the crossing (the axles on the bridge and a few seconds after) or "
                   "lower rate_hz",
                   rate_hz, unknowns, unknowns, bytes / 1e9, kMaxSystemBytes / 1e9);
     throw InputError(record.file + what);
@@ -243,10 +226,8 @@ void CheckAdequacy(const std::vector<double>& sigma, IdentificationResult* res) 
   AddWarning(res, res->adequacy.warning);
   if (res->static_weight_std.empty()) return;
   res->expected_errors_valid = false;
-  AddWarning(res,
-             "the known-vehicle prior's expected errors assume the model explains the record and "
-             "do not hold "
-             "here (expected_errors_valid: false): calibrate the model on a known truck first");
+  AddWarning(res, "the known-vehicle prior's expected errors assume the model explains the record and do not hold "
+                  "here (expected_errors_valid: false): calibrate the model on a known truck first");
 }
 }  // namespace
 
@@ -254,13 +235,10 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
                                     const IdentificationSpec& spec) {
   const auto start = std::chrono::steady_clock::now();
   IdentificationResult res;
-  if (config.vehicles.empty())
-    throw InputError(config.source_file + ": vehicles: identify needs the axle positions");
+  if (config.vehicles.empty()) throw InputError(config.source_file + ": vehicles: identify needs the axle positions");
   if (spec.rule == WeightRule::kDiscrepancy && given.noise.empty())
-    throw InputError(
-        given.file +
-        ": the discrepancy principle (IdentificationSpec::rule) needs the records' noise "
-        "(MeasuredRecord::noise)");
+    throw InputError(given.file + ": the discrepancy principle (IdentificationSpec::rule) needs the records' noise "
+                     "(MeasuredRecord::noise)");
   ValidateConfig(config);
   // The record without unusable channels and with its drift removed (a
   // copy only where either applies).
@@ -269,21 +247,17 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   if (changed) {
     corrected = given;
     for (const std::string& w : ScreenChannels(&corrected)) AddWarning(&res, w);
-    if (spec.baseline != Baseline::kNone)
-      res.baseline = RemoveBaseline(config, spec.baseline, &corrected);
+    if (spec.baseline != Baseline::kNone) res.baseline = RemoveBaseline(config, spec.baseline, &corrected);
   }
   const MeasuredRecord& record = changed ? corrected : given;
   res.channels = record.channels;
   if (spec.baseline == Baseline::kAuto && res.baseline.method == "none")
-    AddWarning(
-        &res,
-        "baseline: auto found no samples with the bridge unloaded before or after the crossing: "
-        "no drift removed");
+    AddWarning(&res, "baseline: auto found no samples with the bridge unloaded before or after the crossing: "
+                     "no drift removed");
   if (spec.prior == ForcePrior::kKnownVehicle)
     CheckKnownVehicle(config, spec.known_vehicle_roads, spec.known_vehicle_classes);
   else if (!spec.known_vehicle_classes.empty())
-    throw InputError(
-        "IdentificationSpec::known_vehicle_classes applies to the known-vehicle prior");
+    throw InputError("IdentificationSpec::known_vehicle_classes applies to the known-vehicle prior");
   const auto prepared = PrepareBridge(config);
   const std::vector<const ResponseFunctional*> rows = ChannelFunctionals(*prepared, record, false);
   const int nc = static_cast<int>(rows.size());
@@ -295,10 +269,8 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
     for (int c = 0; c < nc; ++c)
       if (!rows[c]->row.index.empty()) keep.push_back(c);
     if (keep.empty())
-      throw InputError(
-          record.file +
-          ": identify needs at least one channel with a static response (a moment, "
-          "strain, deflection or reaction) beside accelerometers: it weighs the axles with it");
+      throw InputError(record.file + ": identify needs at least one channel with a static response (a moment, "
+                       "strain, deflection or reaction) beside accelerometers: it weighs the axles with it");
     static_record.channels.clear();
     static_record.values.resize(record.values.rows(), static_cast<int>(keep.size()));
     static_record.noise.clear();
@@ -316,16 +288,13 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
   int unknowns = 0;
   const std::vector<AxleWindow> axles = AxleWindows(config, r.time, &unknowns);
   for (const AxleWindow& a : axles)
-    res.axle_columns.push_back("axle:" + std::to_string(a.vehicle) + ":" +
-                               std::to_string(a.number));
+    res.axle_columns.push_back("axle:" + std::to_string(a.vehicle) + ":" + std::to_string(a.number));
   if (nc < static_cast<int>(axles.size()))
-    AddWarning(&res, "fewer channels (" + std::to_string(nc) + ") than axles (" +
-                         std::to_string(axles.size()) +
+    AddWarning(&res, "fewer channels (" + std::to_string(nc) + ") than axles (" + std::to_string(axles.size()) +
                          "): the problem is ill-posed and the forces rest on the regularisation");
   CheckSystemSize(record, r, nc, config.analysis.modes, unknowns, spec.rate_hz,
                   std::max(0, static_cast<int>(spec.known_vehicle_classes.size()) - 1));
-  const MovingForceOperator a_mat =
-      BuildMovingForceOperator(*prepared, config, rows, axles, r.time, r.dt, unknowns);
+  const MovingForceOperator a_mat = BuildMovingForceOperator(*prepared, config, rows, axles, r.time, r.dt, unknowns);
   // Moses' fit of the same record (the channels with a static response): the
   // axles' prior scales, and the check on the gross weight.
   const IdentificationResult moses = StaticWeights(config, static_record, nullptr, prepared.get());
@@ -338,34 +307,28 @@ IdentificationResult IdentifyForces(const Config& config, const MeasuredRecord& 
     // The axle's delay behind its vehicle's first axle over a road point
     // (the vehicle prior's rigid body): its offset over the mean speed over
     // its window.
-    const double x0 = ax.trajectory.axle(r.time[ax.first], ax.offset),
-                 x1 = ax.trajectory.axle(r.time[ax.last], ax.offset);
-    const double speed =
-        ax.last > ax.first ? (x1 - x0) / (r.time[ax.last] - r.time[ax.first]) : 0.0;
+    const double x0 = ax.trajectory.axle(r.time[ax.first], ax.offset), x1 = ax.trajectory.axle(r.time[ax.last], ax.offset);
+    const double speed = ax.last > ax.first ? (x1 - x0) / (r.time[ax.last] - r.time[ax.first]) : 0.0;
     const double delay = speed != 0 ? std::abs(ax.offset) / std::abs(speed) : 0.0;
-    ne.blocks.push_back(
-        {ax.column, ax.length(), res.regularization_scale[a], ax.vehicle, r.time[ax.first], delay});
+    ne.blocks.push_back({ax.column, ax.length(), res.regularization_scale[a], ax.vehicle, r.time[ax.first], delay});
   }
   double weight_mean = 0;
   for (double w : moses.static_weights) weight_mean += std::abs(w) / moses.static_weights.size();
   ne.weight_mean = weight_mean > 0 ? weight_mean : 1e4;
-  const double fmax =
-      spec.max_frequency > 0 ? spec.max_frequency : std::min(40.0, spec.rate_hz / 4);
-  if ((spec.prior == ForcePrior::kAuto || spec.prior == ForcePrior::kSpectral) &&
-      fmax >= 0.5 / r.dt)
+  const double fmax = spec.max_frequency > 0 ? spec.max_frequency : std::min(40.0, spec.rate_hz / 4);
+  if ((spec.prior == ForcePrior::kAuto || spec.prior == ForcePrior::kSpectral) && fmax >= 0.5 / r.dt)
     throw InputError("IdentificationSpec::max_frequency (" + std::to_string(fmax) +
                      " Hz) is not below the Nyquist frequency of the identification rate (" +
                      std::to_string(0.5 / r.dt) + " Hz)");
   // Every candidate prior, on the cores (independent, each deterministic).
   std::vector<std::unique_ptr<Prior>> priors = Candidates(spec, fmax);
   if (spec.prior == ForcePrior::kKnownVehicle)
-    for (auto& p : KnownVehiclePriors(config, *prepared, axles, r.time, r.dt, unknowns,
-                                      spec.known_vehicle_roads, spec.known_vehicle_classes))
+    for (auto& p : KnownVehiclePriors(config, *prepared, axles, r.time, r.dt, unknowns, spec.known_vehicle_roads,
+                                      spec.known_vehicle_classes))
       priors.push_back(std::move(p));
   std::vector<IdentificationResult> results(priors.size(), res);
   std::vector<Vector> forces(priors.size());
-  const size_t chosen =
-      SolveCandidates(priors, ne, spec.prior == ForcePrior::kAuto, &results, &forces);
+  const size_t chosen = SolveCandidates(priors, ne, spec.prior == ForcePrior::kAuto, &results, &forces);
   res = std::move(results[chosen]);
   const Vector f = std::move(forces[chosen]);
   for (size_t p = 0; p < priors.size(); ++p)
